@@ -1,1 +1,953 @@
-//! (in progress)
+//! From a mask or a polygon to a dense, canonical contour.
+//!
+//! - [`trace_boundary`]: the sub-pixel outer boundary of a mask (marching squares at level 0.5,
+//!   pixel `(x, y)` centred at coordinates `(x, y)`).
+//! - [`validate_polygon`]: checks a user polygon (finite, at least three distinct points, non-zero
+//!   area, simple) and fixes its orientation.
+//! - [`resample`]: validates, optionally smooths (circular Gaussian along arc length), picks a
+//!   canonical start point and resamples at exactly uniform arc length.
+//!
+//! Orientation: every polygon this module returns has **positive** [`signed_area`] on `(x, y)`
+//! (the project's fixed orientation).
+//!
+//! # The default smoothing for mask contours
+//!
+//! A traced mask boundary is a staircase: its vertices are within half a pixel of the true curve,
+//! but its direction jumps by 45° at every step, which the medial axis turns into spurious
+//! branches. [`DEFAULT_MASK_SMOOTHING`] = 1.5 px was chosen by measurement, printed by
+//! `cargo test --release --test contour measure_mask_smoothing -- --ignored --nocapture`:
+//! discs and 2:1 ellipses (major semi-axis R = 20, 50, 100, 200 px, 4 random sub-pixel centres
+//! each) rasterised by pixel-centre inclusion, traced, resampled at ~1 px spacing with sigma `s`
+//! and compared with the true curve (worst over the 32 shapes; deviation = distance to the true
+//! curve; curvature from turning angles):
+//!
+//! | sigma (px) | max dev (px) | RMS dev (px) | RMS curvature error (1/px) | same, R = 20 disc, × R |
+//! |-----------:|-------------:|-------------:|---------------------------:|-----------------------:|
+//! | 0          | 0.496        | 0.252        | 0.408                      | 8.17                   |
+//! | 0.5        | 0.489        | 0.225        | 0.259                      | 5.03                   |
+//! | 1.0        | 0.489        | 0.191        | 0.117                      | 2.20                   |
+//! | 1.25       | 0.488        | 0.184        | 0.081                      | 1.49                   |
+//! | **1.5**    | 0.489        | **0.182**    | 0.058                      | 1.03                   |
+//! | 1.75       | 0.496        | 0.188        | 0.043                      | 0.73                   |
+//! | 2.0        | 0.557        | 0.204        | 0.033                      | 0.53                   |
+//! | 3.0        | 0.909        | 0.357        | 0.015                      | 0.19                   |
+//!
+//! The distance to the true curve is smallest at 1.5 px (larger sigma shrinks the tight ends of
+//! the small ellipses), where the curvature noise is 7× below the raw staircase. On real shapes
+//! (all of Kimia-99 and every 7th MPEG-7 shape, 299) the largest distance of the smoothed contour
+//! from the raw traced one is (median / 90th percentile / max over shapes) 0.37 / 0.43 / 0.46 px
+//! at sigma 1.0, 0.61 / 0.68 / 0.71 px at 1.5, 0.82 / 0.93 / 0.99 px at 2.0 and
+//! 1.22 / 1.33 / 1.42 px at 3.0: at 1.5 no point of any real shape moves by more than 0.71 px, so
+//! thin parts (legs, antennae, the fingers of the 128-px Kimia hands) keep their tips.
+
+use crate::error::{Error, Result};
+use crate::geometry::{area_centroid, dist, perimeter, signed_area, Point};
+use crate::mask::Mask;
+
+/// Gaussian sigma, in pixels, recommended for contours traced from masks (see the
+/// [module docs](self) for the measurement). Use it as
+/// `ContourParams::default().with_smoothing(DEFAULT_MASK_SMOOTHING)` or [`ContourParams::for_mask`].
+pub const DEFAULT_MASK_SMOOTHING: f64 = 1.5;
+
+/// Largest coordinate magnitude [`validate_polygon`] accepts; beyond it, products in the geometric
+/// predicates lose too much precision (and 1e300 would overflow).
+pub const MAX_COORDINATE: f64 = 1e12;
+
+/// Sub-pixel outer boundary of a mask: marching squares at level 0.5 on the mask as 0/1, pixel
+/// `(x, y)` centred at coordinates `(x, y)` (x = column, y = row). The mask is padded by one
+/// background pixel, so masks touching the border work; coordinates stay in the mask's frame
+/// (they range over `-0.5 ..= width - 0.5`).
+///
+/// Saddle cells (two diagonal foreground pixels) are resolved as connected, consistent with
+/// 8-connectivity, so a one-pixel diagonal bridge gives one closed curve. Meant for a
+/// single-component, hole-free mask (call [`crate::mask::largest_component`] first); otherwise
+/// the outer boundary of the component holding the first foreground pixel in raster order is
+/// returned, and holes are ignored.
+///
+/// Returns the closed polygon (first point not repeated) with positive [`signed_area`]. Its
+/// vertices are midpoints between a foreground and a background pixel; collinear vertices along
+/// straight runs are kept. A single pixel gives a diamond of area 0.5; callers check the area.
+///
+/// # Errors
+/// [`Error::EmptyMask`] if the mask has no foreground pixel.
+///
+/// # Runtime
+/// O(width × height) to find the first pixel, then O(boundary length).
+pub fn trace_boundary(mask: &Mask) -> Result<Vec<Point>> {
+    let (w, h) = (mask.width(), mask.height());
+    let first = mask
+        .data()
+        .iter()
+        .position(|&b| b)
+        .ok_or(Error::EmptyMask)?;
+    let (fx, fy) = (first % w, first / w);
+    // Padded coordinates: padded (i, j) is mask pixel (i - 1, j - 1); row/column 0 and w + 1 /
+    // h + 1 are background.
+    let px = |i: usize, j: usize| -> bool { i >= 1 && j >= 1 && mask.get(i - 1, j - 1) };
+    // Cell (i, j) has corners TL = (i, j), TR = (i+1, j), BL = (i, j+1), BR = (i+1, j+1).
+    // Sides: 0 top, 1 right, 2 bottom, 3 left.
+    let start = (fx, fy, 2u8); // only BR is foreground in this cell: crossings on right and bottom
+    let (mut ci, mut cj, mut entry) = start;
+    let mut out: Vec<Point> = Vec::new();
+    let limit = 4 * (w + 1) * (h + 1) + 4;
+    loop {
+        let (tl, tr) = (px(ci, cj), px(ci + 1, cj));
+        let (bl, br) = (px(ci, cj + 1), px(ci + 1, cj + 1));
+        let crosses = [tl != tr, tr != br, bl != br, tl != bl];
+        let exit = if crosses.iter().all(|&c| c) {
+            // Saddle: the foreground diagonal is connected.
+            if tl {
+                [1, 0, 3, 2][entry as usize]
+            } else {
+                [3, 2, 1, 0][entry as usize]
+            }
+        } else {
+            match (0..4u8).find(|&s| s != entry && crosses[s as usize]) {
+                Some(s) => s,
+                None => {
+                    return Err(Error::Degenerate(
+                        "internal: boundary tracing lost the curve".into(),
+                    ))
+                }
+            }
+        };
+        let (x, y) = (ci as f64 - 1.0, cj as f64 - 1.0);
+        out.push(match exit {
+            0 => [x + 0.5, y],
+            1 => [x + 1.0, y + 0.5],
+            2 => [x + 0.5, y + 1.0],
+            _ => [x, y + 0.5],
+        });
+        // Exits never leave the padded grid: its outer ring is background.
+        match exit {
+            0 => cj -= 1,
+            1 => ci += 1,
+            2 => cj += 1,
+            _ => ci -= 1,
+        }
+        entry = (exit + 2) % 4;
+        if (ci, cj, entry) == start {
+            break;
+        }
+        if out.len() > limit {
+            return Err(Error::Degenerate(
+                "internal: boundary tracing did not close".into(),
+            ));
+        }
+    }
+    if signed_area(&out) < 0.0 {
+        out.reverse();
+    }
+    Ok(out)
+}
+
+/// Parameters of [`resample`].
+#[non_exhaustive]
+#[derive(Clone, Debug)]
+pub struct ContourParams {
+    /// Number of output points, at least 3 (default 1024).
+    pub samples: usize,
+    /// Gaussian sigma of the smoothing along arc length, in input units; 0 (default) for none.
+    /// For traced masks use [`DEFAULT_MASK_SMOOTHING`].
+    pub smoothing: f64,
+}
+
+impl Default for ContourParams {
+    fn default() -> Self {
+        ContourParams {
+            samples: 1024,
+            smoothing: 0.0,
+        }
+    }
+}
+
+impl ContourParams {
+    /// The defaults with `smoothing` = [`DEFAULT_MASK_SMOOTHING`] (for contours traced from masks,
+    /// in pixels).
+    pub fn for_mask() -> Self {
+        ContourParams::default().with_smoothing(DEFAULT_MASK_SMOOTHING)
+    }
+
+    /// Sets [`ContourParams::samples`].
+    pub fn with_samples(mut self, samples: usize) -> Self {
+        self.samples = samples;
+        self
+    }
+
+    /// Sets [`ContourParams::smoothing`].
+    pub fn with_smoothing(mut self, smoothing: f64) -> Self {
+        self.smoothing = smoothing;
+        self
+    }
+
+    fn validate(&self) -> Result<()> {
+        if self.samples < 3 {
+            return Err(Error::param(
+                "samples",
+                format!("must be at least 3, got {}", self.samples),
+            ));
+        }
+        if !(self.smoothing.is_finite() && self.smoothing >= 0.0) {
+            return Err(Error::param(
+                "smoothing",
+                format!("must be finite and >= 0, got {}", self.smoothing),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A closed contour sampled at uniform arc length.
+#[derive(Clone, Debug)]
+pub struct Contour {
+    /// The samples, positive orientation, first point not repeated; `points[0]` is the canonical
+    /// start (the point farthest from the area centroid).
+    pub points: Vec<Point>,
+    /// Length of the (smoothed) curve the points were sampled from; the arc-length step between
+    /// consecutive points is `perimeter / points.len()`.
+    pub perimeter: f64,
+    /// Area enclosed by that curve (positive).
+    pub area: f64,
+}
+
+/// Checks a closed polygon and returns it cleaned and in positive orientation.
+///
+/// Drops a repeated last point equal to the first and consecutive duplicates (points closer than
+/// 1e-12 × the bounding-box diagonal count as equal).
+///
+/// # Errors
+/// - [`Error::InvalidInput`]: fewer than 3 points, a NaN/infinite coordinate, or a coordinate of
+///   magnitude above [`MAX_COORDINATE`] (the message names the point index);
+/// - [`Error::Degenerate`]: fewer than 3 distinct points, or zero area (|area| < 1e-9 ×
+///   perimeter²);
+/// - [`Error::SelfIntersecting`]: two edges touch or cross (including a spike that doubles back
+///   on itself); `first < second` are edge indices of the input (edge `i` starts at input point
+///   `i`), the lexicographically smallest such pair.
+///
+/// # Runtime
+/// O(n) expected for contours (a uniform grid of edges); O(n²) in the worst case for polygons
+/// whose many long edges overlap in the same region.
+pub fn validate_polygon(points: &[Point]) -> Result<Vec<Point>> {
+    if points.len() < 3 {
+        return Err(Error::InvalidInput(format!(
+            "polygon has {} points, at least 3 are needed",
+            points.len()
+        )));
+    }
+    for (i, p) in points.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(Error::InvalidInput(format!(
+                "point {i} is not finite ({}, {})",
+                p[0], p[1]
+            )));
+        }
+        if p[0].abs() > MAX_COORDINATE || p[1].abs() > MAX_COORDINATE {
+            return Err(Error::InvalidInput(format!(
+                "point {i} ({:e}, {:e}) has a coordinate larger than {MAX_COORDINATE:e} in magnitude; rescale the polygon",
+                p[0], p[1]
+            )));
+        }
+    }
+    let (lo, hi) = bbox(points);
+    let tol = 1e-12 * dist(lo, hi);
+    let mut pts: Vec<Point> = Vec::with_capacity(points.len());
+    let mut idx: Vec<usize> = Vec::with_capacity(points.len());
+    for (i, &p) in points.iter().enumerate() {
+        match (pts.last(), idx.last_mut()) {
+            (Some(&q), Some(k)) if dist(p, q) <= tol => *k = i,
+            _ => {
+                pts.push(p);
+                idx.push(i);
+            }
+        }
+    }
+    while pts.len() > 1
+        && pts
+            .first()
+            .zip(pts.last())
+            .is_some_and(|(a, b)| dist(*a, *b) <= tol)
+    {
+        pts.pop();
+        idx.pop();
+    }
+    if pts.len() < 3 {
+        return Err(Error::Degenerate(format!(
+            "polygon has {} distinct points, at least 3 are needed",
+            pts.len()
+        )));
+    }
+    let area = signed_area_rel(&pts);
+    let per = perimeter(&pts);
+    if area.abs() < 1e-9 * per * per {
+        return Err(Error::Degenerate(format!(
+            "polygon has (nearly) zero area: {area:e} for perimeter {per:e}"
+        )));
+    }
+    if let Some((a, b)) = find_self_intersection(&pts) {
+        return Err(Error::SelfIntersecting {
+            first: idx[a],
+            second: idx[b],
+        });
+    }
+    if area < 0.0 {
+        pts.reverse();
+    }
+    Ok(pts)
+}
+
+/// Validates `polygon` ([`validate_polygon`]), smooths it with a circular Gaussian of sigma
+/// `params.smoothing` along arc length (input units), and resamples `params.samples` points at
+/// exactly uniform arc length, starting at a canonical point: the vertex of the (smoothed) curve
+/// farthest from its area centroid (near-ties, within 1e-9 relative, go to the smallest angle
+/// `atan2(dy, dx)` about the centroid). The result does not depend, beyond interpolation
+/// tolerance, on the input's start point, orientation, rotation, translation or (with `smoothing`
+/// scaled along) scale.
+///
+/// Smoothing resamples the curve densely first (spacing ≤ sigma / 4 and ≤ half the output
+/// spacing, starting at the canonical vertex of the unsmoothed polygon) and convolves the
+/// coordinates with the Gaussian truncated at 4 sigma.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for `samples < 3` or a negative/non-finite `smoothing`; the errors
+/// of [`validate_polygon`]; [`Error::Degenerate`] if smoothing collapses the curve, or if the
+/// resampled polygon crosses itself (parts thinner than the sample spacing: use more samples or
+/// more smoothing).
+///
+/// # Runtime
+/// O(n + samples) plus, with smoothing, O(m · sigma / ds) for the m = perimeter / ds dense points
+/// (about 33 multiply-adds per dense point).
+pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Contour> {
+    params.validate()?;
+    let poly = validate_polygon(polygon)?;
+    let mut poly = start_at_canonical(poly);
+    if params.smoothing > 0.0 {
+        poly = smooth(&poly, params.smoothing, params.samples);
+        let a = signed_area_rel(&poly);
+        let p = perimeter(&poly);
+        if a.is_nan() || a <= 1e-9 * p * p {
+            return Err(Error::Degenerate(format!(
+                "smoothing with sigma {} collapses the contour (perimeter {:e})",
+                params.smoothing,
+                perimeter(polygon)
+            )));
+        }
+        poly = start_at_canonical(poly);
+    }
+    let per = perimeter(&poly);
+    let area = signed_area_rel(&poly);
+    let points = uniform(&poly, params.samples, per);
+    if let Some((a, b)) = find_self_intersection(&points) {
+        return Err(Error::Degenerate(format!(
+            "the resampled contour crosses itself (edges {a} and {b}): the shape has parts thinner \
+             than the sample spacing {:.3}; use more samples or more smoothing",
+            per / params.samples as f64
+        )));
+    }
+    Ok(Contour {
+        points,
+        perimeter: per,
+        area,
+    })
+}
+
+fn bbox(points: &[Point]) -> (Point, Point) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Shoelace area relative to the first point (less cancellation far from the origin).
+fn signed_area_rel(points: &[Point]) -> f64 {
+    let Some(&o) = points.first() else {
+        return 0.0;
+    };
+    let n = points.len();
+    let mut s = 0.0;
+    for i in 0..n {
+        let p = points[i];
+        let q = points[(i + 1) % n];
+        s += (p[0] - o[0]) * (q[1] - o[1]) - (q[0] - o[0]) * (p[1] - o[1]);
+    }
+    0.5 * s
+}
+
+/// Rotates the polygon so that it starts at its canonical vertex.
+fn start_at_canonical(mut poly: Vec<Point>) -> Vec<Point> {
+    let c = area_centroid(&poly);
+    let d2: Vec<f64> = poly
+        .iter()
+        .map(|p| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2))
+        .collect();
+    let max = d2.iter().copied().fold(0.0, f64::max);
+    let cut = max * (1.0 - 2e-9);
+    let mut best: Option<(f64, usize)> = None;
+    for (i, &d) in d2.iter().enumerate() {
+        if d >= cut {
+            let ang = (poly[i][1] - c[1]).atan2(poly[i][0] - c[0]);
+            if best.is_none_or(|(b, _)| ang < b) {
+                best = Some((ang, i));
+            }
+        }
+    }
+    if let Some((_, i)) = best {
+        poly.rotate_left(i);
+    }
+    poly
+}
+
+/// `m` points at uniform arc length `per / m` along the closed polyline, from its first vertex.
+fn uniform(poly: &[Point], m: usize, per: f64) -> Vec<Point> {
+    let n = poly.len();
+    let step = per / m as f64;
+    let mut out = Vec::with_capacity(m);
+    let mut seg = 0;
+    let mut s0 = 0.0;
+    let mut len = dist(poly[0], poly[1 % n]);
+    for k in 0..m {
+        let t = k as f64 * step;
+        while t > s0 + len && seg + 1 < n {
+            s0 += len;
+            seg += 1;
+            len = dist(poly[seg], poly[(seg + 1) % n]);
+        }
+        let a = poly[seg];
+        let b = poly[(seg + 1) % n];
+        let u = if len > 0.0 {
+            ((t - s0) / len).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        out.push([a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])]);
+    }
+    out
+}
+
+/// Circular Gaussian smoothing along arc length.
+fn smooth(poly: &[Point], sigma: f64, samples: usize) -> Vec<Point> {
+    let per = perimeter(poly);
+    let ds = (sigma / 4.0).min(per / (2.0 * samples as f64));
+    let n = ((per / ds).ceil() as usize).clamp(16, 1 << 21);
+    let dense = uniform(poly, n, per);
+    let sd = sigma / (per / n as f64);
+    let h = (4.0 * sd).ceil() as usize;
+    // Kernel over offsets modulo n (wraps around for sigma comparable to the perimeter).
+    let mut kern: Vec<(usize, f64)> = Vec::new();
+    if 2 * h + 1 >= n {
+        let mut w = vec![0.0; n];
+        for o in -(h as i64)..=(h as i64) {
+            w[o.rem_euclid(n as i64) as usize] += (-(o as f64).powi(2) / (2.0 * sd * sd)).exp();
+        }
+        kern.extend(w.into_iter().enumerate());
+    } else {
+        for o in -(h as i64)..=(h as i64) {
+            let wgt = (-(o as f64).powi(2) / (2.0 * sd * sd)).exp();
+            kern.push((o.rem_euclid(n as i64) as usize, wgt));
+        }
+    }
+    let total: f64 = kern.iter().map(|k| k.1).sum();
+    (0..n)
+        .map(|i| {
+            let (mut x, mut y) = (0.0, 0.0);
+            for &(o, wgt) in &kern {
+                let p = dense[(i + o) % n];
+                x += wgt * p[0];
+                y += wgt * p[1];
+            }
+            [x / total, y / total]
+        })
+        .collect()
+}
+
+fn orient(a: Point, b: Point, c: Point) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// `c` (collinear with a-b) lies within the segment's bounding box.
+fn on_segment(a: Point, b: Point, c: Point) -> bool {
+    c[0] >= a[0].min(b[0])
+        && c[0] <= a[0].max(b[0])
+        && c[1] >= a[1].min(b[1])
+        && c[1] <= a[1].max(b[1])
+}
+
+/// Closed segments p1-p2 and q1-q2 share a point.
+fn segments_intersect(p1: Point, p2: Point, q1: Point, q2: Point) -> bool {
+    let d1 = orient(q1, q2, p1);
+    let d2 = orient(q1, q2, p2);
+    let d3 = orient(p1, p2, q1);
+    let d4 = orient(p1, p2, q2);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    (d1 == 0.0 && on_segment(q1, q2, p1))
+        || (d2 == 0.0 && on_segment(q1, q2, p2))
+        || (d3 == 0.0 && on_segment(p1, p2, q1))
+        || (d4 == 0.0 && on_segment(p1, p2, q2))
+}
+
+/// Edges `i` and `j` (`i < j`) of the closed polygon intersect other than at their shared vertex.
+fn edges_conflict(pts: &[Point], i: usize, j: usize) -> bool {
+    let n = pts.len();
+    let (a, b) = (pts[i], pts[(i + 1) % n]);
+    let (c, d) = (pts[j], pts[(j + 1) % n]);
+    if j == i + 1 {
+        // share b = c: overlap only if collinear and doubling back
+        return orient(a, b, d) == 0.0
+            && (b[0] - a[0]) * (d[0] - c[0]) + (b[1] - a[1]) * (d[1] - c[1]) < 0.0;
+    }
+    if i == 0 && j == n - 1 {
+        // share a = d
+        return orient(c, d, b) == 0.0
+            && (d[0] - c[0]) * (b[0] - a[0]) + (d[1] - c[1]) * (b[1] - a[1]) < 0.0;
+    }
+    segments_intersect(a, b, c, d)
+}
+
+/// The lexicographically smallest pair of conflicting edges, if any. Edges are binned into a
+/// uniform grid by bounding box; each pair is tested in one cell only.
+pub(crate) fn find_self_intersection(pts: &[Point]) -> Option<(usize, usize)> {
+    let n = pts.len();
+    if n < 3 {
+        return None;
+    }
+    let (lo, hi) = bbox(pts);
+    let (wx, wy) = (hi[0] - lo[0], hi[1] - lo[1]);
+    let cell = ((wx * wy / n as f64).sqrt()).max(wx.max(wy) / n as f64);
+    if !(cell > 0.0 && cell.is_finite()) {
+        return brute_force(pts);
+    }
+    let nx = ((wx / cell) as usize + 1).min(n + 1);
+    let ny = ((wy / cell) as usize + 1).min(n + 1);
+    let cx = |x: f64| (((x - lo[0]) / cell) as usize).min(nx - 1);
+    let cy = |y: f64| (((y - lo[1]) / cell) as usize).min(ny - 1);
+    let eb: Vec<(Point, Point)> = (0..n)
+        .map(|i| {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            (
+                [a[0].min(b[0]), a[1].min(b[1])],
+                [a[0].max(b[0]), a[1].max(b[1])],
+            )
+        })
+        .collect();
+    let ranges: Vec<(usize, usize, usize, usize)> = eb
+        .iter()
+        .map(|(l, h)| (cx(l[0]), cx(h[0]), cy(l[1]), cy(h[1])))
+        .collect();
+    let total: usize = ranges
+        .iter()
+        .map(|r| (r.1 - r.0 + 1).saturating_mul(r.3 - r.2 + 1))
+        .fold(0usize, |a, b| a.saturating_add(b));
+    if total > 64 * n + (1 << 20) {
+        return brute_force(pts);
+    }
+    // CSR lists of edges per cell, edges in increasing order.
+    let mut start = vec![0usize; nx * ny + 1];
+    for r in &ranges {
+        for y in r.2..=r.3 {
+            for x in r.0..=r.1 {
+                start[y * nx + x + 1] += 1;
+            }
+        }
+    }
+    for k in 0..nx * ny {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut items = vec![0usize; total];
+    for (e, r) in ranges.iter().enumerate() {
+        for y in r.2..=r.3 {
+            for x in r.0..=r.1 {
+                items[fill[y * nx + x]] = e;
+                fill[y * nx + x] += 1;
+            }
+        }
+    }
+    let mut best: Option<(usize, usize)> = None;
+    for y in 0..ny {
+        for x in 0..nx {
+            let list = &items[start[y * nx + x]..start[y * nx + x + 1]];
+            for (k, &i) in list.iter().enumerate() {
+                for &j in &list[k + 1..] {
+                    if best.is_some_and(|b| (i, j) >= b) {
+                        continue;
+                    }
+                    let (li, hi_) = eb[i];
+                    let (lj, hj) = eb[j];
+                    if li[0] > hj[0] || lj[0] > hi_[0] || li[1] > hj[1] || lj[1] > hi_[1] {
+                        continue;
+                    }
+                    // test the pair only in the cell of the lower corner of the boxes' overlap
+                    if cx(li[0].max(lj[0])) != x || cy(li[1].max(lj[1])) != y {
+                        continue;
+                    }
+                    if edges_conflict(pts, i, j) {
+                        best = Some((i, j));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+fn brute_force(pts: &[Point]) -> Option<(usize, usize)> {
+    let n = pts.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            if edges_conflict(pts, i, j) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::perimeter;
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn mask_fn(w: usize, h: usize, f: impl Fn(f64, f64) -> bool) -> Mask {
+        let data = (0..w * h)
+            .map(|i| f((i % w) as f64, (i / w) as f64))
+            .collect();
+        Mask::new(w, h, data).unwrap()
+    }
+
+    #[test]
+    fn disc_area_and_perimeter() {
+        for &r in &[20.0f64, 50.0] {
+            let s = (2.0 * r) as usize + 8;
+            let c = s as f64 / 2.0 + 0.3;
+            let m = mask_fn(s, s, |x, y| (x - c).powi(2) + (y - c).powi(2) <= r * r);
+            let b = trace_boundary(&m).unwrap();
+            let a = signed_area(&b);
+            assert!(a > 0.0);
+            let ta = std::f64::consts::PI * r * r;
+            assert!((a - ta).abs() / ta < 0.01, "r {r}: area {a} vs {ta}");
+            // raw marching squares overestimates length (staircase); smoothing fixes it.
+            let c = resample(&b, &ContourParams::for_mask()).unwrap();
+            let tp = 2.0 * std::f64::consts::PI * r;
+            assert!(
+                (c.perimeter - tp).abs() / tp < 0.01,
+                "r {r}: per {} vs {tp}",
+                c.perimeter
+            );
+            assert!((c.area - ta).abs() / ta < 0.01);
+        }
+    }
+
+    #[test]
+    fn rectangle_and_border() {
+        let m = mask_fn(10, 8, |x, y| {
+            (2.0..=6.0).contains(&x) && (3.0..=4.0).contains(&y)
+        });
+        let b = trace_boundary(&m).unwrap();
+        // 5x2 pixels: octagon-ish with area 5*2 - 4 corners * 1/8
+        assert!((signed_area(&b) - 9.5).abs() < 1e-12);
+        assert!(b
+            .iter()
+            .all(|p| p[0] >= 1.5 && p[0] <= 6.5 && p[1] >= 2.5 && p[1] <= 4.5));
+        let full = Mask::new(4, 3, vec![true; 12]).unwrap();
+        let b = trace_boundary(&full).unwrap();
+        assert!((signed_area(&b) - 11.5).abs() < 1e-12);
+        let (lo, hi) = bbox(&b);
+        assert_eq!((lo, hi), ([-0.5, -0.5], [3.5, 2.5]));
+        assert!(validate_polygon(&b).is_ok());
+    }
+
+    #[test]
+    fn diagonal_bridge_one_curve_and_single_pixel() {
+        let m = mask_fn(6, 6, |x, y| {
+            (x <= 1.0 && y <= 1.0) || ((2.0..=3.0).contains(&x) && (2.0..=3.0).contains(&y))
+        });
+        let b = trace_boundary(&m).unwrap();
+        // two 2x2 blobs (3.5 each) and the bridge cell (0.75 instead of 2 x 1/8)
+        let a = signed_area(&b);
+        assert!((a - 7.5).abs() < 1e-12, "{a}");
+        assert!(b.iter().any(|p| p[0] > 3.0) && b.iter().any(|p| p[0] < 0.0));
+        assert!(validate_polygon(&b).is_ok());
+        let one = mask_fn(3, 3, |x, y| x == 1.0 && y == 1.0);
+        let b = trace_boundary(&one).unwrap();
+        assert_eq!(b.len(), 4);
+        assert!((signed_area(&b) - 0.5).abs() < 1e-12);
+        let line = mask_fn(5, 1, |_, _| true);
+        let b = trace_boundary(&line).unwrap();
+        assert!(validate_polygon(&b).is_ok());
+        assert!(matches!(
+            trace_boundary(&Mask::new(2, 2, vec![false; 4]).unwrap()),
+            Err(Error::EmptyMask)
+        ));
+    }
+
+    #[test]
+    fn validate_errors_and_orientation() {
+        let sq = vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]];
+        assert!(signed_area(&sq) < 0.0);
+        let v = validate_polygon(&sq).unwrap();
+        assert!(signed_area(&v) > 0.0 && v.len() == 4);
+        let mut closed = sq.clone();
+        closed.push(sq[0]);
+        closed.insert(2, sq[1]);
+        assert_eq!(validate_polygon(&closed).unwrap().len(), 4);
+        assert!(matches!(
+            validate_polygon(&sq[..2]),
+            Err(Error::InvalidInput(_))
+        ));
+        let mut bad = sq.clone();
+        bad[2][1] = f64::NAN;
+        assert!(
+            matches!(validate_polygon(&bad), Err(Error::InvalidInput(s)) if s.contains("point 2"))
+        );
+        bad[2][1] = f64::INFINITY;
+        assert!(
+            matches!(validate_polygon(&bad), Err(Error::InvalidInput(s)) if s.contains("point 2"))
+        );
+        bad[2][1] = 1e300;
+        assert!(
+            matches!(validate_polygon(&bad), Err(Error::InvalidInput(s)) if s.contains("point 2"))
+        );
+        let dup = vec![[0.0, 0.0], [1.0, 1.0], [0.0, 0.0], [1.0, 1.0]];
+        assert!(matches!(validate_polygon(&dup), Err(Error::Degenerate(_))));
+        let line = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+        assert!(matches!(validate_polygon(&line), Err(Error::Degenerate(_))));
+        let thin = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 1e-12]];
+        assert!(matches!(validate_polygon(&thin), Err(Error::Degenerate(_))));
+        let bow = vec![[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 1.0]];
+        assert!(matches!(
+            validate_polygon(&bow),
+            Err(Error::SelfIntersecting {
+                first: 0,
+                second: 2
+            })
+        ));
+        // a spike doubling back on itself
+        let spike = vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 2.0],
+            [2.0, 3.0],
+            [2.0, 1.0],
+            [0.0, 2.0],
+        ];
+        assert!(matches!(
+            validate_polygon(&spike),
+            Err(Error::SelfIntersecting { .. })
+        ));
+        // touching at a vertex (pinched)
+        let pinch = vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [1.0, 1.0],
+            [2.0, 2.0],
+            [0.0, 2.0],
+            [1.0, 1.0],
+        ];
+        assert!(matches!(
+            validate_polygon(&pinch),
+            Err(Error::SelfIntersecting { .. })
+        ));
+        // indices refer to the input, duplicates included
+        let bow2 = vec![[0.0, 0.0], [0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 1.0]];
+        assert!(matches!(
+            validate_polygon(&bow2),
+            Err(Error::SelfIntersecting {
+                first: 1,
+                second: 3
+            })
+        ));
+    }
+
+    fn random_polygon(rng: &mut Rng, n: usize, star: bool) -> Vec<Point> {
+        (0..n)
+            .map(|i| {
+                if star {
+                    let t = (i as f64 + 0.8 * rng.unit()) / n as f64 * std::f64::consts::TAU;
+                    let r = 1.0 + 3.0 * rng.unit();
+                    [r * t.cos(), r * t.sin()]
+                } else {
+                    [(rng.unit() * 8.0).round(), (rng.unit() * 8.0).round()]
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn intersection_grid_matches_brute_force() {
+        let mut rng = Rng(42);
+        let mut hits = 0;
+        for trial in 0..3000 {
+            let n = 3 + (rng.next() % 40) as usize;
+            let mut p = random_polygon(&mut rng, n, trial % 2 == 0);
+            if trial % 4 == 0 {
+                // a few random perturbations of a simple star
+                let k = (rng.next() % n as u64) as usize;
+                p[k] = [rng.unit() * 6.0 - 3.0, rng.unit() * 6.0 - 3.0];
+            }
+            let g = find_self_intersection(&p);
+            let b = brute_force(&p);
+            assert_eq!(g, b, "trial {trial}: {p:?}");
+            hits += usize::from(b.is_some());
+        }
+        assert!(hits > 500 && hits < 2900, "{hits}");
+    }
+
+    #[test]
+    fn intersection_fast_for_large_polygons() {
+        let n = 100_000;
+        let circle: Vec<Point> = (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                [1000.0 * t.cos(), 1000.0 * t.sin()]
+            })
+            .collect();
+        assert_eq!(find_self_intersection(&circle), None);
+        let mut c2 = circle.clone();
+        c2.swap(500, 501);
+        assert_eq!(find_self_intersection(&c2), Some((499, 501)));
+    }
+
+    fn test_shape() -> Vec<Point> {
+        (0..300)
+            .map(|i| {
+                let t = i as f64 / 300.0 * std::f64::consts::TAU;
+                let r = 10.0
+                    + 3.0 * (3.0 * t).cos()
+                    + 1.5 * (2.0 * t + 0.7).sin()
+                    + (5.0 * t).cos() * 0.5;
+                [r * t.cos() + 0.3, 0.6 * r * t.sin()]
+            })
+            .collect()
+    }
+
+    fn max_diff(a: &[Point], b: &[Point]) -> f64 {
+        assert_eq!(a.len(), b.len());
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| dist(*p, *q))
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn resample_invariances() {
+        let shape = test_shape();
+        for &sigma in &[0.0, 0.5] {
+            let params = ContourParams::default()
+                .with_samples(257)
+                .with_smoothing(sigma);
+            let base = resample(&shape, &params).unwrap();
+            assert_eq!(base.points.len(), 257);
+            assert!(signed_area(&base.points) > 0.0);
+            let step = base.perimeter / 257.0;
+            for i in 0..257 {
+                let d = dist(base.points[i], base.points[(i + 1) % 257]);
+                assert!(d <= step + 1e-9 && d > 0.9 * step, "{d} {step}");
+            }
+            // start point
+            let mut rolled = shape.clone();
+            rolled.rotate_left(123);
+            let r = resample(&rolled, &params).unwrap();
+            assert!(
+                max_diff(&r.points, &base.points) < 1e-3,
+                "{}",
+                max_diff(&r.points, &base.points)
+            );
+            // orientation
+            let rev: Vec<Point> = shape.iter().rev().copied().collect();
+            let r = resample(&rev, &params).unwrap();
+            assert!(max_diff(&r.points, &base.points) < 1e-3);
+            // rotation + translation + scale (smoothing scaled along)
+            let (th, s, t) = (0.9f64, 3.5, [1e4, -2e3]);
+            let tf = |p: &Point| {
+                [
+                    s * (th.cos() * p[0] - th.sin() * p[1]) + t[0],
+                    s * (th.sin() * p[0] + th.cos() * p[1]) + t[1],
+                ]
+            };
+            let moved: Vec<Point> = shape.iter().map(tf).collect();
+            let r = resample(&moved, &params.clone().with_smoothing(sigma * s)).unwrap();
+            let expect: Vec<Point> = base.points.iter().map(tf).collect();
+            assert!(
+                max_diff(&r.points, &expect) < 1e-3 * s,
+                "{}",
+                max_diff(&r.points, &expect)
+            );
+            assert!((r.perimeter - s * base.perimeter).abs() < 1e-6 * r.perimeter);
+            assert!((r.area - s * s * base.area).abs() < 1e-6 * r.area);
+        }
+    }
+
+    #[test]
+    fn resample_start_is_farthest_point_and_params() {
+        let shape = test_shape();
+        let c = resample(&shape, &ContourParams::default()).unwrap();
+        let cen = area_centroid(&shape);
+        let dmax = shape.iter().map(|p| dist(*p, cen)).fold(0.0, f64::max);
+        assert!((dist(c.points[0], cen) - dmax).abs() < 1e-9);
+        assert!((c.perimeter - perimeter(&shape)).abs() < 1e-9);
+        assert!(matches!(
+            resample(&shape, &ContourParams::default().with_samples(2)),
+            Err(Error::InvalidParameter {
+                name: "samples",
+                ..
+            })
+        ));
+        assert!(matches!(
+            resample(&shape, &ContourParams::default().with_smoothing(-1.0)),
+            Err(Error::InvalidParameter {
+                name: "smoothing",
+                ..
+            })
+        ));
+        // huge smoothing shrinks the curve towards its centroid but stays valid
+        match resample(&shape, &ContourParams::default().with_smoothing(1e3)) {
+            Ok(big) => assert!(big.area > 0.0 && big.area < 0.5 * c.area),
+            Err(e) => assert!(matches!(e, Error::Degenerate(_)), "{e}"),
+        }
+    }
+
+    #[test]
+    fn smoothing_reduces_staircase() {
+        let r = 30.0;
+        let m = mask_fn(70, 70, |x, y| {
+            (x - 35.2).powi(2) + (y - 34.9).powi(2) <= r * r
+        });
+        let b = trace_boundary(&m).unwrap();
+        let dev = |pts: &[Point]| {
+            pts.iter()
+                .map(|p| (dist(*p, [35.2, 34.9]) - r).abs())
+                .fold(0.0, f64::max)
+        };
+        let raw = resample(&b, &ContourParams::default()).unwrap();
+        let sm = resample(&b, &ContourParams::for_mask()).unwrap();
+        assert!(dev(&sm.points) < dev(&raw.points));
+        assert!(
+            dev(&sm.points) < 0.45,
+            "{} {}",
+            dev(&sm.points),
+            dev(&raw.points)
+        );
+    }
+}

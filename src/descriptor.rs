@@ -1,1 +1,630 @@
-//! (in progress)
+//! Shape contexts (Belongie, Malik & Puzicha, *Shape Matching and Object Recognition Using Shape
+//! Contexts*, PAMI 2002): for each query point, a log-polar histogram of where the other points of a
+//! shape lie relative to it, and the χ² distance between two such histograms.
+//!
+//! Conventions (those of Belongie's reference code unless noted):
+//!
+//! - Distances are divided by the **mean pairwise distance** of `points`, so the histograms are
+//!   invariant to scale; they are differences of points, so they are invariant to translation.
+//! - `radial_bins` bins are log-spaced: `radial_bins` bin edges run geometrically from `r_inner` to
+//!   `r_outer` (times the mean distance). The innermost bin also holds everything closer than
+//!   `r_inner`; points at `r_outer` or beyond are **not counted** (Belongie discards them). With one
+//!   radial bin, that bin is `[0, r_outer)`.
+//! - `angular_bins` equal sectors, bin 0 starting at angle 0 (the +x axis) and going towards +y.
+//! - A point coincident with the query (closer than `1e-9` times the mean distance) is skipped, so a
+//!   sample's own position does not count in its own histogram.
+//! - Each histogram is normalised to sum 1. A query with no point in range keeps an all-zero
+//!   histogram; [`chi2`] of two empty histograms is 0, of an empty and a non-empty one 1.
+//! - Absolute angles by default. With [`ShapeContextParams::rotation_invariant`] each query's angles
+//!   are measured from its own reference direction (normally the local contour tangent). The shapes
+//!   users landmark are usually in a consistent pose, and there absolute angles discriminate better
+//!   (a rotation invariant descriptor cannot tell the top of a shape from the bottom by direction).
+
+use crate::error::{Error, Result};
+use crate::geometry::Point;
+
+/// Parameters of [`shape_contexts`].
+#[non_exhaustive]
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShapeContextParams {
+    /// Number of log-spaced radial bins (default 5, as Belongie).
+    pub radial_bins: usize,
+    /// Number of angular sectors (default 12, as Belongie).
+    pub angular_bins: usize,
+    /// Inner radius in units of the mean pairwise distance (default 0.125).
+    pub r_inner: f64,
+    /// Outer radius in units of the mean pairwise distance (default 2.0); farther points are not
+    /// counted.
+    pub r_outer: f64,
+    /// Measure angles relative to a per-query reference angle (default `false`, see the module
+    /// docs).
+    pub rotation_invariant: bool,
+}
+
+impl Default for ShapeContextParams {
+    fn default() -> Self {
+        ShapeContextParams {
+            radial_bins: 5,
+            angular_bins: 12,
+            r_inner: 0.125,
+            r_outer: 2.0,
+            rotation_invariant: false,
+        }
+    }
+}
+
+impl ShapeContextParams {
+    /// Sets [`radial_bins`](Self::radial_bins).
+    pub fn radial_bins(mut self, v: usize) -> Self {
+        self.radial_bins = v;
+        self
+    }
+    /// Sets [`angular_bins`](Self::angular_bins).
+    pub fn angular_bins(mut self, v: usize) -> Self {
+        self.angular_bins = v;
+        self
+    }
+    /// Sets [`r_inner`](Self::r_inner).
+    pub fn r_inner(mut self, v: f64) -> Self {
+        self.r_inner = v;
+        self
+    }
+    /// Sets [`r_outer`](Self::r_outer).
+    pub fn r_outer(mut self, v: f64) -> Self {
+        self.r_outer = v;
+        self
+    }
+    /// Sets [`rotation_invariant`](Self::rotation_invariant).
+    pub fn rotation_invariant(mut self, v: bool) -> Self {
+        self.rotation_invariant = v;
+        self
+    }
+
+    /// Number of bins of one histogram, `radial_bins * angular_bins`.
+    pub fn bins(&self) -> usize {
+        self.radial_bins * self.angular_bins
+    }
+
+    /// Checks the ranges: at least one bin each way, `0 < r_inner < r_outer`, both finite.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first offending field.
+    pub fn validate(&self) -> Result<()> {
+        if self.radial_bins == 0 {
+            return Err(Error::param("radial_bins", "must be at least 1"));
+        }
+        if self.angular_bins == 0 {
+            return Err(Error::param("angular_bins", "must be at least 1"));
+        }
+        if self.radial_bins.checked_mul(self.angular_bins).is_none() {
+            return Err(Error::param("angular_bins", "too many bins"));
+        }
+        if !(self.r_inner.is_finite() && self.r_inner > 0.0) {
+            return Err(Error::param(
+                "r_inner",
+                format!("must be finite and > 0, got {}", self.r_inner),
+            ));
+        }
+        if !(self.r_outer.is_finite() && self.r_outer > self.r_inner) {
+            return Err(Error::param(
+                "r_outer",
+                format!(
+                    "must be finite and > r_inner ({}), got {}",
+                    self.r_inner, self.r_outer
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Shape context histograms of `len()` query points, `bins()` values each, stored row-major.
+/// Bin `r * angular_bins + a` holds radial bin `r` (0 innermost) and angular sector `a`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ShapeContexts {
+    data: Vec<f64>,
+    rows: usize,
+    bins: usize,
+}
+
+impl ShapeContexts {
+    /// Number of histograms (query points).
+    pub fn len(&self) -> usize {
+        self.rows
+    }
+    /// `true` when there are no histograms.
+    pub fn is_empty(&self) -> bool {
+        self.rows == 0
+    }
+    /// Number of bins of each histogram.
+    pub fn bins(&self) -> usize {
+        self.bins
+    }
+    /// Histogram `i`.
+    ///
+    /// # Panics
+    /// If `i >= len()`.
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.bins..(i + 1) * self.bins]
+    }
+    /// Histogram `i`, or `None` when out of range.
+    pub fn get(&self, i: usize) -> Option<&[f64]> {
+        if i < self.rows {
+            self.data.get(i * self.bins..(i + 1) * self.bins)
+        } else {
+            None
+        }
+    }
+    /// All histograms, row-major (`len() * bins()` values).
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+}
+
+/// Mean Euclidean distance over all unordered pairs of distinct indices of `points`.
+///
+/// # Errors
+/// [`Error::InvalidInput`] with fewer than 2 points or a non-finite coordinate.
+///
+/// # Runtime
+/// O(n²) for n points, one square root per pair (not `hypot`, which is several times slower;
+/// shape coordinates are far from overflow).
+pub fn mean_pairwise_distance(points: &[Point]) -> Result<f64> {
+    check_finite(points, "point")?;
+    let n = points.len();
+    if n < 2 {
+        return Err(Error::InvalidInput(format!(
+            "shape contexts need at least 2 points, got {n}"
+        )));
+    }
+    let mut sum = 0.0;
+    for (i, p) in points.iter().enumerate() {
+        for q in &points[i + 1..] {
+            let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+            sum += (dx * dx + dy * dy).sqrt();
+        }
+    }
+    Ok(sum / ((n * (n - 1) / 2) as f64))
+}
+
+fn check_finite(points: &[Point], what: &str) -> Result<()> {
+    if let Some(i) = points
+        .iter()
+        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
+        return Err(Error::InvalidInput(format!("{what} {i} is not finite")));
+    }
+    Ok(())
+}
+
+/// Shape contexts of `queries` relative to `points` (see the module docs for the binning rules).
+///
+/// `query_angles[i]` is query `i`'s reference direction in radians; it is required when
+/// `params.rotation_invariant` is set and ignored otherwise.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] from [`ShapeContextParams::validate`]; [`Error::InvalidInput`] with
+/// fewer than 2 points, non-finite coordinates or angles, or missing / wrongly sized
+/// `query_angles` when they are needed; [`Error::Degenerate`] when all points coincide.
+///
+/// # Runtime
+/// O(n²) for the mean pairwise distance of n points plus O(n·q) for q queries, with a handful of
+/// multiplications and comparisons per pair (no trigonometry or logarithm per pair: bins are found
+/// by comparing squared distances with squared edges and cross products with sector boundaries).
+/// Memory: the q × bins output only.
+pub fn shape_contexts(
+    points: &[Point],
+    queries: &[Point],
+    query_angles: Option<&[f64]>,
+    params: &ShapeContextParams,
+) -> Result<ShapeContexts> {
+    params.validate()?;
+    let mean = mean_pairwise_distance(points)?;
+    shape_contexts_with_scale(points, queries, query_angles, mean, params)
+}
+
+/// [`shape_contexts`] with the distance unit given instead of computed from `points` (so several
+/// query sets against the same points share one O(n²) pass, or several shapes one scale).
+///
+/// # Errors
+/// As [`shape_contexts`], and [`Error::InvalidParameter`] (`scale`) when `scale` is not finite and
+/// positive.
+///
+/// # Runtime
+/// O(n·q) for n points and q queries.
+pub fn shape_contexts_with_scale(
+    points: &[Point],
+    queries: &[Point],
+    query_angles: Option<&[f64]>,
+    scale: f64,
+    params: &ShapeContextParams,
+) -> Result<ShapeContexts> {
+    params.validate()?;
+    check_finite(points, "point")?;
+    check_finite(queries, "query point")?;
+    if points.len() < 2 {
+        return Err(Error::InvalidInput(format!(
+            "shape contexts need at least 2 points, got {}",
+            points.len()
+        )));
+    }
+    if !scale.is_finite() || scale < 0.0 {
+        return Err(Error::param(
+            "scale",
+            format!("must be finite and > 0, got {scale}"),
+        ));
+    }
+    if scale <= f64::MIN_POSITIVE {
+        return Err(Error::Degenerate(
+            "all shape context points coincide".to_string(),
+        ));
+    }
+    let angles = if params.rotation_invariant {
+        let a = query_angles.ok_or_else(|| {
+            Error::InvalidInput("rotation invariant shape contexts need query angles".to_string())
+        })?;
+        if a.len() != queries.len() {
+            return Err(Error::InvalidInput(format!(
+                "{} query angles for {} query points",
+                a.len(),
+                queries.len()
+            )));
+        }
+        if let Some(i) = a.iter().position(|t| !t.is_finite()) {
+            return Err(Error::InvalidInput(format!(
+                "query angle {i} is not finite"
+            )));
+        }
+        Some(a)
+    } else {
+        None
+    };
+
+    let nr = params.radial_bins;
+    let na = params.angular_bins;
+    let bins = nr * na;
+
+    // Squared radial thresholds t_0 < ... < t_{nr-1}; the bin is the number of thresholds <= d²,
+    // and reaching the last one (r_outer) means "not counted".
+    let mut thresholds = Vec::with_capacity(nr);
+    if nr >= 2 {
+        let ratio = params.r_outer / params.r_inner;
+        for k in 0..nr - 1 {
+            let e = params.r_inner * ratio.powf(k as f64 / (nr - 1) as f64);
+            thresholds.push((e * scale) * (e * scale));
+        }
+    }
+    thresholds.push((params.r_outer * scale) * (params.r_outer * scale));
+    let coincident2 = (1e-9 * scale) * (1e-9 * scale);
+
+    // Sector boundaries u_k = (cos θ_k, sin θ_k), θ_k = 2πk/na, k = 1..na-1. For a direction v in the
+    // upper half plane (θ ∈ [0, π)), sector = #{k : θ_k < π, cross(u_k, v) >= 0}; in the lower half
+    // (θ ∈ [π, 2π)) all boundaries with θ_k <= π are passed and the others are tested the same way
+    // (within one half plane the sign of sin(θ − θ_k) orders the angles).
+    let upper_last = (na - 1) / 2; // boundaries 1..=upper_last have θ_k < π
+    let lower_first = na / 2 + 1; // boundaries lower_first..na have θ_k > π
+    let boundary: Vec<[f64; 2]> = (0..na)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / na as f64;
+            [t.cos(), t.sin()]
+        })
+        .collect();
+
+    let mut data = vec![0.0; queries.len() * bins];
+    for (qi, (q, hist)) in queries.iter().zip(data.chunks_exact_mut(bins)).enumerate() {
+        let (c, s) = match angles {
+            Some(a) => {
+                let t = a.get(qi).copied().unwrap_or(0.0);
+                (t.cos(), t.sin())
+            }
+            None => (1.0, 0.0),
+        };
+        let mut count = 0usize;
+        for p in points {
+            let dx0 = p[0] - q[0];
+            let dy0 = p[1] - q[1];
+            let d2 = dx0 * dx0 + dy0 * dy0;
+            if d2 <= coincident2 {
+                continue;
+            }
+            let rb = thresholds.iter().take_while(|&&t| d2 >= t).count();
+            if rb >= nr {
+                continue;
+            }
+            // Rotate by −angle so that the reference direction becomes +x.
+            let dx = c * dx0 + s * dy0;
+            let dy = c * dy0 - s * dx0;
+            let ab = if dy > 0.0 || (dy == 0.0 && dx >= 0.0) {
+                boundary[1..=upper_last]
+                    .iter()
+                    .filter(|u| u[0] * dy - u[1] * dx >= 0.0)
+                    .count()
+            } else {
+                lower_first - 1
+                    + boundary[lower_first.min(na)..]
+                        .iter()
+                        .filter(|u| u[0] * dy - u[1] * dx >= 0.0)
+                        .count()
+            };
+            hist[rb * na + ab.min(na - 1)] += 1.0;
+            count += 1;
+        }
+        if count > 0 {
+            let inv = 1.0 / count as f64;
+            hist.iter_mut().for_each(|h| *h *= inv);
+        }
+    }
+    Ok(ShapeContexts {
+        data,
+        rows: queries.len(),
+        bins,
+    })
+}
+
+/// χ² distance `0.5 · Σ (a_k − b_k)² / (a_k + b_k)` between two histograms; terms with
+/// `a_k + b_k = 0` are skipped, so two empty histograms are at distance 0. For histograms that sum
+/// to 1 the value lies in `[0, 1]`. Symmetric; 0 exactly when `a == b`.
+///
+/// The slices should have equal length; extra entries of the longer one are ignored.
+///
+/// # Runtime
+/// O(bins).
+#[inline]
+pub fn chi2(a: &[f64], b: &[f64]) -> f64 {
+    // Four independent accumulators so that the loop vectorises (a single running sum is a
+    // serial dependency chain that the compiler may not reorder); the `t > 0` test is a select,
+    // not a branch. The summation order is fixed, so results are deterministic.
+    #[inline(always)]
+    fn term(x: f64, y: f64) -> f64 {
+        let t = x + y;
+        let d = x - y;
+        let q = d * d / t;
+        if t > 0.0 {
+            q
+        } else {
+            0.0
+        }
+    }
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += term(x[l], y[l]);
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (&x, &y) in ra.iter().zip(rb) {
+        s += term(x, y);
+    }
+    0.5 * s
+}
+
+/// All pairwise [`chi2`] distances, row-major `a.len() × b.len()`: entry `i * b.len() + j` is
+/// `chi2(a.row(i), b.row(j))`.
+///
+/// # Runtime
+/// O(a.len() · b.len() · bins).
+pub fn chi2_matrix(a: &ShapeContexts, b: &ShapeContexts) -> Vec<f64> {
+    let mut out = Vec::with_capacity(a.len() * b.len());
+    if a.bins == 0 || b.bins == 0 {
+        out.resize(a.len() * b.len(), 0.0);
+        return out;
+    }
+    for ra in a.data.chunks_exact(a.bins) {
+        for rb in b.data.chunks_exact(b.bins) {
+            out.push(chi2(ra, rb));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    fn splitmix(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn random_points(n: usize, seed: u64) -> Vec<Point> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| [splitmix(&mut s) * 10.0 - 3.0, splitmix(&mut s) * 7.0 + 1.0])
+            .collect()
+    }
+
+    /// Reference implementation with atan2 and ln, as Belongie's code bins.
+    fn reference(points: &[Point], q: Point, angle: f64, p: &ShapeContextParams) -> Vec<f64> {
+        let mean = mean_pairwise_distance(points).unwrap();
+        let mut h = vec![0.0; p.bins()];
+        let mut n = 0.0;
+        for pt in points {
+            let d = ((pt[0] - q[0]).powi(2) + (pt[1] - q[1]).powi(2)).sqrt() / mean;
+            if d < 1e-9 || d >= p.r_outer {
+                continue;
+            }
+            let rb = if p.radial_bins == 1 || d < p.r_inner {
+                0
+            } else {
+                let f = (d / p.r_inner).ln() / (p.r_outer / p.r_inner).ln();
+                1 + (f * (p.radial_bins - 1) as f64).floor() as usize
+            };
+            let t = ((pt[1] - q[1]).atan2(pt[0] - q[0]) - angle).rem_euclid(std::f64::consts::TAU);
+            let ab = ((t / std::f64::consts::TAU * p.angular_bins as f64).floor() as usize)
+                .min(p.angular_bins - 1);
+            h[rb * p.angular_bins + ab] += 1.0;
+            n += 1.0;
+        }
+        if n > 0.0 {
+            h.iter_mut().for_each(|x| *x /= n);
+        }
+        h
+    }
+
+    #[test]
+    fn hand_computed_square() {
+        // Unit square corners: pairwise distances 1,1,1,1,√2,√2 → mean (4 + 2√2)/6 ≈ 1.138.
+        // From corner (0,0): (1,0) at r ≈ 0.879, angle 0; (0,1) at r ≈ 0.879, angle 90°;
+        // (1,1) at r ≈ 1.243, angle 45°. Edges (×mean): 0.125, 0.25, 0.5, 1, 2 → radial bins
+        // [0,.125) [.125,.25) [.25,.5) [.5,1) [1,2): r .879 → bin 3, r 1.243 → bin 4.
+        // 12 sectors of 30°: 0° → 0, 90° → 3, 45° → 1.
+        let sq = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+        let p = ShapeContextParams::default();
+        let sc = shape_contexts(&sq, &sq[..1], None, &p).unwrap();
+        assert_eq!(sc.len(), 1);
+        assert_eq!(sc.bins(), 60);
+        let h = sc.row(0);
+        let third = 1.0 / 3.0;
+        for (k, &v) in h.iter().enumerate() {
+            let want = if k == 3 * 12 || k == 3 * 12 + 3 || k == 4 * 12 + 1 {
+                third
+            } else {
+                0.0
+            };
+            assert!((v - want).abs() < 1e-12, "bin {k}: {v} vs {want}");
+        }
+    }
+
+    #[test]
+    fn matches_atan2_reference_and_sums_to_one() {
+        let pts = random_points(60, 7);
+        for params in [
+            ShapeContextParams::default(),
+            ShapeContextParams::default()
+                .radial_bins(3)
+                .angular_bins(7)
+                .r_outer(1.0),
+            ShapeContextParams::default().radial_bins(1).angular_bins(1),
+            ShapeContextParams::default().angular_bins(2),
+        ] {
+            let sc = shape_contexts(&pts, &pts, None, &params).unwrap();
+            for (i, q) in pts.iter().enumerate() {
+                let r = reference(&pts, *q, 0.0, &params);
+                let row = sc.row(i);
+                let diff: f64 = row.iter().zip(&r).map(|(a, b)| (a - b).abs()).sum();
+                assert!(diff < 1e-12, "query {i}: {diff}");
+                if r.iter().sum::<f64>() > 0.0 {
+                    assert!((row.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn far_queries_are_empty() {
+        let pts = random_points(20, 3);
+        let sc = shape_contexts(&pts, &[[1e6, 1e6]], None, &ShapeContextParams::default()).unwrap();
+        assert!(sc.row(0).iter().all(|&v| v == 0.0));
+        assert!(chi2(sc.row(0), sc.row(0)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn translation_and_scale_invariance() {
+        let pts = random_points(40, 11);
+        let moved: Vec<Point> = pts
+            .iter()
+            .map(|p| [3.7 * p[0] - 120.0, 3.7 * p[1] + 55.5])
+            .collect();
+        let p = ShapeContextParams::default();
+        let a = shape_contexts(&pts, &pts, None, &p).unwrap();
+        let b = shape_contexts(&moved, &moved, None, &p).unwrap();
+        let d: f64 = a
+            .as_slice()
+            .iter()
+            .zip(b.as_slice())
+            .map(|(x, y)| (x - y).abs())
+            .sum();
+        assert!(d < 1e-9, "{d}");
+    }
+
+    #[test]
+    fn rotation_invariance_with_option() {
+        let pts = random_points(40, 5);
+        let phi = 0.7_f64;
+        let (c, s) = (phi.cos(), phi.sin());
+        let rot: Vec<Point> = pts
+            .iter()
+            .map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]])
+            .collect();
+        // Reference angle of each query: the direction to its successor, turned by 0.1 rad so
+        // that the successor does not sit exactly on a sector boundary.
+        let angles = |v: &[Point]| -> Vec<f64> {
+            (0..v.len())
+                .map(|i| {
+                    let q = v[(i + 1) % v.len()];
+                    (q[1] - v[i][1]).atan2(q[0] - v[i][0]) + 0.1
+                })
+                .collect()
+        };
+        let p = ShapeContextParams::default().rotation_invariant(true);
+        let a = shape_contexts(&pts, &pts, Some(&angles(&pts)), &p).unwrap();
+        let b = shape_contexts(&rot, &rot, Some(&angles(&rot)), &p).unwrap();
+        for i in 0..pts.len() {
+            // Points exactly on a sector boundary may flip by rounding; random data has none.
+            assert!(chi2(a.row(i), b.row(i)) < 1e-12, "query {i}");
+        }
+        // Absolute angles are not rotation invariant.
+        let p0 = ShapeContextParams::default();
+        let a0 = shape_contexts(&pts, &pts, None, &p0).unwrap();
+        let b0 = shape_contexts(&rot, &rot, None, &p0).unwrap();
+        let total: f64 = (0..pts.len()).map(|i| chi2(a0.row(i), b0.row(i))).sum();
+        assert!(total > 1.0, "{total}");
+        // Missing angles are an error.
+        assert!(shape_contexts(&pts, &pts, None, &p).is_err());
+        assert!(shape_contexts(&pts, &pts, Some(&[0.0]), &p).is_err());
+    }
+
+    #[test]
+    fn chi2_properties() {
+        let pts = random_points(30, 9);
+        let sc = shape_contexts(&pts, &pts, None, &ShapeContextParams::default()).unwrap();
+        let m = chi2_matrix(&sc, &sc);
+        assert_eq!(m.len(), 900);
+        for i in 0..30 {
+            assert!(m[i * 30 + i].abs() < 1e-15);
+            for j in 0..30 {
+                let v = m[i * 30 + j];
+                assert!((v - m[j * 30 + i]).abs() < 1e-15);
+                assert!((-1e-15..=1.0 + 1e-12).contains(&v));
+                assert!((v - chi2(sc.row(i), sc.row(j))).abs() < 1e-15);
+            }
+        }
+        // Disjoint supports are at distance 1; a hand case.
+        assert!((chi2(&[1.0, 0.0], &[0.0, 1.0]) - 1.0).abs() < 1e-15);
+        // 0.5 * ((0.5-0.25)²/0.75 + (0.5-0.75)²/1.25) = 0.5 * (0.0833.. + 0.05)
+        let v = chi2(&[0.5, 0.5], &[0.25, 0.75]);
+        assert!((v - 0.5 * (0.0625 / 0.75 + 0.0625 / 1.25)).abs() < 1e-15);
+        assert!((chi2(&[0.0, 0.0], &[0.0, 0.0])).abs() < 1e-15);
+    }
+
+    #[test]
+    fn invalid_inputs() {
+        let p = ShapeContextParams::default();
+        assert!(shape_contexts(&[[0.0, 0.0]], &[[0.0, 0.0]], None, &p).is_err());
+        assert!(matches!(
+            shape_contexts(&[[1.0, 1.0], [1.0, 1.0]], &[[0.0, 0.0]], None, &p),
+            Err(Error::Degenerate(_))
+        ));
+        assert!(shape_contexts(&[[0.0, f64::NAN], [1.0, 1.0]], &[], None, &p).is_err());
+        for bad in [
+            p.clone().radial_bins(0),
+            p.clone().angular_bins(0),
+            p.clone().r_inner(0.0),
+            p.clone().r_outer(0.1),
+            p.clone().r_outer(f64::INFINITY),
+        ] {
+            assert!(matches!(
+                bad.validate(),
+                Err(Error::InvalidParameter { .. })
+            ));
+        }
+    }
+}

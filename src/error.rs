@@ -59,6 +59,9 @@ pub enum Error {
     /// A cost matrix holds NaN, or has no finite assignment.
     #[error("assignment: {0}")]
     Assignment(String),
+    /// A long run was cancelled through its progress handle (for example by Ctrl-C in Python).
+    #[error("cancelled")]
+    Cancelled,
     /// An error while working on one shape of a batch: the shape's index and, when known, its name.
     #[error("shape {index}{}: {source}", name.as_ref().map(|n| format!(" ({n})")).unwrap_or_default())]
     InShape {

@@ -4,16 +4,22 @@
 //! Automatic Landmarking* (MICCAI 2005).
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used))]
 
+pub mod assign;
+pub mod contour;
+pub mod descriptor;
 pub mod error;
 pub mod geometry;
-pub mod mask;
-pub mod contour;
-pub mod medial;
+pub mod groupwise;
 pub mod lfs;
+pub mod mask;
+pub mod matching;
+pub mod medial;
+#[cfg(feature = "python")]
+mod python;
 pub mod sampling;
+pub mod shape;
 pub mod synthetic;
-pub mod descriptor;
-pub mod assign;
 
 pub use error::{Error, Result};
 pub use geometry::Point;
+pub use shape::{Shape, ShapeParams};

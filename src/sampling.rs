@@ -1,1 +1,588 @@
-//! (in progress)
+//! Choosing landmark candidates on a dense contour: γ-sampling by the local feature size
+//! (paper section 2.2), and two baselines for comparison (even in arc length, curvature maxima).
+//!
+//! All functions return increasing indices into the contour.
+
+use crate::error::{Error, Result};
+use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimeter, Point};
+
+/// The smallest γ-sample of a dense contour: the fewest contour points `S` such that every
+/// contour point `p` has a sample `q` in `S` with `|p - q| <= gamma * lfs[q]`.
+///
+/// Each candidate `q` covers the contiguous arc of contour points around it that stay within
+/// `gamma * lfs[q]` (walking the curve both ways from `q`); a ball smaller than the local feature
+/// size meets the curve in a single arc, so this loses nothing on a well-sampled curve. The
+/// minimum cover of the circle of points by these arcs is found exactly: for a given first arc
+/// the greedy "farthest reach" cover of the rest is optimal, and the greedy cover is run from
+/// *every* arc, so the family of solutions, and hence the answer, does not depend on which point
+/// is index 0. Among the minimum covers the one with the smallest maximum gap (arc length between
+/// consecutive samples) is returned; remaining ties go to the cover whose samples sit
+/// earliest after the contour point farthest from the area centroid (a canonical point that
+/// moves with the shape, unless the shape is exactly symmetric).
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] when `gamma` is not in `(0, 1)`; [`Error::InvalidInput`] when the
+/// contour is empty or not finite, `lfs` has a different length, or an LFS value is not finite
+/// and positive.
+///
+/// # Runtime
+///
+/// O(n a + n k) for n contour points, arcs of at most a points and k samples (each greedy run
+/// jumps through a precomputed farthest-reach table); about 1-2 ms for n = 2000.
+pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<usize>> {
+    if !(gamma > 0.0 && gamma < 1.0) {
+        return Err(Error::param(
+            "gamma",
+            format!("must be in (0, 1), got {gamma}"),
+        ));
+    }
+    validate(contour)?;
+    let n = contour.len();
+    if lfs.len() != n {
+        return Err(Error::InvalidInput(format!(
+            "lfs has {} values for {} contour points",
+            lfs.len(),
+            n
+        )));
+    }
+    if let Some(i) = lfs.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
+        return Err(Error::InvalidInput(format!(
+            "lfs[{i}] = {} is not finite and positive",
+            lfs[i]
+        )));
+    }
+    // Arcs: start (in 0..n) and length (number of points, <= n) for each candidate q.
+    let mut start = vec![0usize; n];
+    let mut len = vec![0usize; n];
+    for q in 0..n {
+        let r2 = (gamma * lfs[q]).powi(2);
+        let mut f = 0;
+        while f + 1 < n && dist2(contour[(q + f + 1) % n], contour[q]) <= r2 {
+            f += 1;
+        }
+        let mut b = 0;
+        while b + 1 + f < n && dist2(contour[(q + n - b - 1) % n], contour[q]) <= r2 {
+            b += 1;
+        }
+        start[q] = (q + n - b) % n;
+        len[q] = (f + b + 1).min(n);
+    }
+    let s = cumulative_arclength(contour);
+    let total = perimeter(contour);
+    let canon = canonical_point(contour);
+    let offset = |q: usize| (q + n - canon) % n;
+
+    if (0..n).any(|q| len[q] == n) {
+        // One sample covers everything: the covering candidate nearest after the canonical point.
+        let best = (0..n)
+            .filter(|&q| len[q] == n)
+            .min_by_key(|&q| offset(q))
+            .unwrap_or(0);
+        return Ok(vec![best]);
+    }
+
+    // Farthest reach table over unrolled positions 0..2n: reach[x] = (end, q) of the arc with the
+    // largest end among arcs (in any unrolled copy) that start at or before x.
+    let key = |q: usize| {
+        // tie-break between arcs with equal ends: longer first, then the more centred candidate
+        let centre_off = (2 * ((q + n - start[q]) % n)).abs_diff(len[q] - 1);
+        (
+            len[q],
+            std::cmp::Reverse(centre_off),
+            std::cmp::Reverse((q + n - start[q]) % n),
+        )
+    };
+    let mut at: Vec<Option<(isize, usize)>> = vec![None; 2 * n];
+    let better = |slot: &mut Option<(isize, usize)>, end: isize, q: usize| match slot {
+        Some((e, p)) if *e > end || (*e == end && key(*p) >= key(q)) => {}
+        _ => *slot = Some((end, q)),
+    };
+    for q in 0..n {
+        for copy in [-1isize, 0, 1] {
+            let st = start[q] as isize + copy * n as isize;
+            let end = st + len[q] as isize - 1;
+            if end < 0 || st >= 2 * n as isize {
+                continue;
+            }
+            let pos = st.max(0) as usize;
+            better(&mut at[pos], end, q);
+        }
+    }
+    let mut reach: Vec<(isize, usize)> = Vec::with_capacity(2 * n);
+    let mut cur: Option<(isize, usize)> = None;
+    for slot in at {
+        if let Some((e, q)) = slot {
+            better(&mut cur, e, q);
+        }
+        // every point is covered by its own arc, so cur is Some and reaches x
+        reach.push(cur.unwrap_or((isize::MIN, 0)));
+    }
+
+    let mut best: Option<(Vec<usize>, f64)> = None;
+    let mut chosen = Vec::new();
+    for q0 in 0..n {
+        chosen.clear();
+        chosen.push(q0);
+        let target = (start[q0] + n - 1) as isize;
+        let mut last = (start[q0] + len[q0] - 1) as isize;
+        let limit = best.as_ref().map_or(usize::MAX, |b| b.0.len());
+        let mut ok = true;
+        while last < target {
+            let x = (last + 1) as usize;
+            let (e, q) = reach[x];
+            if e <= last || chosen.len() >= limit {
+                ok = false;
+                break;
+            }
+            chosen.push(q);
+            last = e;
+        }
+        if !ok {
+            continue;
+        }
+        let mut cand = chosen.clone();
+        cand.sort_unstable();
+        cand.dedup();
+        let gap = max_gap(&cand, &s, total);
+        let replace = match &best {
+            None => true,
+            Some((b, bgap)) => {
+                if cand.len() != b.len() {
+                    cand.len() < b.len()
+                } else if (gap - bgap).abs() > 1e-9 * total {
+                    gap < *bgap
+                } else {
+                    let mut ko: Vec<usize> = cand.iter().map(|&q| offset(q)).collect();
+                    let mut kb: Vec<usize> = b.iter().map(|&q| offset(q)).collect();
+                    ko.sort_unstable();
+                    kb.sort_unstable();
+                    ko < kb
+                }
+            }
+        };
+        if replace {
+            best = Some((cand, gap));
+        }
+    }
+    best.map(|b| b.0)
+        .ok_or_else(|| Error::Degenerate("no gamma-sample found".into()))
+}
+
+/// Largest arc length between cyclically consecutive samples (sorted, distinct).
+fn max_gap(samples: &[usize], s: &[f64], total: f64) -> f64 {
+    let k = samples.len();
+    if k <= 1 {
+        return total;
+    }
+    (0..k)
+        .map(|i| {
+            let (a, b) = (samples[i], samples[(i + 1) % k]);
+            (s[b] - s[a]).rem_euclid(total)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The contour point farthest from the area centroid (smallest index on exact ties).
+fn canonical_point(contour: &[Point]) -> usize {
+    let g = area_centroid(contour);
+    let mut best = 0;
+    let mut bd = f64::NEG_INFINITY;
+    for (i, p) in contour.iter().enumerate() {
+        let d = dist2(*p, g);
+        if d > bd {
+            bd = d;
+            best = i;
+        }
+    }
+    best
+}
+
+fn validate(contour: &[Point]) -> Result<()> {
+    if contour.is_empty() {
+        return Err(Error::InvalidInput("contour is empty".into()));
+    }
+    if let Some(i) = contour
+        .iter()
+        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
+        return Err(Error::InvalidInput(format!(
+            "contour point {i} is not finite"
+        )));
+    }
+    Ok(())
+}
+
+fn check_count(contour: &[Point], n: usize) -> Result<()> {
+    validate(contour)?;
+    if n == 0 || n > contour.len() {
+        return Err(Error::param(
+            "n",
+            format!("must be in 1..={}, got {n}", contour.len()),
+        ));
+    }
+    Ok(())
+}
+
+/// `n` contour indices evenly spaced in arc length, starting at index 0: sample k is the point
+/// nearest to arc length `k * perimeter / n` (kept strictly increasing).
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] when `n` is 0 or larger than the number of contour points;
+/// [`Error::InvalidInput`] for an empty or non-finite contour.
+///
+/// # Runtime
+///
+/// O(len + n).
+pub fn even_sample(contour: &[Point], n: usize) -> Result<Vec<usize>> {
+    check_count(contour, n)?;
+    let m = contour.len();
+    let s = cumulative_arclength(contour);
+    let total = perimeter(contour);
+    let mut out = Vec::with_capacity(n);
+    let mut j = 0;
+    for k in 0..n {
+        let t = total * k as f64 / n as f64;
+        while j + 1 < m && s[j + 1] <= t {
+            j += 1;
+        }
+        let next_s = if j + 1 < m { s[j + 1] } else { total };
+        let mut idx = if j + 1 < m && next_s - t < t - s[j] {
+            j + 1
+        } else {
+            j
+        };
+        if let Some(&prev) = out.last() {
+            idx = idx.max(prev + 1);
+        }
+        idx = idx.min(m - (n - k));
+        out.push(idx);
+    }
+    Ok(out)
+}
+
+/// `n` contour indices at curvature maxima — the baseline of the paper's Fig. 1.
+///
+/// The rule: the curvature at point i is the turning angle between the chords
+/// `p[i-w] -> p[i]` and `p[i] -> p[i+w]` divided by their mean length, with the window
+/// `w = clamp(len / (8 n), 1, len / 8)` points (features much smaller than the spacing of n
+/// samples are ignored). The local maxima of |curvature| are taken in decreasing order,
+/// skipping any within `perimeter / (2 n)` of arc length of an accepted one (non-maximum
+/// suppression). If fewer than `n` survive (a circle has none), the rest are filled by
+/// farthest-point sampling in arc length.
+///
+/// # Errors
+///
+/// As [`even_sample`].
+///
+/// # Runtime
+///
+/// O(len log len + len · n) (the fill step is O(len) per added point).
+pub fn curvature_sample(contour: &[Point], n: usize) -> Result<Vec<usize>> {
+    check_count(contour, n)?;
+    let m = contour.len();
+    let s = cumulative_arclength(contour);
+    let total = perimeter(contour);
+    let w = (m / (8 * n)).clamp(1, (m / 8).max(1));
+    let kappa: Vec<f64> = (0..m)
+        .map(|i| {
+            let a = contour[(i + m - w % m) % m];
+            let p = contour[i];
+            let b = contour[(i + w) % m];
+            let u = [p[0] - a[0], p[1] - a[1]];
+            let v = [b[0] - p[0], b[1] - p[1]];
+            let ang = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
+            let l = 0.5 * (dist(a, p) + dist(p, b));
+            if l > 0.0 {
+                (ang / l).abs()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut maxima: Vec<usize> = (0..m)
+        .filter(|&i| {
+            let (l, r) = (kappa[(i + m - 1) % m], kappa[(i + 1) % m]);
+            m >= 3 && kappa[i] > l && kappa[i] >= r
+        })
+        .collect();
+    maxima.sort_by(|&a, &b| kappa[b].total_cmp(&kappa[a]).then(a.cmp(&b)));
+    let arc = |a: usize, b: usize| {
+        let d = (s[a] - s[b]).abs();
+        d.min(total - d)
+    };
+    let sep = total / (2.0 * n as f64);
+    let mut out: Vec<usize> = Vec::with_capacity(n);
+    for &i in &maxima {
+        if out.len() == n {
+            break;
+        }
+        if out.iter().all(|&j| arc(i, j) >= sep) {
+            out.push(i);
+        }
+    }
+    if out.is_empty() {
+        // No maxima at all: start from the largest |curvature| (index 0 on a perfect circle).
+        let mut best = 0;
+        for i in 1..m {
+            if kappa[i] > kappa[best] {
+                best = i;
+            }
+        }
+        out.push(best);
+    }
+    // Farthest-point fill.
+    let mut near: Vec<f64> = (0..m)
+        .map(|i| out.iter().map(|&j| arc(i, j)).fold(f64::INFINITY, f64::min))
+        .collect();
+    while out.len() < n {
+        let mut best = usize::MAX;
+        for i in 0..m {
+            if near[i] > 0.0 && (best == usize::MAX || near[i] > near[best]) {
+                best = i;
+            }
+        }
+        if best == usize::MAX {
+            break;
+        }
+        out.push(best);
+        for i in 0..m {
+            near[i] = near[i].min(arc(i, best));
+        }
+    }
+    out.sort_unstable();
+    Ok(out)
+}
+
+/// Brute-force check of the γ-sampling condition: does every contour point `p` have a sample `q`
+/// with `|p - q| <= gamma * lfs[q]`? `false` for inconsistent input (lengths, indices).
+///
+/// # Runtime
+///
+/// O(n · |samples|).
+pub fn satisfies_gamma(contour: &[Point], lfs: &[f64], samples: &[usize], gamma: f64) -> bool {
+    if lfs.len() != contour.len() || samples.iter().any(|&q| q >= contour.len()) {
+        return false;
+    }
+    contour.iter().all(|&p| {
+        samples.iter().any(|&q| {
+            let r = gamma * lfs[q];
+            dist(p, contour[q]) <= r * (1.0 + 1e-12)
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lfs::local_feature_size;
+    use crate::medial::tests::{circle, ellipse, hand, splitmix, star};
+    use crate::medial::{medial_axis, MedialParams};
+
+    fn lfs_of(c: &[Point]) -> Vec<f64> {
+        let sk = medial_axis(c, &MedialParams::default()).unwrap();
+        local_feature_size(c, &sk).unwrap()
+    }
+
+    #[test]
+    fn gamma_condition_holds_and_count_decreases() {
+        for c in [
+            ellipse(200.0, 100.0, 1500),
+            star(100.0, 0.3, 1500),
+            hand(1500),
+        ] {
+            let lfs = lfs_of(&c);
+            let mut prev = usize::MAX;
+            for g in [0.1, 0.2, 0.3, 0.5, 0.8] {
+                let s = gamma_sample(&c, &lfs, g).unwrap();
+                assert!(satisfies_gamma(&c, &lfs, &s, g));
+                assert!(s.windows(2).all(|w| w[0] < w[1]));
+                assert!(s.len() <= prev, "gamma {g}: {} > {prev}", s.len());
+                prev = s.len();
+            }
+        }
+    }
+
+    #[test]
+    fn gamma_sample_is_start_invariant() {
+        let c = hand(1200);
+        let lfs = lfs_of(&c);
+        let s0 = gamma_sample(&c, &lfs, 0.4).unwrap();
+        for shift in [1usize, 137, 600] {
+            let mut c2 = c.clone();
+            c2.rotate_left(shift);
+            let mut l2 = lfs.clone();
+            l2.rotate_left(shift);
+            let s2 = gamma_sample(&c2, &l2, 0.4).unwrap();
+            let mut back: Vec<usize> = s2.iter().map(|&q| (q + shift) % c.len()).collect();
+            back.sort_unstable();
+            assert_eq!(back, s0, "shift {shift}");
+        }
+    }
+
+    /// Minimum number of arcs (each a bitmask) covering all n points, by brute force.
+    fn brute_min(masks: &[u32], n: usize) -> usize {
+        let full = (1u32 << n) - 1;
+        let mut best = n;
+        for sub in 1u32..(1 << n) {
+            if sub.count_ones() as usize >= best {
+                continue;
+            }
+            let mut cov = 0;
+            for (q, m) in masks.iter().enumerate() {
+                if sub >> q & 1 == 1 {
+                    cov |= m;
+                }
+            }
+            if cov == full {
+                best = sub.count_ones() as usize;
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn gamma_sample_is_minimal_on_small_cases() {
+        let mut st = 42u64;
+        for trial in 0..40 {
+            let n = 12 + trial % 5;
+            let c = crate::medial::tests::noisy_circle(10.0, 0.1, n, trial as u64 + 1);
+            let lfs: Vec<f64> = (0..n).map(|_| 3.0 + 25.0 * splitmix(&mut st)).collect();
+            let g = 0.2 + 0.6 * splitmix(&mut st);
+            let s = gamma_sample(&c, &lfs, g).unwrap();
+            assert!(satisfies_gamma(&c, &lfs, &s, g));
+            // Ball masks: the brute-force optimum of the actual condition.
+            let ball: Vec<u32> = (0..n)
+                .map(|q| {
+                    (0..n)
+                        .filter(|&p| dist(c[p], c[q]) <= g * lfs[q])
+                        .fold(0u32, |m, p| m | 1 << p)
+                })
+                .collect();
+            let opt_ball = brute_min(&ball, n);
+            // Arc masks (contiguous part around q): what the algorithm optimises.
+            let arc: Vec<u32> = (0..n)
+                .map(|q| {
+                    let mut m = 1u32 << q;
+                    for d in 1..n {
+                        let p = (q + d) % n;
+                        if dist(c[p], c[q]) > g * lfs[q] {
+                            break;
+                        }
+                        m |= 1 << p;
+                    }
+                    for d in 1..n {
+                        let p = (q + n - d) % n;
+                        if dist(c[p], c[q]) > g * lfs[q] {
+                            break;
+                        }
+                        m |= 1 << p;
+                    }
+                    m
+                })
+                .collect();
+            let opt_arc = brute_min(&arc, n);
+            assert_eq!(s.len(), opt_arc, "trial {trial}");
+            assert!(opt_ball <= opt_arc);
+            if ball == arc {
+                assert_eq!(s.len(), opt_ball, "trial {trial}");
+            }
+        }
+    }
+
+    #[test]
+    fn circle_gamma_count_matches_geometry() {
+        // On a circle of radius R with LFS = R, a sample covers an arc of half-angle
+        // 2 asin(gamma / 2), so the minimum count is about pi / (2 asin(gamma / 2)).
+        let c = circle(100.0, 2000);
+        let lfs = vec![100.0; c.len()];
+        for g in [0.2, 0.5] {
+            let s = gamma_sample(&c, &lfs, g).unwrap();
+            let ideal = std::f64::consts::PI / (2.0 * (g / 2.0f64).asin());
+            assert!(
+                (s.len() as f64 - ideal.ceil()).abs() <= 1.0,
+                "{} vs {ideal}",
+                s.len()
+            );
+        }
+    }
+
+    #[test]
+    fn even_and_curvature_samples() {
+        let c = crate::medial::tests::rectangle(300.0, 150.0, 0.0, 1800);
+        let e = even_sample(&c, 9).unwrap();
+        assert_eq!(e.len(), 9);
+        assert_eq!(e[0], 0);
+        assert!(e.windows(2).all(|w| w[0] < w[1]));
+        for w in e.windows(2) {
+            assert!((w[1] - w[0]) as i64 - 200 <= 1);
+        }
+        assert_eq!(even_sample(&c, c.len()).unwrap().len(), c.len());
+        let k = curvature_sample(&c, 4).unwrap();
+        assert_eq!(k.len(), 4);
+        for &q in &k {
+            let p = c[q];
+            let d = [[0.0, 0.0], [300.0, 0.0], [300.0, 150.0], [0.0, 150.0]]
+                .iter()
+                .map(|&x| dist(p, x))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 3.0, "{p:?}");
+        }
+        let circ = circle(50.0, 500);
+        let k = curvature_sample(&circ, 10).unwrap();
+        assert_eq!(k.len(), 10);
+        assert!(k.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn errors() {
+        let c = circle(10.0, 40);
+        let lfs = vec![10.0; 40];
+        for g in [0.0, 1.0, -0.5, f64::NAN] {
+            assert!(matches!(
+                gamma_sample(&c, &lfs, g),
+                Err(Error::InvalidParameter { name: "gamma", .. })
+            ));
+        }
+        assert!(matches!(
+            gamma_sample(&c, &lfs[..39], 0.5),
+            Err(Error::InvalidInput(_))
+        ));
+        let mut bad = lfs.clone();
+        bad[3] = 0.0;
+        assert!(matches!(
+            gamma_sample(&c, &bad, 0.5),
+            Err(Error::InvalidInput(_))
+        ));
+        bad[3] = f64::INFINITY;
+        assert!(matches!(
+            gamma_sample(&c, &bad, 0.5),
+            Err(Error::InvalidInput(_))
+        ));
+        assert!(even_sample(&c, 0).is_err());
+        assert!(even_sample(&c, 41).is_err());
+        assert!(curvature_sample(&c, 0).is_err());
+        assert!(!satisfies_gamma(&c, &lfs, &[40], 0.5));
+        assert!(!satisfies_gamma(&c, &lfs, &[], 0.5));
+    }
+
+    #[test]
+    fn timing_report() {
+        let c = hand(2000);
+        let lfs = lfs_of(&c);
+        let t0 = std::time::Instant::now();
+        let s = gamma_sample(&c, &lfs, 0.3).unwrap();
+        let dt = t0.elapsed().as_secs_f64();
+        let sk = medial_axis(&c, &MedialParams::default()).unwrap();
+        let t1 = std::time::Instant::now();
+        let _ = local_feature_size(&c, &sk).unwrap();
+        let dl = t1.elapsed().as_secs_f64();
+        eprintln!(
+            "hand 2000 points: gamma_sample(0.3) {:.3} ms -> {} samples; local_feature_size {:.3} ms",
+            dt * 1e3,
+            s.len(),
+            dl * 1e3
+        );
+    }
+}

@@ -1,0 +1,366 @@
+"""The high-level Python API: coercing inputs to shapes, two-shape matching, groupwise landmarks."""
+
+from __future__ import annotations
+
+import os
+import warnings
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from medialmark import _core
+from medialmark._core import Correspondence, MedialmarkError, Shape
+
+__all__ = [
+    "IMAGE_SUFFIXES",
+    "OUTLINE_SUFFIXES",
+    "Landmarks",
+    "ShapeLike",
+    "as_shape",
+    "landmark",
+    "match",
+    "read_outline",
+]
+
+ShapeLike = Union[Shape, str, "os.PathLike[str]", npt.ArrayLike]
+
+#: File suffixes read as masks (by the ``image`` crate).
+IMAGE_SUFFIXES = frozenset(
+    {".png", ".gif", ".bmp", ".tif", ".tiff", ".jpg", ".jpeg", ".pgm", ".pbm", ".ppm", ".pnm"}
+)
+#: File suffixes read as outline polygons: two numeric columns x, y (CSV/whitespace) or ``.npy``.
+OUTLINE_SUFFIXES = frozenset({".csv", ".txt", ".xy", ".npy"})
+
+
+def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
+    """Read an outline file: ``.npy`` (N, 2) or text with two numeric columns x, y.
+
+    Text files may be comma, semicolon, tab or space separated and may have one header line.
+
+    Raises
+    ------
+    ValueError
+        When the file does not hold an (N, 2) table of numbers (the message names the file).
+    """
+    p = Path(path)
+    if p.suffix.lower() == ".npy":
+        arr = np.load(p, allow_pickle=False)
+    else:
+        text = p.read_text(encoding="utf-8", errors="replace")
+        rows = []
+        for lineno, line in enumerate(text.splitlines(), 1):
+            s = line.strip()
+            if not s or s.startswith("#"):
+                continue
+            parts = s.replace(",", " ").replace(";", " ").replace("\t", " ").split()
+            try:
+                rows.append([float(v) for v in parts])
+            except ValueError:
+                if not rows and lineno == 1:
+                    continue  # a header line
+                raise ValueError(f"{p}:{lineno}: not a number in {s!r}") from None
+        arr = np.asarray(rows, dtype=np.float64) if rows else np.zeros((0, 2))
+    arr = np.asarray(arr, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"{p}: an outline must be an (N, 2) table of x, y; got shape {arr.shape}")
+    return arr
+
+
+def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
+    """Coerce ``x`` to a :class:`Shape`.
+
+    A Shape is returned as is. A path is read as a mask when its suffix is an image suffix
+    (:data:`IMAGE_SUFFIXES`) and as an outline otherwise (:data:`OUTLINE_SUFFIXES`). A float
+    array of shape (N, 2) is an outline; any other 2-D array (or a bool/integer one) is a mask.
+    Keyword arguments go to :meth:`Shape.from_mask` / :meth:`Shape.from_points`.
+    """
+    if isinstance(x, Shape):
+        return x
+    if isinstance(x, (str, os.PathLike)):
+        p = Path(x)
+        if p.suffix.lower() in IMAGE_SUFFIXES:
+            return Shape.from_mask(p, **kwargs)
+        if p.suffix.lower() in OUTLINE_SUFFIXES:
+            mask_only = {"threshold", "label", "invert"}
+            return Shape.from_points(
+                read_outline(p), **{k: v for k, v in kwargs.items() if k not in mask_only}
+            )
+        if not p.exists():
+            raise FileNotFoundError(2, "no such file", str(p))
+        return Shape.from_mask(p, **kwargs)
+    arr = np.asarray(x)
+    if arr.ndim == 2 and arr.shape[1] == 2 and arr.dtype.kind == "f":
+        mask_only = {"threshold", "label", "invert"}
+        return Shape.from_points(arr, **{k: v for k, v in kwargs.items() if k not in mask_only})
+    return Shape.from_mask(arr, **kwargs)
+
+
+def match(
+    a: ShapeLike,
+    b: ShapeLike,
+    *,
+    gamma: float = 1 / 3,
+    method: str = "medial",
+    samples: int | None = None,
+    dummy_cost: float = 0.25,
+    rotation_invariant: bool = False,
+    radial_bins: int = 5,
+    angular_bins: int = 12,
+    r_inner: float = 0.125,
+    r_outer: float = 2.0,
+) -> Correspondence:
+    """Put the samples of two shapes in correspondence.
+
+    Parameters
+    ----------
+    a, b
+        Shapes, or anything :func:`as_shape` accepts.
+    gamma
+        The gamma of the gamma-samples (``method="medial"``).
+    method
+        ``"medial"`` (Xie & Heng: ending assignment, order-consistent segments, per-segment
+        consecutive assignment), ``"shape_context"`` (Belongie et al.: one global assignment of
+        evenly spaced samples) or ``"arclength"`` (even spacing, best cyclic shift).
+    samples
+        Sample count of the baselines (default: the number of gamma-samples of ``a``).
+    dummy_cost
+        Cost of leaving an ending unmatched (chi-squared of normalised histograms is in [0, 1]).
+    rotation_invariant
+        Measure shape-context angles relative to the local tangent.
+    radial_bins, angular_bins, r_inner, r_outer
+        Shape-context binning (Belongie's defaults).
+
+    Returns
+    -------
+    Correspondence
+        ``points_a``, ``points_b`` (k, 2) in curve order of ``a``, ``cost``, and for inspection the
+        histograms, the ending cost matrix and assignment, the anchors, segments and DP paths.
+
+    Notes
+    -----
+    ``match(a, b)`` and ``match(b, a)`` solve the same problems with the roles swapped: when every
+    stage has a unique optimum (the generic case) the pairs are each other's swap and the costs are
+    equal; with exact ties the tie rules may pick different optima.
+    """
+    return _core.match_shapes(
+        as_shape(a),
+        as_shape(b),
+        gamma=gamma,
+        method=method,
+        samples=samples,
+        dummy_cost=dummy_cost,
+        rotation_invariant=rotation_invariant,
+        radial_bins=radial_bins,
+        angular_bins=angular_bins,
+        r_inner=r_inner,
+        r_outer=r_outer,
+    )
+
+
+@dataclass(frozen=True)
+class Landmarks:
+    """Corresponding landmarks of a set of shapes (the result of :func:`landmark`).
+
+    Attributes
+    ----------
+    points
+        (S, L, 2) landmark positions, x = column, y = row; landmark ``l`` corresponds across shapes.
+    reference
+        Index (into ``points``) of the reference shape whose samples became the landmarks.
+    costs
+        (S, S) total match costs, ``costs[i, j]`` of ``match(i, j)``.
+    matched
+        (S, L) bool: whether each landmark came from a match (else arc-length interpolation).
+    sources
+        For each shape, its path (as a string) or its index in the input.
+    shapes
+        The :class:`Shape` of each landmarked input.
+    failed
+        Inputs left out, as ``(source, message)``.
+    method, gamma
+        How they were made.
+    """
+
+    points: npt.NDArray[np.float64]
+    reference: int
+    costs: npt.NDArray[np.float64]
+    matched: npt.NDArray[np.bool_]
+    sources: list[str]
+    shapes: list[Shape] = field(repr=False)
+    failed: list[tuple[str, str]]
+    method: str = "medial"
+    gamma: float = 1 / 3
+
+    @property
+    def n_shapes(self) -> int:
+        """Number of landmarked shapes S."""
+        return int(self.points.shape[0])
+
+    @property
+    def n_landmarks(self) -> int:
+        """Number of landmarks L per shape."""
+        return int(self.points.shape[1])
+
+
+def _source_name(x: object, index: int) -> str:
+    if isinstance(x, (str, os.PathLike)):
+        return str(x)
+    if isinstance(x, Shape) and x.source:
+        return str(x.source)
+    return str(index)
+
+
+def landmark(
+    shapes: Iterable[ShapeLike],
+    *,
+    gamma: float = 1 / 3,
+    method: str = "medial",
+    samples: int | None = None,
+    unmatched: str = "interpolate",
+    strict: bool = False,
+    dummy_cost: float = 0.25,
+    rotation_invariant: bool = False,
+    progress: bool | Callable[[int, int], None] | None = None,
+    shape_options: dict[str, Any] | None = None,
+) -> Landmarks:
+    """Groupwise landmarks: match every ordered pair, take a reference, carry its samples.
+
+    Parameters
+    ----------
+    shapes
+        Shapes, paths (masks or outline files) or arrays; see :func:`as_shape`.
+    gamma
+        The gamma of the gamma-samples.
+    method
+        ``"medial"``, ``"shape_context"`` or ``"arclength"`` (see :func:`match`).
+    samples
+        Sample count of the baselines (default: the median gamma-sample count).
+    unmatched
+        ``"interpolate"`` (default): a reference sample with no partner on some shape is placed by
+        arc-length interpolation between its matched neighbours, so every shape carries all L
+        landmarks. ``"drop"``: keep only the samples matched in every shape (the paper).
+    strict
+        Raise on the first unreadable or degenerate input instead of leaving it out.
+    dummy_cost, rotation_invariant
+        As in :func:`match`.
+    progress
+        ``True`` for a progress bar on stderr (when it is a terminal), or a callable
+        ``progress(done, total)``; None: a bar only when stderr is a terminal and the run is long.
+    shape_options
+        Keyword arguments for :func:`as_shape` (``samples``, ``smoothing``, ``threshold``, ...).
+
+    Returns
+    -------
+    Landmarks
+
+    Raises
+    ------
+    MedialmarkError
+        When fewer than two inputs are usable (or any is unusable with ``strict=True``).
+    """
+    if unmatched not in ("interpolate", "drop"):
+        raise ValueError(f"unmatched must be 'interpolate' or 'drop', got {unmatched!r}")
+    opts = dict(shape_options or {})
+    built: list[Shape] = []
+    sources: list[str] = []
+    failed: list[tuple[str, str]] = []
+    for i, x in enumerate(shapes):
+        name = _source_name(x, i)
+        try:
+            with warnings.catch_warnings():
+                if not strict:
+                    warnings.simplefilter("ignore")
+                built.append(as_shape(x, **opts))
+            sources.append(name)
+        except (MedialmarkError, OSError, ValueError) as exc:
+            if strict:
+                raise type(exc)(f"shape {i} ({name}): {exc}") from exc
+            failed.append((name, str(exc)))
+    if len(built) < 2:
+        detail = "; ".join(f"{n}: {m}" for n, m in failed[:3])
+        raise MedialmarkError(
+            f"groupwise landmarking needs at least 2 usable shapes, got {len(built)}"
+            + (f" ({detail})" if detail else "")
+        )
+    callback = _progress_callback(progress, len(built))
+    try:
+        pts, matched, ref, _ref_samples, costs, _counts = _core.landmark_shapes(
+            built,
+            gamma=gamma,
+            method=method,
+            samples=samples,
+            drop_unmatched=unmatched == "drop",
+            dummy_cost=dummy_cost,
+            rotation_invariant=rotation_invariant,
+            progress=callback,
+        )
+    finally:
+        close = getattr(callback, "close", None)
+        if close is not None:
+            close()
+    return Landmarks(
+        points=np.asarray(pts),
+        reference=int(ref),
+        costs=np.asarray(costs),
+        matched=np.asarray(matched),
+        sources=sources,
+        shapes=built,
+        failed=failed,
+        method=method,
+        gamma=gamma,
+    )
+
+
+class _Bar:
+    """A minimal progress bar on stderr (no dependency: tqdm would be one more install for a
+    single line of output)."""
+
+    def __init__(self, label: str) -> None:
+        import sys
+        import time
+
+        self._stream = sys.stderr
+        self._label = label
+        self._t0 = time.monotonic()
+        self._shown = False
+
+    def __call__(self, done: int, total: int) -> None:
+        import time
+
+        if total <= 0:
+            return
+        elapsed = time.monotonic() - self._t0
+        if not self._shown and elapsed < 0.5:
+            return
+        width = 30
+        fill = int(width * done / total)
+        rate = done / elapsed if elapsed > 0 else 0.0
+        eta = (total - done) / rate if rate > 0 else 0.0
+        self._stream.write(
+            f"\r{self._label} [{'#' * fill}{'.' * (width - fill)}] {done}/{total}"
+            f" {elapsed:5.1f}s eta {eta:5.1f}s"
+        )
+        self._stream.flush()
+        self._shown = True
+
+    def close(self) -> None:
+        if self._shown:
+            self._stream.write("\n")
+            self._stream.flush()
+
+
+def _progress_callback(
+    progress: bool | Callable[[int, int], None] | None, n: int
+) -> Callable[[int, int], None] | None:
+    import sys
+
+    if callable(progress):
+        return progress
+    tty = hasattr(sys.stderr, "isatty") and sys.stderr.isatty()
+    if progress is True or (progress is None and tty):
+        return _Bar(f"matching {n * (n - 1)} pairs") if tty else None
+    return None

@@ -1,0 +1,1281 @@
+//! Correspondence between the samples of two shapes (Xie & Heng 2005, section 3), and the two
+//! baselines it is compared with.
+//!
+//! [`Method::Medial`], the paper's method:
+//!
+//! 1. **Endings.** The χ² cost between the shape contexts of the medial-axis endings of the two
+//!    shapes is solved by [`lapjv`] on the matrix `min(cost, dummy_cost)`; pairs whose real cost is
+//!    `>= dummy_cost` are then dropped. This is exactly the dummy-padded assignment in which leaving
+//!    a pair of endings unmatched costs `dummy_cost` (so endings may stay unmatched when the counts
+//!    differ and also when their best real cost is too high), without building the padded matrix.
+//! 2. **Tangent points.** Each matched ending pair maps its two boundary contact points
+//!    `t0, t1 → t0', t1'` either straight or crossed, whichever has the smaller summed χ² of the
+//!    tangent-point descriptors (straight on a tie). Contact points are contour indices; each is
+//!    **snapped to the nearest sample** along the contour (so the landmarks stay the γ-samples), the
+//!    earlier sample on a tie. Each mapping is an *anchor* `(sample of a, sample of b)`; repeated
+//!    anchors are merged.
+//! 3. **Order consistency.** Anchors that would break the common cyclic order would make the
+//!    segments cross. The kept anchors are the **largest subset whose order along a's contour is a
+//!    cyclic rotation of their order along b's** (both strictly increasing), and among subsets of
+//!    that size the one with the smallest summed anchor χ². Found exactly: for every rotation a
+//!    maximum-size / minimum-cost increasing subsequence with a Fenwick tree, O(k² log k) for k
+//!    anchors.
+//! 4. **Segments.** Consecutive kept anchors cut both contours into corresponding segments. Inside
+//!    each, the side with fewer interior samples (m) has every sample matched, in order, to m of the
+//!    other side's n interior samples, minimising the summed χ² — a dynamic programme over the
+//!    O(m·(n−m+1)) band of feasible cells; ties prefer the earlier sample of the longer side.
+//! 5. **Fallback.** With no kept anchor (e.g. a circle has no medial endings) the same order
+//!    preserving programme runs over the whole contour for every cyclic start: sample 0 of the
+//!    shape with fewer samples is matched to each sample of the other in turn and the cheapest
+//!    result is kept ([`Correspondence::fallback`] is then `true`).
+//!
+//! The pairs are returned in the curve order of `a` (increasing sample index of `a`); every pair's
+//! cost is the χ² of the two samples' shape contexts and [`Correspondence::cost`] is their sum.
+//! Every sample of the shape with fewer samples within each segment is matched, so there are at most
+//! `min(a.samples.len(), b.samples.len())` pairs.
+//!
+//! **Symmetry.** When every stage has a unique optimum — the generic case for real-valued
+//! descriptors — `match_inputs(b, a)` gives the same pairs with the roles swapped and the same
+//! cost: χ² is exactly symmetric, the assignment, the straight/crossed choice, the subset and the
+//! segment programme (whose shorter/longer roles do not depend on the argument order) are all
+//! symmetric problems. With ties (e.g. equal integer costs) the tie rules may pick different
+//! optima in the two directions.
+//!
+//! Baselines: [`Method::ShapeContext`] (Belongie et al.) — one global [`lapjv`] assignment on the
+//! sample χ² matrix, no order constraint; [`Method::ArcLength`] — the samples of the shape with
+//! fewer samples at their proportional arc-length position on the other (`j = ⌊i·n_long/n_short⌋`,
+//! plus a cyclic shift), with the shift of minimum summed χ².
+
+use crate::assign::lapjv;
+use crate::descriptor::{
+    chi2, chi2_matrix, mean_pairwise_distance, shape_contexts_with_scale, ShapeContextParams,
+    ShapeContexts,
+};
+use crate::error::{Error, Result};
+use crate::geometry::Point;
+
+/// Everything matching needs from one shape, computed once per shape (groupwise matching reuses
+/// it for all pairs). Build it with [`MatchInput::new`]; [`match_inputs`] re-checks consistency.
+#[derive(Clone, Debug)]
+pub struct MatchInput {
+    /// Dense closed contour, positive orientation, uniform spacing.
+    pub contour: Vec<Point>,
+    /// Strictly increasing indices into `contour`: the samples to put in correspondence.
+    pub samples: Vec<usize>,
+    /// Medial-axis ending positions.
+    pub endings: Vec<Point>,
+    /// Per ending, the contour indices of the two boundary contact points of its maximal disc.
+    pub tangents: Vec<[usize; 2]>,
+    /// Shape contexts of the samples relative to all samples (row `i` = sample `i`).
+    pub descriptors: ShapeContexts,
+    /// Shape contexts of the endings relative to all samples.
+    pub ending_descriptors: ShapeContexts,
+    /// Shape contexts of the tangent points (rows `2e` and `2e + 1` for ending `e`) relative to
+    /// all samples.
+    pub tangent_descriptors: ShapeContexts,
+    /// The parameters the descriptors were computed with.
+    pub shape_context: ShapeContextParams,
+}
+
+const _: () = {
+    const fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<MatchInput>();
+    assert_send_sync::<Correspondence>();
+};
+
+impl MatchInput {
+    /// Validates the parts and computes the three descriptor sets, all relative to the sample
+    /// points and with the mean pairwise distance of the samples as the unit.
+    ///
+    /// With `params.rotation_invariant` the reference angle of a sample or tangent point is the
+    /// contour's tangent direction there (central difference), and that of an ending the direction
+    /// from the ending to the contour point midway along the shorter arc between its two contact
+    /// points (the tip of the protrusion the ending belongs to).
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] when the contour has fewer than 3 points or non-finite ones or is
+    /// not positively oriented (see [`signed_area`](crate::geometry::signed_area)), there
+    /// are fewer than 3 samples, the samples are not strictly increasing or out of range, the
+    /// ending and tangent counts differ, or a tangent index is out of range; errors of
+    /// [`shape_contexts_with_scale`].
+    ///
+    /// # Runtime
+    /// O(n² + n·(n + 3e)) for n samples and e endings.
+    pub fn new(
+        contour: Vec<Point>,
+        samples: Vec<usize>,
+        endings: Vec<Point>,
+        tangents: Vec<[usize; 2]>,
+        params: &ShapeContextParams,
+    ) -> Result<MatchInput> {
+        params.validate()?;
+        validate_parts(&contour, &samples, &endings, &tangents)?;
+        let n = contour.len();
+        let pts: Vec<Point> = samples.iter().map(|&i| contour[i]).collect();
+        let tangent_pts: Vec<Point> = tangents
+            .iter()
+            .flat_map(|t| [contour[t[0]], contour[t[1]]])
+            .collect();
+        let scale = mean_pairwise_distance(&pts)?;
+        let (sa, ea, ta) = if params.rotation_invariant {
+            let tangent_angle = |k: usize| {
+                let p = contour[(k + n - 1) % n];
+                let q = contour[(k + 1) % n];
+                (q[1] - p[1]).atan2(q[0] - p[0])
+            };
+            let sa: Vec<f64> = samples.iter().map(|&k| tangent_angle(k)).collect();
+            let ta: Vec<f64> = tangents
+                .iter()
+                .flat_map(|t| [tangent_angle(t[0]), tangent_angle(t[1])])
+                .collect();
+            let ea: Vec<f64> = endings
+                .iter()
+                .zip(&tangents)
+                .map(|(e, t)| {
+                    let g = (t[1] + n - t[0]) % n;
+                    let mid = if g <= n - g {
+                        (t[0] + g / 2) % n
+                    } else {
+                        (t[1] + (n - g) / 2) % n
+                    };
+                    let tip = contour[mid];
+                    (tip[1] - e[1]).atan2(tip[0] - e[0])
+                })
+                .collect();
+            (Some(sa), Some(ea), Some(ta))
+        } else {
+            (None, None, None)
+        };
+        let descriptors = shape_contexts_with_scale(&pts, &pts, sa.as_deref(), scale, params)?;
+        let ending_descriptors =
+            shape_contexts_with_scale(&pts, &endings, ea.as_deref(), scale, params)?;
+        let tangent_descriptors =
+            shape_contexts_with_scale(&pts, &tangent_pts, ta.as_deref(), scale, params)?;
+        Ok(MatchInput {
+            contour,
+            samples,
+            endings,
+            tangents,
+            descriptors,
+            ending_descriptors,
+            tangent_descriptors,
+            shape_context: params.clone(),
+        })
+    }
+
+    /// Checks that the fields are mutually consistent (as [`MatchInput::new`] leaves them).
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] describing the first inconsistency.
+    pub fn validate(&self) -> Result<()> {
+        validate_parts(&self.contour, &self.samples, &self.endings, &self.tangents)?;
+        let bins = self.shape_context.bins();
+        for (what, d, rows) in [
+            ("sample", &self.descriptors, self.samples.len()),
+            ("ending", &self.ending_descriptors, self.endings.len()),
+            ("tangent", &self.tangent_descriptors, 2 * self.endings.len()),
+        ] {
+            if d.len() != rows
+                || (rows > 0 && d.bins() != bins)
+                || d.as_slice().len() != rows * d.bins()
+            {
+                return Err(Error::InvalidInput(format!(
+                    "{what} descriptors: {} rows of {} bins, expected {rows} rows of {bins}",
+                    d.len(),
+                    d.bins()
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn validate_parts(
+    contour: &[Point],
+    samples: &[usize],
+    endings: &[Point],
+    tangents: &[[usize; 2]],
+) -> Result<()> {
+    let n = contour.len();
+    if n < 3 {
+        return Err(Error::InvalidInput(format!(
+            "contour needs at least 3 points, got {n}"
+        )));
+    }
+    if let Some(i) = contour
+        .iter()
+        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
+        return Err(Error::InvalidInput(format!(
+            "contour point {i} is not finite"
+        )));
+    }
+    if crate::geometry::signed_area(contour) <= 0.0 {
+        return Err(Error::InvalidInput(
+            "contour must have positive orientation (signed area > 0)".to_string(),
+        ));
+    }
+    if samples.len() < 3 {
+        return Err(Error::InvalidInput(format!(
+            "matching needs at least 3 samples, got {}",
+            samples.len()
+        )));
+    }
+    if let Some(k) = (1..samples.len()).find(|&k| samples[k] <= samples[k - 1]) {
+        return Err(Error::InvalidInput(format!(
+            "sample indices must be strictly increasing: sample {k} is {} after {}",
+            samples[k],
+            samples[k - 1]
+        )));
+    }
+    if let Some(&last) = samples.last() {
+        if last >= n {
+            return Err(Error::InvalidInput(format!(
+                "sample index {last} out of range for a contour of {n} points"
+            )));
+        }
+    }
+    if tangents.len() != endings.len() {
+        return Err(Error::InvalidInput(format!(
+            "{} tangent pairs for {} endings",
+            tangents.len(),
+            endings.len()
+        )));
+    }
+    if let Some(i) = endings
+        .iter()
+        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
+        return Err(Error::InvalidInput(format!("ending {i} is not finite")));
+    }
+    if let Some(i) = tangents.iter().position(|t| t[0] >= n || t[1] >= n) {
+        return Err(Error::InvalidInput(format!(
+            "tangent indices {:?} of ending {i} out of range for a contour of {n} points",
+            tangents[i]
+        )));
+    }
+    Ok(())
+}
+
+/// Which correspondence method [`match_inputs`] runs (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Xie & Heng: ending assignment, order-consistent anchors, per-segment dynamic programme.
+    Medial,
+    /// Belongie et al.: one global assignment of the samples on χ², no order constraint.
+    ShapeContext,
+    /// Proportional arc-length positions with the best cyclic shift.
+    ArcLength,
+}
+
+/// Parameters of [`match_inputs`].
+#[non_exhaustive]
+#[derive(Clone, Debug, PartialEq)]
+pub struct MatchParams {
+    /// The method (default [`Method::Medial`]).
+    pub method: Method,
+    /// The shape context parameters the inputs must have been built with (default
+    /// [`ShapeContextParams::default`]); [`match_inputs`] refuses inputs built otherwise.
+    pub shape_context: ShapeContextParams,
+    /// Cost of leaving a pair of endings unmatched (default 0.25, the dummy cost of Belongie et
+    /// al.'s outlier handling; χ² of normalised histograms lies in [0, 1]). Ending pairs costing
+    /// this much or more are never matched. `+inf` keeps every assigned pair.
+    pub dummy_cost: f64,
+}
+
+impl Default for MatchParams {
+    fn default() -> Self {
+        MatchParams {
+            method: Method::Medial,
+            shape_context: ShapeContextParams::default(),
+            dummy_cost: 0.25,
+        }
+    }
+}
+
+impl MatchParams {
+    /// Sets [`method`](Self::method).
+    pub fn method(mut self, v: Method) -> Self {
+        self.method = v;
+        self
+    }
+    /// Sets [`shape_context`](Self::shape_context).
+    pub fn shape_context(mut self, v: ShapeContextParams) -> Self {
+        self.shape_context = v;
+        self
+    }
+    /// Sets [`dummy_cost`](Self::dummy_cost).
+    pub fn dummy_cost(mut self, v: f64) -> Self {
+        self.dummy_cost = v;
+        self
+    }
+    /// Checks the ranges.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when `dummy_cost` is NaN or negative, or the shape context
+    /// parameters are invalid.
+    pub fn validate(&self) -> Result<()> {
+        self.shape_context.validate()?;
+        if self.dummy_cost.is_nan() || self.dummy_cost < 0.0 {
+            return Err(Error::param(
+                "dummy_cost",
+                format!("must be >= 0, got {}", self.dummy_cost),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A pair of corresponding pieces of the two contours between two consecutive kept anchors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// Sample positions in `a` of the start and end anchor; the piece runs forward (cyclically)
+    /// from `a[0]` to `a[1]`, and is the whole contour when they are equal (one anchor).
+    pub a: [usize; 2],
+    /// The same in `b`.
+    pub b: [usize; 2],
+    /// Summed χ² of the interior pairs chosen by the dynamic programme (anchors excluded).
+    pub cost: f64,
+}
+
+/// A kept correspondence of a tangent point of a matched ending pair, snapped to samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Anchor {
+    /// Sample position in `a`.
+    pub a: usize,
+    /// Sample position in `b`.
+    pub b: usize,
+    /// The ending pair `(ending of a, ending of b)` it comes from.
+    pub ending: [usize; 2],
+    /// χ² between the two tangent-point descriptors.
+    pub cost: f64,
+}
+
+/// The result of [`match_inputs`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Correspondence {
+    /// The method that produced it.
+    pub method: Method,
+    /// `(i, j)`: sample `i` of `a` corresponds to sample `j` of `b`; increasing in `i`.
+    pub pairs: Vec<[usize; 2]>,
+    /// χ² between the shape contexts of the two samples of each pair.
+    pub pair_costs: Vec<f64>,
+    /// Sum of `pair_costs`.
+    pub cost: f64,
+    /// Row-major `a.endings.len() × b.endings.len()` χ² matrix of the ending descriptors
+    /// ([`Method::Medial`] only; empty otherwise).
+    pub ending_cost: Vec<f64>,
+    /// Ending pairs chosen by the assignment with cost below `dummy_cost`, before the order check.
+    pub ending_assignment: Vec<[usize; 2]>,
+    /// Ending pairs of which at least one anchor survived the order check.
+    pub ending_matches: Vec<[usize; 2]>,
+    /// The kept, order-consistent anchors, in increasing order of `a`.
+    pub anchors: Vec<Anchor>,
+    /// Corresponding segments between consecutive anchors ([`Method::Medial`]; one whole-contour
+    /// segment from the best start in the fallback; empty for the baselines).
+    pub segments: Vec<Segment>,
+    /// `true` when [`Method::Medial`] found no usable anchor and used the whole-contour fallback.
+    pub fallback: bool,
+}
+
+/// Puts the samples of `a` and `b` in correspondence with `params.method` (see the module docs).
+///
+/// ```
+/// use medialmark::descriptor::ShapeContextParams;
+/// use medialmark::matching::{match_inputs, MatchInput, MatchParams};
+///
+/// // An ellipse, 200 contour points, counter-clockwise; the two ends of its major axis are the
+/// // medial-axis endings, touching the contour at one point each.
+/// let contour: Vec<[f64; 2]> = (0..200)
+///     .map(|k| {
+///         let t = std::f64::consts::TAU * k as f64 / 200.0;
+///         [30.0 * t.cos(), 10.0 * t.sin()]
+///     })
+///     .collect();
+/// let samples: Vec<usize> = (0..200).step_by(4).collect();
+/// let endings = vec![[30.0 - 10.0 / 3.0, 0.0], [-30.0 + 10.0 / 3.0, 0.0]];
+/// let tangents = vec![[0, 0], [100, 100]];
+/// let sc = ShapeContextParams::default();
+/// let a = MatchInput::new(contour.clone(), samples.clone(), endings.clone(), tangents.clone(), &sc)?;
+/// let m = match_inputs(&a, &a, &MatchParams::default())?;
+/// assert_eq!(m.pairs.len(), 50);
+/// assert!(m.pairs.iter().all(|&[i, j]| i == j));
+/// # Ok::<(), medialmark::Error>(())
+/// ```
+///
+/// # Errors
+/// [`Error::InvalidParameter`] from [`MatchParams::validate`], or (`shape_context`) when the
+/// inputs were not built with `params.shape_context`; [`Error::InvalidInput`] when an input is
+/// inconsistent ([`MatchInput::validate`]); [`Error::Assignment`] should the assignment fail (not
+/// expected: χ² costs are finite).
+///
+/// # Runtime
+/// Medial: O(e_a·e_b·bins) for the endings, O(k² log k) for k anchors and O(Σ m·(n−m+1)·bins) over
+/// the segments — near-linear in the sample count when the anchors are well spread; the fallback
+/// is O(n_a·n_b·(bins + |n_a − n_b| + 1)). ShapeContext: O(n_a·n_b·bins + n³) (assignment).
+/// ArcLength: O(n_a·n_b·bins).
+pub fn match_inputs(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+) -> Result<Correspondence> {
+    params.validate()?;
+    a.validate()?;
+    b.validate()?;
+    if a.shape_context != params.shape_context || b.shape_context != params.shape_context {
+        return Err(Error::param(
+            "shape_context",
+            "the inputs were built with other shape context parameters than the match parameters",
+        ));
+    }
+    let mut out = Correspondence {
+        method: params.method,
+        pairs: Vec::new(),
+        pair_costs: Vec::new(),
+        cost: 0.0,
+        ending_cost: Vec::new(),
+        ending_assignment: Vec::new(),
+        ending_matches: Vec::new(),
+        anchors: Vec::new(),
+        segments: Vec::new(),
+        fallback: false,
+    };
+    match params.method {
+        Method::Medial => medial(a, b, params, &mut out)?,
+        Method::ShapeContext => {
+            let (na, nb) = (a.samples.len(), b.samples.len());
+            let m = chi2_matrix(&a.descriptors, &b.descriptors);
+            out.pairs = lapjv(&m, na, nb)?.pairs();
+        }
+        Method::ArcLength => arc_length(a, b, &mut out),
+    }
+    out.pairs.sort_unstable();
+    out.pair_costs = out
+        .pairs
+        .iter()
+        .map(|&[i, j]| chi2(a.descriptors.row(i), b.descriptors.row(j)))
+        .collect();
+    out.cost = out.pair_costs.iter().sum();
+    Ok(out)
+}
+
+/// Full χ² matrix between the descriptors of the shape with fewer samples (rows) and the other;
+/// returns `(matrix, a_is_short)`.
+fn short_long_matrix(a: &MatchInput, b: &MatchInput) -> (Vec<f64>, bool) {
+    if a.samples.len() <= b.samples.len() {
+        (chi2_matrix(&a.descriptors, &b.descriptors), true)
+    } else {
+        (chi2_matrix(&b.descriptors, &a.descriptors), false)
+    }
+}
+
+fn arc_length(a: &MatchInput, b: &MatchInput, out: &mut Correspondence) {
+    let (m, a_short) = short_long_matrix(a, b);
+    let (ns, nl) = if a_short {
+        (a.samples.len(), b.samples.len())
+    } else {
+        (b.samples.len(), a.samples.len())
+    };
+    let base: Vec<usize> = (0..ns).map(|i| i * nl / ns).collect();
+    let mut best = (f64::INFINITY, 0);
+    for s in 0..nl {
+        let c: f64 = (0..ns).map(|i| m[i * nl + (base[i] + s) % nl]).sum();
+        if c < best.0 {
+            best = (c, s);
+        }
+    }
+    out.pairs = (0..ns)
+        .map(|i| {
+            let j = (base[i] + best.1) % nl;
+            if a_short {
+                [i, j]
+            } else {
+                [j, i]
+            }
+        })
+        .collect();
+}
+
+/// Nearest sample position to contour index `t` along the closed contour (earlier on a tie).
+fn snap(input: &MatchInput, t: usize) -> usize {
+    let s = &input.samples;
+    let n = input.contour.len();
+    let k = s.len();
+    let pos = s.partition_point(|&x| x < t);
+    let after = pos % k;
+    let before = (pos + k - 1) % k;
+    let d = |x: usize| {
+        let g = s[x].abs_diff(t);
+        g.min(n - g)
+    };
+    if d(after) < d(before) {
+        after
+    } else {
+        before
+    }
+}
+
+fn medial(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+    out: &mut Correspondence,
+) -> Result<()> {
+    let (ea, eb) = (a.endings.len(), b.endings.len());
+    out.ending_cost = chi2_matrix(&a.ending_descriptors, &b.ending_descriptors);
+    if ea > 0 && eb > 0 {
+        let clamped: Vec<f64> = out
+            .ending_cost
+            .iter()
+            .map(|&c| c.min(params.dummy_cost))
+            .collect();
+        out.ending_assignment = lapjv(&clamped, ea, eb)?
+            .pairs()
+            .into_iter()
+            .filter(|&[i, j]| out.ending_cost[i * eb + j] < params.dummy_cost)
+            .collect();
+    }
+
+    // Anchors from the tangent points.
+    let mut anchors: Vec<Anchor> = Vec::with_capacity(2 * out.ending_assignment.len());
+    for &[i, j] in &out.ending_assignment {
+        let d = |x: usize, y: usize| {
+            chi2(
+                a.tangent_descriptors.row(2 * i + x),
+                b.tangent_descriptors.row(2 * j + y),
+            )
+        };
+        let straight = d(0, 0) + d(1, 1);
+        let crossed = d(0, 1) + d(1, 0);
+        let map = if crossed < straight {
+            [(0, 1), (1, 0)]
+        } else {
+            [(0, 0), (1, 1)]
+        };
+        for (x, y) in map {
+            anchors.push(Anchor {
+                a: snap(a, a.tangents[i][x]),
+                b: snap(b, b.tangents[j][y]),
+                ending: [i, j],
+                cost: d(x, y),
+            });
+        }
+    }
+    anchors.sort_by(|p, q| {
+        (p.a, p.b)
+            .cmp(&(q.a, q.b))
+            .then(p.cost.total_cmp(&q.cost))
+            .then(p.ending.cmp(&q.ending))
+    });
+    anchors.dedup_by(|q, p| p.a == q.a && p.b == q.b);
+
+    let (na, nb) = (a.samples.len(), b.samples.len());
+    let keys: Vec<(usize, usize, f64)> = anchors.iter().map(|x| (x.a, x.b, x.cost)).collect();
+    let kept = cyclic_consistent_subset(&keys, na, nb);
+    out.anchors = kept.iter().map(|&k| anchors[k].clone()).collect();
+    let mut em: Vec<[usize; 2]> = out.anchors.iter().map(|x| x.ending).collect();
+    em.sort_unstable();
+    em.dedup();
+    out.ending_matches = em;
+
+    if out.anchors.is_empty() {
+        out.fallback = true;
+        fallback(a, b, out);
+        return Ok(());
+    }
+
+    let k = out.anchors.len();
+    let mut dp = DpBuffers::default();
+    let mut pairs: Vec<[usize; 2]> = Vec::with_capacity(na.min(nb));
+    for s in 0..k {
+        let (p, q) = (&out.anchors[s], &out.anchors[(s + 1) % k]);
+        pairs.push([p.a, p.b]);
+        let gap = |x: usize, y: usize, n: usize| if k == 1 { n } else { (y + n - x) % n };
+        let ia = gap(p.a, q.a, na).saturating_sub(1); // interior sample counts
+        let ib = gap(p.b, q.b, nb).saturating_sub(1);
+        let (a0, b0) = (p.a + 1, p.b + 1);
+        let cost = if ia <= ib {
+            let (c, chosen) = consecutive_assignment(
+                ia,
+                ib,
+                |i, j| {
+                    chi2(
+                        a.descriptors.row((a0 + i) % na),
+                        b.descriptors.row((b0 + j) % nb),
+                    )
+                },
+                &mut dp,
+            );
+            pairs.extend(
+                chosen
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &j)| [(a0 + i) % na, (b0 + j) % nb]),
+            );
+            c
+        } else {
+            let (c, chosen) = consecutive_assignment(
+                ib,
+                ia,
+                |j, i| {
+                    chi2(
+                        a.descriptors.row((a0 + i) % na),
+                        b.descriptors.row((b0 + j) % nb),
+                    )
+                },
+                &mut dp,
+            );
+            pairs.extend(
+                chosen
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &i)| [(a0 + i) % na, (b0 + j) % nb]),
+            );
+            c
+        };
+        out.segments.push(Segment {
+            a: [p.a, q.a],
+            b: [p.b, q.b],
+            cost,
+        });
+    }
+    out.pairs = pairs;
+    Ok(())
+}
+
+/// Whole-contour order-preserving matching for every cyclic start (see the module docs).
+fn fallback(a: &MatchInput, b: &MatchInput, out: &mut Correspondence) {
+    let (m, a_short) = short_long_matrix(a, b);
+    let (ns, nl) = if a_short {
+        (a.samples.len(), b.samples.len())
+    } else {
+        (b.samples.len(), a.samples.len())
+    };
+    let mut dp = DpBuffers::default();
+    let mut best: Option<(f64, usize, f64, Vec<usize>)> = None;
+    for s in 0..nl {
+        let (c, chosen) = consecutive_assignment(
+            ns - 1,
+            nl - 1,
+            |i, j| m[(i + 1) * nl + (s + 1 + j) % nl],
+            &mut dp,
+        );
+        let total = m[s] + c;
+        if best.as_ref().is_none_or(|b| total < b.0) {
+            best = Some((total, s, c, chosen));
+        }
+    }
+    let Some((_, s, c, chosen)) = best else {
+        return;
+    };
+    let mut pairs = vec![[0, s]];
+    pairs.extend(
+        chosen
+            .iter()
+            .enumerate()
+            .map(|(i, &j)| [i + 1, (s + 1 + j) % nl]),
+    );
+    if !a_short {
+        pairs.iter_mut().for_each(|p| p.swap(0, 1));
+    }
+    let (pa, pb) = (pairs[0][0], pairs[0][1]);
+    out.segments.push(Segment {
+        a: [pa, pa],
+        b: [pb, pb],
+        cost: c,
+    });
+    out.pairs = pairs;
+}
+
+#[derive(Default)]
+struct DpBuffers {
+    d: Vec<f64>,
+    take: Vec<bool>,
+}
+
+/// Consecutive assignment: each of `m` short-side elements gets a distinct long-side index among
+/// `0..n` (m <= n), strictly increasing, minimising `Σ cost(i, j_i)`. Returns the total and the
+/// chosen `j_i`. Ties prefer skipping later long-side elements (matches go to earlier ones).
+///
+/// O(m·(n−m+1)) time: `D[i][j]` (best for the first i short and first j long elements) is only
+/// feasible for `i <= j <= n − m + i`, stored as a band of width `n − m + 1`.
+fn consecutive_assignment(
+    m: usize,
+    n: usize,
+    mut cost: impl FnMut(usize, usize) -> f64,
+    buf: &mut DpBuffers,
+) -> (f64, Vec<usize>) {
+    if m == 0 || m > n {
+        return (0.0, Vec::new());
+    }
+    let w = n - m + 1;
+    buf.d.clear();
+    buf.d.resize((m + 1) * w, 0.0);
+    buf.take.clear();
+    buf.take.resize((m + 1) * w, false);
+    let (d, take) = (&mut buf.d, &mut buf.take);
+    for i in 1..=m {
+        for t in 0..w {
+            let matched = d[(i - 1) * w + t] + cost(i - 1, i - 1 + t);
+            let skip = if t > 0 {
+                d[i * w + t - 1]
+            } else {
+                f64::INFINITY
+            };
+            if skip <= matched {
+                d[i * w + t] = skip;
+            } else {
+                d[i * w + t] = matched;
+                take[i * w + t] = true;
+            }
+        }
+    }
+    let total = d[m * w + w - 1];
+    let mut chosen = vec![0; m];
+    let (mut i, mut t) = (m, w - 1);
+    while i > 0 {
+        if take[i * w + t] {
+            chosen[i - 1] = i - 1 + t;
+            i -= 1;
+        } else {
+            t -= 1;
+        }
+    }
+    (total, chosen)
+}
+
+/// Indices (increasing in `.0`) of the largest subset of `anchors = (pos in a, pos in b, cost)`
+/// whose order along a is a cyclic rotation of its order along b, strictly in both; among the
+/// largest, the one of minimum summed cost (the first rotation found on exact ties). Pairs must
+/// be distinct; positions must be `< na`, `< nb`.
+fn cyclic_consistent_subset(anchors: &[(usize, usize, f64)], na: usize, nb: usize) -> Vec<usize> {
+    #[derive(Clone, Copy)]
+    struct Key {
+        count: usize,
+        cost: f64,
+        idx: usize,
+    }
+    fn better(x: &Key, y: &Key) -> bool {
+        x.count > y.count || (x.count == y.count && x.cost < y.cost)
+    }
+    let k = anchors.len();
+    if k == 0 {
+        return Vec::new();
+    }
+    let mut order: Vec<usize> = (0..k).collect();
+    order.sort_by_key(|&i| (anchors[i].0, anchors[i].1));
+    let mut best: Option<(Key, Vec<usize>)> = None;
+    let mut fen: Vec<Option<Key>> = vec![None; nb + 1];
+    let mut pred = vec![usize::MAX; k];
+    let mut seq: Vec<(usize, usize, usize)> = Vec::with_capacity(k);
+    for s in 0..k {
+        let (pa0, pb0, _) = anchors[order[s]];
+        seq.clear();
+        seq.extend(order.iter().map(|&i| {
+            let (pa, pb, _) = anchors[i];
+            ((pa + na - pa0) % na, (pb + nb - pb0) % nb, i)
+        }));
+        // Along a; equal positions of a with decreasing b so that at most one of them is taken.
+        seq.sort_by(|x, y| x.0.cmp(&y.0).then(y.1.cmp(&x.1)));
+        fen.iter_mut().for_each(|f| *f = None);
+        let mut rot_best: Option<Key> = None;
+        for &(_, pb, i) in &seq {
+            // Best chain ending at b-position < pb: Fenwick prefix maximum over 1..=pb.
+            let mut prev: Option<Key> = None;
+            let mut x = pb;
+            while x > 0 {
+                if let Some(c) = fen[x] {
+                    if prev.as_ref().is_none_or(|p| better(&c, p)) {
+                        prev = Some(c);
+                    }
+                }
+                x &= x - 1;
+            }
+            let key = match prev {
+                Some(p) => {
+                    pred[i] = p.idx;
+                    Key {
+                        count: p.count + 1,
+                        cost: p.cost + anchors[i].2,
+                        idx: i,
+                    }
+                }
+                None => {
+                    pred[i] = usize::MAX;
+                    Key {
+                        count: 1,
+                        cost: anchors[i].2,
+                        idx: i,
+                    }
+                }
+            };
+            let mut x = pb + 1;
+            while x <= nb {
+                if fen[x].as_ref().is_none_or(|f| better(&key, f)) {
+                    fen[x] = Some(key);
+                }
+                x += x & x.wrapping_neg();
+            }
+            if rot_best.as_ref().is_none_or(|r| better(&key, r)) {
+                rot_best = Some(key);
+            }
+        }
+        if let Some(r) = rot_best {
+            if best.as_ref().is_none_or(|(b, _)| better(&r, b)) {
+                let mut chain = Vec::with_capacity(r.count);
+                let mut i = r.idx;
+                while i != usize::MAX {
+                    chain.push(i);
+                    i = pred[i];
+                }
+                chain.sort_by_key(|&i| (anchors[i].0, anchors[i].1));
+                best = Some((r, chain));
+            }
+        }
+    }
+    best.map(|(_, c)| c).unwrap_or_default()
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+    }
+
+    #[test]
+    fn dp_matches_exhaustive_enumeration() {
+        fn combos(
+            n: usize,
+            m: usize,
+            start: usize,
+            cur: &mut Vec<usize>,
+            out: &mut Vec<Vec<usize>>,
+        ) {
+            if cur.len() == m {
+                out.push(cur.clone());
+                return;
+            }
+            for j in start..n {
+                cur.push(j);
+                combos(n, m, j + 1, cur, out);
+                cur.pop();
+            }
+        }
+        let mut rng = Rng(3);
+        let mut buf = DpBuffers::default();
+        for n in 0..=8 {
+            for m in 0..=n {
+                for trial in 0..5 {
+                    let c: Vec<f64> = (0..m * n)
+                        .map(|_| {
+                            if trial % 2 == 0 {
+                                rng.unit()
+                            } else {
+                                rng.below(3) as f64
+                            }
+                        })
+                        .collect();
+                    let (total, chosen) =
+                        consecutive_assignment(m, n, |i, j| c[i * n + j], &mut buf);
+                    let mut all = Vec::new();
+                    combos(n, m, 0, &mut Vec::new(), &mut all);
+                    let best = all
+                        .iter()
+                        .map(|s| {
+                            s.iter()
+                                .enumerate()
+                                .map(|(i, &j)| c[i * n + j])
+                                .sum::<f64>()
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    let best = if m == 0 { 0.0 } else { best };
+                    assert!(
+                        (total - best).abs() < 1e-12,
+                        "m={m} n={n}: {total} vs {best}"
+                    );
+                    assert_eq!(chosen.len(), m);
+                    assert!(chosen.windows(2).all(|w| w[0] < w[1]));
+                    assert!(chosen.iter().all(|&j| j < n));
+                    let s: f64 = chosen.iter().enumerate().map(|(i, &j)| c[i * n + j]).sum();
+                    assert!((s - total).abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn cyclic_subset_matches_brute_force() {
+        let mut rng = Rng(17);
+        for trial in 0..300 {
+            let (na, nb) = (5 + rng.below(6), 5 + rng.below(6));
+            let k = 1 + rng.below(7);
+            let mut anchors: Vec<(usize, usize, f64)> = Vec::new();
+            while anchors.len() < k {
+                let p = (rng.below(na), rng.below(nb), rng.unit());
+                if !anchors.iter().any(|q| q.0 == p.0 && q.1 == p.1) {
+                    anchors.push(p);
+                }
+            }
+            let consistent = |set: &[usize]| -> bool {
+                let mut s: Vec<usize> = set.to_vec();
+                s.sort_by_key(|&i| anchors[i].0);
+                if s.windows(2).any(|w| anchors[w[0]].0 == anchors[w[1]].0) {
+                    return false;
+                }
+                if s.len() <= 1 {
+                    return true;
+                }
+                // b positions must be a rotation of a strictly increasing sequence: at most one
+                // descent, cyclically.
+                let descents = (0..s.len())
+                    .filter(|&t| anchors[s[(t + 1) % s.len()]].1 <= anchors[s[t]].1)
+                    .count();
+                descents <= 1
+            };
+            let mut best = (0usize, f64::INFINITY);
+            for mask in 1u32..(1 << k) {
+                let set: Vec<usize> = (0..k).filter(|&i| mask >> i & 1 == 1).collect();
+                if consistent(&set) {
+                    let c: f64 = set.iter().map(|&i| anchors[i].2).sum();
+                    if set.len() > best.0 || (set.len() == best.0 && c < best.1) {
+                        best = (set.len(), c);
+                    }
+                }
+            }
+            let got = cyclic_consistent_subset(&anchors, na, nb);
+            assert!(
+                consistent(&got),
+                "trial {trial}: inconsistent {got:?} of {anchors:?}"
+            );
+            let c: f64 = got.iter().map(|&i| anchors[i].2).sum();
+            assert_eq!(got.len(), best.0, "trial {trial}: {anchors:?}");
+            assert!((c - best.1).abs() < 1e-12, "trial {trial}");
+        }
+    }
+
+    // ---- synthetic shapes built here (no dependency on other modules) ----
+
+    /// A closed curve r(θ) = 1 + amps[0]·cos(lobes·θ) + amps[1]·cos(θ − 1) (the second term makes
+    /// the lobes distinguishable), resampled to `n` points at uniform arc length, counter-clockwise
+    /// in (x, y) (positive signed area), starting at θ = 0.
+    fn star(n: usize, lobes: f64, amps: [f64; 2], scale: f64, center: Point) -> Vec<Point> {
+        let m = 8 * n;
+        let dense: Vec<Point> = (0..m)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / m as f64;
+                let r = 1.0 + amps[0] * (lobes * t).cos() + amps[1] * (t - 1.0).cos();
+                [
+                    center[0] + scale * r * t.cos(),
+                    center[1] + scale * r * t.sin(),
+                ]
+            })
+            .collect();
+        resample(&dense, n)
+    }
+
+    fn resample(p: &[Point], n: usize) -> Vec<Point> {
+        let m = p.len();
+        let mut s = vec![0.0; m + 1];
+        for i in 0..m {
+            s[i + 1] = s[i] + crate::geometry::dist(p[i], p[(i + 1) % m]);
+        }
+        let total = s[m];
+        let mut out = Vec::with_capacity(n);
+        let mut seg = 0;
+        for k in 0..n {
+            let target = total * k as f64 / n as f64;
+            while s[seg + 1] < target {
+                seg += 1;
+            }
+            let f = (target - s[seg]) / (s[seg + 1] - s[seg]);
+            let (a, b) = (p[seg], p[(seg + 1) % m]);
+            out.push([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
+        }
+        out
+    }
+
+    /// Endings at local maxima of the distance to the centroid (lobe tips), placed at the centre
+    /// of the osculating-ish disc: `depth` inward along the direction to the centroid; contact
+    /// points `spread` indices either side of the tip.
+    fn endings_of(contour: &[Point], spread: usize) -> (Vec<Point>, Vec<[usize; 2]>) {
+        let n = contour.len();
+        let c = crate::geometry::area_centroid(contour);
+        let r: Vec<f64> = contour
+            .iter()
+            .map(|p| crate::geometry::dist(*p, c))
+            .collect();
+        let w = 5;
+        let mut e = Vec::new();
+        let mut t = Vec::new();
+        for i in 0..n {
+            if (1..=w).all(|d| r[i] > r[(i + n - d) % n] && r[i] >= r[(i + d) % n]) {
+                let p = contour[i];
+                let f = 0.3;
+                e.push([p[0] + f * (c[0] - p[0]), p[1] + f * (c[1] - p[1])]);
+                t.push([(i + n - spread) % n, (i + spread) % n]);
+            }
+        }
+        (e, t)
+    }
+
+    fn input_from(
+        contour: Vec<Point>,
+        step: usize,
+        offset: usize,
+        p: &ShapeContextParams,
+    ) -> MatchInput {
+        let samples: Vec<usize> = (offset..contour.len()).step_by(step).collect();
+        let (e, t) = endings_of(&contour, 6);
+        MatchInput::new(contour, samples, e, t, p).unwrap()
+    }
+
+    fn restart(c: &[Point], r: usize) -> Vec<Point> {
+        (0..c.len()).map(|k| c[(k + r) % c.len()]).collect()
+    }
+
+    fn shape_a() -> Vec<Point> {
+        star(400, 5.0, [0.3, 0.15], 50.0, [100.0, 80.0])
+    }
+
+    #[test]
+    fn identity_match_is_diagonal_with_zero_cost() {
+        let p = ShapeContextParams::default();
+        let a = input_from(shape_a(), 4, 0, &p);
+        assert!(a.endings.len() >= 4, "{} endings", a.endings.len());
+        for method in [Method::Medial, Method::ShapeContext, Method::ArcLength] {
+            let m = match_inputs(&a, &a, &MatchParams::default().method(method)).unwrap();
+            assert_eq!(m.pairs.len(), a.samples.len(), "{method:?}");
+            assert!(m.pairs.iter().all(|&[i, j]| i == j), "{method:?}");
+            assert!(m.cost.abs() < 1e-12, "{method:?}: {}", m.cost);
+            assert!(!m.fallback);
+        }
+        let m = match_inputs(&a, &a, &MatchParams::default()).unwrap();
+        assert_eq!(m.ending_matches.len(), a.endings.len());
+        assert!(m.ending_matches.iter().all(|&[i, j]| i == j));
+        assert_eq!(m.segments.len(), m.anchors.len());
+    }
+
+    /// Restarting the contour (other start index) and shifting the samples: matched positions
+    /// must be the same points.
+    #[test]
+    fn invariant_to_start_point() {
+        let p = ShapeContextParams::default();
+        let ca = shape_a();
+        let a = input_from(ca.clone(), 4, 0, &p);
+        for r in [4usize, 100, 236] {
+            let b = input_from(restart(&ca, r), 4, 0, &p);
+            for method in [Method::Medial, Method::ArcLength, Method::ShapeContext] {
+                let m = match_inputs(&a, &b, &MatchParams::default().method(method)).unwrap();
+                assert_eq!(
+                    m.pairs.len(),
+                    100,
+                    "{method:?} r={r} {:?} {:?}",
+                    m.anchors,
+                    m.segments
+                );
+                for &[i, j] in &m.pairs {
+                    let pa = a.contour[a.samples[i]];
+                    let pb = b.contour[b.samples[j]];
+                    assert!(
+                        crate::geometry::dist(pa, pb) < 1e-9,
+                        "{method:?} r={r}: {i}->{j}"
+                    );
+                }
+                assert!(m.cost < 1e-9);
+            }
+        }
+    }
+
+    /// A deformed, scaled, translated, restarted version with another sample count.
+    fn shape_b() -> Vec<Point> {
+        restart(&star(360, 5.0, [0.25, 0.2], 80.0, [-40.0, 10.0]), 77)
+    }
+
+    fn cyclically_monotone(pairs: &[[usize; 2]], nb: usize) -> bool {
+        let k = pairs.len();
+        let descents = (0..k)
+            .filter(|&t| {
+                let (x, y) = (pairs[t][1], pairs[(t + 1) % k][1]);
+                (y + nb - x) % nb == 0
+            })
+            .count();
+        let wraps = (0..k)
+            .filter(|&t| pairs[(t + 1) % k][1] < pairs[t][1])
+            .count();
+        descents == 0 && wraps <= 1
+    }
+
+    #[test]
+    fn deformed_shape_matches_in_order_and_symmetrically() {
+        let p = ShapeContextParams::default();
+        let a = input_from(shape_a(), 4, 0, &p);
+        let b = input_from(shape_b(), 4, 1, &p);
+        assert_eq!(b.samples.len(), 90);
+        let ab = match_inputs(&a, &b, &MatchParams::default()).unwrap();
+        assert!(!ab.fallback);
+        assert_eq!(ab.pairs.len(), 90);
+        assert!(cyclically_monotone(&ab.pairs, b.samples.len()));
+        assert!(ab.anchors.len() >= 4, "{:?}", ab.anchors);
+        // Matched points point the same way from the centroids (same lobe): the shapes differ by
+        // scale and translation only up to the deformation.
+        let (ca, cb) = (
+            crate::geometry::area_centroid(&a.contour),
+            crate::geometry::area_centroid(&b.contour),
+        );
+        let mut worst: f64 = 0.0;
+        for &[i, j] in &ab.pairs {
+            let pa = a.contour[a.samples[i]];
+            let pb = b.contour[b.samples[j]];
+            let ta = (pa[1] - ca[1]).atan2(pa[0] - ca[0]);
+            let tb = (pb[1] - cb[1]).atan2(pb[0] - cb[0]);
+            let d = (ta - tb).rem_euclid(std::f64::consts::TAU);
+            worst = worst.max(d.min(std::f64::consts::TAU - d));
+        }
+        assert!(worst < 0.25, "worst angular offset {worst}");
+
+        let ba = match_inputs(&b, &a, &MatchParams::default()).unwrap();
+        assert!(
+            (ab.cost - ba.cost).abs() < 1e-9,
+            "{} vs {}",
+            ab.cost,
+            ba.cost
+        );
+        let mut swapped: Vec<[usize; 2]> = ba.pairs.iter().map(|&[j, i]| [i, j]).collect();
+        swapped.sort_unstable();
+        assert_eq!(swapped, ab.pairs);
+    }
+
+    #[test]
+    fn rotation_invariant_option_handles_rotated_shapes() {
+        let p = ShapeContextParams::default().rotation_invariant(true);
+        let ca = shape_a();
+        let phi = 0.9_f64;
+        let (c, s) = (phi.cos(), phi.sin());
+        let rot: Vec<Point> = restart(&ca, 52)
+            .iter()
+            .map(|q| [c * q[0] - s * q[1] + 7.0, s * q[0] + c * q[1] - 3.0])
+            .collect();
+        let a = input_from(ca.clone(), 4, 0, &p);
+        let b = input_from(rot, 4, 0, &p);
+        let params = MatchParams::default().shape_context(p.clone());
+        let m = match_inputs(&a, &b, &params).unwrap();
+        assert!(!m.fallback);
+        for &[i, j] in &m.pairs {
+            // sample j of b is contour point (4j + 52) of a
+            let k = (b.samples[j] + 52) % ca.len();
+            assert_eq!(a.samples[i], k, "{i} -> {j}");
+        }
+        // Absolute angles (the default) would be fooled; the inputs must agree with the params.
+        assert!(matches!(
+            match_inputs(&a, &b, &MatchParams::default()),
+            Err(Error::InvalidParameter { .. })
+        ));
+    }
+
+    #[test]
+    fn circle_falls_back_to_cyclic_dp() {
+        let p = ShapeContextParams::default();
+        let circle: Vec<Point> = (0..240)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / 240.0;
+                [10.0 * t.cos(), 10.0 * t.sin()]
+            })
+            .collect();
+        let a = MatchInput::new(
+            circle.clone(),
+            (0..240).step_by(3).collect(),
+            vec![],
+            vec![],
+            &p,
+        )
+        .unwrap();
+        let b = MatchInput::new(
+            restart(&circle, 30),
+            (0..240).step_by(4).collect(),
+            vec![],
+            vec![],
+            &p,
+        )
+        .unwrap();
+        let m = match_inputs(&a, &b, &MatchParams::default()).unwrap();
+        assert!(m.fallback);
+        assert_eq!(m.pairs.len(), 60);
+        assert!(cyclically_monotone(&m.pairs, 60));
+        assert_eq!(m.segments.len(), 1);
+        let ba = match_inputs(&b, &a, &MatchParams::default()).unwrap();
+        assert!(ba.fallback);
+        assert_eq!(ba.pairs.len(), 60);
+    }
+
+    #[test]
+    fn unmatched_endings_and_dummy_cost() {
+        let p = ShapeContextParams::default();
+        let a = input_from(shape_a(), 4, 0, &p);
+        let b = input_from(shape_b(), 4, 1, &p);
+        // dummy_cost 0: nothing matched → fallback.
+        let m = match_inputs(&a, &b, &MatchParams::default().dummy_cost(0.0)).unwrap();
+        assert!(m.ending_assignment.is_empty() && m.fallback);
+        assert_eq!(m.pairs.len(), 90);
+        // A surplus ending in a stays unmatched.
+        let mut a2 = a.clone();
+        let extra = MatchInput::new(
+            a.contour.clone(),
+            a.samples.clone(),
+            [a.endings.clone(), vec![[100.0, 80.0]]].concat(),
+            [a.tangents.clone(), vec![[10, 20]]].concat(),
+            &p,
+        )
+        .unwrap();
+        a2.clone_from(&extra);
+        let m = match_inputs(&a2, &b, &MatchParams::default().dummy_cost(f64::INFINITY)).unwrap();
+        assert_eq!(
+            m.ending_assignment.len(),
+            b.endings.len().min(a2.endings.len())
+        );
+        assert_eq!(m.ending_cost.len(), a2.endings.len() * b.endings.len());
+    }
+
+    #[test]
+    fn invalid_inputs_are_rejected() {
+        let p = ShapeContextParams::default();
+        let c = shape_a();
+        assert!(MatchInput::new(c.clone(), vec![0, 1], vec![], vec![], &p).is_err());
+        assert!(MatchInput::new(c.clone(), vec![0, 5, 5, 9], vec![], vec![], &p).is_err());
+        assert!(MatchInput::new(c.clone(), vec![0, 5, 400], vec![], vec![], &p).is_err());
+        assert!(MatchInput::new(c.clone(), vec![0, 5, 9], vec![[0.0, 0.0]], vec![], &p).is_err());
+        assert!(MatchInput::new(
+            c.clone(),
+            vec![0, 5, 9],
+            vec![[0.0, 0.0]],
+            vec![[0, 400]],
+            &p
+        )
+        .is_err());
+        let rev: Vec<Point> = c.iter().rev().copied().collect();
+        assert!(MatchInput::new(rev, vec![0, 5, 9], vec![], vec![], &p).is_err());
+        let a = input_from(c, 4, 0, &p);
+        let mut bad = a.clone();
+        bad.samples.pop();
+        assert!(matches!(
+            match_inputs(&a, &bad, &MatchParams::default()),
+            Err(Error::InvalidInput(_))
+        ));
+        assert!(match_inputs(&a, &a, &MatchParams::default().dummy_cost(f64::NAN)).is_err());
+    }
+}

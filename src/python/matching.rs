@@ -1,0 +1,421 @@
+//! `medialmark._core.match_shapes`, `Correspondence`, and the assignment / descriptor primitives.
+
+use std::sync::Arc;
+
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::assign::lapjv;
+use crate::descriptor::{chi2, shape_contexts, ShapeContextParams, ShapeContexts};
+use crate::matching::{match_inputs, Correspondence, MatchInput, MatchParams, Method};
+use crate::python::errors::to_pyerr;
+use crate::python::shape::{points_from_array, points_to_array, PyShape};
+use crate::shape::Shape;
+
+pub(crate) fn parse_method(method: &str) -> PyResult<Method> {
+    match method {
+        "medial" => Ok(Method::Medial),
+        "shape_context" => Ok(Method::ShapeContext),
+        "arclength" => Ok(Method::ArcLength),
+        other => Err(PyValueError::new_err(format!(
+            "method must be 'medial', 'shape_context' or 'arclength', got {other:?}"
+        ))),
+    }
+}
+
+pub(crate) fn sc_params(
+    radial_bins: usize,
+    angular_bins: usize,
+    r_inner: f64,
+    r_outer: f64,
+    rotation_invariant: bool,
+) -> ShapeContextParams {
+    ShapeContextParams::default()
+        .radial_bins(radial_bins)
+        .angular_bins(angular_bins)
+        .r_inner(r_inner)
+        .r_outer(r_outer)
+        .rotation_invariant(rotation_invariant)
+}
+
+/// The samples a method puts in correspondence: γ-samples for `medial`, `count` evenly spaced
+/// samples for the baselines.
+pub(crate) fn method_samples(
+    shape: &Shape,
+    method: Method,
+    gamma: f64,
+    count: Option<usize>,
+) -> crate::Result<Vec<usize>> {
+    match (method, count) {
+        (Method::Medial, None) => shape.gamma_samples(gamma),
+        (_, Some(n)) => shape.even_samples(n),
+        (_, None) => {
+            let n = shape.gamma_samples(gamma)?.len();
+            shape.even_samples(n)
+        }
+    }
+}
+
+fn matrix<'py>(
+    py: Python<'py>,
+    data: &[f64],
+    rows: usize,
+    cols: usize,
+) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_vec((rows, cols), data.to_vec())
+        .unwrap_or_else(|_| Array2::zeros((0, cols)))
+        .into_pyarray(py)
+}
+
+fn contexts<'py>(py: Python<'py>, sc: &ShapeContexts) -> Bound<'py, PyArray2<f64>> {
+    matrix(py, sc.as_slice(), sc.len(), sc.bins())
+}
+
+fn pairs<'py>(py: Python<'py>, p: &[[usize; 2]]) -> Bound<'py, PyArray2<i64>> {
+    let flat: Vec<i64> = p.iter().flat_map(|q| [q[0] as i64, q[1] as i64]).collect();
+    Array2::from_shape_vec((p.len(), 2), flat)
+        .unwrap_or_else(|_| Array2::zeros((0, 2)))
+        .into_pyarray(py)
+}
+
+/// A correspondence between the samples of two shapes.
+#[pyclass(name = "Correspondence", module = "medialmark", frozen)]
+pub struct PyCorrespondence {
+    a: Arc<MatchInput>,
+    b: Arc<MatchInput>,
+    m: Correspondence,
+}
+
+impl PyCorrespondence {
+    fn pos(input: &MatchInput, sample: usize) -> [f64; 2] {
+        input.contour[input.samples[sample]]
+    }
+}
+
+#[pymethods]
+impl PyCorrespondence {
+    /// The method: 'medial', 'shape_context' or 'arclength'.
+    #[getter]
+    fn method(&self) -> &'static str {
+        match self.m.method {
+            Method::Medial => "medial",
+            Method::ShapeContext => "shape_context",
+            Method::ArcLength => "arclength",
+        }
+    }
+    /// Positions on `a` of the corresponding pairs, (k, 2), in curve order of `a`.
+    #[getter]
+    fn points_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let p: Vec<[f64; 2]> = self
+            .m
+            .pairs
+            .iter()
+            .map(|q| Self::pos(&self.a, q[0]))
+            .collect();
+        points_to_array(py, &p)
+    }
+    /// Positions on `b` of the corresponding pairs, (k, 2).
+    #[getter]
+    fn points_b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let p: Vec<[f64; 2]> = self
+            .m
+            .pairs
+            .iter()
+            .map(|q| Self::pos(&self.b, q[1]))
+            .collect();
+        points_to_array(py, &p)
+    }
+    /// Contour indices on `a` of the pairs, (k,) int64.
+    #[getter]
+    fn indices_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let v: Vec<i64> = self
+            .m
+            .pairs
+            .iter()
+            .map(|q| self.a.samples[q[0]] as i64)
+            .collect();
+        v.into_pyarray(py)
+    }
+    /// Contour indices on `b` of the pairs, (k,) int64.
+    #[getter]
+    fn indices_b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let v: Vec<i64> = self
+            .m
+            .pairs
+            .iter()
+            .map(|q| self.b.samples[q[1]] as i64)
+            .collect();
+        v.into_pyarray(py)
+    }
+    /// Sample index pairs (i into `samples_a`, j into `samples_b`), (k, 2) int64.
+    #[getter]
+    fn pairs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        pairs(py, &self.m.pairs)
+    }
+    /// All samples of `a` (contour indices), matched or not.
+    #[getter]
+    fn samples_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        self.a
+            .samples
+            .iter()
+            .map(|&i| i as i64)
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    /// All samples of `b` (contour indices), matched or not.
+    #[getter]
+    fn samples_b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        self.b
+            .samples
+            .iter()
+            .map(|&i| i as i64)
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    /// χ² cost of each pair, (k,).
+    #[getter]
+    fn pair_costs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.m.pair_costs.clone().into_pyarray(py)
+    }
+    /// Total cost: the sum of `pair_costs`.
+    #[getter]
+    fn cost(&self) -> f64 {
+        self.m.cost
+    }
+    /// Shape-context histograms of the samples of `a`, (n_a, bins).
+    #[getter]
+    fn histograms_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        contexts(py, &self.a.descriptors)
+    }
+    /// Shape-context histograms of the samples of `b`, (n_b, bins).
+    #[getter]
+    fn histograms_b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        contexts(py, &self.b.descriptors)
+    }
+    /// Ending positions of `a`, (e_a, 2).
+    #[getter]
+    fn endings_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        points_to_array(py, &self.a.endings)
+    }
+    /// Ending positions of `b`, (e_b, 2).
+    #[getter]
+    fn endings_b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        points_to_array(py, &self.b.endings)
+    }
+    /// χ² cost matrix of the ending descriptors, (e_a, e_b) (medial method only).
+    #[getter]
+    fn ending_cost<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let (ea, eb) = (self.a.endings.len(), self.b.endings.len());
+        if self.m.ending_cost.len() == ea * eb {
+            matrix(py, &self.m.ending_cost, ea, eb)
+        } else {
+            matrix(py, &[], 0, 0)
+        }
+    }
+    /// Ending pairs chosen by the assignment (before the order check), (p, 2).
+    #[getter]
+    fn ending_assignment<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        pairs(py, &self.m.ending_assignment)
+    }
+    /// Ending pairs kept after the order check, (q, 2).
+    #[getter]
+    fn ending_matches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        pairs(py, &self.m.ending_matches)
+    }
+    /// Kept anchors (tangent correspondences) as sample index pairs, (r, 2).
+    #[getter]
+    fn anchors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        let p: Vec<[usize; 2]> = self.m.anchors.iter().map(|x| [x.a, x.b]).collect();
+        pairs(py, &p)
+    }
+    /// Corresponding segments: (s, 2, 2) int64, `[[a_start, a_end], [b_start, b_end]]` in
+    /// sample positions; each runs forward (cyclically) from start to end.
+    #[getter]
+    fn segments<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray3<i64>> {
+        let flat: Vec<i64> = self
+            .m
+            .segments
+            .iter()
+            .flat_map(|s| [s.a[0] as i64, s.a[1] as i64, s.b[0] as i64, s.b[1] as i64])
+            .collect();
+        numpy::ndarray::Array3::from_shape_vec((self.m.segments.len(), 2, 2), flat)
+            .unwrap_or_else(|_| numpy::ndarray::Array3::zeros((0, 2, 2)))
+            .into_pyarray(py)
+    }
+    /// For each pair, the segment it belongs to (its DP path), (k,) int64; -1 for the baselines.
+    #[getter]
+    fn pair_segments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let na = self.a.samples.len();
+        let seg_of = |i: usize| -> i64 {
+            for (k, s) in self.m.segments.iter().enumerate() {
+                let (lo, hi) = (s.a[0], s.a[1]);
+                let inside = if lo < hi {
+                    i >= lo && i < hi
+                } else {
+                    // wraps (or the whole contour when lo == hi)
+                    i >= lo || i < hi || lo == hi
+                };
+                if inside && i < na {
+                    return k as i64;
+                }
+            }
+            -1
+        };
+        self.m
+            .pairs
+            .iter()
+            .map(|q| seg_of(q[0]))
+            .collect::<Vec<_>>()
+            .into_pyarray(py)
+    }
+    /// True when the medial method found no usable ending match and matched the whole contour.
+    #[getter]
+    fn fallback(&self) -> bool {
+        self.m.fallback
+    }
+    fn __len__(&self) -> usize {
+        self.m.pairs.len()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Correspondence(method={:?}, pairs={}, cost={:.1}, ending_matches={}, segments={})",
+            self.method(),
+            self.m.pairs.len(),
+            self.m.cost,
+            self.m.ending_matches.len(),
+            self.m.segments.len()
+        )
+    }
+}
+
+/// Matches two shapes (see `medialmark.match`).
+#[pyfunction]
+#[pyo3(signature = (a, b, *, gamma = 1.0 / 3.0, method = "medial", samples = None, dummy_cost = 0.25,
+    radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0, rotation_invariant = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn match_shapes(
+    py: Python<'_>,
+    a: &PyShape,
+    b: &PyShape,
+    gamma: f64,
+    method: &str,
+    samples: Option<usize>,
+    dummy_cost: f64,
+    radial_bins: usize,
+    angular_bins: usize,
+    r_inner: f64,
+    r_outer: f64,
+    rotation_invariant: bool,
+) -> PyResult<PyCorrespondence> {
+    let method = parse_method(method)?;
+    let sc = sc_params(
+        radial_bins,
+        angular_bins,
+        r_inner,
+        r_outer,
+        rotation_invariant,
+    );
+    let params = MatchParams::default()
+        .method(method)
+        .shape_context(sc.clone())
+        .dummy_cost(dummy_cost);
+    let (sa, sb) = (Arc::clone(&a.inner), Arc::clone(&b.inner));
+    let (ia, ib, m) = py
+        .detach(|| -> crate::Result<_> {
+            let na = method_samples(&sa, method, gamma, samples)?;
+            // The baselines use the same count on both shapes (a's, unless given).
+            let count_b = if method == Method::Medial {
+                None
+            } else {
+                Some(na.len())
+            };
+            let nb = method_samples(&sb, method, gamma, count_b)?;
+            let ia = sa.match_input(na, &sc)?;
+            let ib = sb.match_input(nb, &sc)?;
+            let m = match_inputs(&ia, &ib, &params)?;
+            Ok((ia, ib, m))
+        })
+        .map_err(to_pyerr)?;
+    Ok(PyCorrespondence {
+        a: Arc::new(ia),
+        b: Arc::new(ib),
+        m,
+    })
+}
+
+/// Optimal linear assignment (Jonker–Volgenant) of a dense cost matrix: `(rows, cols, total)`.
+#[pyfunction]
+pub fn linear_assignment<'py>(
+    py: Python<'py>,
+    cost: PyArrayLike2<'py, f64, AllowTypeChange>,
+) -> PyResult<(Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, f64)> {
+    let view = cost.as_array();
+    let (r, c) = (view.nrows(), view.ncols());
+    let data: Vec<f64> = view.iter().copied().collect();
+    let a = py.detach(|| lapjv(&data, r, c)).map_err(to_pyerr)?;
+    let p = a.pairs();
+    let rows: Vec<i64> = p.iter().map(|q| q[0] as i64).collect();
+    let cols: Vec<i64> = p.iter().map(|q| q[1] as i64).collect();
+    Ok((rows.into_pyarray(py), cols.into_pyarray(py), a.total))
+}
+
+/// Shape contexts of `queries` relative to `points`, (q, radial_bins * angular_bins).
+#[pyfunction]
+#[pyo3(signature = (points, queries = None, query_angles = None, *, radial_bins = 5, angular_bins = 12,
+    r_inner = 0.125, r_outer = 2.0, rotation_invariant = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn shape_context<'py>(
+    py: Python<'py>,
+    points: PyArrayLike2<'py, f64, AllowTypeChange>,
+    queries: Option<PyArrayLike2<'py, f64, AllowTypeChange>>,
+    query_angles: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
+    radial_bins: usize,
+    angular_bins: usize,
+    r_inner: f64,
+    r_outer: f64,
+    rotation_invariant: bool,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let pts = points_from_array(&points, "points")?;
+    let q = match &queries {
+        Some(q) => points_from_array(q, "queries")?,
+        None => pts.clone(),
+    };
+    let angles: Option<Vec<f64>> = query_angles.map(|a| a.as_array().iter().copied().collect());
+    let params = sc_params(
+        radial_bins,
+        angular_bins,
+        r_inner,
+        r_outer,
+        rotation_invariant,
+    );
+    let sc = py
+        .detach(|| shape_contexts(&pts, &q, angles.as_deref(), &params))
+        .map_err(to_pyerr)?;
+    Ok(contexts(py, &sc))
+}
+
+/// χ² cost matrix between two sets of histograms (rows), (n_a, n_b).
+#[pyfunction]
+pub fn chi2_cost<'py>(
+    py: Python<'py>,
+    a: PyArrayLike2<'py, f64, AllowTypeChange>,
+    b: PyArrayLike2<'py, f64, AllowTypeChange>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (va, vb) = (a.as_array(), b.as_array());
+    if va.ncols() != vb.ncols() {
+        return Err(PyValueError::new_err(format!(
+            "histograms must have the same number of bins, got {} and {}",
+            va.ncols(),
+            vb.ncols()
+        )));
+    }
+    let ra: Vec<Vec<f64>> = va.rows().into_iter().map(|r| r.to_vec()).collect();
+    let rb: Vec<Vec<f64>> = vb.rows().into_iter().map(|r| r.to_vec()).collect();
+    let m: Vec<f64> = ra
+        .iter()
+        .flat_map(|x| rb.iter().map(move |y| chi2(x, y)))
+        .collect();
+    Ok(matrix(py, &m, ra.len(), rb.len()))
+}

@@ -1,0 +1,37 @@
+//! The Python extension `medialmark._core` (compiled only with the `python` feature).
+//!
+//! Conversions follow four steps: accept array-likes, validate at once, run the core with the GIL
+//! released (`py.detach`), move results out with `into_pyarray`.
+
+mod errors;
+mod groupwise;
+mod matching;
+mod shape;
+mod synthetic;
+
+use pyo3::prelude::*;
+
+/// The native core of medialmark. Import `medialmark`, not this module.
+#[pymodule]
+mod _core {
+    use super::*;
+
+    #[pymodule_export]
+    use super::errors::{DegenerateShapeError, ImageReadError, MedialmarkError};
+    #[pymodule_export]
+    use super::groupwise::landmark_shapes;
+    #[pymodule_export]
+    use super::matching::{
+        chi2_cost, linear_assignment, match_shapes, shape_context, PyCorrespondence,
+    };
+    #[pymodule_export]
+    use super::shape::{PyMedialAxis, PyShape};
+    #[pymodule_export]
+    use super::synthetic::{rasterize, synthetic_hands, synthetic_kidneys};
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,410 @@
+//! `medialmark.Shape` and `medialmark.MedialAxis`.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use numpy::ndarray::Array2;
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayLike2,
+    PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyUserWarning, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyString;
+
+use crate::mask::{MaskParams, Pixels};
+use crate::medial::MedialAxis;
+use crate::python::errors::to_pyerr;
+use crate::shape::{Shape, ShapeParams};
+use crate::Point;
+
+/// Converts an (N, 2) array-like to points, with a clear error for the wrong shape.
+pub(crate) fn points_from_array(
+    points: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    what: &str,
+) -> PyResult<Vec<Point>> {
+    let view = points.as_array();
+    if view.ncols() != 2 {
+        return Err(PyValueError::new_err(format!(
+            "{what} must have shape (N, 2), got ({}, {})",
+            view.nrows(),
+            view.ncols()
+        )));
+    }
+    Ok(view.rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
+
+pub(crate) fn points_to_array<'py>(py: Python<'py>, points: &[Point]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = points.iter().flat_map(|p| [p[0], p[1]]).collect();
+    // The shape always matches the data length, so from_shape_vec cannot fail here.
+    Array2::from_shape_vec((points.len(), 2), flat)
+        .unwrap_or_else(|_| Array2::zeros((0, 2)))
+        .into_pyarray(py)
+}
+
+fn indices_to_array<'py>(py: Python<'py>, idx: &[usize]) -> Bound<'py, PyArray1<i64>> {
+    idx.iter()
+        .map(|&i| i as i64)
+        .collect::<Vec<_>>()
+        .into_pyarray(py)
+}
+
+fn pairs_to_array<'py>(py: Python<'py>, pairs: &[[usize; 2]]) -> Bound<'py, PyArray2<i64>> {
+    let flat: Vec<i64> = pairs
+        .iter()
+        .flat_map(|p| [p[0] as i64, p[1] as i64])
+        .collect();
+    Array2::from_shape_vec((pairs.len(), 2), flat)
+        .unwrap_or_else(|_| Array2::zeros((0, 2)))
+        .into_pyarray(py)
+}
+
+pub(crate) fn shape_params(
+    samples: usize,
+    smoothing: Option<f64>,
+    prune: Option<f64>,
+    mask: MaskParams,
+) -> ShapeParams {
+    let mut params = ShapeParams::default()
+        .with_samples(samples)
+        .with_smoothing(smoothing)
+        .with_mask(mask);
+    if let Some(p) = prune {
+        params.medial = params.medial.clone().with_prune(p);
+    }
+    params
+}
+
+/// Reads the pixels of a 2-D numpy array of a supported dtype and builds the shape.
+fn shape_from_array(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    params: &ShapeParams,
+) -> PyResult<Shape> {
+    let np = py.import("numpy")?;
+    let arr = np.call_method1("asarray", (obj,))?;
+    let arr = arr.cast::<PyUntypedArray>().map_err(|_| {
+        PyValueError::new_err("mask must be a 2-D array, an image path or an os.PathLike")
+    })?;
+    if arr.ndim() != 2 {
+        return Err(PyValueError::new_err(format!(
+            "mask must be a 2-D array, got an array of shape {:?}",
+            arr.shape()
+        )));
+    }
+    let (h, w) = (arr.shape()[0], arr.shape()[1]);
+    let dtype = arr.dtype();
+    macro_rules! run {
+        ($t:ty, $variant:ident) => {
+            if dtype.is_equiv_to(&numpy::dtype::<$t>(py)) {
+                let typed = arr.cast::<PyArray2<$t>>()?.readonly();
+                let data: Vec<$t> = typed.as_array().iter().copied().collect();
+                return py
+                    .detach(|| Shape::from_pixels(Pixels::$variant(&data), w, h, params))
+                    .map_err(to_pyerr);
+            }
+        };
+    }
+    run!(bool, Bool);
+    run!(u8, U8);
+    run!(u16, U16);
+    run!(u32, U32);
+    run!(i32, I32);
+    run!(i64, I64);
+    run!(f32, F32);
+    run!(f64, F64);
+    // Other integer widths: widen to int64, which holds every value exactly.
+    let kind: char = dtype.kind() as char;
+    if kind == 'i' || kind == 'u' {
+        let wide = arr.call_method1("astype", ("int64",))?;
+        return shape_from_array(py, &wide, params);
+    }
+    Err(PyValueError::new_err(format!(
+        "mask dtype {} is not supported (use bool, an integer type, float32 or float64)",
+        dtype.str()?
+    )))
+}
+
+fn warn_dropped(py: Python<'_>, shape: &Shape, source: &str) -> PyResult<()> {
+    let dropped = shape.dropped_components();
+    if dropped.is_empty() {
+        return Ok(());
+    }
+    let shown: Vec<String> = dropped.iter().take(5).map(|c| c.to_string()).collect();
+    let more = if dropped.len() > 5 { ", ..." } else { "" };
+    let msg = format!(
+        "{source}: kept the largest foreground component and dropped {} smaller one{} of {}{more} pixels",
+        dropped.len(),
+        if dropped.len() == 1 { "" } else { "s" },
+        shown.join(", ")
+    );
+    let cmsg = std::ffi::CString::new(msg).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    PyErr::warn(py, &py.get_type::<PyUserWarning>(), &cmsg, 2)
+}
+
+/// A closed 2-D shape with its dense contour, pruned medial axis and local feature size.
+#[pyclass(name = "Shape", module = "medialmark", frozen)]
+pub struct PyShape {
+    pub(crate) inner: Arc<Shape>,
+    pub(crate) source: Option<String>,
+}
+
+#[pymethods]
+impl PyShape {
+    /// Builds a shape from a closed (N, 2) outline, x = column, y = row.
+    #[staticmethod]
+    #[pyo3(signature = (points, *, samples = 1024, smoothing = None, prune = None))]
+    fn from_points(
+        py: Python<'_>,
+        points: PyArrayLike2<'_, f64, AllowTypeChange>,
+        samples: usize,
+        smoothing: Option<f64>,
+        prune: Option<f64>,
+    ) -> PyResult<PyShape> {
+        let pts = points_from_array(&points, "points")?;
+        let params = shape_params(samples, smoothing, prune, MaskParams::default());
+        let shape = py
+            .detach(|| Shape::from_points(&pts, &params))
+            .map_err(to_pyerr)?;
+        Ok(PyShape {
+            inner: Arc::new(shape),
+            source: None,
+        })
+    }
+
+    /// Builds a shape from a binary or grey-scale mask (2-D array) or an image file path.
+    #[staticmethod]
+    #[pyo3(signature = (mask, *, threshold = None, label = None, invert = false, samples = 1024, smoothing = None, prune = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn from_mask(
+        py: Python<'_>,
+        mask: &Bound<'_, PyAny>,
+        threshold: Option<f64>,
+        label: Option<i64>,
+        invert: bool,
+        samples: usize,
+        smoothing: Option<f64>,
+        prune: Option<f64>,
+    ) -> PyResult<PyShape> {
+        let mut mp = MaskParams::default().with_invert(invert);
+        if let Some(t) = threshold {
+            mp = mp.with_threshold(t);
+        }
+        if let Some(l) = label {
+            mp = mp.with_label(l);
+        }
+        let params = shape_params(samples, smoothing, prune, mp);
+        let is_path =
+            mask.is_instance_of::<PyString>() || mask.hasattr("__fspath__").unwrap_or(false);
+        let (shape, source) = if is_path {
+            let path: PathBuf = mask.extract()?;
+            let shape = py
+                .detach(|| Shape::open(&path, &params))
+                .map_err(to_pyerr)?;
+            (shape, Some(path.display().to_string()))
+        } else {
+            (shape_from_array(py, mask, &params)?, None)
+        };
+        warn_dropped(py, &shape, source.as_deref().unwrap_or("mask"))?;
+        Ok(PyShape {
+            inner: Arc::new(shape),
+            source,
+        })
+    }
+
+    /// The dense contour, (N, 2) float64, positive shoelace area, canonical start.
+    #[getter]
+    fn contour<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        points_to_array(py, self.inner.contour())
+    }
+
+    /// Local feature size at each contour point, (N,) float64.
+    #[getter]
+    fn lfs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.lfs().to_vec().into_pyarray(py)
+    }
+
+    /// The pruned interior medial axis.
+    #[getter]
+    fn medial_axis(&self) -> PyMedialAxis {
+        PyMedialAxis {
+            shape: Arc::clone(&self.inner),
+            exterior: false,
+        }
+    }
+
+    /// The pruned exterior medial axis (inside the convex hull, outside the shape).
+    #[getter]
+    fn exterior_axis(&self) -> PyMedialAxis {
+        PyMedialAxis {
+            shape: Arc::clone(&self.inner),
+            exterior: true,
+        }
+    }
+
+    /// Length of the contour.
+    #[getter]
+    fn perimeter(&self) -> f64 {
+        self.inner.perimeter()
+    }
+
+    /// Area enclosed by the contour.
+    #[getter]
+    fn area(&self) -> f64 {
+        self.inner.area()
+    }
+
+    /// The file the shape was read from, or None.
+    #[getter]
+    fn source(&self) -> Option<String> {
+        self.source.clone()
+    }
+
+    /// Pixel counts of the dropped smaller mask components, largest first.
+    #[getter]
+    fn dropped_components(&self) -> Vec<usize> {
+        self.inner.dropped_components().to_vec()
+    }
+
+    /// γ-samples: indices into `contour`, increasing along the curve.
+    #[pyo3(signature = (gamma = 1.0 / 3.0))]
+    fn gamma_samples<'py>(
+        &self,
+        py: Python<'py>,
+        gamma: f64,
+    ) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        let s = py
+            .detach(|| self.inner.gamma_samples(gamma))
+            .map_err(to_pyerr)?;
+        Ok(indices_to_array(py, &s))
+    }
+
+    /// `n` samples evenly spaced in arc length.
+    fn even_samples<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        let s = self.inner.even_samples(n).map_err(to_pyerr)?;
+        Ok(indices_to_array(py, &s))
+    }
+
+    /// `n` samples at curvature maxima.
+    fn curvature_samples<'py>(
+        &self,
+        py: Python<'py>,
+        n: usize,
+    ) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        let s = self.inner.curvature_samples(n).map_err(to_pyerr)?;
+        Ok(indices_to_array(py, &s))
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.contour().len()
+    }
+
+    fn __repr__(&self) -> String {
+        let ax = self.inner.medial_axis();
+        format!(
+            "Shape(points={}, area={:.1}, perimeter={:.1}, endings={}{})",
+            self.inner.contour().len(),
+            self.inner.area(),
+            self.inner.perimeter(),
+            ax.endings.len(),
+            self.source
+                .as_ref()
+                .map(|s| format!(", source={s:?}"))
+                .unwrap_or_default()
+        )
+    }
+}
+
+/// One side of a shape's pruned medial axis.
+#[pyclass(name = "MedialAxis", module = "medialmark", frozen)]
+pub struct PyMedialAxis {
+    shape: Arc<Shape>,
+    exterior: bool,
+}
+
+impl PyMedialAxis {
+    fn axis(&self) -> &MedialAxis {
+        if self.exterior {
+            self.shape.exterior_axis()
+        } else {
+            self.shape.medial_axis()
+        }
+    }
+}
+
+#[pymethods]
+impl PyMedialAxis {
+    /// Voronoi vertices (circumcentres), (V, 2).
+    #[getter]
+    fn vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        points_to_array(py, &self.axis().vertices)
+    }
+    /// Medial radius (circumradius) of each vertex, (V,).
+    #[getter]
+    fn radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.axis().radii.clone().into_pyarray(py)
+    }
+    /// Medial edges as vertex index pairs, (E, 2) int64.
+    #[getter]
+    fn edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        pairs_to_array(py, &self.axis().edges)
+    }
+    /// The two generating contour indices of each edge, (E, 2) int64.
+    #[getter]
+    fn generators<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        pairs_to_array(py, &self.axis().generators)
+    }
+    /// Endings (degree-1 vertices), (K,) int64 into `vertices`.
+    #[getter]
+    fn endings<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        indices_to_array(py, &self.axis().endings)
+    }
+    /// Junctions (degree >= 3 vertices), (J,) int64 into `vertices`.
+    #[getter]
+    fn junctions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        indices_to_array(py, &self.axis().junctions)
+    }
+    /// Branches: vertex paths between endings and junctions.
+    #[getter]
+    fn branches(&self) -> Vec<Vec<usize>> {
+        self.axis().branches.clone()
+    }
+    /// The two boundary contact points of each ending's maximal disc, (K, 2, 2).
+    #[getter]
+    fn tangents<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray3<f64>> {
+        let c = self.shape.contour();
+        let ax = self.axis();
+        let flat: Vec<f64> = ax
+            .tangents
+            .iter()
+            .flat_map(|t| {
+                let (p, q) = (c[t[0]], c[t[1]]);
+                [p[0], p[1], q[0], q[1]]
+            })
+            .collect();
+        numpy::ndarray::Array3::from_shape_vec((ax.tangents.len(), 2, 2), flat)
+            .unwrap_or_else(|_| numpy::ndarray::Array3::zeros((0, 2, 2)))
+            .into_pyarray(py)
+    }
+    /// Contour indices of the tangent points, (K, 2) int64.
+    #[getter]
+    fn tangent_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        pairs_to_array(py, &self.axis().tangents)
+    }
+
+    fn __repr__(&self) -> String {
+        let ax = self.axis();
+        format!(
+            "MedialAxis({}, vertices={}, edges={}, endings={}, junctions={})",
+            if self.exterior {
+                "exterior"
+            } else {
+                "interior"
+            },
+            ax.vertices.len(),
+            ax.edges.len(),
+            ax.endings.len(),
+            ax.junctions.len()
+        )
+    }
+}
