@@ -1507,3 +1507,59 @@ pub(crate) mod tests {
         );
     }
 }
+#[cfg(test)]
+mod prof {
+    use super::tests::*;
+    use super::*;
+    #[test]
+    fn prof_stages() {
+        let c = star(100.0, 0.3, 2000);
+        let reps = 30;
+        let t = std::time::Instant::now();
+        for _ in 0..reps {
+            let verts: Vec<Point2<f64>> = c.iter().map(|p| Point2::new(p[0], p[1])).collect();
+            let edges: Vec<[usize; 2]> = (0..c.len()).map(|i| [i, (i + 1) % c.len()]).collect();
+            std::hint::black_box(Cdt::bulk_load_cdt(verts, edges).unwrap());
+        }
+        let t2 = std::time::Instant::now();
+        for _ in 0..reps {
+            let verts: Vec<Point2<f64>> = c.iter().map(|p| Point2::new(p[0], p[1])).collect();
+            std::hint::black_box(spade::DelaunayTriangulation::<Point2<f64>>::bulk_load(verts).unwrap());
+        }
+        eprintln!("dt bulk: {:.3} ms", t2.elapsed().as_secs_f64() * 1e3 / reps as f64);
+        let t2 = std::time::Instant::now();
+        for _ in 0..reps {
+            let verts: Vec<Point2<f64>> = c.iter().map(|p| Point2::new(p[0], p[1])).collect();
+            std::hint::black_box(Cdt::bulk_load(verts).unwrap());
+        }
+        eprintln!("cdt bulk no constraints: {:.3} ms", t2.elapsed().as_secs_f64() * 1e3 / reps as f64);
+        eprintln!("cdt bulk: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+        let t = std::time::Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(Triangulated::new(&c).unwrap());
+        }
+        eprintln!("triangulated: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+        let tri = Triangulated::new(&c).unwrap();
+        let t = std::time::Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(tri.side(Side::Interior));
+            std::hint::black_box(tri.side(Side::Exterior));
+        }
+        eprintln!("sides: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+        let t = std::time::Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(raw_medial_axis(&c).unwrap());
+        }
+        eprintln!("raw: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+        let t = std::time::Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(medial_axis(&c, &MedialParams::default().with_protrusion(0.0)).unwrap());
+        }
+        eprintln!("no protrusion: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+        let t = std::time::Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(medial_axis(&c, &MedialParams::default()).unwrap());
+        }
+        eprintln!("default: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+    }
+}

@@ -1,0 +1,65 @@
+"""Figure galleries of the shape core on the shared real data (issue 2), and the README picture.
+
+    python scripts/gallery.py [--out docs]
+
+Writes gallery_kimia_hands.png (the 11 Kimia-99 hands), gallery_mpeg7.png (two instances each of
+MPEG-7 classes with limbs), and readme_hand.png (one synthetic hand, larger). Each panel: contour
+(grey), pruned interior medial axis (blue), endings (red dots) with their two ending tangents
+(red squares, dotted), gamma-samples at gamma = 1/3 (green).
+"""
+
+from __future__ import annotations
+
+import argparse
+import warnings
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+import medialmark as mm
+from medialmark import datasets, plot
+
+MPEG7_CLASSES = ["bat", "beetle", "butterfly", "camel", "deer", "horse", "elephant", "lizzard"]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default="docs")
+    args = ap.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    hand = mm.Shape.from_points(mm.synthetic.hands(1, seed=0)[0])
+    fig, ax = plt.subplots(figsize=(5, 5.5))
+    plot.plot_shape(hand, ax=ax, title="synthetic hand", exterior=True)
+    fig.tight_layout()
+    fig.savefig(out / "readme_hand.png", dpi=110)
+    plt.close(fig)
+
+    if datasets.available("kimia99_rotnorm"):
+        paths = datasets.kimia_paths(7)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            shapes = [mm.Shape.from_mask(p) for p in paths]
+        fig = plot.plot_gallery(shapes, titles=[p.stem for p in paths], columns=6,
+                                save=out / "gallery_kimia_hands.png")
+        plt.close(fig)
+    if datasets.available("mpeg7_ce1_partb"):
+        paths = []
+        for c in MPEG7_CLASSES:
+            found = datasets.mpeg7_paths(c)
+            paths += found[:2]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            shapes = [mm.Shape.from_mask(p) for p in paths]
+        fig = plot.plot_gallery(shapes, titles=[p.stem for p in paths], columns=4,
+                                save=out / "gallery_mpeg7.png")
+        plt.close(fig)
+    print(f"wrote {out}/")
+
+
+if __name__ == "__main__":
+    main()
