@@ -30,10 +30,20 @@
 //! `residual >= prune * perimeter`. The criterion is scale invariant (a ratio of lengths), does not
 //! depend on where the contour starts, and is monotone along the axis: the residual grows from the
 //! tip of a branch towards the centre of the shape, so the surviving interior edges form one
-//! connected tree and every surviving branch is merely shortened at its tip. A criterion relative
-//! to the local radius (arc / r) was considered and rejected: it keeps the branches of small but
-//! sharp bumps of pixel noise (their arc is several times their tiny radius) and, conversely, it
-//! cuts the short wide fingers of a hand.
+//! connected tree and every surviving branch is merely shortened at its tip. A threshold relative
+//! to the local radius alone (arc / r) is not used: it is blind to the size of the shape, so a
+//! tiny but sharp bump of pixel noise (arc several times its tiny radius) would keep its branch.
+//!
+//! The arc residual has one blind spot: near the centre of a round part (a palm, a noisy disc)
+//! the generators of every edge are far apart along the contour, so short spurs survive there.
+//! A second stage removes them, in the spirit of the scale axis transform (Giesen et al. 2009):
+//! a leaf branch (from an ending to its base, a junction) is removed when all its discs lie
+//! inside the base disc scaled by `1 + protrusion`, i.e. when
+//! `max_v (|x_v - x_base| + r_v - r_base) < protrusion * r_base`; branches are removed least
+//! protruding first and the test is repeated until every leaf branch passes. A finger protrudes
+//! by its length (several palm radii), the corner of a rectangle by `sqrt 2 - 1 = 0.41` of the
+//! end disc, a noise spur by the noise amplitude over the radius. A lone path whose discs all
+//! lie in its largest end disc scaled likewise collapses to that disc (a near-circle).
 //!
 //! After pruning, edges shorter than `1e-9` times the contour's bounding-box diagonal are
 //! contracted: cocircular samples (a sampled circle, the round cap of a finger) produce many
@@ -49,15 +59,32 @@
 //!
 //! # Choosing `prune`
 //!
-//! Measured on the 11 Kimia-99 hands (`trainimage7_*.png`, 128x128, perimeter about 400-500 px,
-//! boundary by marching squares, resampled at 1 px; test `kimia_hand_endings`) — interior endings
-//! per hand, as min / median / max over the 11 hands:
+//! Measured on the 11 Kimia-99 hands (`trainimage7_*.png`, 128x128, perimeter about 400-500 px;
+//! boundary by marching squares through pixel-edge midpoints, resampled at 1 px, no smoothing;
+//! test `kimia_hand_endings`, `cargo test --release --lib medial::tests::kimia -- --nocapture`).
+//! Interior endings per hand (hands 1..11); a hand has 5 digits plus, at the cut wrist, one or
+//! two corners:
 //!
-//! | prune | 0.005 | 0.01 | 0.02 | 0.03 | 0.04 | 0.06 | 0.08 |
-//! |---|---|---|---|---|---|---|---|
-//! | endings | see the report of the test run; the table is filled in below |
+//! | prune | protrusion 0 (arc residual only) | protrusion 0.1 (default) |
+//! |---|---|---|
+//! | 0.010 | 15 15 10 22 19 16 16 16 27 25 17 | 7 10 6 9 9 7 7 7 6 7 7 |
+//! | 0.020 | 8 11 7 8 9 9 9 8 6 8 8 | 7 7 6 6 7 7 7 6 5 7 7 |
+//! | 0.025 | 8 11 7 7 8 7 7 7 6 7 7 | 6 6 6 6 7 6 6 6 5 6 7 |
+//! | **0.030** | 7 9 7 7 7 6 6 6 6 6 7 | **6 6 6 6 6 6 6 6 5 5 6** |
+//! | 0.040 | 6 8 7 7 7 6 6 6 5 6 6 | 5 5 6 6 5 6 6 6 5 5 6 |
+//! | 0.050 | 6 7 6 6 7 6 6 6 5 6 6 | 5 5 5 5 5 6 6 6 5 5 6 |
 //!
-//! MEASUREMENT_TABLE
+//! The arc residual alone leaves short spurs in the palm (knuckle bumps) until `prune` is so
+//! large that it starts to cut the wrist corners; the protrusion stage removes the spurs without
+//! that. With the defaults (`prune = 0.03`, `protrusion = 0.1`) 9 hands give 6 endings (five
+//! digits and one wrist corner) and 2 give 5; the count is flat between 0.025 and 0.04. With a
+//! light boundary smoothing (Gaussian, sigma = 1 sample) the counts are the same within one.
+//! The exterior axis (arc residual only) has 5-8 endings per hand at `prune = 0.03`: the four
+//! gaps between the digits plus shallow concavities of the palm and wrist.
+//!
+//! The protrusion stage is applied to the interior axis only: on the exterior side it would
+//! also remove wide V-shaped gaps (a wedge of opening angle θ has relative protrusion
+//! `(1 - sin θ/2) / sin θ/2`, 0.155 at 120°), such as the one between thumb and index finger.
 //!
 //! # Degree-1 vertices of the exterior axis
 //!
@@ -602,8 +629,8 @@ impl RawSide {
         };
         // Cluster representative: the member with the largest radius.
         let mut best_member = vec![usize::MAX; nv];
-        for v in 0..nv {
-            if !used[v] {
+        for (v, &u) in used.iter().enumerate() {
+            if !u {
                 continue;
             }
             if let Some(c) = chosen {
@@ -1505,61 +1532,5 @@ pub(crate) mod tests {
             dt * 1e3,
             dt * 1e6 / 2000.0
         );
-    }
-}
-#[cfg(test)]
-mod prof {
-    use super::tests::*;
-    use super::*;
-    #[test]
-    fn prof_stages() {
-        let c = star(100.0, 0.3, 2000);
-        let reps = 30;
-        let t = std::time::Instant::now();
-        for _ in 0..reps {
-            let verts: Vec<Point2<f64>> = c.iter().map(|p| Point2::new(p[0], p[1])).collect();
-            let edges: Vec<[usize; 2]> = (0..c.len()).map(|i| [i, (i + 1) % c.len()]).collect();
-            std::hint::black_box(Cdt::bulk_load_cdt(verts, edges).unwrap());
-        }
-        let t2 = std::time::Instant::now();
-        for _ in 0..reps {
-            let verts: Vec<Point2<f64>> = c.iter().map(|p| Point2::new(p[0], p[1])).collect();
-            std::hint::black_box(spade::DelaunayTriangulation::<Point2<f64>>::bulk_load(verts).unwrap());
-        }
-        eprintln!("dt bulk: {:.3} ms", t2.elapsed().as_secs_f64() * 1e3 / reps as f64);
-        let t2 = std::time::Instant::now();
-        for _ in 0..reps {
-            let verts: Vec<Point2<f64>> = c.iter().map(|p| Point2::new(p[0], p[1])).collect();
-            std::hint::black_box(Cdt::bulk_load(verts).unwrap());
-        }
-        eprintln!("cdt bulk no constraints: {:.3} ms", t2.elapsed().as_secs_f64() * 1e3 / reps as f64);
-        eprintln!("cdt bulk: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
-        let t = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(Triangulated::new(&c).unwrap());
-        }
-        eprintln!("triangulated: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
-        let tri = Triangulated::new(&c).unwrap();
-        let t = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(tri.side(Side::Interior));
-            std::hint::black_box(tri.side(Side::Exterior));
-        }
-        eprintln!("sides: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
-        let t = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(raw_medial_axis(&c).unwrap());
-        }
-        eprintln!("raw: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
-        let t = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(medial_axis(&c, &MedialParams::default().with_protrusion(0.0)).unwrap());
-        }
-        eprintln!("no protrusion: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
-        let t = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(medial_axis(&c, &MedialParams::default()).unwrap());
-        }
-        eprintln!("default: {:.3} ms", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
     }
 }

@@ -347,8 +347,8 @@ pub fn curvature_sample(contour: &[Point], n: usize) -> Result<Vec<usize>> {
             break;
         }
         out.push(best);
-        for i in 0..m {
-            near[i] = near[i].min(arc(i, best));
+        for (i, d) in near.iter_mut().enumerate() {
+            *d = d.min(arc(i, best));
         }
     }
     out.sort_unstable();

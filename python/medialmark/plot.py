@@ -133,6 +133,11 @@ def plot_shape(
     samples = shape.gamma_samples(gamma)
     sp = c[samples]
     ax.plot(sp[:, 0], sp[:, 1], ".", ms=4, color="tab:green", zorder=3)
+    # The exterior axis runs out of the convex hull towards infinity: frame the shape, not it.
+    lo, hi = c.min(axis=0), c.max(axis=0)
+    pad = 0.05 * float(np.max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(hi[1] + pad, lo[1] - pad)
     label = title if title is not None else (Path(shape.source).name if shape.source else None)
     subtitle = f"{len(axis.endings)} endings, {len(samples)} γ-samples"
     _finish(ax, f"{label}\n{subtitle}" if label else subtitle)
