@@ -6,9 +6,12 @@
 pub type Point = [f64; 2];
 
 /// Euclidean distance between two points.
+///
+/// `sqrt(dx² + dy²)` rather than `hypot`: several times faster, and exact enough for the
+/// coordinate range inputs are limited to (|v| <= 1e12, see `contour::MAX_COORDINATE`).
 #[inline]
 pub fn dist(a: Point, b: Point) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    dist2(a, b).sqrt()
 }
 
 /// Squared Euclidean distance between two points.

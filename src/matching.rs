@@ -9,8 +9,15 @@
 //!    a pair of endings unmatched costs `dummy_cost` (so endings may stay unmatched when the counts
 //!    differ and also when their best real cost is too high), without building the padded matrix.
 //! 2. **Tangent points.** Each matched ending pair maps its two boundary contact points
-//!    `t0, t1 → t0', t1'` either straight or crossed, whichever has the smaller summed χ² of the
-//!    tangent-point descriptors (straight on a tie). Contact points are contour indices; each is
+//!    `t0 → t0'` and `t1 → t1'`. The contact points are ordered as in
+//!    [`MedialAxis::tangents`](crate::medial::MedialAxis::tangents) (walking the contour forward
+//!    from `t0` to `t1` passes through the tip) and both contours are positively oriented, so this
+//!    is the only orientation-preserving mapping; the paper's alternative, the crossed mapping
+//!    `t0 → t1', t1 → t0'`, would reverse the direction of travel at the tip and make the two
+//!    anchors of one ending pair enclose a short arc on one shape and nearly the whole contour on
+//!    the other (measured on the Momocs hearts: choosing by χ² picked it for many sharp tips,
+//!    whose two contact points have near-identical descriptors, and those pairs gave the largest
+//!    landmark-transfer errors). Contact points are contour indices; each is
 //!    **snapped to the nearest sample** along the contour (so the landmarks stay the γ-samples), the
 //!    earlier sample on a tie. Each mapping is an *anchor* `(sample of a, sample of b)`; repeated
 //!    anchors are merged.
@@ -36,7 +43,7 @@
 //!
 //! **Symmetry.** When every stage has a unique optimum — the generic case for real-valued
 //! descriptors — `match_inputs(b, a)` gives the same pairs with the roles swapped and the same
-//! cost: χ² is exactly symmetric, the assignment, the straight/crossed choice, the subset and the
+//! cost: χ² is exactly symmetric, the assignment, the subset and the
 //! segment programme (whose shorter/longer roles do not depend on the argument order) are all
 //! symmetric problems. With ties (e.g. equal integer costs) the tie rules may pick different
 //! optima in the two directions.
@@ -64,7 +71,9 @@ pub struct MatchInput {
     pub samples: Vec<usize>,
     /// Medial-axis ending positions.
     pub endings: Vec<Point>,
-    /// Per ending, the contour indices of the two boundary contact points of its maximal disc.
+    /// Per ending, the contour indices of the two boundary contact points of its maximal disc,
+    /// ordered so that walking the contour forward from the first to the second passes through
+    /// the tip (as [`MedialAxis::tangents`](crate::medial::MedialAxis::tangents)).
     pub tangents: Vec<[usize; 2]>,
     /// Shape contexts of the samples relative to all samples (row `i` = sample `i`).
     pub descriptors: ShapeContexts,
@@ -84,8 +93,17 @@ const _: () = {
 };
 
 impl MatchInput {
-    /// Validates the parts and computes the three descriptor sets, all relative to the sample
-    /// points and with the mean pairwise distance of the samples as the unit.
+    /// Validates the parts and computes the three descriptor sets (samples, endings, tangent
+    /// points), all relative to the same [`REFERENCE_POINTS`] evenly spaced contour points and
+    /// with their mean pairwise distance as the unit.
+    ///
+    /// The reference set is independent of the samples: γ-samples are dense where the local
+    /// feature size is small, so histograms counted over them would describe the sampling as
+    /// much as the shape, and two shapes sampled differently would get dissimilar descriptors at
+    /// corresponding points. (Measured on the Momocs hearts and fishes with the γ-samples as
+    /// reference, correct ending pairs mostly cost 0.3–0.5 and fell above the dummy cost, so
+    /// 40–50 % of the pairs had no anchor at all; against the even reference that fell to
+    /// 15–25 % and the mean landmark-transfer error dropped by ~10 % on the fishes.)
     ///
     /// With `params.rotation_invariant` the reference angle of a sample or tangent point is the
     /// contour's tangent direction there (central difference), and that of an ending the direction
@@ -100,7 +118,7 @@ impl MatchInput {
     /// [`shape_contexts_with_scale`].
     ///
     /// # Runtime
-    /// O(n² + n·(n + 3e)) for n samples and e endings.
+    /// O(r² + r·(n + 3e)) for r = [`REFERENCE_POINTS`] reference points, n samples and e endings.
     pub fn new(
         contour: Vec<Point>,
         samples: Vec<usize>,
@@ -111,12 +129,13 @@ impl MatchInput {
         params.validate()?;
         validate_parts(&contour, &samples, &endings, &tangents)?;
         let n = contour.len();
+        let reference = reference_points(&contour);
         let pts: Vec<Point> = samples.iter().map(|&i| contour[i]).collect();
         let tangent_pts: Vec<Point> = tangents
             .iter()
             .flat_map(|t| [contour[t[0]], contour[t[1]]])
             .collect();
-        let scale = mean_pairwise_distance(&pts)?;
+        let scale = mean_pairwise_distance(&reference)?;
         let (sa, ea, ta) = if params.rotation_invariant {
             let tangent_angle = |k: usize| {
                 let p = contour[(k + n - 1) % n];
@@ -146,11 +165,11 @@ impl MatchInput {
         } else {
             (None, None, None)
         };
-        let descriptors = shape_contexts_with_scale(&pts, &pts, sa.as_deref(), scale, params)?;
+        let descriptors = shape_contexts_with_scale(&reference, &pts, sa.as_deref(), scale, params)?;
         let ending_descriptors =
-            shape_contexts_with_scale(&pts, &endings, ea.as_deref(), scale, params)?;
+            shape_contexts_with_scale(&reference, &endings, ea.as_deref(), scale, params)?;
         let tangent_descriptors =
-            shape_contexts_with_scale(&pts, &tangent_pts, ta.as_deref(), scale, params)?;
+            shape_contexts_with_scale(&reference, &tangent_pts, ta.as_deref(), scale, params)?;
         Ok(MatchInput {
             contour,
             samples,
@@ -188,6 +207,17 @@ impl MatchInput {
         }
         Ok(())
     }
+}
+
+/// Number of evenly spaced contour points every shape context is computed against
+/// ([`MatchInput::new`]); the whole contour when it has fewer points.
+pub const REFERENCE_POINTS: usize = 128;
+
+/// [`REFERENCE_POINTS`] evenly spaced points of the (uniformly spaced) dense contour.
+fn reference_points(contour: &[Point]) -> Vec<Point> {
+    let n = contour.len();
+    let count = REFERENCE_POINTS.min(n);
+    (0..count).map(|k| contour[k * n / count]).collect()
 }
 
 fn validate_parts(
@@ -545,13 +575,7 @@ fn medial(
                 b.tangent_descriptors.row(2 * j + y),
             )
         };
-        let straight = d(0, 0) + d(1, 1);
-        let crossed = d(0, 1) + d(1, 0);
-        let map = if crossed < straight {
-            [(0, 1), (1, 0)]
-        } else {
-            [(0, 0), (1, 1)]
-        };
+        let map = [(0, 0), (1, 1)];
         for (x, y) in map {
             anchors.push(Anchor {
                 a: snap(a, a.tangents[i][x]),

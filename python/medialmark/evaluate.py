@@ -48,7 +48,7 @@ from medialmark._core import MedialmarkError, Shape
 from medialmark.io import package_version
 from medialmark.model import ShapeModel, compactness, generalization, specificity
 
-__all__ = ["ModelResult", "Table1", "compare_models", "UNITS"]
+__all__ = ["UNITS", "ModelResult", "Table1", "compare_models"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -89,6 +89,7 @@ class ModelResult:
         Index of the reference shape (-1 for human landmarks).
     note
         A caveat for this model, or "".
+
     """
 
     method: str
@@ -176,6 +177,7 @@ class Table1:
         gamma, n_samples, seed, max_modes, shape options and the dataset name.
     units
         The frame of every number (:data:`UNITS`).
+
     """
 
     results: dict[str, ModelResult]
@@ -212,7 +214,7 @@ class Table1:
         }
 
     def to_json(self) -> str:
-        """The table as a JSON document (see :meth:`to_dict`)."""
+        """Return the table as a JSON document (see :meth:`to_dict`)."""
         return json.dumps(self.to_dict(), indent=2, allow_nan=False) + "\n"
 
     def to_markdown(self, modes: Sequence[int] = (1, 2, 3)) -> str:
@@ -259,15 +261,14 @@ class Table1:
             for m in modes:
                 k = m - 1
                 if k < len(g):
-                    row += f" {_pm(g[k], gse[k])} | {_pm(g[k] * math.sqrt(n_lm), gse[k] * math.sqrt(n_lm))} |"
+                    root = math.sqrt(n_lm)
+                    row += f" {_pm(g[k], gse[k])} | {_pm(g[k] * root, gse[k] * root)} |"
                 else:
-                    row += " – | – |"
-                row += f" {_pm(s[k], sse[k])} |" if k < len(s) else " – |"
+                    row += " - | - |"
+                row += f" {_pm(s[k], sse[k])} |" if k < len(s) else " - |"
             out.append(row)
         notes = [f"- {r.label}: {r.note}" for r in res if r.note]
-        matched = [
-            f"{r.label} {100 * r.matched_fraction:.1f}%" for r in res if r.method != "human"
-        ]
+        matched = [f"{r.label} {100 * r.matched_fraction:.1f}%" for r in res if r.method != "human"]
         if matched:
             notes.append("- landmarks from a match (rest interpolated): " + ", ".join(matched))
         if notes:
@@ -278,7 +279,7 @@ class Table1:
 def _fmt(x: float) -> str:
     x = float(x)
     if not math.isfinite(x):
-        return "–"
+        return "-"
     return f"{x:.3g}" if abs(x) >= 1e-3 or x == 0.0 else f"{x:.2e}"
 
 
@@ -306,11 +307,7 @@ def _evaluate(
 ) -> ModelResult:
     model = ShapeModel.fit(points)
     s_count = points.shape[0]
-    gen = (
-        generalization(points, max_modes)
-        if s_count >= 3
-        else (np.zeros(0), np.zeros(0))
-    )
+    gen = generalization(points, max_modes) if s_count >= 3 else (np.zeros(0), np.zeros(0))
     spec = specificity(points, max_modes, n_samples=n_samples, seed=seed)
     m_max = model.n_modes if max_modes is None else min(max_modes, model.n_modes)
     c, cse = compactness(model)
@@ -332,7 +329,7 @@ def _evaluate(
 
 
 def _build(
-    inputs: Sequence[ShapeLike], shape_options: dict[str, Any]
+    inputs: Sequence[ShapeLike], shape_options: dict[str, Any], names: Sequence[str] | None
 ) -> tuple[list[Shape], list[int], list[str], list[tuple[str, str]]]:
     import os
 
@@ -341,7 +338,9 @@ def _build(
     sources: list[str] = []
     failed: list[tuple[str, str]] = []
     for i, x in enumerate(inputs):
-        if isinstance(x, (str, os.PathLike)):
+        if names is not None:
+            name = str(names[i])
+        elif isinstance(x, (str, os.PathLike)):
             name = str(x)
         elif isinstance(x, Shape) and x.source:
             name = str(x.source)
@@ -409,16 +408,12 @@ def compare_models(
         When fewer than 3 inputs are usable.
     ValueError
         When ``human_landmarks`` does not have one landmark set per input.
+
     """
     opts = dict(shape_options or {})
-    shapes, keep, sources, failed = _build(outlines_or_shapes, opts)
-    if names is not None:
-        if len(names) != len(outlines_or_shapes):
-            raise ValueError(f"names: expected {len(outlines_or_shapes)}, got {len(names)}")
-        sources = [str(names[i]) for i in keep]
-        failed = [
-            (str(names[int(n)]) if n.isdigit() else n, m) for n, m in failed
-        ]
+    if names is not None and len(names) != len(outlines_or_shapes):
+        raise ValueError(f"names: expected {len(outlines_or_shapes)}, got {len(names)}")
+    shapes, keep, sources, failed = _build(outlines_or_shapes, opts, names)
     if len(shapes) < 3:
         raise MedialmarkError(
             f"a model comparison needs at least 3 usable shapes, got {len(shapes)}"
@@ -432,7 +427,7 @@ def compare_models(
             )
         human = human[keep]
 
-    common = {"max_modes": max_modes, "n_samples": n_samples, "seed": seed}
+    common: dict[str, Any] = {"max_modes": max_modes, "n_samples": n_samples, "seed": seed}
     results: dict[str, ModelResult] = {}
     med = landmark(shapes, gamma=gamma, method="medial", progress=progress)
     n_lm = med.n_landmarks

@@ -18,10 +18,15 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from medialmark._core import Shape
+    from medialmark._core import Correspondence, Shape
+    from medialmark.model import ShapeModel
 
 __all__ = [
     "plot_gallery",
+    "plot_landmarks",
+    "plot_match",
+    "plot_measures",
+    "plot_modes",
     "plot_shape",
 ]
 
@@ -182,3 +187,261 @@ def plot_gallery(
 
 def _as_points(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
     return np.asarray(x, dtype=np.float64)
+
+
+def _arc(start: int, end: int, n: int) -> npt.NDArray[np.int64]:
+    """Contour indices from ``start`` to ``end`` inclusive, forward cyclically (whole loop when
+    equal)."""
+    length = (end - start) % n or n
+    return (start + np.arange(length + 1)) % n
+
+
+def plot_match(
+    m: Correspondence,
+    a: Shape,
+    b: Shape,
+    *,
+    ax: Axes | None = None,
+    save: str | Path | None = None,
+    title: str | None = None,
+    gap: float = 0.15,
+) -> Figure:
+    """Draw a correspondence: ``a`` on the left, ``b`` to its right at the same scale.
+
+    Corresponding contour segments (``m.segments``) have the same colour on both shapes; for the
+    baselines (no segments) both contours are drawn in one colour. Thin grey lines join the
+    matched samples, anchors are black squares and medial-axis endings red dots.
+
+    Parameters
+    ----------
+    m
+        The correspondence, ``match(a, b)``.
+    a, b
+        The shapes it was computed on.
+    ax
+        Axes to draw into; a new figure when None.
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+    title
+        Axes title (default: method, pair count and cost).
+    gap
+        Horizontal gap between the shapes, as a fraction of the wider one's width.
+
+    Returns
+    -------
+    The figure drawn into.
+    """
+    from matplotlib.collections import LineCollection
+
+    ax = _new_axes(ax, size=(9.0, 4.5))
+    ca = np.asarray(a.contour, dtype=np.float64)
+    cb = np.asarray(b.contour, dtype=np.float64)
+    wa = np.ptp(ca[:, 0])
+    wb = np.ptp(cb[:, 0])
+    # b's left edge sits gap * width to the right of a's right edge, vertically centred on a.
+    shift = np.array(
+        [
+            ca[:, 0].max() + gap * max(wa, wb) - cb[:, 0].min(),
+            ca[:, 1].mean() - cb[:, 1].mean(),
+        ]
+    )
+    cb = cb + shift
+    sa = np.asarray(m.samples_a, dtype=np.int64)
+    sb = np.asarray(m.samples_b, dtype=np.int64)
+    segs = np.asarray(m.segments, dtype=np.int64).reshape(-1, 2, 2)
+    if len(segs) == 0:
+        for c in (ca, cb):
+            closed = np.vstack([c, c[:1]])
+            ax.plot(closed[:, 0], closed[:, 1], "-", color="tab:blue", lw=1.6, zorder=1)
+    else:
+        import matplotlib as mpl
+
+        cmap = mpl.colormaps["tab10" if len(segs) <= 10 else "tab20"]
+        for k, seg in enumerate(segs):
+            colour = cmap(k % cmap.N)
+            for c, samples, (s0, s1) in ((ca, sa, seg[0]), (cb, sb, seg[1])):
+                idx = _arc(int(samples[s0]), int(samples[s1]), len(c))
+                ax.plot(c[idx, 0], c[idx, 1], "-", color=colour, lw=2.0, zorder=1)
+    pa = np.asarray(m.points_a, dtype=np.float64)
+    pb = np.asarray(m.points_b, dtype=np.float64) + shift
+    if len(pa):
+        lines = np.stack([pa, pb], axis=1)
+        ax.add_collection(LineCollection(lines, colors="0.6", linewidths=0.5, zorder=2))
+        ax.plot(pa[:, 0], pa[:, 1], ".", ms=3, color="0.25", zorder=3)
+        ax.plot(pb[:, 0], pb[:, 1], ".", ms=3, color="0.25", zorder=3)
+    ea = np.asarray(m.endings_a, dtype=np.float64).reshape(-1, 2)
+    eb = np.asarray(m.endings_b, dtype=np.float64).reshape(-1, 2) + shift
+    ends = np.vstack([ea, eb])
+    ax.plot(ends[:, 0], ends[:, 1], "o", ms=4, color="tab:red", zorder=4)
+    anchors = np.asarray(m.anchors, dtype=np.int64).reshape(-1, 2)
+    if len(anchors):
+        qa = ca[sa[anchors[:, 0]]]
+        qb = cb[sb[anchors[:, 1]]]
+        q = np.vstack([qa, qb])
+        ax.plot(q[:, 0], q[:, 1], "s", ms=6, mfc="none", mec="k", mew=1.2, zorder=5)
+    if title is None:
+        title = f"{m.method}: {len(pa)} pairs, cost {m.cost:.2f}" + (" (fallback)" if m.fallback else "")
+    _finish(ax, title)
+    _save(ax.figure, save)  # type: ignore[arg-type]
+    return ax.figure  # type: ignore[return-value]
+
+
+def plot_landmarks(
+    points: npt.ArrayLike,
+    *,
+    ax: Axes | None = None,
+    save: str | Path | None = None,
+    title: str | None = None,
+    tile: bool = False,
+    columns: int = 6,
+    cmap: str = "hsv",
+) -> Figure:
+    """Draw corresponding landmarks of several shapes, each landmark coloured by its index.
+
+    Parameters
+    ----------
+    points
+        (S, L, 2) landmark positions; landmark ``l`` corresponds across shapes.
+    ax
+        Axes to draw into when not tiling; a new figure when None.
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+    title
+        Title (of the axes, or of the figure when tiling).
+    tile
+        One small panel per shape instead of all shapes overlaid.
+    columns
+        Panels per row when tiling.
+    cmap
+        A cyclic matplotlib colormap name, so that the first and last landmark look alike.
+
+    Returns
+    -------
+    The figure drawn into.
+    """
+    import matplotlib as mpl
+
+    pts = np.asarray(points, dtype=np.float64)
+    if pts.ndim != 3 or pts.shape[2] != 2:
+        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    s_count, l_count = pts.shape[:2]
+    colours = mpl.colormaps[cmap](np.arange(l_count) / max(l_count, 1))
+    if tile:
+        plt = _pyplot()
+        cols = max(1, min(columns, s_count))
+        rows = max(1, -(-s_count // cols))
+        fig, axes = plt.subplots(rows, cols, figsize=(2.0 * cols, 2.0 * rows), squeeze=False)
+        for i, axx in enumerate(axes.flat):
+            if i >= s_count:
+                axx.axis("off")
+                continue
+            p = pts[i]
+            closed = np.vstack([p, p[:1]])
+            axx.plot(closed[:, 0], closed[:, 1], "-", color="0.7", lw=0.6, zorder=1)
+            axx.scatter(p[:, 0], p[:, 1], c=colours, s=8, zorder=2)
+            _finish(axx, str(i))
+        if title:
+            fig.suptitle(title, fontsize=10)
+        fig.tight_layout()
+        _save(fig, save)
+        return fig  # type: ignore[no-any-return]
+    ax = _new_axes(ax)
+    for p in pts:
+        closed = np.vstack([p, p[:1]])
+        ax.plot(closed[:, 0], closed[:, 1], "-", color="0.8", lw=0.4, zorder=1)
+    flat = pts.reshape(-1, 2)
+    ax.scatter(flat[:, 0], flat[:, 1], c=np.tile(colours, (s_count, 1)), s=5, zorder=2)
+    _finish(ax, title if title is not None else f"{s_count} shapes, {l_count} landmarks")
+    _save(ax.figure, save)  # type: ignore[arg-type]
+    return ax.figure  # type: ignore[return-value]
+
+
+def plot_modes(
+    model: ShapeModel,
+    *,
+    n_modes: int = 3,
+    sigmas: Sequence[float] = (-2, 0, 2),
+    save: str | Path | None = None,
+) -> Figure:
+    """Draw the main modes of variation: rows = modes, columns = multiples of the mode's sd.
+
+    Each panel is ``model.mode_shapes(mode, sigmas)[column]`` as a closed polyline, with the mean
+    shape in light grey behind it (Xie & Heng, Fig. 4/5).
+
+    Parameters
+    ----------
+    model
+        A fitted :class:`~medialmark.model.ShapeModel`.
+    n_modes
+        Number of modes (rows); at most ``model.n_modes``.
+    sigmas
+        Multiples of the standard deviation (columns).
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+
+    Returns
+    -------
+    The figure.
+    """
+    plt = _pyplot()
+    rows = max(1, min(int(n_modes), model.n_modes))
+    sig = list(sigmas)
+    fig, axes = plt.subplots(
+        rows, len(sig), figsize=(2.2 * len(sig), 2.2 * rows), squeeze=False
+    )
+    mean = np.vstack([model.mean, model.mean[:1]])
+    for r in range(rows):
+        shapes = model.mode_shapes(r, sig)
+        for c, s in enumerate(sig):
+            axx = axes[r, c]
+            axx.plot(mean[:, 0], mean[:, 1], "-", color="0.82", lw=2.0, zorder=1)
+            p = np.vstack([shapes[c], shapes[c][:1]])
+            axx.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.2, zorder=2)
+            _finish(axx, f"mode {r + 1}, {s:+g} sd" if s else f"mode {r + 1}, mean")
+    fig.tight_layout()
+    _save(fig, save)
+    return fig  # type: ignore[no-any-return]
+
+
+def plot_measures(
+    results: dict[str, dict[str, tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]],
+    *,
+    save: str | Path | None = None,
+) -> Figure:
+    """Compactness, generalisation and specificity against the number of modes, per method.
+
+    Parameters
+    ----------
+    results
+        ``{method: {"compactness": (values, se), "generalization": (values, se),
+        "specificity": (values, se)}}``; ``values[k]`` is the measure with ``k + 1`` modes. A
+        missing measure is skipped for that method.
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+
+    Returns
+    -------
+    The figure (three panels).
+    """
+    plt = _pyplot()
+    names = (
+        ("compactness", "Compactness"),
+        ("generalization", "Generalisation"),
+        ("specificity", "Specificity"),
+    )
+    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.6))
+    for axx, (key, label) in zip(axes, names):
+        for method, measures in results.items():
+            if key not in measures:
+                continue
+            val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
+            modes = np.arange(1, len(val) + 1)
+            axx.errorbar(modes, val, yerr=se, marker="o", ms=3, capsize=2, lw=1.2, label=method)
+        axx.set_xlabel("number of modes M")
+        axx.set_title(label, fontsize=10)
+        axx.grid(alpha=0.3)
+        if len(results) > 0:
+            axx.legend(fontsize=8)
+    fig.tight_layout()
+    _save(fig, save)
+    return fig  # type: ignore[no-any-return]

@@ -1,0 +1,109 @@
+"""Groupwise landmarking, masks to landmarks, against a numpy/scipy Belongie pipeline.
+
+    pip install '.[bench]' && python benches/compare_groupwise.py [--sizes 20 40 100 200]
+
+For S synthetic hand masks (256 x 256, deterministic family): medialmark's ``mm.landmark`` from
+the masks (shape construction, gamma-samples, descriptors, all S^2 - S matches, reference,
+landmark transfer) — time and peak resident memory, each size in a fresh subprocess — and, for
+S <= 40, the numpy/scipy pipeline a user would otherwise write: 100 uniform samples per shape
+from skimage's ``find_contours``, log-polar histograms, chi-squared, ``linear_sum_assignment`` for
+every ordered pair. Growth with S is printed as the time per match.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def masks(count: int, size: int = 256) -> list[np.ndarray]:
+    import medialmark as mm
+
+    out = []
+    for hand in mm.synthetic.hands(count, seed=7):
+        lo, hi = hand.min(axis=0), hand.max(axis=0)
+        scale = 0.9 * size / float(np.max(hi - lo))
+        pts = (hand - (lo + hi) / 2) * scale + size / 2
+        out.append(mm.synthetic.rasterize(pts, size, size))
+    return out
+
+
+def child(count: int) -> None:
+    import resource
+
+    import medialmark as mm
+
+    ms = masks(count)
+    t0 = time.perf_counter()
+    lm = mm.landmark(ms, progress=False)
+    dt = time.perf_counter() - t0
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(json.dumps({"seconds": dt, "peak_mib": peak, "L": lm.n_landmarks}))
+
+
+def belongie(ms: list[np.ndarray], n: int = 100) -> float:
+    from scipy.optimize import linear_sum_assignment
+    from scipy.spatial.distance import cdist
+    from skimage.measure import find_contours
+
+    t0 = time.perf_counter()
+    hists = []
+    for m in ms:
+        c = max(find_contours(m.astype(float), 0.5), key=len)
+        seg = np.linalg.norm(np.diff(c, axis=0, append=c[:1]), axis=1)
+        s = np.concatenate([[0], np.cumsum(seg)[:-1]])
+        t = np.linspace(0, s[-1] + seg[-1], n, endpoint=False)
+        pts = np.stack([np.interp(t, s, c[:, 1]), np.interp(t, s, c[:, 0])], axis=1)
+        d = cdist(pts, pts)
+        r = d / d.mean()
+        ang = np.arctan2(pts[None, :, 1] - pts[:, None, 1], pts[None, :, 0] - pts[:, None, 0])
+        edges = np.logspace(np.log10(0.125), np.log10(2.0), 6)
+        rb = np.digitize(r, edges) - 1
+        ab = ((ang + np.pi) / (2 * np.pi) * 12).astype(int) % 12
+        ok = (rb >= 0) & (rb < 5) & ~np.eye(n, dtype=bool)
+        h = np.zeros((n, 60))
+        rows = np.repeat(np.arange(n)[:, None], n, axis=1)
+        np.add.at(h, (rows[ok], (rb * 12 + ab)[ok]), 1.0)
+        h /= np.maximum(h.sum(axis=1, keepdims=True), 1)
+        hists.append(h)
+    for i, hi in enumerate(hists):
+        for j, hj in enumerate(hists):
+            if i == j:
+                continue
+            num = (hi[:, None, :] - hj[None, :, :]) ** 2
+            den = hi[:, None, :] + hj[None, :, :]
+            cost = 0.5 * np.where(den > 0, num / np.where(den > 0, den, 1), 0).sum(axis=2)
+            linear_sum_assignment(cost)
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sizes", type=int, nargs="+", default=[20, 40, 100, 200])
+    ap.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child is not None:
+        child(args.child)
+        return
+    print(f"{'S':>5} {'matches':>8} {'medialmark s':>13} {'ms/match':>9} {'peak MiB':>9}"
+          f" {'L':>5} {'numpy/scipy s':>14} {'ratio':>7}")
+    for s in args.sizes:
+        out = subprocess.run([sys.executable, __file__, "--child", str(s)],
+                             capture_output=True, text=True, check=True)
+        r = json.loads(out.stdout.strip().splitlines()[-1])
+        pairs = s * (s - 1)
+        peer = ""
+        if s <= 40:
+            t_peer = belongie(masks(s))
+            peer = f"{t_peer:>14.2f} {t_peer / r['seconds']:>6.1f}x"
+        print(f"{s:>5} {pairs:>8} {r['seconds']:>13.3f} {r['seconds'] / pairs * 1e3:>9.3f}"
+              f" {r['peak_mib']:>9.1f} {r['L']:>5} {peer}")
+
+
+if __name__ == "__main__":
+    main()
