@@ -3,7 +3,8 @@
     python scripts/gallery.py [--out docs]
 
 Writes gallery_kimia_hands.png (the 11 Kimia-99 hands), gallery_mpeg7.png (two instances each of
-MPEG-7 classes with limbs), and readme_hand.png (one synthetic hand, larger). Each panel: contour
+MPEG-7 classes with limbs), readme_hand.png (one synthetic hand, larger) and fig1_sampling.png (the paper's Fig. 1:
+gamma-samples against even and curvature-maxima sampling of the same count). Each panel: contour
 (grey), pruned interior medial axis (blue), endings (red dots) with their two ending tangents
 (red squares, dotted), gamma-samples at gamma = 1/3 (green).
 """
@@ -18,11 +19,36 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 
 import medialmark as mm
 from medialmark import datasets, plot
 
 MPEG7_CLASSES = ["bat", "beetle", "butterfly", "camel", "deer", "horse", "elephant", "lizzard"]
+
+
+def fig1(shape: mm.Shape, path: Path) -> None:
+    """The paper's Fig. 1: gamma-samples against even and curvature-maxima samples, same count."""
+    g = shape.gamma_samples(1 / 3)
+    n = len(g)
+    sets = {
+        f"γ-samples (γ = 1/3), n = {n}": g,
+        f"even arc length, n = {n}": shape.even_samples(n),
+        f"curvature maxima, n = {n}": shape.curvature_samples(n),
+    }
+    c = shape.contour
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.6))
+    for ax, (title, idx) in zip(axes, sets.items()):
+        ax.plot(*np.vstack([c, c[:1]]).T, "-", color="0.6", lw=0.8)
+        ax.plot(c[idx, 0], c[idx, 1], ".", color="tab:green", ms=5)
+        ax.set_aspect("equal")
+        ax.invert_yaxis()
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
 
 
 def main() -> None:
@@ -38,6 +64,8 @@ def main() -> None:
     fig.tight_layout()
     fig.savefig(out / "readme_hand.png", dpi=110)
     plt.close(fig)
+
+    fig1(hand, out / "fig1_sampling.png")
 
     if datasets.available("kimia99_rotnorm"):
         paths = datasets.kimia_paths(7)

@@ -1121,7 +1121,9 @@ mod tests {
                         "{method:?} r={r}: {i}->{j}"
                     );
                 }
-                assert!(m.cost < 1e-9);
+                // The 128 evenly spaced reference points of a restarted 400-point contour are
+                // a different (phase-shifted) subset, so the histograms differ slightly.
+                assert!(m.cost / 100.0 < 0.02, "{method:?} r={r}: cost {}", m.cost);
             }
         }
     }
