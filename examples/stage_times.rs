@@ -7,7 +7,12 @@ use medialmark::{lfs, medial, sampling};
 
 fn main() -> medialmark::Result<()> {
     let outline = hand(&HandParams::default());
-    for n in std::env::args().skip(1).filter_map(|a| a.parse::<usize>().ok()).chain(std::iter::once(0)).take_while(|&n| n > 0) {
+    for n in std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse::<usize>().ok())
+        .chain(std::iter::once(0))
+        .take_while(|&n| n > 0)
+    {
         let t = Instant::now();
         let c = resample(&outline, &ContourParams::default().with_samples(n))?;
         let t_res = t.elapsed();

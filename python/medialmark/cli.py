@@ -177,6 +177,11 @@ def _staging(out: Path) -> Iterator[Path]:
     tmp = Path(tempfile.mkdtemp(prefix=".medialmark-", suffix=".tmp", dir=out))
     try:
         yield tmp
+        umask = os.umask(0)
+        os.umask(umask)
+        for path in tmp.rglob("*"):  # mkstemp files are 0600; give them the usual permissions
+            if path.is_file():
+                path.chmod(0o666 & ~umask)
         for entry in sorted(tmp.iterdir()):
             dest = out / entry.name
             if entry.is_dir() and dest.is_dir():

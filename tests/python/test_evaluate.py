@@ -71,7 +71,10 @@ def test_variances_and_per_landmark_figures(table: Table1) -> None:
         s, sse = r.specificity
         assert len(c) == len(s) <= 4
         assert 1 <= len(g) <= 4
-        assert np.all(g > 0) and np.all(gse >= 0) and np.all(s > 0) and np.all(sse >= 0)
+        assert np.all(g > 0)
+        assert np.all(gse >= 0)
+        assert np.all(s > 0)
+        assert np.all(sse >= 0)
         np.testing.assert_allclose(
             d["generalization_rms"]["values"], g * math.sqrt(n_lm), rtol=1e-12
         )
@@ -84,9 +87,11 @@ def test_serialisations(table: Table1) -> None:
     assert set(doc["models"]) == {"medial", "arclength", "human"}
     assert doc["parameters"]["n_samples"] == 200
     md = table.to_markdown()
-    assert "| medialmark (medial) |" in md and "| even arc length |" in md
+    assert "| medialmark (medial) |" in md
+    assert "| even arc length |" in md
     assert "unit centroid size" in md
-    assert "λ1/L" in md and "G(3)" in md
+    assert "λ1/L" in md
+    assert "G(3)" in md
     curves = table.curves()
     assert len(curves) == 3
     for c in curves.values():
