@@ -13,6 +13,13 @@
 //!   its nearest matched neighbours along the reference curve, so every shape carries all L
 //!   landmarks; [`Unmatched::Drop`] keeps only the samples matched in every shape, as the paper
 //!   did.
+//! - Candidates on the other shapes: for the final transfer `match(r, k)` the reference keeps its
+//!   γ-samples, but shape `k` offers `density × L` evenly spaced candidate points
+//!   ([`GroupwiseParams::density`], default 4) instead of its own γ-samples. The consecutive
+//!   assignment then chooses, in order, which candidate each landmark lands on. With only `k`'s
+//!   own (sparse) γ-samples to choose from, every landmark would be snapped to the nearest of them
+//!   — a tangential jitter of up to half a sample spacing that the shape model would count as
+//!   shape variation. The pairwise costs that choose the reference use the γ-samples on both sides.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -45,6 +52,9 @@ pub struct GroupwiseParams {
     pub matching: MatchParams,
     /// Handling of reference samples without a partner.
     pub unmatched: Unmatched,
+    /// Candidate points per landmark offered on the other shapes in the final transfer
+    /// ([`Method::Medial`] only; see the module docs). 1 uses their own γ-samples. Default 4.
+    pub density: usize,
 }
 
 impl Default for GroupwiseParams {
@@ -54,6 +64,7 @@ impl Default for GroupwiseParams {
             samples: None,
             matching: MatchParams::default(),
             unmatched: Unmatched::Interpolate,
+            density: 4,
         }
     }
 }
@@ -72,6 +83,11 @@ impl GroupwiseParams {
     /// Sets [`GroupwiseParams::matching`].
     pub fn with_matching(mut self, matching: MatchParams) -> Self {
         self.matching = matching;
+        self
+    }
+    /// Sets [`GroupwiseParams::density`].
+    pub fn with_density(mut self, density: usize) -> Self {
+        self.density = density;
         self
     }
     /// Sets [`GroupwiseParams::unmatched`].
@@ -200,6 +216,9 @@ pub fn landmark(
             "groupwise landmarking needs at least 2 shapes, got {s}"
         )));
     }
+    if params.density == 0 {
+        return Err(Error::param("density", "must be at least 1"));
+    }
     params.matching.validate()?;
     let inputs = prepare(shapes, params)?;
     let pairs: Vec<(usize, usize)> = (0..s)
@@ -246,6 +265,7 @@ pub fn landmark(
     let r = reference;
     let ref_in = &inputs[r];
     let l = ref_in.samples.len();
+    let dense = params.matching.method == Method::Medial && params.density > 1;
     let per_shape: Vec<(Vec<Point>, Vec<bool>)> = (0..s)
         .into_par_iter()
         .map(|k| {
@@ -253,9 +273,19 @@ pub fn landmark(
                 let pts = ref_in.samples.iter().map(|&i| ref_in.contour[i]).collect();
                 return Ok((pts, vec![true; l]));
             }
-            let m = match_inputs(ref_in, &inputs[k], &params.matching)
+            let target = if dense {
+                let n = (params.density * l).min(shapes[k].contour().len());
+                let candidates = shapes[k]
+                    .even_samples(n)
+                    .and_then(|c| shapes[k].match_input(c, &params.matching.shape_context))
+                    .map_err(|e| e.in_shape(k, None))?;
+                std::borrow::Cow::Owned(candidates)
+            } else {
+                std::borrow::Cow::Borrowed(&inputs[k])
+            };
+            let m = match_inputs(ref_in, &target, &params.matching)
                 .map_err(|e| e.in_shape(k, None))?;
-            Ok(transfer(ref_in, &inputs[k], &m))
+            Ok(transfer(ref_in, &target, &m))
         })
         .collect::<Result<Vec<_>>>()?;
     let (mut points, mut matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) =
@@ -439,5 +469,32 @@ mod tests {
     fn too_few_shapes_is_an_error() {
         let shapes = hands(1);
         assert!(landmark(&shapes, &GroupwiseParams::default(), None).is_err());
+    }
+}
+
+#[cfg(test)]
+mod density_tests {
+    use super::*;
+    use crate::shape::ShapeParams;
+    use crate::synthetic;
+
+    #[test]
+    fn dense_candidates_change_where_landmarks_land() {
+        let shapes: Vec<Shape> = synthetic::kidney_family(4, 5)
+            .iter()
+            .map(|p| Shape::from_points(p, &ShapeParams::default()).unwrap())
+            .collect();
+        let sparse = landmark(&shapes, &GroupwiseParams::default().with_density(1), None).unwrap();
+        let dense = landmark(&shapes, &GroupwiseParams::default().with_density(8), None).unwrap();
+        assert_eq!(sparse.reference, dense.reference);
+        let moved = sparse
+            .points
+            .iter()
+            .flatten()
+            .zip(dense.points.iter().flatten())
+            .filter(|(p, q)| crate::geometry::dist(**p, **q) > 1e-9)
+            .count();
+        eprintln!("moved {moved}");
+        assert!(moved > 0);
     }
 }

@@ -165,7 +165,8 @@ impl MatchInput {
         } else {
             (None, None, None)
         };
-        let descriptors = shape_contexts_with_scale(&reference, &pts, sa.as_deref(), scale, params)?;
+        let descriptors =
+            shape_contexts_with_scale(&reference, &pts, sa.as_deref(), scale, params)?;
         let ending_descriptors =
             shape_contexts_with_scale(&reference, &endings, ea.as_deref(), scale, params)?;
         let tangent_descriptors =

@@ -96,7 +96,6 @@ use crate::error::{Error, Result};
 use crate::geometry::{cumulative_arclength, dist, perimeter, signed_area, Point};
 use spade::handles::{FixedFaceHandle, FixedVertexHandle, PossiblyOuterTag};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
-use std::collections::HashMap;
 
 /// Parameters of [`medial_axis`].
 #[non_exhaustive]
@@ -333,6 +332,62 @@ fn bbox_diag(points: &[Point]) -> f64 {
     }
 }
 
+/// Insertion order for the triangulation: biased randomized insertion order (Amenta, Choi &
+/// Rote 2003). Point `i` goes to round `r` with probability `2^-(r+1)` (a fixed hash of `i`, so
+/// the order is deterministic), the last round holding half the points; within a round the
+/// points follow a Hilbert curve, so each is located in O(1) walking from its predecessor.
+fn brio_order(points: &[Point]) -> Vec<usize> {
+    let (mut x0, mut y0, mut x1, mut y1) =
+        (f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY);
+    for p in points {
+        x0 = x0.min(p[0]);
+        y0 = y0.min(p[1]);
+        x1 = x1.max(p[0]);
+        y1 = y1.max(p[1]);
+    }
+    let span = (x1 - x0).max(y1 - y0);
+    let sc = if span > 0.0 { 65535.0 / span } else { 0.0 };
+    let mut keys: Vec<(u32, u64, usize)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let hx = ((p[0] - x0) * sc).clamp(0.0, 65535.0) as u32;
+            let hy = ((p[1] - y0) * sc).clamp(0.0, 65535.0) as u32;
+            let round = 32 - splitmix64(i as u64).trailing_zeros().min(31);
+            (round, hilbert_index(hx, hy), i)
+        })
+        .collect();
+    keys.sort_unstable();
+    keys.into_iter().map(|k| k.2).collect()
+}
+
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Position of cell `(x, y)` (16-bit coordinates) along the Hilbert curve of order 16.
+fn hilbert_index(mut x: u32, mut y: u32) -> u64 {
+    let mut d = 0u64;
+    let mut s = 1u32 << 15;
+    while s > 0 {
+        let rx = u32::from(x & s > 0);
+        let ry = u32::from(y & s > 0);
+        d += u64::from(s) * u64::from(s) * u64::from((3 * rx) ^ ry);
+        if ry == 0 {
+            if rx == 1 {
+                x = 0xFFFF - x;
+                y = 0xFFFF - y;
+            }
+            std::mem::swap(&mut x, &mut y);
+        }
+        s >>= 1;
+    }
+    d
+}
+
 /// Does segment p1-p2 properly cross segment q1-q2 (sharing no endpoint)?
 fn segments_cross(p1: Point, p2: Point, q1: Point, q2: Point) -> bool {
     let orient = |a: Point, b: Point, c: Point| {
@@ -350,39 +405,54 @@ impl Triangulated {
     fn new(contour: &[Point]) -> Result<Triangulated> {
         validate_contour(contour)?;
         let n = contour.len();
-        // Deduplicate exactly coincident points ourselves (spade would do it too, but silently
-        // renumbering), so that spade's vertex i is our unique point i.
+        // Incremental insertion in a biased randomized insertion order (BRIO: geometric rounds,
+        // Hilbert order within a round), each point located from the previous one. spade's bulk
+        // loader sorts by distance from the centre, which is quadratic on curve samples (its
+        // advancing front over arcs of the curve keeps flipping long slivers); BRIO is the
+        // textbook O(n log n) expected order and measured linear here. Exactly coincident points
+        // get spade's existing vertex back, so spade's vertex `h` is one distinct position and
+        // `rep[h]` its first contour index.
+        let mut cdt = Cdt::with_capacity(n, 3 * n, 2 * n);
         let mut uid = vec![0usize; n];
-        let mut rep = Vec::with_capacity(n);
-        let mut verts = Vec::with_capacity(n);
-        let mut seen: HashMap<(u64, u64), usize> = HashMap::with_capacity(n);
-        for (i, p) in contour.iter().enumerate() {
-            let key = ((p[0] + 0.0).to_bits(), (p[1] + 0.0).to_bits());
-            let id = *seen.entry(key).or_insert_with(|| {
-                rep.push(i);
-                verts.push(Point2::new(p[0], p[1]));
-                rep.len() - 1
-            });
-            uid[i] = id;
+        for i in brio_order(contour) {
+            let p = contour[i];
+            let h = cdt
+                .insert(Point2::new(p[0], p[1]))
+                .map_err(|e| Error::Degenerate(format!("triangulation failed: {e:?}")))?;
+            uid[i] = h.index();
         }
-        if verts.len() < 3 {
+        let mut rep = vec![usize::MAX; cdt.num_vertices()];
+        for (i, &u) in uid.iter().enumerate() {
+            if rep[u] == usize::MAX {
+                rep[u] = i;
+            }
+        }
+        if rep.len() < 3 || rep.contains(&usize::MAX) {
             return Err(Error::Degenerate(
                 "contour has fewer than 3 distinct points".into(),
             ));
         }
-        let mut edges = Vec::with_capacity(n);
+        // Constraints: with dense samples almost every contour edge is already a Delaunay edge,
+        // and marking it costs O(1); a missing one is forced in by edge flips.
+        let mut conflict: Option<usize> = None;
         for i in 0..n {
             let (a, b) = (uid[i], uid[(i + 1) % n]);
-            if a != b {
-                edges.push([a, b]);
+            if a == b {
+                continue;
+            }
+            let (ha, hb) = (
+                FixedVertexHandle::from_index(a),
+                FixedVertexHandle::from_index(b),
+            );
+            let before = cdt.num_constraints();
+            let added = cdt.try_add_constraint(ha, hb);
+            if added.is_empty() && cdt.num_constraints() == before && !cdt.exists_constraint(ha, hb)
+            {
+                conflict = Some(a);
+                break;
             }
         }
-        let mut conflict: Option<[usize; 2]> = None;
-        let cdt = Cdt::try_bulk_load_cdt(verts, edges, |e| {
-            conflict.get_or_insert(e);
-        })
-        .map_err(|e| Error::Degenerate(format!("triangulation failed: {e:?}")))?;
-        if let Some([a, _]) = conflict {
+        if let Some(a) = conflict {
             // Name the crossing pair: the conflicting edge starts at contour point rep[a].
             let first = rep.get(a).copied().unwrap_or(0);
             let (p1, p2) = (contour[first], contour[(first + 1) % n]);
@@ -393,9 +463,6 @@ impl Triangulated {
                 first: first.min(second),
                 second: first.max(second),
             });
-        }
-        if cdt.num_vertices() != rep.len() {
-            return Err(Error::Degenerate("triangulation lost vertices".into()));
         }
 
         // Label faces: left of a directed contour edge is inside, right is outside; flood fill
@@ -927,6 +994,7 @@ fn classify(axis: &mut MedialAxis, left: &[usize], hull: &[bool], interior: bool
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use std::collections::HashMap;
     use std::f64::consts::PI;
 
     /// Closed curve sampled uniformly in arc length from a dense parametric polyline.

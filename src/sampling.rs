@@ -178,7 +178,13 @@ fn max_gap(samples: &[usize], s: &[f64], total: f64) -> f64 {
     (0..k)
         .map(|i| {
             let (a, b) = (samples[i], samples[(i + 1) % k]);
-            (s[b] - s[a]).rem_euclid(total)
+            // s is in [0, total), so the difference is in (-total, total): same as rem_euclid
+            let d = s[b] - s[a];
+            if d < 0.0 {
+                d + total
+            } else {
+                d
+            }
         })
         .fold(0.0, f64::max)
 }

@@ -224,6 +224,7 @@ def landmark(
     strict: bool = False,
     dummy_cost: float = 0.25,
     rotation_invariant: bool = False,
+    density: int = 4,
     progress: bool | Callable[[int, int], None] | None = None,
     shape_options: dict[str, Any] | None = None,
 ) -> Landmarks:
@@ -247,6 +248,11 @@ def landmark(
         Raise on the first unreadable or degenerate input instead of leaving it out.
     dummy_cost, rotation_invariant
         As in :func:`match`.
+    density
+        ``method="medial"``: candidate points per landmark offered on the other shapes when the
+        reference's samples are carried to them (evenly spaced); the consecutive assignment picks
+        among them in order, so landmarks are not snapped to the other shapes' sparse
+        gamma-samples. 1 uses their gamma-samples.
     progress
         ``True`` for a progress bar on stderr (when it is a terminal), or a callable
         ``progress(done, total)``; None: a bar only when stderr is a terminal and the run is long.
@@ -296,6 +302,7 @@ def landmark(
             drop_unmatched=unmatched == "drop",
             dummy_cost=dummy_cost,
             rotation_invariant=rotation_invariant,
+            density=density,
             progress=callback,
         )
     finally:

@@ -148,6 +148,7 @@ def landmark_shapes(
     r_inner: float = 0.125,
     r_outer: float = 2.0,
     rotation_invariant: bool = False,
+    density: int = 4,
     progress: Callable[[int, int], Any] | None = None,
 ) -> tuple[
     npt.NDArray[np.float64],

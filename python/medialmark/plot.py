@@ -390,13 +390,19 @@ def plot_modes(
         rows, len(sig), figsize=(2.2 * len(sig), 2.2 * rows), squeeze=False
     )
     mean = np.vstack([model.mean, model.mean[:1]])
+    all_shapes = [model.mode_shapes(r, sig) for r in range(rows)]
+    stacked = np.concatenate([s.reshape(-1, 2) for s in all_shapes] + [mean])
+    lo, hi = stacked.min(axis=0), stacked.max(axis=0)
+    pad = 0.05 * float(np.max(hi - lo))
     for r in range(rows):
-        shapes = model.mode_shapes(r, sig)
+        shapes = all_shapes[r]
         for c, s in enumerate(sig):
             axx = axes[r, c]
             axx.plot(mean[:, 0], mean[:, 1], "-", color="0.82", lw=2.0, zorder=1)
             p = np.vstack([shapes[c], shapes[c][:1]])
             axx.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.2, zorder=2)
+            axx.set_xlim(lo[0] - pad, hi[0] + pad)
+            axx.set_ylim(hi[1] + pad, lo[1] - pad)  # same frame in every panel, y down
             _finish(axx, f"mode {r + 1}, {s:+g} sd" if s else f"mode {r + 1}, mean")
     fig.tight_layout()
     _save(fig, save)

@@ -59,7 +59,7 @@ fn to_arrays<'py>(py: Python<'py>, lm: &Landmarks) -> Raw<'py> {
 #[pyfunction]
 #[pyo3(signature = (shapes, *, gamma = 1.0 / 3.0, method = "medial", samples = None, drop_unmatched = false,
     dummy_cost = 0.25, radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0,
-    rotation_invariant = false, progress = None))]
+    rotation_invariant = false, density = 4, progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn landmark_shapes<'py>(
     py: Python<'py>,
@@ -74,6 +74,7 @@ pub fn landmark_shapes<'py>(
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
+    density: usize,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Raw<'py>> {
     let method = parse_method(method)?;
@@ -97,9 +98,9 @@ pub fn landmark_shapes<'py>(
             Unmatched::Drop
         } else {
             Unmatched::Interpolate
-        });
-    // Shapes are immutable and shared: clone the Arcs, not the geometry... but the core takes a
-    // slice of Shape, so the (cheap relative to matching) copy is made once here.
+        })
+        .with_density(density);
+    // The core takes a slice of Shape: copy the geometry once (cheap next to the matching).
     let owned: Vec<Shape> = shapes.iter().map(|s| Shape::clone(&s.inner)).collect();
     drop(shapes);
     let owned = Arc::new(owned);
