@@ -29,9 +29,10 @@ use crate::medial::{MedialAxis, Skeleton};
 ///
 /// # Runtime
 ///
-/// A uniform grid over the axis segments (clipped to the contour's surroundings): O(n + m) expected for n contour points and m axis
-/// edges on well-behaved shapes (each query visits the cells within its answer distance);
-/// worst case O(n m).
+/// A static bounding-volume hierarchy over the m axis segments, built once in O(m log m);
+/// each of the n contour points is then queried nearest-first, starting from the 1-Lipschitz
+/// bound `LFS(p_i) <= LFS(p_(i-1)) + |p_i - p_(i-1)|`, so a query visits O(log m) nodes on
+/// well-behaved shapes: O((n + m) log m) in all (worst case O(n m) for adversarial layouts).
 pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<f64>> {
     if contour.is_empty() {
         return Err(Error::InvalidInput("contour is empty".into()));
@@ -50,21 +51,20 @@ pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<
     if segs.is_empty() {
         return Err(Error::Degenerate("skeleton has no vertex".into()));
     }
-    let (lo, hi) = bbox(contour);
-    let grid = SegmentGrid::new(segs, lo, hi);
-    Ok(contour.iter().map(|&p| grid.nearest(p)).collect())
-}
-
-fn bbox(points: &[Point]) -> (Point, Point) {
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for p in points {
-        for a in 0..2 {
-            lo[a] = lo[a].min(p[a]);
-            hi[a] = hi[a].max(p[a]);
-        }
+    let mut out = Vec::with_capacity(contour.len());
+    let bvh = SegmentBvh::new(segs);
+    let mut prev: Option<(Point, f64)> = None;
+    for &p in contour {
+        // 1-Lipschitz warm start: LFS(p) <= LFS(p_prev) + |p - p_prev| (slightly inflated so
+        // that rounding never hides the exact nearest segment).
+        let bound = prev.map_or(f64::INFINITY, |(q, l)| {
+            (l + crate::geometry::dist(p, q)) * (1.0 + 1e-9) + 1e-300
+        });
+        let d = bvh.nearest(p, bound);
+        out.push(d);
+        prev = Some((p, d));
     }
-    (lo, hi)
+    Ok(out)
 }
 
 /// Edges as segments, isolated vertices as zero-length segments.
@@ -98,194 +98,139 @@ fn collect_segments(axis: &MedialAxis, side: &str, out: &mut Vec<[Point; 2]>) ->
     Ok(())
 }
 
-/// Clips segment `a`-`b` to the box `[lo, hi]` (Liang-Barsky); `None` when it misses the box.
-fn clip(a: Point, b: Point, lo: Point, hi: Point) -> Option<[Point; 2]> {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for ax in 0..2 {
-        for (p, q) in [(-d[ax], a[ax] - lo[ax]), (d[ax], hi[ax] - a[ax])] {
-            if p == 0.0 {
-                if q < 0.0 {
-                    return None;
-                }
-            } else {
-                let r = q / p;
-                if p < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-            }
-        }
-    }
-    if t0 > t1 {
-        return None;
-    }
-    let at = |t: f64| [a[0] + t * d[0], a[1] + t * d[1]];
-    Some([at(t0), at(t1)])
+/// Leaf size of the hierarchy.
+const LEAF: usize = 4;
+
+/// A node of [`SegmentBvh`]: the bounding box of its segments; a leaf holds `count > 0`
+/// segments from `start`, an inner node has its left child right after it and its right child
+/// at `right`.
+#[derive(Clone, Copy)]
+struct Node {
+    lo: Point,
+    hi: Point,
+    start: u32,
+    count: u32,
+    right: u32,
 }
 
-/// Segments bucketed in a uniform grid (CSR layout) for exact nearest-segment queries from
-/// points inside a given box.
-struct SegmentGrid {
-    origin: Point,
-    cell: f64,
-    gx: usize,
-    gy: usize,
-    start: Vec<usize>,
-    items: Vec<u32>,
+/// A static bounding-volume hierarchy over segments (median split of the centroids along the
+/// longer axis, depth-first layout) for exact nearest-segment distance queries.
+struct SegmentBvh {
     segs: Vec<[Point; 2]>,
+    nodes: Vec<Node>,
 }
 
-impl SegmentGrid {
-    /// `segs` are clipped to the query box `[qlo, qhi]` grown by its diagonal: from a query
-    /// point, a point of the axis farther away than that is never nearer than the axis vertex
-    /// inside the box (the interior axis lies inside the contour), so clipping keeps every
-    /// nearest point while the far exterior vertices (huge discs) no longer stretch the grid.
-    fn new(segs: Vec<[Point; 2]>, qlo: Point, qhi: Point) -> SegmentGrid {
-        let diag = (qhi[0] - qlo[0]).hypot(qhi[1] - qlo[1]);
-        let lo = [qlo[0] - diag, qlo[1] - diag];
-        let hi = [qhi[0] + diag, qhi[1] + diag];
-        let mut segs: Vec<[Point; 2]> = segs
-            .into_iter()
-            .filter_map(|[a, b]| clip(a, b, lo, hi))
-            .collect();
-        if segs.is_empty() {
-            // Only when the axis lies entirely far from the queries (not from medial_axis).
-            segs.push([lo, lo]);
-        }
-        let (mut x0, mut y0, mut x1, mut y1) = (qlo[0], qlo[1], qhi[0], qhi[1]);
-        for s in &segs {
-            for p in s {
-                x0 = x0.min(p[0]);
-                y0 = y0.min(p[1]);
-                x1 = x1.max(p[0]);
-                y1 = y1.max(p[1]);
+fn box_of(segs: &[[Point; 2]]) -> (Point, Point) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for s in segs {
+        for p in s {
+            for a in 0..2 {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
             }
         }
-        let m = segs.len() as f64;
-        let (qw, qh) = (qhi[0] - qlo[0], qhi[1] - qlo[1]);
-        // About one segment per cell over the query box; a thin box gets a row of cells.
-        let mut cell = (qw * qh / m).sqrt().max(qw.max(qh) / m);
-        if !(cell.is_finite() && cell > 0.0) {
-            cell = ((x1 - x0).max(y1 - y0) / m).max(1e-300);
-            if !(cell.is_finite() && cell > 0.0) {
-                cell = 1.0;
-            }
+    }
+    (lo, hi)
+}
+
+/// Squared distance from `p` to the box `[lo, hi]` (0 inside).
+#[inline]
+fn box_dist2(p: Point, lo: Point, hi: Point) -> f64 {
+    let dx = (lo[0] - p[0]).max(p[0] - hi[0]).max(0.0);
+    let dy = (lo[1] - p[1]).max(p[1] - hi[1]).max(0.0);
+    dx * dx + dy * dy
+}
+
+impl SegmentBvh {
+    /// O(m log m) for m segments (`segs` non-empty, finite).
+    fn new(mut segs: Vec<[Point; 2]>) -> SegmentBvh {
+        let mut nodes = Vec::with_capacity(2 * segs.len() / LEAF + 2);
+        Self::build(&mut segs, 0, &mut nodes);
+        SegmentBvh { segs, nodes }
+    }
+
+    fn build(segs: &mut [[Point; 2]], offset: usize, nodes: &mut Vec<Node>) {
+        let (lo, hi) = box_of(segs);
+        let me = nodes.len();
+        nodes.push(Node {
+            lo,
+            hi,
+            start: offset as u32,
+            count: segs.len() as u32,
+            right: 0,
+        });
+        if segs.len() <= LEAF {
+            return;
         }
-        let max_cells = 16.0 * m + 64.0;
-        while ((x1 - x0) / cell + 1.0) * ((y1 - y0) / cell + 1.0) > max_cells {
-            cell *= 1.5;
-        }
-        let gx = ((x1 - x0) / cell).floor() as usize + 1;
-        let gy = ((y1 - y0) / cell).floor() as usize + 1;
-        let cell_of =
-            |v: f64, o: f64, g: usize| (((v - o) / cell).floor().max(0.0) as usize).min(g - 1);
-        // Each segment is cut into pieces no longer than a cell; a piece's box covers <= 2x2 cells.
-        let pieces = |s: &[Point; 2], f: &mut dyn FnMut(usize)| {
-            let np = ((crate::geometry::dist(s[0], s[1]) / cell).ceil() as usize).max(1);
-            let mut last = usize::MAX;
-            for t in 0..np {
-                let u0 = t as f64 / np as f64;
-                let u1 = (t + 1) as f64 / np as f64;
-                let a = [
-                    s[0][0] + u0 * (s[1][0] - s[0][0]),
-                    s[0][1] + u0 * (s[1][1] - s[0][1]),
-                ];
-                let b = [
-                    s[0][0] + u1 * (s[1][0] - s[0][0]),
-                    s[0][1] + u1 * (s[1][1] - s[0][1]),
-                ];
-                let (i0, i1) = (
-                    cell_of(a[0].min(b[0]), x0, gx),
-                    cell_of(a[0].max(b[0]), x0, gx),
-                );
-                let (j0, j1) = (
-                    cell_of(a[1].min(b[1]), y0, gy),
-                    cell_of(a[1].max(b[1]), y0, gy),
-                );
-                for j in j0..=j1 {
-                    for i in i0..=i1 {
-                        let c = j * gx + i;
-                        if c != last {
-                            f(c);
-                            last = c;
-                        }
-                    }
-                }
-            }
-        };
-        let mut cells_of: Vec<(usize, u32)> = Vec::new();
-        for (k, s) in segs.iter().enumerate() {
-            pieces(s, &mut |c| cells_of.push((c, k as u32)));
-        }
-        cells_of.sort_unstable();
-        cells_of.dedup();
-        let mut start = vec![0usize; gx * gy + 1];
-        for &(c, _) in &cells_of {
-            start[c + 1] += 1;
-        }
-        for c in 0..gx * gy {
-            start[c + 1] += start[c];
-        }
-        let items = cells_of.into_iter().map(|(_, k)| k).collect();
-        SegmentGrid {
-            origin: [x0, y0],
-            cell,
-            gx,
-            gy,
-            start,
-            items,
-            segs,
+        let axis = usize::from(hi[1] - lo[1] > hi[0] - lo[0]);
+        let mid = segs.len() / 2;
+        // Centroid times 2 (the order is what matters); ties broken by the other axis so the
+        // layout is deterministic.
+        segs.select_nth_unstable_by(mid, |s, t| {
+            let (a, b) = (s[0][axis] + s[1][axis], t[0][axis] + t[1][axis]);
+            a.total_cmp(&b).then_with(|| {
+                (s[0][1 - axis] + s[1][1 - axis]).total_cmp(&(t[0][1 - axis] + t[1][1 - axis]))
+            })
+        });
+        nodes[me].count = 0;
+        let (left, right) = segs.split_at_mut(mid);
+        Self::build(left, offset, nodes);
+        nodes[me].right = nodes.len() as u32;
+        Self::build(right, offset + mid, nodes);
+    }
+
+    /// Exact distance from `p` to the union of the segments, given an upper bound `bound` that
+    /// is strictly above it (or infinity): nearest-first descent, pruning boxes farther than the
+    /// best distance so far.
+    fn nearest(&self, p: Point, bound: f64) -> f64 {
+        let d = self.search(p, bound);
+        if d < bound {
+            d
+        } else {
+            // The bound was not strictly above the answer (not expected): search everything.
+            self.search(p, f64::INFINITY)
         }
     }
 
-    /// Exact distance from `p` to the union of the segments.
-    fn nearest(&self, p: Point) -> f64 {
-        let clamp = |v: f64, o: f64, g: usize| {
-            let c = ((v - o) / self.cell).floor();
-            if c <= 0.0 {
-                0
-            } else {
-                (c as usize).min(g - 1)
+    fn search(&self, p: Point, bound: f64) -> f64 {
+        let mut best = bound;
+        // Boxes are pruned against best^2 with a little slack, so that a rounding of the box
+        // distance can never drop a segment the exact point-segment distance would prefer.
+        let slack = 1.0 + 1e-9;
+        let mut stack = [0u32; 128];
+        let mut top = 1usize;
+        while top > 0 {
+            top -= 1;
+            let node = self.nodes[stack[top] as usize];
+            if box_dist2(p, node.lo, node.hi) > best * best * slack {
+                continue;
             }
-        };
-        let ci = clamp(p[0], self.origin[0], self.gx) as isize;
-        let cj = clamp(p[1], self.origin[1], self.gy) as isize;
-        let (gx, gy) = (self.gx as isize, self.gy as isize);
-        let mut best = f64::INFINITY;
-        let visit = |i: isize, j: isize, best: &mut f64| {
-            if i < 0 || j < 0 || i >= gx || j >= gy {
-                return;
-            }
-            let c = (j * gx + i) as usize;
-            for &k in &self.items[self.start[c]..self.start[c + 1]] {
-                let [a, b] = self.segs[k as usize];
-                let d = point_segment_dist(p, a, b);
-                if d < *best {
-                    *best = d;
-                }
-            }
-        };
-        let kmax = gx.max(gy);
-        for k in 0..=kmax {
-            for j in (cj - k)..=(cj + k) {
-                if j < 0 || j >= gy {
-                    continue;
-                }
-                if j == cj - k || j == cj + k {
-                    for i in (ci - k).max(0)..=(ci + k).min(gx - 1) {
-                        visit(i, j, &mut best);
+            if node.count > 0 {
+                let s = node.start as usize;
+                for seg in &self.segs[s..s + node.count as usize] {
+                    let d = point_segment_dist(p, seg[0], seg[1]);
+                    if d < best {
+                        best = d;
                     }
-                } else {
-                    visit(ci - k, j, &mut best);
-                    visit(ci + k, j, &mut best);
                 }
+                continue;
             }
-            // Cells of ring k + 1 are at least k cells away from the projection of p onto the
-            // grid, hence from p (projection onto a convex set does not increase distances).
-            if best <= k as f64 * self.cell {
-                break;
+            let l = stack[top] + 1;
+            let r = node.right;
+            let (nl, nr) = (self.nodes[l as usize], self.nodes[r as usize]);
+            let dl = box_dist2(p, nl.lo, nl.hi);
+            let dr = box_dist2(p, nr.lo, nr.hi);
+            let lim = best * best * slack;
+            // Push the farther child first so the nearer one is searched first.
+            let (near, dn, far, df) = if dl <= dr { (l, dl, r, dr) } else { (r, dr, l, dl) };
+            if df <= lim && top < stack.len() {
+                stack[top] = far;
+                top += 1;
+            }
+            if dn <= lim && top < stack.len() {
+                stack[top] = near;
+                top += 1;
             }
         }
         best
@@ -367,7 +312,7 @@ mod tests {
                     let mut segs = Vec::new();
                     collect_segments(&sk.interior, "i", &mut segs).unwrap();
                     collect_segments(&sk.exterior, "e", &mut segs).unwrap();
-                    SegmentGrid::new(segs, [-300.0, -300.0], [300.0, 300.0]).nearest(q)
+                    SegmentBvh::new(segs).nearest(q, f64::INFINITY)
                 };
                 let b = brute(q, &sk);
                 assert!((grid_d - b).abs() <= 1e-9 * b.max(1.0));

@@ -20,6 +20,12 @@
 //! price is a few constrained-Delaunay (not Delaunay) triangles whose circumcentres can lie a
 //! little off; they are small and at the boundary, where pruning removes them.
 //!
+//! The triangulation is built incrementally (points in a biased randomized insertion order,
+//! Hilbert order within each round), then every contour edge is made a constraint; with dense
+//! samples the edge is almost always already a Delaunay edge and marking it is O(1). The result
+//! is the same CDT as spade's bulk loader (the CDT of a point set and constraints is unique up to
+//! cocircular ties), but linear in practice where the bulk loader is quadratic on curve samples.
+//!
 //! # Pruning
 //!
 //! The raw Voronoi skeleton has a spurious branch for every wiggle of the sampled boundary.

@@ -9,6 +9,7 @@
 //! ([`crate::lfs::local_feature_size`]).
 
 use std::path::Path;
+use std::sync::OnceLock;
 
 use crate::contour::{self, Contour, ContourParams};
 use crate::descriptor::ShapeContextParams;
@@ -105,7 +106,13 @@ pub struct Shape {
     lfs: Vec<f64>,
     dropped: Vec<usize>,
     holes_filled: usize,
+    /// The γ-samples at the default γ = 1/3, computed on first use (matching asks for them
+    /// once per pair; the answer never changes).
+    default_samples: OnceLock<Vec<usize>>,
 }
+
+/// The default γ of the paper.
+pub const DEFAULT_GAMMA: f64 = 1.0 / 3.0;
 
 const _: () = {
     const fn assert_send_sync<T: Send + Sync>() {}
@@ -201,6 +208,7 @@ impl Shape {
             lfs,
             dropped,
             holes_filled,
+            default_samples: OnceLock::new(),
         })
     }
 
@@ -258,6 +266,13 @@ impl Shape {
     /// # Errors
     /// [`Error::InvalidParameter`] unless `0 < gamma < 1`.
     pub fn gamma_samples(&self, gamma: f64) -> Result<Vec<usize>> {
+        if gamma.to_bits() == DEFAULT_GAMMA.to_bits() {
+            if let Some(s) = self.default_samples.get() {
+                return Ok(s.clone());
+            }
+            let s = sampling::gamma_sample(&self.contour.points, &self.lfs, gamma)?;
+            return Ok(self.default_samples.get_or_init(|| s).clone());
+        }
         sampling::gamma_sample(&self.contour.points, &self.lfs, gamma)
     }
 

@@ -80,6 +80,10 @@ def _save(fig: Figure, save: str | Path | None) -> None:
     fmt = path.suffix.lstrip(".").lower() or "png"
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
     try:
+        if hasattr(os, "fchmod"):  # mkstemp makes 0600; use the mode open() would
+            mask = os.umask(0o022)
+            os.umask(mask)
+            os.fchmod(fd, 0o666 & ~mask)
         with os.fdopen(fd, "wb") as fh:
             fig.savefig(fh, format=fmt, dpi=130)
         os.replace(tmp, path)
