@@ -2,11 +2,12 @@
 
     python scripts/gallery.py [--out docs]
 
-Writes gallery_kimia_hands.png (the 11 Kimia-99 hands), gallery_mpeg7.png (two instances each of
-MPEG-7 classes with limbs), readme_hand.png (one synthetic hand, larger) and fig1_sampling.png (the paper's Fig. 1:
-gamma-samples against even and curvature-maxima sampling of the same count). Each panel: contour
-(grey), pruned interior medial axis (blue), endings (red dots) with their two ending tangents
-(red squares, dotted), gamma-samples at gamma = 1/3 (green).
+Writes gallery_kimia_hands.png (the 11 Kimia-99 hands), gallery_mpeg7.png (two instances each
+of MPEG-7 classes with limbs), readme_hand.png (one synthetic hand, larger) and
+fig1_sampling.png (the paper's Fig. 1: gamma-samples against even and curvature-maxima sampling
+of the same count). Each panel: contour (grey), pruned interior medial axis (blue), endings
+(red dots) with their two ending tangents (red squares, dotted), gamma-samples at gamma = 1/3
+(green).
 """
 
 from __future__ import annotations

@@ -28,8 +28,10 @@ use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimete
 ///
 /// # Runtime
 ///
-/// O(n a + n k) for n contour points, arcs of at most a points and k samples (each greedy run
-/// jumps through a precomputed farthest-reach table); about 1-2 ms for n = 2000.
+/// O(n log n + m k) for n contour points, k samples and m ≤ n greedy runs that can match the
+/// best count: each arc is found by a binary search in arc length plus a short walk over the
+/// points whose chord is shorter than their arc, each greedy run is counted in O(log n) by
+/// binary lifting over a farthest-reach table, and only runs with a minimal count are walked.
 pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<usize>> {
     if !(gamma > 0.0 && gamma < 1.0) {
         return Err(Error::param(
@@ -52,24 +54,58 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
             lfs[i]
         )));
     }
-    // Arcs: start (in 0..n) and length (number of points, <= n) for each candidate q.
+    // Arcs: start (in 0..n) and length (number of points, <= n) for each candidate q, exactly
+    // as a point-by-point walk from q would find them. The chord to a point is at most the arc
+    // length to it, so every point within arc length gamma lfs[q] (less a margin far above
+    // rounding) is inside the ball: those are skipped by binary search and only the rest is
+    // walked.
+    let s = cumulative_arclength(contour);
+    let total = perimeter(contour);
+    let margin = 1e-9 * total;
+    let unrolled = |i: usize| s[i % n] + (i / n) as f64 * total;
     let mut start = vec![0usize; n];
     let mut len = vec![0usize; n];
     for q in 0..n {
-        let r2 = (gamma * lfs[q]).powi(2);
-        let mut f = 0;
+        let r = gamma * lfs[q];
+        let r2 = r.powi(2);
+        let sure = r - margin;
+        // largest f <= n - 1 with arc(q, q + f) <= sure (f = 0 always qualifies for the walk)
+        let (mut f, mut b) = (0usize, 0usize);
+        if sure > 0.0 {
+            let base = unrolled(q + n);
+            let (mut lo, mut hi) = (0usize, n - 1);
+            while lo < hi {
+                let mid = (lo + hi).div_ceil(2);
+                if unrolled(q + n + mid) - base <= sure {
+                    lo = mid;
+                } else {
+                    hi = mid - 1;
+                }
+            }
+            f = lo;
+        }
         while f + 1 < n && dist2(contour[(q + f + 1) % n], contour[q]) <= r2 {
             f += 1;
         }
-        let mut b = 0;
+        if sure > 0.0 && f + 1 < n {
+            let base = unrolled(q + n);
+            let (mut lo, mut hi) = (0usize, n - 1 - f);
+            while lo < hi {
+                let mid = (lo + hi).div_ceil(2);
+                if base - unrolled(q + n - mid) <= sure {
+                    lo = mid;
+                } else {
+                    hi = mid - 1;
+                }
+            }
+            b = lo;
+        }
         while b + 1 + f < n && dist2(contour[(q + n - b - 1) % n], contour[q]) <= r2 {
             b += 1;
         }
         start[q] = (q + n - b) % n;
         len[q] = (f + b + 1).min(n);
     }
-    let s = cumulative_arclength(contour);
-    let total = perimeter(contour);
     let canon = canonical_point(contour);
     let offset = |q: usize| (q + n - canon) % n;
 
@@ -119,14 +155,67 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
         reach.push(cur.unwrap_or((isize::MIN, 0)));
     }
 
-    let mut best: Option<(Vec<usize>, f64)> = None;
-    let mut chosen = Vec::new();
+    // Greedy cover from q0: positions x = last + 1 jump to reach[x].end + 1 until past the target
+    // start[q0] + n - 1. Binary lifting over the jumps gives the number of samples of every run
+    // in O(log n); only runs that can beat the current best are then walked sample by sample.
+    // A (never expected) stuck jump stays in place, so its count is huge and the walk, which
+    // mirrors the reference loop exactly, rejects it.
+    let sentinel = (2 * n) as u32;
+    let mut up: Vec<Vec<u32>> = Vec::new();
+    let level0: Vec<u32> = (0..=2 * n)
+        .map(|x| {
+            if x == 2 * n {
+                return sentinel;
+            }
+            let e = reach[x].0;
+            if e < x as isize {
+                x as u32
+            } else {
+                (e as usize + 1).min(2 * n) as u32
+            }
+        })
+        .collect();
+    up.push(level0);
+    let mut span = 1usize;
+    while span < n {
+        let prev = &up[up.len() - 1];
+        let next: Vec<u32> = prev.iter().map(|&x| prev[x as usize]).collect();
+        up.push(next);
+        span *= 2;
+    }
+    let count_of = |q0: usize| -> usize {
+        let target = start[q0] + n - 1;
+        let mut x = start[q0] + len[q0];
+        if x > target {
+            return 1;
+        }
+        let mut steps = 0usize;
+        for j in (0..up.len()).rev() {
+            let y = up[j][x] as usize;
+            if y <= target {
+                x = y;
+                steps += 1 << j;
+            }
+        }
+        steps + 2
+    };
+
+    let mut best: Vec<usize> = Vec::new();
+    let mut best_gap = 0.0f64;
+    let mut have_best = false;
+    let mut chosen: Vec<usize> = Vec::new();
+    let mut ko: Vec<usize> = Vec::new();
+    let mut kb: Vec<usize> = Vec::new();
+    let mut kb_valid = false;
     for q0 in 0..n {
+        let limit = if have_best { best.len() } else { usize::MAX };
+        if count_of(q0) > limit {
+            continue;
+        }
         chosen.clear();
         chosen.push(q0);
         let target = (start[q0] + n - 1) as isize;
         let mut last = (start[q0] + len[q0] - 1) as isize;
-        let limit = best.as_ref().map_or(usize::MAX, |b| b.0.len());
         let mut ok = true;
         while last < target {
             let x = (last + 1) as usize;
@@ -141,32 +230,54 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
         if !ok {
             continue;
         }
-        let mut cand = chosen.clone();
-        cand.sort_unstable();
-        cand.dedup();
-        let gap = max_gap(&cand, &s, total);
-        let replace = match &best {
-            None => true,
-            Some((b, bgap)) => {
-                if cand.len() != b.len() {
-                    cand.len() < b.len()
-                } else if (gap - bgap).abs() > 1e-9 * total {
-                    gap < *bgap
-                } else {
-                    let mut ko: Vec<usize> = cand.iter().map(|&q| offset(q)).collect();
-                    let mut kb: Vec<usize> = b.iter().map(|&q| offset(q)).collect();
-                    ko.sort_unstable();
-                    kb.sort_unstable();
-                    ko < kb
-                }
+        sort_cyclic_dedup(&mut chosen);
+        let gap = max_gap(&chosen, &s, total);
+        let replace = if !have_best {
+            true
+        } else if chosen.len() != best.len() {
+            chosen.len() < best.len()
+        } else if (gap - best_gap).abs() > 1e-9 * total {
+            gap < best_gap
+        } else {
+            ko.clear();
+            ko.extend(chosen.iter().map(|&q| offset(q)));
+            ko.sort_unstable();
+            if !kb_valid {
+                kb.clear();
+                kb.extend(best.iter().map(|&q| offset(q)));
+                kb.sort_unstable();
+                kb_valid = true;
             }
+            ko < kb
         };
         if replace {
-            best = Some((cand, gap));
+            std::mem::swap(&mut best, &mut chosen);
+            best_gap = gap;
+            have_best = true;
+            kb_valid = false;
         }
     }
-    best.map(|b| b.0)
-        .ok_or_else(|| Error::Degenerate("no gamma-sample found".into()))
+    if have_best {
+        Ok(best)
+    } else {
+        Err(Error::Degenerate("no gamma-sample found".into()))
+    }
+}
+
+/// Sorts and dedups `v` in place; a cyclically increasing sequence (the usual output of the
+/// greedy cover) is only rotated.
+fn sort_cyclic_dedup(v: &mut Vec<usize>) {
+    let k = v.len();
+    let descents = (0..k).filter(|&i| v[(i + 1) % k] <= v[i]).count();
+    if k > 1 && descents == 1 {
+        // strictly increasing except for one wrap: the rotation at the wrap is sorted, distinct
+        if let Some(i) = (0..k - 1).find(|&i| v[i + 1] <= v[i]) {
+            v.rotate_left(i + 1);
+        }
+        return;
+    }
+    v.sort_unstable();
+    v.dedup();
 }
 
 /// Largest arc length between cyclically consecutive samples (sorted, distinct).
@@ -379,6 +490,147 @@ pub fn satisfies_gamma(contour: &[Point], lfs: &[f64], samples: &[usize], gamma:
     })
 }
 
+/// The original O(n a + n k log k) implementation, kept to check [`gamma_sample`] against.
+#[cfg(test)]
+fn gamma_sample_reference(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<usize>> {
+    if !(gamma > 0.0 && gamma < 1.0) {
+        return Err(Error::param(
+            "gamma",
+            format!("must be in (0, 1), got {gamma}"),
+        ));
+    }
+    validate(contour)?;
+    let n = contour.len();
+    if lfs.len() != n {
+        return Err(Error::InvalidInput(format!(
+            "lfs has {} values for {} contour points",
+            lfs.len(),
+            n
+        )));
+    }
+    if let Some(i) = lfs.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
+        return Err(Error::InvalidInput(format!(
+            "lfs[{i}] = {} is not finite and positive",
+            lfs[i]
+        )));
+    }
+    // Arcs: start (in 0..n) and length (number of points, <= n) for each candidate q.
+    let mut start = vec![0usize; n];
+    let mut len = vec![0usize; n];
+    for q in 0..n {
+        let r2 = (gamma * lfs[q]).powi(2);
+        let mut f = 0;
+        while f + 1 < n && dist2(contour[(q + f + 1) % n], contour[q]) <= r2 {
+            f += 1;
+        }
+        let mut b = 0;
+        while b + 1 + f < n && dist2(contour[(q + n - b - 1) % n], contour[q]) <= r2 {
+            b += 1;
+        }
+        start[q] = (q + n - b) % n;
+        len[q] = (f + b + 1).min(n);
+    }
+    let s = cumulative_arclength(contour);
+    let total = perimeter(contour);
+    let canon = canonical_point(contour);
+    let offset = |q: usize| (q + n - canon) % n;
+
+    if (0..n).any(|q| len[q] == n) {
+        // One sample covers everything: the covering candidate nearest after the canonical point.
+        let best = (0..n)
+            .filter(|&q| len[q] == n)
+            .min_by_key(|&q| offset(q))
+            .unwrap_or(0);
+        return Ok(vec![best]);
+    }
+
+    // Farthest reach table over unrolled positions 0..2n: reach[x] = (end, q) of the arc with the
+    // largest end among arcs (in any unrolled copy) that start at or before x.
+    let key = |q: usize| {
+        // tie-break between arcs with equal ends: longer first, then the more centred candidate
+        let centre_off = (2 * ((q + n - start[q]) % n)).abs_diff(len[q] - 1);
+        (
+            len[q],
+            std::cmp::Reverse(centre_off),
+            std::cmp::Reverse((q + n - start[q]) % n),
+        )
+    };
+    let mut at: Vec<Option<(isize, usize)>> = vec![None; 2 * n];
+    let better = |slot: &mut Option<(isize, usize)>, end: isize, q: usize| match slot {
+        Some((e, p)) if *e > end || (*e == end && key(*p) >= key(q)) => {}
+        _ => *slot = Some((end, q)),
+    };
+    for q in 0..n {
+        for copy in [-1isize, 0, 1] {
+            let st = start[q] as isize + copy * n as isize;
+            let end = st + len[q] as isize - 1;
+            if end < 0 || st >= 2 * n as isize {
+                continue;
+            }
+            let pos = st.max(0) as usize;
+            better(&mut at[pos], end, q);
+        }
+    }
+    let mut reach: Vec<(isize, usize)> = Vec::with_capacity(2 * n);
+    let mut cur: Option<(isize, usize)> = None;
+    for slot in at {
+        if let Some((e, q)) = slot {
+            better(&mut cur, e, q);
+        }
+        // every point is covered by its own arc, so cur is Some and reaches x
+        reach.push(cur.unwrap_or((isize::MIN, 0)));
+    }
+
+    let mut best: Option<(Vec<usize>, f64)> = None;
+    let mut chosen = Vec::new();
+    for q0 in 0..n {
+        chosen.clear();
+        chosen.push(q0);
+        let target = (start[q0] + n - 1) as isize;
+        let mut last = (start[q0] + len[q0] - 1) as isize;
+        let limit = best.as_ref().map_or(usize::MAX, |b| b.0.len());
+        let mut ok = true;
+        while last < target {
+            let x = (last + 1) as usize;
+            let (e, q) = reach[x];
+            if e <= last || chosen.len() >= limit {
+                ok = false;
+                break;
+            }
+            chosen.push(q);
+            last = e;
+        }
+        if !ok {
+            continue;
+        }
+        let mut cand = chosen.clone();
+        cand.sort_unstable();
+        cand.dedup();
+        let gap = max_gap(&cand, &s, total);
+        let replace = match &best {
+            None => true,
+            Some((b, bgap)) => {
+                if cand.len() != b.len() {
+                    cand.len() < b.len()
+                } else if (gap - bgap).abs() > 1e-9 * total {
+                    gap < *bgap
+                } else {
+                    let mut ko: Vec<usize> = cand.iter().map(|&q| offset(q)).collect();
+                    let mut kb: Vec<usize> = b.iter().map(|&q| offset(q)).collect();
+                    ko.sort_unstable();
+                    kb.sort_unstable();
+                    ko < kb
+                }
+            }
+        };
+        if replace {
+            best = Some((cand, gap));
+        }
+    }
+    best.map(|b| b.0)
+        .ok_or_else(|| Error::Degenerate("no gamma-sample found".into()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -493,6 +745,39 @@ mod tests {
             assert!(opt_ball <= opt_arc);
             if ball == arc {
                 assert_eq!(s.len(), opt_ball, "trial {trial}");
+            }
+        }
+    }
+
+    #[test]
+    fn gamma_sample_matches_reference() {
+        let mut st = 7u64;
+        let mut shapes: Vec<(Vec<Point>, Vec<f64>)> = Vec::new();
+        for c in [
+            ellipse(200.0, 100.0, 900),
+            star(100.0, 0.3, 1100),
+            hand(1300),
+            circle(50.0, 700),
+        ] {
+            let l = lfs_of(&c);
+            shapes.push((c, l));
+        }
+        for t in 0..60u64 {
+            let n = 20 + (splitmix(&mut st) * 400.0) as usize;
+            let c = crate::medial::tests::noisy_circle(30.0, 0.15, n, t + 1);
+            // rough, non-smooth LFS values make arcs of very different lengths
+            let lfs: Vec<f64> = (0..n).map(|_| 1.0 + 40.0 * splitmix(&mut st)).collect();
+            shapes.push((c, lfs));
+        }
+        for (k, (c, lfs)) in shapes.iter().enumerate() {
+            for _ in 0..4 {
+                let g = 0.05 + 0.9 * splitmix(&mut st);
+                let new = gamma_sample(c, lfs, g);
+                let old = gamma_sample_reference(c, lfs, g);
+                match (new, old) {
+                    (Ok(a), Ok(b)) => assert_eq!(a, b, "shape {k}, gamma {g}"),
+                    (a, b) => assert_eq!(a.is_err(), b.is_err(), "shape {k}"),
+                }
             }
         }
     }

@@ -323,8 +323,10 @@ def landmark(
 
 
 class _Bar:
-    """A minimal progress bar on stderr (no dependency: tqdm would be one more install for a
-    single line of output)."""
+    """A minimal progress bar on stderr.
+
+    Written here rather than taken from tqdm: one more install for a single line of output.
+    """
 
     def __init__(self, label: str) -> None:
         import sys

@@ -7,6 +7,23 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "Correspondence",
+    "DegenerateShapeError",
+    "ImageReadError",
+    "MedialAxis",
+    "MedialmarkError",
+    "Shape",
+    "__version__",
+    "chi2_cost",
+    "landmark_shapes",
+    "linear_assignment",
+    "match_shapes",
+    "rasterize",
+    "shape_context",
+    "synthetic_hands",
+    "synthetic_kidneys",
+]
 
 class MedialmarkError(Exception): ...
 class DegenerateShapeError(MedialmarkError): ...

@@ -57,7 +57,7 @@ def contour_parameter(contour: npt.ArrayLike, points: npt.ArrayLike) -> FloatArr
     dist = np.einsum("qnj,qnj->qn", p[:, None] - near, p[:, None] - near)
     k = np.argmin(dist, axis=1)
     t = k + u[np.arange(len(p)), k]
-    return np.mod(t, n)
+    return np.asarray(np.mod(t, n), dtype=np.float64)
 
 
 def _point_at(contour: FloatArray, t: FloatArray) -> FloatArray:
@@ -90,9 +90,10 @@ def transfer_landmarks(
     -----
     Each landmark is projected onto ``a``'s dense contour (continuous parameter ``t``). The matched
     pairs are taken in ``a``'s curve order; the two consecutive pairs ``(i_k, j_k)``,
-    ``(i_{k+1}, j_{k+1})`` with ``i_k <= t < i_{k+1}`` (cyclically) bracket it, and the landmark goes
-    to ``j_k + f * ((j_{k+1} - j_k) mod N_b)`` with ``f`` the fraction of the arc from ``i_k`` to
-    ``i_{k+1}``. The dense contours are uniformly spaced, so index differences are arc lengths.
+    ``(i_{k+1}, j_{k+1})`` with ``i_k <= t < i_{k+1}`` (cyclically) bracket it, and the landmark
+    goes to ``j_k + f * ((j_{k+1} - j_k) mod N_b)`` with ``f`` the fraction of the arc from
+    ``i_k`` to ``i_{k+1}``. The dense contours are uniformly spaced, so index differences are
+    arc lengths.
     For an order-free correspondence (``shape_context``) a crossed pair makes the forward arc on
     ``b`` long: that is the cost of having no order constraint, and it is kept as is.
     """
@@ -137,8 +138,10 @@ def transfer_error(
 
 
 def sample_pairs(n: int, count: int, seed: int = 0) -> list[tuple[int, int]]:
-    """``count`` distinct ordered pairs ``(i, j)``, ``i != j``, drawn without replacement with the
-    given seed; all ``n (n - 1)`` pairs (in order) when ``count`` is at least that."""
+    """Draw ``count`` distinct ordered pairs ``(i, j)``, ``i != j``, with the given seed.
+
+    All ``n (n - 1)`` pairs (in order) when ``count`` is at least that.
+    """
     total = n * (n - 1)
     if count >= total:
         return [(i, j) for i in range(n) for j in range(n) if i != j]
@@ -204,7 +207,10 @@ def evaluate(
     per_method = match_kwargs.pop("method_kwargs", {}) or {}
     opts = dict(shape_options or {})
     shapes = [Shape.from_points(np.asarray(o, dtype=np.float64), **opts) for o in outlines]
-    lms = [np.asarray(o, dtype=np.float64)[np.asarray(li, dtype=np.int64)] for o, li in zip(outlines, landmark_indices)]
+    lms = [
+        np.asarray(o, dtype=np.float64)[np.asarray(li, dtype=np.int64)]
+        for o, li in zip(outlines, landmark_indices)
+    ]
     pair_list = sample_pairs(len(shapes), pairs, seed) if isinstance(pairs, int) else list(pairs)
     out: dict[str, Any] = {"pairs": pair_list}
     for method in methods:

@@ -81,7 +81,7 @@ def package_version() -> str:
 
 
 def _umask() -> int:
-    """The process umask (read by setting and restoring it)."""
+    """Return the process umask (read by setting and restoring it)."""
     mask = os.umask(0o022)
     os.umask(mask)
     return mask

@@ -162,7 +162,9 @@ def _draw_axis(ax: Axes, axis: Any, *, color: str, ls: str) -> None:
     from matplotlib.collections import LineCollection
 
     segs = np.stack([v[e[:, 0]], v[e[:, 1]]], axis=1)
-    ax.add_collection(LineCollection(segs, colors=color, linewidths=1.0, linestyles=ls, zorder=2))
+    ax.add_collection(
+        LineCollection(list(segs), colors=color, linewidths=1.0, linestyles=ls, zorder=2)
+    )
 
 
 def plot_gallery(
@@ -194,8 +196,10 @@ def _as_points(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
 
 
 def _arc(start: int, end: int, n: int) -> npt.NDArray[np.int64]:
-    """Contour indices from ``start`` to ``end`` inclusive, forward cyclically (whole loop when
-    equal)."""
+    """Contour indices from ``start`` to ``end`` inclusive, forward cyclically.
+
+    The whole loop when they are equal.
+    """
     length = (end - start) % n or n
     return (start + np.arange(length + 1)) % n
 
@@ -270,7 +274,7 @@ def plot_match(
     pb = np.asarray(m.points_b, dtype=np.float64) + shift
     if len(pa):
         lines = np.stack([pa, pb], axis=1)
-        ax.add_collection(LineCollection(lines, colors="0.6", linewidths=0.5, zorder=2))
+        ax.add_collection(LineCollection(list(lines), colors="0.6", linewidths=0.5, zorder=2))
         ax.plot(pa[:, 0], pa[:, 1], ".", ms=3, color="0.25", zorder=3)
         ax.plot(pb[:, 0], pb[:, 1], ".", ms=3, color="0.25", zorder=3)
     ea = np.asarray(m.endings_a, dtype=np.float64).reshape(-1, 2)
@@ -284,7 +288,8 @@ def plot_match(
         q = np.vstack([qa, qb])
         ax.plot(q[:, 0], q[:, 1], "s", ms=6, mfc="none", mec="k", mew=1.2, zorder=5)
     if title is None:
-        title = f"{m.method}: {len(pa)} pairs, cost {m.cost:.2f}" + (" (fallback)" if m.fallback else "")
+        title = f"{m.method}: {len(pa)} pairs, cost {m.cost:.2f}"
+        title += " (fallback)" if m.fallback else ""
     _finish(ax, title)
     _save(ax.figure, save)  # type: ignore[arg-type]
     return ax.figure  # type: ignore[return-value]
@@ -390,9 +395,7 @@ def plot_modes(
     plt = _pyplot()
     rows = max(1, min(int(n_modes), model.n_modes))
     sig = list(sigmas)
-    fig, axes = plt.subplots(
-        rows, len(sig), figsize=(2.2 * len(sig), 2.2 * rows), squeeze=False
-    )
+    fig, axes = plt.subplots(rows, len(sig), figsize=(2.2 * len(sig), 2.2 * rows), squeeze=False)
     mean = np.vstack([model.mean, model.mean[:1]])
     all_shapes = [model.mode_shapes(r, sig) for r in range(rows)]
     stacked = np.concatenate([s.reshape(-1, 2) for s in all_shapes] + [mean])

@@ -61,7 +61,9 @@ def test_brute_force_small() -> None:
         n = int(rng.integers(1, 6))
         m = int(rng.integers(n, 7))
         cost = rng.integers(0, 5, size=(n, m)).astype(np.float64) + rng.random((n, m)) * 0.01
-        best = min(sum(cost[i, p[i]] for i in range(n)) for p in itertools.permutations(range(m), n))
+        best = min(
+            sum(cost[i, p[i]] for i in range(n)) for p in itertools.permutations(range(m), n)
+        )
         _, _, total = _core.linear_assignment(cost)
         assert abs(total - best) <= 1e-9 * max(1.0, best)
         _, _, total_t = _core.linear_assignment(cost.T.copy())

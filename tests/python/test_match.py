@@ -64,7 +64,7 @@ def _transforms(pts: np.ndarray) -> list[tuple[str, np.ndarray, object]]:
     rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
     return [
         ("scale", pts * 2.5, lambda q: q / 2.5),
-        ("translate", pts + [300.0, -120.0], lambda q: q - [300.0, -120.0]),
+        ("translate", pts + [300.0, -120.0], lambda q: q - [300.0, -120.0]),  # noqa: RUF005
         ("restart", np.roll(pts, 37, axis=0), lambda q: q),
         ("rotate", (pts - c) @ rot.T + c, lambda q: (q - c) @ rot + c),
     ]

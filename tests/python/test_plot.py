@@ -74,6 +74,7 @@ def test_plot_landmarks(tmp_path: Path) -> None:
 
 def test_plot_modes(tmp_path: Path) -> None:
     import matplotlib.pyplot as plt
+
     from medialmark.model import ShapeModel
 
     rng = np.random.default_rng(1)

@@ -123,15 +123,15 @@ def test_image_file_and_path_errors(tmp_path: Path) -> None:
     s = mm.Shape.from_mask(p)
     assert s.source == str(p)
     assert s.area == pytest.approx(math.pi * 900, rel=0.03)
-    with pytest.raises(FileNotFoundError, match="missing.png"):
+    with pytest.raises(FileNotFoundError, match=r"missing\.png"):
         mm.Shape.from_mask(tmp_path / "missing.png")
     bad = tmp_path / "not_an_image.png"
     bad.write_text("hello")
-    with pytest.raises(mm.ImageReadError, match="not_an_image.png"):
+    with pytest.raises(mm.ImageReadError, match=r"not_an_image\.png"):
         mm.Shape.from_mask(bad)
     trunc = tmp_path / "truncated.png"
     trunc.write_bytes(p.read_bytes()[:60])
-    with pytest.raises(mm.ImageReadError, match="truncated.png"):
+    with pytest.raises(mm.ImageReadError, match=r"truncated\.png"):
         mm.Shape.from_mask(trunc)
 
 
@@ -161,7 +161,8 @@ def test_pixel_and_thin_line_masks_error_clearly(kind: str) -> None:
     try:
         s = mm.Shape.from_mask(m)
     except mm.DegenerateShapeError as e:
-        assert str(e)
+        message = str(e)
+        assert message
     else:
         assert s.area > 0 and np.all(np.isfinite(s.lfs))
 
