@@ -3,6 +3,8 @@
 //!
 //! All functions return increasing indices into the contour.
 
+static WALK: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+static MAT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 use crate::error::{Error, Result};
 use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimeter, Point};
 
@@ -84,9 +86,11 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
             }
             f = lo;
         }
+        let f0 = f;
         while f + 1 < n && dist2(contour[(q + f + 1) % n], contour[q]) <= r2 {
             f += 1;
         }
+        WALK.fetch_add(f - f0, std::sync::atomic::Ordering::Relaxed);
         if sure > 0.0 && f + 1 < n {
             let base = unrolled(q + n);
             let (mut lo, mut hi) = (0usize, n - 1 - f);
@@ -212,6 +216,7 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
         if count_of(q0) > limit {
             continue;
         }
+        MAT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         chosen.clear();
         chosen.push(q0);
         let target = (start[q0] + n - 1) as isize;
@@ -257,6 +262,7 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
             kb_valid = false;
         }
     }
+    eprintln!("n {n} walk {} mat {}", WALK.load(std::sync::atomic::Ordering::Relaxed), MAT.load(std::sync::atomic::Ordering::Relaxed));
     if have_best {
         Ok(best)
     } else {
