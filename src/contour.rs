@@ -295,6 +295,9 @@ pub fn validate_polygon(points: &[Point]) -> Result<Vec<Point>> {
     Ok(pts)
 }
 
+/// Largest smoothing as a fraction of the perimeter: `sigma <= perimeter / 20`.
+pub const MAX_SMOOTHING_FRACTION: f64 = 20.0;
+
 /// Validates `polygon` ([`validate_polygon`]), smooths it with a circular Gaussian of sigma
 /// `params.smoothing` along arc length (input units), and resamples `params.samples` points at
 /// exactly uniform arc length, starting at a canonical point: the vertex of the (smoothed) curve
@@ -308,8 +311,9 @@ pub fn validate_polygon(points: &[Point]) -> Result<Vec<Point>> {
 /// coordinates with the Gaussian truncated at 4 sigma.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for `samples < 3` or a negative/non-finite `smoothing`; the errors
-/// of [`validate_polygon`]; [`Error::Degenerate`] if smoothing collapses the curve, or if the
+/// [`Error::InvalidParameter`] for `samples < 3`, a negative/non-finite `smoothing` or one larger
+/// than perimeter / [`MAX_SMOOTHING_FRACTION`]; the errors of [`validate_polygon`];
+/// [`Error::Degenerate`] if smoothing collapses the curve, or if the
 /// resampled polygon crosses itself (parts thinner than the sample spacing: use more samples or
 /// more smoothing).
 ///
@@ -321,6 +325,18 @@ pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Contour> {
     let poly = validate_polygon(polygon)?;
     let mut poly = start_at_canonical(poly);
     if params.smoothing > 0.0 {
+        let per0 = perimeter(&poly);
+        // A Gaussian wider than a twentieth of the perimeter leaves little but the lowest
+        // Fourier modes of the outline (and would cost O(perimeter² / sigma²)): refuse it.
+        if params.smoothing > per0 / MAX_SMOOTHING_FRACTION {
+            return Err(Error::param(
+                "smoothing",
+                format!(
+                    "sigma {} is too large for a contour of perimeter {:.6}: at most perimeter / {}",
+                    params.smoothing, per0, MAX_SMOOTHING_FRACTION
+                ),
+            ));
+        }
         poly = smooth(&poly, params.smoothing, params.samples);
         let a = signed_area_rel(&poly);
         let p = perimeter(&poly);
@@ -921,9 +937,22 @@ mod tests {
                 ..
             })
         ));
-        // huge smoothing shrinks the curve towards its centroid but stays valid
-        match resample(&shape, &ContourParams::default().with_smoothing(1e3)) {
-            Ok(big) => assert!(big.area > 0.0 && big.area < 0.5 * c.area),
+        // smoothing wider than perimeter / 20 is refused, by name
+        let per = crate::geometry::perimeter(&shape);
+        let too_big = ContourParams::default().with_smoothing(per / 19.0);
+        assert!(matches!(
+            resample(&shape, &too_big),
+            Err(Error::InvalidParameter {
+                name: "smoothing",
+                ..
+            })
+        ));
+        // and a huge one fails at once, not after O(perimeter²) work
+        let huge = ContourParams::default().with_smoothing(1e9);
+        assert!(resample(&shape, &huge).is_err());
+        // the largest allowed one keeps a valid curve, or reports a collapse
+        match resample(&shape, &ContourParams::default().with_smoothing(per / 21.0)) {
+            Ok(big) => assert!(big.area > 0.5 * c.area),
             Err(e) => assert!(matches!(e, Error::Degenerate(_)), "{e}"),
         }
     }

@@ -62,6 +62,16 @@ pub enum Error {
     /// A long run was cancelled through its progress handle (for example by Ctrl-C in Python).
     #[error("cancelled")]
     Cancelled,
+    /// An error about the contents of a file that was read successfully (for example an image
+    /// with no foreground): the file and what was wrong with it.
+    #[error("{}: {source}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with its contents.
+        #[source]
+        source: Box<Error>,
+    },
     /// An error while working on one shape of a batch: the shape's index and, when known, its name.
     #[error("shape {index}{}: {source}", name.as_ref().map(|n| format!(" ({n})")).unwrap_or_default())]
     InShape {
@@ -88,7 +98,7 @@ impl Error {
     /// The innermost error, with [`Error::InShape`] layers removed.
     pub fn root(&self) -> &Error {
         match self {
-            Error::InShape { source, .. } => source.root(),
+            Error::InShape { source, .. } | Error::InFile { source, .. } => source.root(),
             other => other,
         }
     }

@@ -15,7 +15,7 @@
 //! circle is its radius, the maximal inscribed radius.
 
 use crate::error::{Error, Result};
-use crate::geometry::{point_segment_dist, Point};
+use crate::geometry::{dist2, Point};
 use crate::medial::{MedialAxis, Skeleton};
 
 /// The local feature size at each contour point: the distance to the nearest point of the
@@ -30,8 +30,8 @@ use crate::medial::{MedialAxis, Skeleton};
 /// # Runtime
 ///
 /// A static bounding-volume hierarchy over the m axis segments, built once in O(m log m);
-/// each of the n contour points is then queried nearest-first, starting from the 1-Lipschitz
-/// bound `LFS(p_i) <= LFS(p_(i-1)) + |p_i - p_(i-1)|`, so a query visits O(log m) nodes on
+/// each of the n contour points is then queried nearest-first, starting from its distance to the
+/// previous point's nearest segment (at most `LFS(p_(i-1)) + |p_i - p_(i-1)|`), so a query visits O(log m) nodes on
 /// well-behaved shapes: O((n + m) log m) in all (worst case O(n m) for adversarial layouts).
 pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<f64>> {
     if contour.is_empty() {
@@ -52,19 +52,93 @@ pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<
         return Err(Error::Degenerate("skeleton has no vertex".into()));
     }
     let mut out = Vec::with_capacity(contour.len());
-    let bvh = SegmentBvh::new(segs);
-    let mut prev: Option<(Point, f64)> = None;
+    let bvh = SegmentBvh::new(segs, bbox(contour));
+    let mut prev: Option<usize> = None;
     for &p in contour {
-        // 1-Lipschitz warm start: LFS(p) <= LFS(p_prev) + |p - p_prev| (slightly inflated so
-        // that rounding never hides the exact nearest segment).
-        let bound = prev.map_or(f64::INFINITY, |(q, l)| {
-            (l + crate::geometry::dist(p, q)) * (1.0 + 1e-9) + 1e-300
-        });
-        let d = bvh.nearest(p, bound);
+        // Warm start: the previous point's nearest segment is usually (nearly) this one's, so
+        // its exact distance is a tight initial bound for the nearest-first search.
+        let (d, k) = bvh.nearest(p, prev);
         out.push(d);
-        prev = Some((p, d));
+        prev = Some(k);
     }
     Ok(out)
+}
+
+fn bbox(points: &[Point]) -> (Point, Point) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for p in points {
+        for a in 0..2 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Clips segment `a`-`b` to the box `[lo, hi]` (Liang-Barsky); `None` when it misses the box.
+fn clip(a: Point, b: Point, lo: Point, hi: Point) -> Option<[Point; 2]> {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for ax in 0..2 {
+        for (p, q) in [(-d[ax], a[ax] - lo[ax]), (d[ax], hi[ax] - a[ax])] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let at = |t: f64| [a[0] + t * d[0], a[1] + t * d[1]];
+    Some([at(t0), at(t1)])
+}
+
+/// Prepares the segments for queries from points in the box `[qlo, qhi]` (diagonal `diag`):
+/// when some segment meets that box, every query has an axis point within `diag`, so the parts
+/// of segments outside the box grown by `diag` can never be nearest and are clipped away (the
+/// far exterior Voronoi edges run to huge discs); clipped segments longer than `diag / 8` are
+/// cut into pieces of at most that length, so no box of the hierarchy spans the whole shape.
+fn prepare(segs: Vec<[Point; 2]>, (qlo, qhi): (Point, Point)) -> Vec<[Point; 2]> {
+    let diag = (qhi[0] - qlo[0]).hypot(qhi[1] - qlo[1]);
+    if !(diag.is_finite()
+        && diag > 0.0
+        && segs.iter().any(|s| clip(s[0], s[1], qlo, qhi).is_some()))
+    {
+        return segs;
+    }
+    let lo = [qlo[0] - diag, qlo[1] - diag];
+    let hi = [qhi[0] + diag, qhi[1] + diag];
+    let piece = diag / 8.0;
+    let mut out = Vec::with_capacity(segs.len());
+    for [a, b] in segs {
+        let Some([a, b]) = clip(a, b, lo, hi) else {
+            continue;
+        };
+        let np = (crate::geometry::dist(a, b) / piece).ceil();
+        if np > 1.0 {
+            let np = np as usize;
+            let at = |t: usize| {
+                let u = t as f64 / np as f64;
+                [a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])]
+            };
+            for t in 0..np {
+                out.push([at(t), if t + 1 == np { b } else { at(t + 1) }]);
+            }
+        } else {
+            out.push([a, b]);
+        }
+    }
+    out
 }
 
 /// Edges as segments, isolated vertices as zero-length segments.
@@ -134,6 +208,22 @@ fn box_of(segs: &[[Point; 2]]) -> (Point, Point) {
     (lo, hi)
 }
 
+/// Squared distance from `p` to the segment `s`, computed exactly as
+/// [`point_segment_dist`](crate::geometry::point_segment_dist) computes it before its square root.
+#[inline]
+fn seg_dist2(p: Point, s: &[Point; 2]) -> f64 {
+    let (a, b) = (s[0], s[1]);
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    let ap = [p[0] - a[0], p[1] - a[1]];
+    let l2 = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = if l2 > 0.0 {
+        ((ap[0] * ab[0] + ap[1] * ab[1]) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    dist2(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+}
+
 /// Squared distance from `p` to the box `[lo, hi]` (0 inside).
 #[inline]
 fn box_dist2(p: Point, lo: Point, hi: Point) -> f64 {
@@ -143,8 +233,10 @@ fn box_dist2(p: Point, lo: Point, hi: Point) -> f64 {
 }
 
 impl SegmentBvh {
-    /// O(m log m) for m segments (`segs` non-empty, finite).
-    fn new(mut segs: Vec<[Point; 2]>) -> SegmentBvh {
+    /// O(m log m) for m segments (`segs` non-empty, finite), for queries from points in the
+    /// box `query` (see [`prepare`]).
+    fn new(segs: Vec<[Point; 2]>, query: (Point, Point)) -> SegmentBvh {
+        let mut segs = prepare(segs, query);
         let mut nodes = Vec::with_capacity(2 * segs.len() / LEAF + 2);
         Self::build(&mut segs, 0, &mut nodes);
         SegmentBvh { segs, nodes }
@@ -180,21 +272,16 @@ impl SegmentBvh {
         Self::build(right, offset + mid, nodes);
     }
 
-    /// Exact distance from `p` to the union of the segments, given an upper bound `bound` that
-    /// is strictly above it (or infinity): nearest-first descent, pruning boxes farther than the
-    /// best distance so far.
-    fn nearest(&self, p: Point, bound: f64) -> f64 {
-        let d = self.search(p, bound);
-        if d < bound {
-            d
-        } else {
-            // The bound was not strictly above the answer (not expected): search everything.
-            self.search(p, f64::INFINITY)
-        }
-    }
-
-    fn search(&self, p: Point, bound: f64) -> f64 {
-        let mut best = bound;
+    /// Exact distance from `p` to the union of the segments and the index (in `segs`) of a
+    /// nearest segment; `hint` is a segment to start from (its distance is the initial bound).
+    /// Nearest-first descent, pruning boxes farther than the best distance so far.
+    fn nearest(&self, p: Point, hint: Option<usize>) -> (f64, usize) {
+        // Squared distances throughout (sqrt is monotone and correctly rounded, so the final
+        // root is exactly point_segment_dist of the winning segment).
+        let (mut best2, mut arg) = match hint {
+            Some(k) if k < self.segs.len() => (seg_dist2(p, &self.segs[k]), k),
+            _ => (f64::INFINITY, 0),
+        };
         // Boxes are pruned against best^2 with a little slack, so that a rounding of the box
         // distance can never drop a segment the exact point-segment distance would prefer.
         let slack = 1.0 + 1e-9;
@@ -203,15 +290,16 @@ impl SegmentBvh {
         while top > 0 {
             top -= 1;
             let node = self.nodes[stack[top] as usize];
-            if box_dist2(p, node.lo, node.hi) > best * best * slack {
+            if box_dist2(p, node.lo, node.hi) > best2 * slack {
                 continue;
             }
             if node.count > 0 {
                 let s = node.start as usize;
-                for seg in &self.segs[s..s + node.count as usize] {
-                    let d = point_segment_dist(p, seg[0], seg[1]);
-                    if d < best {
-                        best = d;
+                for (i, seg) in self.segs[s..s + node.count as usize].iter().enumerate() {
+                    let d2 = seg_dist2(p, seg);
+                    if d2 < best2 {
+                        best2 = d2;
+                        arg = s + i;
                     }
                 }
                 continue;
@@ -221,9 +309,14 @@ impl SegmentBvh {
             let (nl, nr) = (self.nodes[l as usize], self.nodes[r as usize]);
             let dl = box_dist2(p, nl.lo, nl.hi);
             let dr = box_dist2(p, nr.lo, nr.hi);
-            let lim = best * best * slack;
-            // Push the farther child first so the nearer one is searched first.
-            let (near, dn, far, df) = if dl <= dr { (l, dl, r, dr) } else { (r, dr, l, dl) };
+            let lim = best2 * slack;
+            // Push the farther child first so the nearer one is searched first. The depth is
+            // about log2(m / LEAF) + 1, far below the stack size.
+            let (near, dn, far, df) = if dl <= dr {
+                (l, dl, r, dr)
+            } else {
+                (r, dr, l, dl)
+            };
             if df <= lim && top < stack.len() {
                 stack[top] = far;
                 top += 1;
@@ -233,13 +326,14 @@ impl SegmentBvh {
                 top += 1;
             }
         }
-        best
+        (best2.sqrt(), arg)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::point_segment_dist;
     use crate::medial::tests::{circle, ellipse, splitmix, star};
     use crate::medial::{medial_axis, MedialParams};
 
@@ -312,7 +406,9 @@ mod tests {
                     let mut segs = Vec::new();
                     collect_segments(&sk.interior, "i", &mut segs).unwrap();
                     collect_segments(&sk.exterior, "e", &mut segs).unwrap();
-                    SegmentBvh::new(segs).nearest(q, f64::INFINITY)
+                    SegmentBvh::new(segs, ([-300.0, -300.0], [300.0, 300.0]))
+                        .nearest(q, None)
+                        .0
                 };
                 let b = brute(q, &sk);
                 assert!((grid_d - b).abs() <= 1e-9 * b.max(1.0));
@@ -332,6 +428,17 @@ mod tests {
         let inner = local_feature_size(&c, &inner_only).unwrap();
         assert!(both.iter().zip(&inner).all(|(b, i)| b <= i));
         assert!(both.iter().zip(&inner).any(|(b, i)| *b < 0.8 * i));
+    }
+
+    #[test]
+    fn squared_segment_distance_matches_geometry() {
+        let mut st = 5u64;
+        for _ in 0..1000 {
+            let mut r = || 20.0 * splitmix(&mut st) - 10.0;
+            let (p, a, b) = ([r(), r()], [r(), r()], [r(), r()]);
+            assert_eq!(seg_dist2(p, &[a, b]).sqrt(), point_segment_dist(p, a, b));
+            assert_eq!(seg_dist2(p, &[a, a]).sqrt(), point_segment_dist(p, a, a));
+        }
     }
 
     #[test]

@@ -326,37 +326,22 @@ pub struct Component {
 /// O(width × height), two flood fills.
 pub fn largest_component(mask: &Mask) -> Result<Component> {
     let (w, h) = (mask.width, mask.height);
-    let n = w * h;
-    let mut label = vec![0u32; n];
+    // Foreground runs (row, x0, x1 inclusive) in raster order, labelled by union-find: a run
+    // joins the runs of the previous row that overlap it or touch it diagonally.
+    let fg = runs(&mask.data, w, h, true);
+    let mut parent: Vec<u32> = (0..fg.len() as u32).collect();
+    link_rows(&fg, &mut parent, 1);
+    let root_of: Vec<u32> = (0..fg.len() as u32).map(|i| find(&mut parent, i)).collect();
+    // Components in order of their first run (= first pixel in raster order).
+    let mut comp_of_root = vec![u32::MAX; fg.len()];
     let mut sizes: Vec<usize> = Vec::new();
-    let mut stack: Vec<usize> = Vec::new();
-    for start in 0..n {
-        if !mask.data[start] || label[start] != 0 {
-            continue;
+    for (i, r) in fg.iter().enumerate() {
+        let root = root_of[i] as usize;
+        if comp_of_root[root] == u32::MAX {
+            comp_of_root[root] = sizes.len() as u32;
+            sizes.push(0);
         }
-        sizes.push(0);
-        let id = sizes.len() as u32;
-        label[start] = id;
-        stack.push(start);
-        let mut size = 0usize;
-        while let Some(i) = stack.pop() {
-            size += 1;
-            let (x, y) = (i % w, i / w);
-            let (x0, x1) = (x.saturating_sub(1), (x + 1).min(w - 1));
-            let (y0, y1) = (y.saturating_sub(1), (y + 1).min(h - 1));
-            for yy in y0..=y1 {
-                for xx in x0..=x1 {
-                    let j = yy * w + xx;
-                    if mask.data[j] && label[j] == 0 {
-                        label[j] = id;
-                        stack.push(j);
-                    }
-                }
-            }
-        }
-        if let Some(s) = sizes.last_mut() {
-            *s = size;
-        }
+        sizes[comp_of_root[root] as usize] += (r.x1 - r.x0 + 1) as usize;
     }
     if sizes.is_empty() {
         return Err(Error::EmptyMask);
@@ -367,7 +352,6 @@ pub fn largest_component(mask: &Mask) -> Result<Component> {
             best = k;
         }
     }
-    let keep = best as u32 + 1;
     let mut dropped: Vec<usize> = sizes
         .iter()
         .enumerate()
@@ -376,49 +360,57 @@ pub fn largest_component(mask: &Mask) -> Result<Component> {
         .collect();
     dropped.sort_unstable_by(|a, b| b.cmp(a));
 
-    // Flood the outside (4-connected background from the border).
-    let comp: Vec<bool> = label.iter().map(|&l| l == keep).collect();
-    let mut outside = vec![false; n];
-    let push = |i: usize, outside: &mut Vec<bool>, stack: &mut Vec<usize>| {
-        if !comp[i] && !outside[i] {
-            outside[i] = true;
-            stack.push(i);
-        }
-    };
-    for x in 0..w {
-        push(x, &mut outside, &mut stack);
-        push((h - 1) * w + x, &mut outside, &mut stack);
-    }
-    for y in 0..h {
-        push(y * w, &mut outside, &mut stack);
-        push(y * w + w - 1, &mut outside, &mut stack);
-    }
-    while let Some(i) = stack.pop() {
-        let (x, y) = (i % w, i / w);
-        if x > 0 {
-            push(i - 1, &mut outside, &mut stack);
-        }
-        if x + 1 < w {
-            push(i + 1, &mut outside, &mut stack);
-        }
-        if y > 0 {
-            push(i - w, &mut outside, &mut stack);
-        }
-        if y + 1 < h {
-            push(i + w, &mut outside, &mut stack);
-        }
-    }
-    let mut holes_filled = 0;
-    let data: Vec<bool> = comp
+    // Background runs (complement of the kept component's runs), 4-connected; those reaching
+    // the image border are the outside, the others are holes.
+    let keep: Vec<Run> = fg
         .iter()
-        .zip(&outside)
-        .map(|(&c, &o)| {
-            if !c && !o {
-                holes_filled += 1;
-            }
-            !o
-        })
+        .enumerate()
+        .filter(|&(i, _)| comp_of_root[root_of[i] as usize] == best as u32)
+        .map(|(_, r)| *r)
         .collect();
+    let mut bg: Vec<Run> = Vec::new();
+    let mut k = 0;
+    for y in 0..h as u32 {
+        let mut x = 0u32;
+        while k < keep.len() && keep[k].y == y {
+            if keep[k].x0 > x {
+                bg.push(Run {
+                    y,
+                    x0: x,
+                    x1: keep[k].x0 - 1,
+                });
+            }
+            x = keep[k].x1 + 1;
+            k += 1;
+        }
+        if (x as usize) < w {
+            bg.push(Run {
+                y,
+                x0: x,
+                x1: w as u32 - 1,
+            });
+        }
+    }
+    let mut parent: Vec<u32> = (0..bg.len() as u32).collect();
+    link_rows(&bg, &mut parent, 0);
+    let mut outside = vec![false; bg.len()];
+    for (i, r) in bg.iter().enumerate() {
+        if r.y == 0 || r.y as usize == h - 1 || r.x0 == 0 || r.x1 as usize == w - 1 {
+            let root = find(&mut parent, i as u32) as usize;
+            outside[root] = true;
+        }
+    }
+    let mut data = vec![true; w * h];
+    let mut holes_filled = 0;
+    for (i, r) in bg.iter().enumerate() {
+        let root = find(&mut parent, i as u32) as usize;
+        let row = r.y as usize * w;
+        if outside[root] {
+            data[row + r.x0 as usize..=row + r.x1 as usize].fill(false);
+        } else {
+            holes_filled += (r.x1 - r.x0 + 1) as usize;
+        }
+    }
     Ok(Component {
         mask: Mask {
             width: w,
@@ -428,6 +420,85 @@ pub fn largest_component(mask: &Mask) -> Result<Component> {
         dropped,
         holes_filled,
     })
+}
+
+/// A horizontal run of pixels `x0..=x1` in row `y`.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    y: u32,
+    x0: u32,
+    x1: u32,
+}
+
+/// The runs of pixels equal to `value`, in raster order.
+fn runs(data: &[bool], w: usize, h: usize, value: bool) -> Vec<Run> {
+    let mut out = Vec::new();
+    for y in 0..h {
+        let row = &data[y * w..(y + 1) * w];
+        let mut x = 0;
+        while x < w {
+            if row[x] != value {
+                x += 1;
+                continue;
+            }
+            let x0 = x;
+            while x < w && row[x] == value {
+                x += 1;
+            }
+            out.push(Run {
+                y: y as u32,
+                x0: x0 as u32,
+                x1: (x - 1) as u32,
+            });
+        }
+    }
+    out
+}
+
+/// Root of `i` (path halving).
+fn find(parent: &mut [u32], mut i: u32) -> u32 {
+    while parent[i as usize] != i {
+        let p = parent[i as usize];
+        parent[i as usize] = parent[p as usize];
+        i = p;
+    }
+    i
+}
+
+/// Unions every run with the runs of the previous row that overlap it, widened by `reach`
+/// pixels on each side (1: 8-connectivity, 0: 4-connectivity). Runs must be in raster order.
+fn link_rows(runs: &[Run], parent: &mut [u32], reach: u32) {
+    let mut prev = 0; // first run of the previous row
+    let mut cur = 0; // first run of the current row
+    while cur < runs.len() {
+        let y = runs[cur].y;
+        let mut end = cur;
+        while end < runs.len() && runs[end].y == y {
+            end += 1;
+        }
+        if cur > 0 && runs[cur - 1].y + 1 == y {
+            let mut j = prev;
+            for i in cur..end {
+                let (x0, x1) = (runs[i].x0, runs[i].x1);
+                // skip previous-row runs entirely left of this one
+                while j < cur && runs[j].x1 + reach < x0 {
+                    j += 1;
+                }
+                let mut t = j;
+                while t < cur && runs[t].x0 <= x1 + reach {
+                    let (a, b) = (find(parent, i as u32), find(parent, t as u32));
+                    if a != b {
+                        // the smaller index becomes the root: deterministic
+                        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+                        parent[hi as usize] = lo;
+                    }
+                    t += 1;
+                }
+            }
+        }
+        prev = cur;
+        cur = end;
+    }
 }
 
 fn check_size(width: usize, height: usize, len: usize) -> Result<()> {
@@ -728,6 +799,114 @@ fn otsu<T: Sample>(vals: &[T]) -> T {
     best.1
 }
 
+/// The original two-flood-fill implementation, kept to check [`largest_component`] against.
+#[cfg(test)]
+fn largest_component_reference(mask: &Mask) -> Result<Component> {
+    let (w, h) = (mask.width, mask.height);
+    let n = w * h;
+    let mut label = vec![0u32; n];
+    let mut sizes: Vec<usize> = Vec::new();
+    let mut stack: Vec<usize> = Vec::new();
+    for start in 0..n {
+        if !mask.data[start] || label[start] != 0 {
+            continue;
+        }
+        sizes.push(0);
+        let id = sizes.len() as u32;
+        label[start] = id;
+        stack.push(start);
+        let mut size = 0usize;
+        while let Some(i) = stack.pop() {
+            size += 1;
+            let (x, y) = (i % w, i / w);
+            let (x0, x1) = (x.saturating_sub(1), (x + 1).min(w - 1));
+            let (y0, y1) = (y.saturating_sub(1), (y + 1).min(h - 1));
+            for yy in y0..=y1 {
+                for xx in x0..=x1 {
+                    let j = yy * w + xx;
+                    if mask.data[j] && label[j] == 0 {
+                        label[j] = id;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        if let Some(s) = sizes.last_mut() {
+            *s = size;
+        }
+    }
+    if sizes.is_empty() {
+        return Err(Error::EmptyMask);
+    }
+    let mut best = 0;
+    for (k, &s) in sizes.iter().enumerate() {
+        if s > sizes[best] {
+            best = k;
+        }
+    }
+    let keep = best as u32 + 1;
+    let mut dropped: Vec<usize> = sizes
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| k != best)
+        .map(|(_, &s)| s)
+        .collect();
+    dropped.sort_unstable_by(|a, b| b.cmp(a));
+
+    // Flood the outside (4-connected background from the border).
+    let comp: Vec<bool> = label.iter().map(|&l| l == keep).collect();
+    let mut outside = vec![false; n];
+    let push = |i: usize, outside: &mut Vec<bool>, stack: &mut Vec<usize>| {
+        if !comp[i] && !outside[i] {
+            outside[i] = true;
+            stack.push(i);
+        }
+    };
+    for x in 0..w {
+        push(x, &mut outside, &mut stack);
+        push((h - 1) * w + x, &mut outside, &mut stack);
+    }
+    for y in 0..h {
+        push(y * w, &mut outside, &mut stack);
+        push(y * w + w - 1, &mut outside, &mut stack);
+    }
+    while let Some(i) = stack.pop() {
+        let (x, y) = (i % w, i / w);
+        if x > 0 {
+            push(i - 1, &mut outside, &mut stack);
+        }
+        if x + 1 < w {
+            push(i + 1, &mut outside, &mut stack);
+        }
+        if y > 0 {
+            push(i - w, &mut outside, &mut stack);
+        }
+        if y + 1 < h {
+            push(i + w, &mut outside, &mut stack);
+        }
+    }
+    let mut holes_filled = 0;
+    let data: Vec<bool> = comp
+        .iter()
+        .zip(&outside)
+        .map(|(&c, &o)| {
+            if !c && !o {
+                holes_filled += 1;
+            }
+            !o
+        })
+        .collect();
+    Ok(Component {
+        mask: Mask {
+            width: w,
+            height: h,
+            data,
+        },
+        dropped,
+        holes_filled,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -928,6 +1107,34 @@ mod tests {
         assert_eq!(c.holes_filled, 15);
         assert_eq!(c.mask.count(), 35);
         assert!(c.mask.get(3, 2) && c.mask.get(5, 3) && !c.mask.get(0, 0) && !c.mask.get(10, 2));
+    }
+
+    #[test]
+    fn largest_component_matches_reference() {
+        let mut st = 0x1234_5678u64;
+        let mut next = || {
+            st = st.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = st;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        for trial in 0..300 {
+            let w = 1 + (next() % 40) as usize;
+            let h = 1 + (next() % 40) as usize;
+            // densities from sparse specks to nearly full, so holes and ties both occur
+            let p = (trial % 10) as u64 * 10 + 5;
+            let data: Vec<bool> = (0..w * h).map(|_| next() % 100 < p).collect();
+            let m = Mask::new(w, h, data).unwrap();
+            match (largest_component(&m), largest_component_reference(&m)) {
+                (Ok(a), Ok(b)) => {
+                    assert_eq!(a.mask.data(), b.mask.data(), "trial {trial}");
+                    assert_eq!(a.dropped, b.dropped, "trial {trial}");
+                    assert_eq!(a.holes_filled, b.holes_filled, "trial {trial}");
+                }
+                (a, b) => assert_eq!(a.is_err(), b.is_err(), "trial {trial}"),
+            }
+        }
     }
 
     #[test]

@@ -291,7 +291,18 @@ struct Triangulated {
     label: Vec<u8>,
     /// contraction tolerance for zero-length medial edges.
     tol: f64,
+    /// Exterior Voronoi vertices with a larger radius are treated as lying at infinity.
+    far: f64,
 }
+
+/// Exterior Voronoi vertices whose disc is larger than this many bounding-box diagonals are
+/// treated as at infinity (open ends). Along a straight or convex stretch of boundary the
+/// exterior axis runs off to infinity; the dense samples there are nearly collinear, their
+/// exterior Delaunay triangles are slivers, and the circumcentres of slivers are numerically
+/// meaningless (radii of 1e16 were seen on a sampled triangle, and an "edge" between two of them
+/// can cross the shape, which gave LFS = 0 in the middle of its sides). Such a disc never
+/// determines the local feature size: the interior axis is always within one diagonal.
+const EXTERIOR_FAR: f64 = 4.0;
 
 /// Validates the contract shared by all functions of the medial-axis stage.
 pub(crate) fn validate_contour(contour: &[Point]) -> Result<()> {
@@ -528,12 +539,13 @@ impl Triangulated {
                 "contour is not a simple closed curve (inside and outside meet)".into(),
             ));
         }
-        let tol = 1e-9 * bbox_diag(contour);
+        let diag = bbox_diag(contour);
         Ok(Triangulated {
             cdt,
             rep,
             label,
-            tol,
+            tol: 1e-9 * diag,
+            far: EXTERIOR_FAR * diag,
         })
     }
 
@@ -542,6 +554,8 @@ impl Triangulated {
         let want = side as u8;
         let nf = self.label.len();
         let mut vid = vec![usize::MAX; nf];
+        // Exterior faces whose circumcentre is "at infinity" (see EXTERIOR_FAR).
+        let mut far = vec![false; nf];
         let mut raw = RawSide::default();
         for face in self.cdt.inner_faces() {
             let fi = face.fix().index();
@@ -549,7 +563,19 @@ impl Triangulated {
                 continue;
             }
             let p = face.positions();
-            let (c, r) = circumcircle([[p[0].x, p[0].y], [p[1].x, p[1].y], [p[2].x, p[2].y]]);
+            let tri = [[p[0].x, p[0].y], [p[1].x, p[1].y], [p[2].x, p[2].y]];
+            let (c, r) = if side == Side::Exterior {
+                // A collinear exterior triangle's circumcentre is at infinity.
+                match circumcircle(tri) {
+                    Some((c, r)) if r <= self.far => (c, r),
+                    _ => {
+                        far[fi] = true;
+                        continue;
+                    }
+                }
+            } else {
+                circumcircle_or_centroid(tri)
+            };
             vid[fi] = raw.pos.len();
             raw.pos.push(c);
             raw.radius.push(r);
@@ -571,8 +597,8 @@ impl Triangulated {
                         self.rep[d.to().fix().index()],
                     ]);
                 }
-                (true, false) if f2.is_outer() => raw.hull[v1] = true,
-                (false, true) if f1.is_outer() => raw.hull[v2] = true,
+                (true, false) if f2.is_outer() || far[i2] => raw.hull[v1] = true,
+                (false, true) if f1.is_outer() || far[i1] => raw.hull[v2] = true,
                 _ => {}
             }
         }
@@ -583,7 +609,7 @@ impl Triangulated {
 
 /// Circumcentre and circumradius; for a (numerically) degenerate triangle the centroid and the
 /// largest centroid-vertex distance, so that no NaN or infinity leaves this function.
-fn circumcircle(p: [Point; 3]) -> (Point, f64) {
+fn circumcircle(p: [Point; 3]) -> Option<(Point, f64)> {
     let b = [p[1][0] - p[0][0], p[1][1] - p[0][1]];
     let c = [p[2][0] - p[0][0], p[2][1] - p[0][1]];
     let d = 2.0 * (b[0] * c[1] - c[0] * b[1]);
@@ -594,15 +620,23 @@ fn circumcircle(p: [Point; 3]) -> (Point, f64) {
     let centre = [p[0][0] + x, p[0][1] + y];
     if d != 0.0 && centre[0].is_finite() && centre[1].is_finite() {
         let r = (dist(centre, p[0]) + dist(centre, p[1]) + dist(centre, p[2])) / 3.0;
-        (centre, r)
+        Some((centre, r))
     } else {
+        None
+    }
+}
+
+/// The circumcircle, or for a numerically collinear triangle (no finite circumcentre) its
+/// centroid with the largest vertex distance: a finite stand-in, used on the interior side.
+fn circumcircle_or_centroid(p: [Point; 3]) -> (Point, f64) {
+    circumcircle(p).unwrap_or_else(|| {
         let g = [
             (p[0][0] + p[1][0] + p[2][0]) / 3.0,
             (p[0][1] + p[1][1] + p[2][1]) / 3.0,
         ];
         let r = dist(g, p[0]).max(dist(g, p[1])).max(dist(g, p[2]));
         (g, r)
-    }
+    })
 }
 
 /// Raw Voronoi graph of one side. `edges[k] = [left, right]`: the vertex of the triangle left of
@@ -1606,5 +1640,33 @@ pub(crate) mod tests {
             dt * 1e3,
             dt * 1e6 / 2000.0
         );
+    }
+}
+
+#[cfg(test)]
+mod convex_polygon_tests {
+    use super::*;
+    use crate::contour::{resample, ContourParams};
+
+    /// Sampled straight sides give sliver exterior triangles; their circumcentres must not make
+    /// an exterior axis that reaches the shape (it gave LFS = 0 mid-side before EXTERIOR_FAR).
+    #[test]
+    fn convex_polygons_have_positive_lfs() {
+        let polys: [&[Point]; 3] = [
+            &[[0.0, 0.0], [100.0, 0.0], [50.0, 80.0]],
+            &[[0.0, 0.0], [100.0, 0.0], [50.0, 86.602_540_378]],
+            &[[0.0, 0.0], [60.0, -10.0], [110.0, 30.0], [80.0, 90.0], [10.0, 70.0]],
+        ];
+        for poly in polys {
+            let c = resample(poly, &ContourParams::default()).unwrap();
+            let sk = medial_axis(&c.points, &MedialParams::default()).unwrap();
+            let lfs = crate::lfs::local_feature_size(&c.points, &sk).unwrap();
+            let min = lfs.iter().copied().fold(f64::INFINITY, f64::min);
+            let spacing = c.perimeter / c.points.len() as f64;
+            // Only at a corner does the LFS of a polygon go to zero; a sample next to a corner
+            // is at least about a spacing from it.
+            assert!(min > 0.05 * spacing, "min LFS {min} (spacing {spacing})");
+            assert!(sk.exterior.radii.iter().all(|&r| r <= EXTERIOR_FAR * 200.0));
+        }
     }
 }

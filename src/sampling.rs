@@ -3,8 +3,6 @@
 //!
 //! All functions return increasing indices into the contour.
 
-static WALK: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-static MAT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 use crate::error::{Error, Result};
 use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimeter, Point};
 
@@ -86,11 +84,9 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
             }
             f = lo;
         }
-        let f0 = f;
         while f + 1 < n && dist2(contour[(q + f + 1) % n], contour[q]) <= r2 {
             f += 1;
         }
-        WALK.fetch_add(f - f0, std::sync::atomic::Ordering::Relaxed);
         if sure > 0.0 && f + 1 < n {
             let base = unrolled(q + n);
             let (mut lo, mut hi) = (0usize, n - 1 - f);
@@ -160,48 +156,87 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
     }
 
     // Greedy cover from q0: positions x = last + 1 jump to reach[x].end + 1 until past the target
-    // start[q0] + n - 1. Binary lifting over the jumps gives the number of samples of every run
-    // in O(log n); only runs that can beat the current best are then walked sample by sample.
-    // A (never expected) stuck jump stays in place, so its count is huge and the walk, which
-    // mirrors the reference loop exactly, rejects it.
+    // start[q0] + n - 1. Binary lifting over the jumps (with the maximum gap and the number of
+    // index descents along them) summarises every run in O(log n); only runs that may replace
+    // the current best are then walked sample by sample, exactly as the reference loop does.
     let sentinel = (2 * n) as u32;
-    let mut up: Vec<Vec<u32>> = Vec::new();
-    let level0: Vec<u32> = (0..=2 * n)
-        .map(|x| {
-            if x == 2 * n {
-                return sentinel;
-            }
-            let e = reach[x].0;
-            if e < x as isize {
-                x as u32
-            } else {
-                (e as usize + 1).min(2 * n) as u32
-            }
-        })
-        .collect();
-    up.push(level0);
+    let gapfn = |a: usize, b: usize| {
+        // as in max_gap
+        let d = s[b] - s[a];
+        if d < 0.0 {
+            d + total
+        } else {
+            d
+        }
+    };
+    // Level 0: the jump x -> reach[x].end + 1, the gap from the sample chosen at x to the one
+    // chosen at the next position, and whether that step is a descent of the sample index.
+    let mut up0 = Vec::with_capacity(2 * n + 1);
+    let mut mx0 = Vec::with_capacity(2 * n + 1);
+    let mut ds0 = Vec::with_capacity(2 * n + 1);
+    for x in 0..2 * n {
+        let (e, q) = reach[x];
+        let nx = if e < x as isize {
+            x // stuck (not expected): never leaves x, so its count is huge
+        } else {
+            (e as usize + 1).min(2 * n)
+        };
+        up0.push(nx as u32);
+        if nx < 2 * n {
+            let qn = reach[nx].1;
+            mx0.push(gapfn(q, qn));
+            ds0.push(u32::from(qn <= q));
+        } else {
+            mx0.push(0.0);
+            ds0.push(0);
+        }
+    }
+    up0.push(sentinel);
+    mx0.push(0.0);
+    ds0.push(0);
+    let mut up: Vec<Vec<u32>> = vec![up0];
+    let mut mx: Vec<Vec<f64>> = vec![mx0];
+    let mut ds: Vec<Vec<u32>> = vec![ds0];
     let mut span = 1usize;
     while span < n {
-        let prev = &up[up.len() - 1];
-        let next: Vec<u32> = prev.iter().map(|&x| prev[x as usize]).collect();
-        up.push(next);
+        let (pu, pm, pd) = (&up[up.len() - 1], &mx[mx.len() - 1], &ds[ds.len() - 1]);
+        let nu: Vec<u32> = pu.iter().map(|&y| pu[y as usize]).collect();
+        let nm: Vec<f64> = (0..pu.len())
+            .map(|x| pm[x].max(pm[pu[x] as usize]))
+            .collect();
+        let nd: Vec<u32> = (0..pu.len())
+            .map(|x| pd[x].saturating_add(pd[pu[x] as usize]))
+            .collect();
+        up.push(nu);
+        mx.push(nm);
+        ds.push(nd);
         span *= 2;
     }
-    let count_of = |q0: usize| -> usize {
+    // Summary of the greedy run from q0 in O(log n): (raw sample count, max gap, cyclic
+    // descents of the sample sequence). Exact when the count is at most n.
+    let summary = |q0: usize| -> (usize, f64, u32) {
         let target = start[q0] + n - 1;
-        let mut x = start[q0] + len[q0];
-        if x > target {
-            return 1;
+        let x1 = start[q0] + len[q0];
+        if x1 > target {
+            return (1, total, 1);
         }
+        let mut x = x1;
         let mut steps = 0usize;
+        let mut g = 0.0f64;
+        let mut d = 0u32;
         for j in (0..up.len()).rev() {
             let y = up[j][x] as usize;
             if y <= target {
+                g = g.max(mx[j][x]);
+                d = d.saturating_add(ds[j][x]);
                 x = y;
-                steps += 1 << j;
+                steps = steps.saturating_add(1 << j);
             }
         }
-        steps + 2
+        let (q1, qm) = (reach[x1].1, reach[x].1);
+        g = g.max(gapfn(q0, q1)).max(gapfn(qm, q0));
+        d += u32::from(q1 <= q0) + u32::from(q0 <= qm);
+        (steps + 2, g, d)
     };
 
     let mut best: Vec<usize> = Vec::new();
@@ -211,12 +246,26 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
     let mut ko: Vec<usize> = Vec::new();
     let mut kb: Vec<usize> = Vec::new();
     let mut kb_valid = false;
+    let tol = 1e-9 * total;
     for q0 in 0..n {
         let limit = if have_best { best.len() } else { usize::MAX };
-        if count_of(q0) > limit {
+        let (count, fast_gap, descents) = summary(q0);
+        if count > limit {
             continue;
         }
-        MAT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        // With exactly one cyclic descent the samples are distinct and the sorted set is a
+        // rotation of the run, so count and gap are final: decide without walking unless the
+        // gaps tie (then the sample offsets decide).
+        if have_best && count <= n && count >= 2 && descents == 1 {
+            let worse = if count != best.len() {
+                count > best.len()
+            } else {
+                (fast_gap - best_gap).abs() > tol && fast_gap >= best_gap
+            };
+            if worse {
+                continue;
+            }
+        }
         chosen.clear();
         chosen.push(q0);
         let target = (start[q0] + n - 1) as isize;
@@ -241,7 +290,7 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
             true
         } else if chosen.len() != best.len() {
             chosen.len() < best.len()
-        } else if (gap - best_gap).abs() > 1e-9 * total {
+        } else if (gap - best_gap).abs() > tol {
             gap < best_gap
         } else {
             ko.clear();
@@ -262,7 +311,6 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
             kb_valid = false;
         }
     }
-    eprintln!("n {n} walk {} mat {}", WALK.load(std::sync::atomic::Ordering::Relaxed), MAT.load(std::sync::atomic::Ordering::Relaxed));
     if have_best {
         Ok(best)
     } else {

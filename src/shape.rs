@@ -29,7 +29,8 @@ pub struct ShapeParams {
     /// not in pixels, so that a shape and its scaled copy are sampled alike. Default 1024.
     pub samples: usize,
     /// Gaussian smoothing of the outline before resampling, as a standard deviation in input
-    /// units (pixels for masks). `None` means [`contour::DEFAULT_MASK_SMOOTHING`] for masks and no
+    /// units (pixels for masks). `None` means [`contour::DEFAULT_MASK_SMOOTHING`] for masks (less
+    /// for outlines shorter than 2 · 20 · 1.5 px, see [`contour::MAX_SMOOTHING_FRACTION`]) and no
     /// smoothing for polygons.
     pub smoothing: Option<f64>,
     /// Which pixels of a raster are foreground.
@@ -147,7 +148,13 @@ impl Shape {
         params.validate()?;
         let component = mask::largest_component(mask)?;
         let outline = contour::trace_boundary(&component.mask)?;
-        let smoothing = params.smoothing.unwrap_or(contour::DEFAULT_MASK_SMOOTHING);
+        // The default smoothing is "up to" DEFAULT_MASK_SMOOTHING: a tiny outline (a few pixels)
+        // gets less, within the limit `resample` enforces, instead of an error.
+        let smoothing = params.smoothing.unwrap_or_else(|| {
+            let limit =
+                crate::geometry::perimeter(&outline) / (2.0 * contour::MAX_SMOOTHING_FRACTION);
+            contour::DEFAULT_MASK_SMOOTHING.min(limit)
+        });
         Shape::build(
             &outline,
             smoothing,
@@ -183,10 +190,21 @@ impl Shape {
     ///
     /// # Errors
     /// [`Error::Io`] when the file cannot be opened, [`Error::Image`] when it is not a readable
-    /// image, and the errors of [`Shape::from_mask`].
+    /// image, and the errors of [`Shape::from_mask`] wrapped in [`Error::InFile`] with the path.
     pub fn open(path: impl AsRef<Path>, params: &ShapeParams) -> Result<Shape> {
-        let m = mask::read_mask(path.as_ref(), &params.mask)?;
-        Shape::from_mask(&m, params)
+        let path = path.as_ref();
+        // read_mask's own errors (Io, Image) already name the file.
+        let m = mask::read_mask(path, &params.mask).map_err(|e| match e {
+            e @ (Error::Io { .. } | Error::Image { .. }) => e,
+            other => Error::InFile {
+                path: path.to_path_buf(),
+                source: Box::new(other),
+            },
+        })?;
+        Shape::from_mask(&m, params).map_err(|e| Error::InFile {
+            path: path.to_path_buf(),
+            source: Box::new(e),
+        })
     }
 
     fn build(

@@ -76,6 +76,20 @@ fn star() -> impl Strategy<Value = Star> {
         .prop_map(|(n, r0, terms)| Star { n, r0, terms })
 }
 
+/// A star with two low-frequency terms that break every symmetry (a regular polygon or a
+/// `k`-fold symmetric star has several vertices farthest from the centroid, and the canonical
+/// start point is then chosen by a tie rule that a rotation or translation may flip).
+fn asymmetric_star() -> impl Strategy<Value = Star> {
+    (star(), 8usize..400, 0.03f64..0.1, 0.02f64..0.08, 0.0f64..TAU, 0.0f64..TAU).prop_map(
+        |(mut s, n, a1, a2, p1, p2)| {
+            s.n = n;
+            s.terms.push((1, a1, p1));
+            s.terms.push((2, a2, p2));
+            s
+        },
+    )
+}
+
 /// A similarity transform `p -> s R(θ) p + t`.
 #[derive(Clone, Copy, Debug)]
 struct Similarity {
@@ -222,6 +236,11 @@ proptest! {
             exercise(sa, sb, gamma, n);
         }
     }
+
+}
+
+proptest! {
+    #![proptest_config(config(24))]
 
     /// The same on smooth shapes (hands, kidneys, ellipses).
     #[test]
@@ -383,7 +402,7 @@ proptest! {
     /// same ending count, the same ending positions and the same γ-samples (mapped back), within
     /// `POSITION_TOL` of the shape's size.
     #[test]
-    fn invariance_on_stars(s in star(), t in similarity(), v in variant(), e in edits()) {
+    fn invariance_on_stars(s in asymmetric_star(), t in similarity(), v in variant(), e in edits()) {
         let pts = apply_edits(&s.points(), &e);
         prop_assume!(pruning_is_stable(&pts, 0.05));
         let diag = bbox_diag(&pts);
@@ -397,8 +416,9 @@ proptest! {
         prop_assert!(he <= POSITION_TOL * diag, "endings moved by {} (diag {})", he, diag);
     }
 
+    /// Hands and kidneys (not the ellipse: it is symmetric, see `asymmetric_star`).
     #[test]
-    fn invariance_on_smooth(p in smooth_polygon(), t in similarity(), v in variant()) {
+    fn invariance_on_smooth(p in (0u8..2, any::<u64>(), Just(1.0), Just(1.0)), t in similarity(), v in variant()) {
         let pts = smooth_points(&p);
         prop_assume!(pruning_is_stable(&pts, 0.05));
         let diag = bbox_diag(&pts);
@@ -545,4 +565,41 @@ proptest! {
         prop_assert_eq!(&r0, &r2);
         prop_assert_eq!(&r0, &r3);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regressions found by the properties above
+// ---------------------------------------------------------------------------------------------
+
+/// A convex polygon has no exterior medial axis, so every LFS value is positive and the
+/// γ-samples exist. Found by `invariance_on_stars` (coarse 8-vertex stars) while `src/medial.rs` was being reworked, gone a few minutes later: on a polygon with
+/// few vertices and non-axis-aligned edges, the resampled contour has runs of nearly collinear
+/// points (rounding), whose sliver exterior triangles survive pruning; their circumcentres lie
+/// anywhere, an exterior edge crosses the contour and LFS = 0 there, so `gamma_samples` fails
+/// with `InvalidInput("lfs[69] = 0 is not finite and positive")` on a shape that
+/// `Shape::from_points` accepted (and, where LFS is tiny but positive, 65 γ-samples instead of
+/// ~19, changing under translation).
+#[test]
+fn convex_polygons_have_no_exterior_axis() {
+    let triangle = vec![[0.0, 0.0], [1.0, 0.0], [0.3, 0.8]];
+    let octagon: Vec<Point> = (0..8)
+        .map(|k| {
+            let t = TAU * k as f64 / 8.0;
+            [t.cos(), t.sin()]
+        })
+        .collect();
+    let mut failures = Vec::new();
+    for (name, pts) in [("triangle", triangle), ("regular octagon", octagon)] {
+        let s = Shape::from_points(&pts, &ShapeParams::default()).unwrap();
+        let ext = s.exterior_axis().vertices.len();
+        let min_lfs = s.lfs().iter().copied().fold(f64::INFINITY, f64::min);
+        let g = s.gamma_samples(1.0 / 3.0);
+        if ext > 0 || min_lfs <= 0.0 || g.is_err() {
+            failures.push(format!(
+                "{name}: {ext} exterior vertices, min LFS {min_lfs:e}, γ-samples {:?}",
+                g.map(|v| v.len())
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -48,7 +48,12 @@ def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
     """
     p = Path(path)
     if p.suffix.lower() == ".npy":
-        arr = np.load(p, allow_pickle=False)
+        try:
+            arr = np.load(p, allow_pickle=False)
+        except (ValueError, OSError) as exc:
+            if isinstance(exc, FileNotFoundError):
+                raise
+            raise ValueError(f"{p}: not a readable .npy outline ({exc})") from exc
     else:
         text = p.read_text(encoding="utf-8", errors="replace")
         rows = []
@@ -63,6 +68,9 @@ def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
                 if not rows and lineno == 1:
                     continue  # a header line
                 raise ValueError(f"{p}:{lineno}: not a number in {s!r}") from None
+        widths = {len(r) for r in rows}
+        if len(widths) > 1:
+            raise ValueError(f"{p}: rows have different numbers of columns {sorted(widths)}")
         arr = np.asarray(rows, dtype=np.float64) if rows else np.zeros((0, 2))
     arr = np.asarray(arr, dtype=np.float64)
     if arr.ndim != 2 or arr.shape[1] != 2:
@@ -86,9 +94,17 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
             return Shape.from_mask(p, **kwargs)
         if p.suffix.lower() in OUTLINE_SUFFIXES:
             mask_only = {"threshold", "label", "invert"}
-            return Shape.from_points(
-                read_outline(p), **{k: v for k, v in kwargs.items() if k not in mask_only}
-            )
+            try:
+                outline = read_outline(p)
+                return Shape.from_points(
+                    outline, **{k: v for k, v in kwargs.items() if k not in mask_only}
+                )
+            except FileNotFoundError:
+                raise
+            except (MedialmarkError, ValueError, OSError) as exc:
+                if str(p) in str(exc):
+                    raise
+                raise type(exc)(f"{p}: {exc}") from exc
         if not p.exists():
             raise FileNotFoundError(2, "no such file", str(p))
         return Shape.from_mask(p, **kwargs)

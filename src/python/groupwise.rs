@@ -12,7 +12,7 @@ use crate::groupwise::{landmark, GroupwiseParams, Landmarks, Progress, Unmatched
 use crate::matching::MatchParams;
 use crate::python::errors::to_pyerr;
 use crate::python::matching::{parse_method, sc_params};
-use crate::python::shape::PyShape;
+use crate::python::shape::{count, PyShape};
 use crate::shape::Shape;
 
 /// The raw result handed to the Python `Landmarks` dataclass.
@@ -66,21 +66,23 @@ pub fn landmark_shapes<'py>(
     shapes: Vec<PyRef<'py, PyShape>>,
     gamma: f64,
     method: &str,
-    samples: Option<usize>,
+    samples: Option<i64>,
     drop_unmatched: bool,
     dummy_cost: f64,
-    radial_bins: usize,
-    angular_bins: usize,
+    radial_bins: i64,
+    angular_bins: i64,
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
-    density: usize,
+    density: i64,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Raw<'py>> {
     let method = parse_method(method)?;
+    let samples = samples.map(|v| count("samples", v)).transpose()?;
+    let density = count("density", density)?;
     let sc = sc_params(
-        radial_bins,
-        angular_bins,
+        count("radial_bins", radial_bins)?,
+        count("angular_bins", angular_bins)?,
         r_inner,
         r_outer,
         rotation_invariant,

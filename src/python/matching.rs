@@ -11,7 +11,7 @@ use crate::assign::lapjv;
 use crate::descriptor::{chi2, shape_contexts, ShapeContextParams, ShapeContexts};
 use crate::matching::{match_inputs, Correspondence, MatchInput, MatchParams, Method};
 use crate::python::errors::to_pyerr;
-use crate::python::shape::{points_from_array, points_to_array, PyShape};
+use crate::python::shape::{count, points_from_array, points_to_array, PyShape};
 use crate::shape::Shape;
 
 pub(crate) fn parse_method(method: &str) -> PyResult<Method> {
@@ -301,18 +301,28 @@ pub fn match_shapes(
     b: &PyShape,
     gamma: f64,
     method: &str,
-    samples: Option<usize>,
+    samples: Option<i64>,
     dummy_cost: f64,
-    radial_bins: usize,
-    angular_bins: usize,
+    radial_bins: i64,
+    angular_bins: i64,
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
 ) -> PyResult<PyCorrespondence> {
     let method = parse_method(method)?;
+    let samples = samples.map(|v| count("samples", v)).transpose()?;
+    if let Some(n) = samples {
+        let most = a.inner.contour().len().min(b.inner.contour().len());
+        if !(3..=most).contains(&n) {
+            return Err(PyValueError::new_err(format!(
+                "invalid parameter `samples`: need at least 3 samples and at most {most} (the dense \
+                 contour points), got {n}"
+            )));
+        }
+    }
     let sc = sc_params(
-        radial_bins,
-        angular_bins,
+        count("radial_bins", radial_bins)?,
+        count("angular_bins", angular_bins)?,
         r_inner,
         r_outer,
         rotation_invariant,
@@ -345,12 +355,15 @@ pub fn match_shapes(
     })
 }
 
+/// `(rows, cols, total)` of an assignment, as numpy arrays.
+type AssignmentArrays<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, f64);
+
 /// Optimal linear assignment (Jonker–Volgenant) of a dense cost matrix: `(rows, cols, total)`.
 #[pyfunction]
 pub fn linear_assignment<'py>(
     py: Python<'py>,
     cost: PyArrayLike2<'py, f64, AllowTypeChange>,
-) -> PyResult<(Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, f64)> {
+) -> PyResult<AssignmentArrays<'py>> {
     let view = cost.as_array();
     let (r, c) = (view.nrows(), view.ncols());
     let data: Vec<f64> = view.iter().copied().collect();
@@ -371,8 +384,8 @@ pub fn shape_context<'py>(
     points: PyArrayLike2<'py, f64, AllowTypeChange>,
     queries: Option<PyArrayLike2<'py, f64, AllowTypeChange>>,
     query_angles: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
-    radial_bins: usize,
-    angular_bins: usize,
+    radial_bins: i64,
+    angular_bins: i64,
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
@@ -384,8 +397,8 @@ pub fn shape_context<'py>(
     };
     let angles: Option<Vec<f64>> = query_angles.map(|a| a.as_array().iter().copied().collect());
     let params = sc_params(
-        radial_bins,
-        angular_bins,
+        count("radial_bins", radial_bins)?,
+        count("angular_bins", angular_bins)?,
         r_inner,
         r_outer,
         rotation_invariant,

@@ -34,6 +34,32 @@ pub(crate) fn points_from_array(
     Ok(view.rows().into_iter().map(|r| [r[0], r[1]]).collect())
 }
 
+/// A non-negative count argument, with a ValueError naming it (rather than PyO3's OverflowError
+/// for a negative Python int).
+pub(crate) fn count(name: &str, value: i64) -> PyResult<usize> {
+    usize::try_from(value).map_err(|_| {
+        PyValueError::new_err(format!(
+            "invalid parameter `{name}`: must be a non-negative integer, got {value}"
+        ))
+    })
+}
+
+/// Any array-like to an (N, 2) float64 point list, with a ValueError for the wrong shape.
+pub(crate) fn points_from_any(py: Python<'_>, obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Point>> {
+    let np = py.import("numpy")?;
+    let arr = np.call_method1("asarray", (obj,))?;
+    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+    if shape.len() != 2 || shape[1] != 2 {
+        return Err(PyValueError::new_err(format!(
+            "{what} must have shape (N, 2), got an array of shape {shape:?}"
+        )));
+    }
+    // numpy's own ValueError ("could not convert string to float: ...") for non-numbers.
+    let arr = arr.call_method1("astype", ("float64",))?;
+    let typed = arr.cast::<PyArray2<f64>>()?.readonly();
+    Ok(typed.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
+
 pub(crate) fn points_to_array<'py>(py: Python<'py>, points: &[Point]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = points.iter().flat_map(|p| [p[0], p[1]]).collect();
     // The shape always matches the data length, so from_shape_vec cannot fail here.
@@ -156,13 +182,13 @@ impl PyShape {
     #[pyo3(signature = (points, *, samples = 1024, smoothing = None, prune = None))]
     fn from_points(
         py: Python<'_>,
-        points: PyArrayLike2<'_, f64, AllowTypeChange>,
-        samples: usize,
+        points: &Bound<'_, PyAny>,
+        samples: i64,
         smoothing: Option<f64>,
         prune: Option<f64>,
     ) -> PyResult<PyShape> {
-        let pts = points_from_array(&points, "points")?;
-        let params = shape_params(samples, smoothing, prune, MaskParams::default());
+        let pts = points_from_any(py, points, "points")?;
+        let params = shape_params(count("samples", samples)?, smoothing, prune, MaskParams::default());
         let shape = py
             .detach(|| Shape::from_points(&pts, &params))
             .map_err(to_pyerr)?;
@@ -182,10 +208,11 @@ impl PyShape {
         threshold: Option<f64>,
         label: Option<i64>,
         invert: bool,
-        samples: usize,
+        samples: i64,
         smoothing: Option<f64>,
         prune: Option<f64>,
     ) -> PyResult<PyShape> {
+        let samples = count("samples", samples)?;
         let mut mp = MaskParams::default().with_invert(invert);
         if let Some(t) = threshold {
             mp = mp.with_threshold(t);
@@ -280,8 +307,8 @@ impl PyShape {
     }
 
     /// `n` samples evenly spaced in arc length.
-    fn even_samples<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        let s = self.inner.even_samples(n).map_err(to_pyerr)?;
+    fn even_samples<'py>(&self, py: Python<'py>, n: i64) -> PyResult<Bound<'py, PyArray1<i64>>> {
+        let s = self.inner.even_samples(count("n", n)?).map_err(to_pyerr)?;
         Ok(indices_to_array(py, &s))
     }
 
