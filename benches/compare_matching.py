@@ -6,7 +6,9 @@ pipeline, and medialmark.match (medial), at ~100 and ~200 points per shape.
 Times are per pair (ms, median over pairs). medialmark "shapes->corr": from two built Shapes to
 the Correspondence (descriptors included; its own gamma-sample count, shown in parentheses);
 "outlines->corr": Shape construction included; "shape_context n": mm's Belongie baseline on n
-evenly spaced samples, the same problem size as the peers.
+evenly spaced samples, the same problem size as the peers; "medial ~n": the medial method with
+gamma chosen (by bisection on the first shape) so that the shapes have about n gamma-samples, from
+two Shapes, sampling and descriptors included (a non-default gamma is not cached).
 """
 
 from __future__ import annotations
@@ -67,6 +69,18 @@ def timed(f, reps: int = 3) -> float:
     return best * 1e3
 
 
+def gamma_for(shape: mm.Shape, n: int) -> float:
+    """The gamma whose gamma-sample count on ``shape`` is closest to ``n`` (bisection)."""
+    lo, hi = 0.02, 0.95
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        if len(shape.gamma_samples(mid)) > n:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--pairs", type=int, default=20)
@@ -83,14 +97,17 @@ def main() -> None:
         sets["hearts"] = list(load_momocs("hearts")[0][: args.pairs + 1])
     print("| set | points | opencv ms | numpy/scipy ms | mm medial shapes->corr ms (γ-samples) "
           "| mm medial outlines->corr ms | mm shape_context n ms | opencv/mm | numpy/mm "
-          "| opencv/mm_sc | numpy/mm_sc |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "| opencv/mm_sc | numpy/mm_sc | mm medial ~n ms (γ, samples) | opencv/medial~n "
+          "| numpy/medial~n |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, outs in sets.items():
         for n in (100, 200):
             pts = [resample(np.asarray(o, float), n) for o in outs]
             # medialmark: dense contour 1024, gamma chosen so the sample count is ~n.
             shapes = [mm.Shape.from_points(p) for p in pts]
             t_cv, t_np, t_mm, t_mm_full, t_sc, ks = [], [], [], [], [], []
+            g_n = gamma_for(shapes[0], n)
+            t_gn, k_gn = [], []
             for i in range(args.pairs):
                 a, b = pts[i], pts[i + 1]
                 if sc is not None:
@@ -102,6 +119,8 @@ def main() -> None:
                 t_mm.append(timed(lambda: mm.match(sa, sb, method="medial")))
                 t_sc.append(timed(lambda: mm.match(sa, sb, method="shape_context", samples=n)))
                 ks.append(len(sa.gamma_samples()))
+                t_gn.append(timed(lambda: mm.match(sa, sb, gamma=g_n)))
+                k_gn.append(len(sa.gamma_samples(g_n)))
                 t_mm_full.append(timed(lambda: mm.match(mm.Shape.from_points(a),
                                                         mm.Shape.from_points(b))))
             med = {k: float(np.median(v)) if v else float("nan")
@@ -109,7 +128,10 @@ def main() -> None:
             print(f"| {name} | {n} | {med['cv']:.2f} | {med['np']:.2f} | {med['mm']:.3f} "
                   f"({int(np.median(ks))}) | {med['full']:.2f} | {med['sc']:.3f} | "
                   f"{med['cv'] / med['mm']:.1f} | {med['np'] / med['mm']:.1f} | "
-                  f"{med['cv'] / med['sc']:.1f} | {med['np'] / med['sc']:.1f} |", flush=True)
+                  f"{med['cv'] / med['sc']:.1f} | {med['np'] / med['sc']:.1f} | "
+                  f"{float(np.median(t_gn)):.3f} ({g_n:.3f}, {int(np.median(k_gn))}) | "
+                  f"{med['cv'] / float(np.median(t_gn)):.1f} | "
+                  f"{med['np'] / float(np.median(t_gn)):.1f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@
 //! ([`crate::lfs::local_feature_size`]).
 
 use std::path::Path;
-use std::sync::OnceLock;
+use std::sync::Mutex;
 
 use crate::contour::{self, Contour, ContourParams};
 use crate::descriptor::ShapeContextParams;
@@ -100,20 +100,34 @@ impl ShapeParams {
 /// One closed shape: dense canonical contour, pruned medial axis (both sides), local feature size.
 ///
 /// `Shape` is immutable, `Send` and `Sync`.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Shape {
     contour: Contour,
     skeleton: Skeleton,
     lfs: Vec<f64>,
     dropped: Vec<usize>,
     holes_filled: usize,
-    /// The γ-samples at the default γ = 1/3, computed on first use (matching asks for them
-    /// once per pair; the answer never changes).
-    default_samples: OnceLock<Vec<usize>>,
+    /// γ-samples already computed, by the bits of γ (a few entries): matching asks for them once
+    /// per pair, and for a given γ the answer never changes.
+    sample_cache: Mutex<Vec<(u64, Vec<usize>)>>,
 }
 
-/// The default γ of the paper.
-pub const DEFAULT_GAMMA: f64 = 1.0 / 3.0;
+/// How many γ values [`Shape::gamma_samples`] remembers.
+const SAMPLE_CACHE: usize = 4;
+
+impl Clone for Shape {
+    fn clone(&self) -> Self {
+        Shape {
+            contour: self.contour.clone(),
+            skeleton: self.skeleton.clone(),
+            lfs: self.lfs.clone(),
+            dropped: self.dropped.clone(),
+            holes_filled: self.holes_filled,
+            sample_cache: Mutex::new(Vec::new()),
+        }
+    }
+}
+
 
 const _: () = {
     const fn assert_send_sync<T: Send + Sync>() {}
@@ -226,7 +240,7 @@ impl Shape {
             lfs,
             dropped,
             holes_filled,
-            default_samples: OnceLock::new(),
+            sample_cache: Mutex::new(Vec::new()),
         })
     }
 
@@ -284,14 +298,21 @@ impl Shape {
     /// # Errors
     /// [`Error::InvalidParameter`] unless `0 < gamma < 1`.
     pub fn gamma_samples(&self, gamma: f64) -> Result<Vec<usize>> {
-        if gamma.to_bits() == DEFAULT_GAMMA.to_bits() {
-            if let Some(s) = self.default_samples.get() {
+        let key = gamma.to_bits();
+        // A poisoned lock only means another thread panicked mid-insert: recompute.
+        if let Ok(cache) = self.sample_cache.lock() {
+            if let Some((_, s)) = cache.iter().find(|(k, _)| *k == key) {
                 return Ok(s.clone());
             }
-            let s = sampling::gamma_sample(&self.contour.points, &self.lfs, gamma)?;
-            return Ok(self.default_samples.get_or_init(|| s).clone());
         }
-        sampling::gamma_sample(&self.contour.points, &self.lfs, gamma)
+        let s = sampling::gamma_sample(&self.contour.points, &self.lfs, gamma)?;
+        if let Ok(mut cache) = self.sample_cache.lock() {
+            if cache.len() >= SAMPLE_CACHE {
+                cache.remove(0);
+            }
+            cache.push((key, s.clone()));
+        }
+        Ok(s)
     }
 
     /// `n` samples evenly spaced in arc length, starting at the canonical start point.

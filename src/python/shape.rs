@@ -124,9 +124,17 @@ fn shape_from_array(
         ($t:ty, $variant:ident) => {
             if dtype.is_equiv_to(&numpy::dtype::<$t>(py)) {
                 let typed = arr.cast::<PyArray2<$t>>()?.readonly();
-                let data: Vec<$t> = typed.as_array().iter().copied().collect();
+                // A C-contiguous array is used in place; anything else is copied once.
+                let copied: Vec<$t>;
+                let data: &[$t] = match typed.as_slice() {
+                    Ok(slice) => slice,
+                    Err(_) => {
+                        copied = typed.as_array().iter().copied().collect();
+                        &copied
+                    }
+                };
                 return py
-                    .detach(|| Shape::from_pixels(Pixels::$variant(&data), w, h, params))
+                    .detach(|| Shape::from_pixels(Pixels::$variant(data), w, h, params))
                     .map_err(to_pyerr);
             }
         };
