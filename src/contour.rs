@@ -332,7 +332,7 @@ pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Contour> {
             return Err(Error::param(
                 "smoothing",
                 format!(
-                    "sigma {} is too large for a contour of perimeter {:.6}: at most perimeter / {}",
+                    "sigma {:e} is too large for a contour of perimeter {:.6}: at most perimeter / {}",
                     params.smoothing, per0, MAX_SMOOTHING_FRACTION
                 ),
             ));

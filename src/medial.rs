@@ -433,9 +433,14 @@ impl Triangulated {
         let mut uid = vec![0usize; n];
         for i in brio_order(contour) {
             let p = contour[i];
-            let h = cdt
-                .insert(Point2::new(p[0], p[1]))
-                .map_err(|e| Error::Degenerate(format!("triangulation failed: {e:?}")))?;
+            let h = cdt.insert(Point2::new(p[0], p[1])).map_err(|e| match e {
+                spade::InsertionError::TooSmall => Error::InvalidInput(format!(
+                    "point {i} has a coordinate too close to zero for the triangulation \
+                     (|v| < {:e}); rescale the shape",
+                    spade::MIN_ALLOWED_VALUE
+                )),
+                other => Error::Degenerate(format!("triangulation failed: {other:?}")),
+            })?;
             uid[i] = h.index();
         }
         let mut rep = vec![usize::MAX; cdt.num_vertices()];

@@ -82,7 +82,7 @@ impl ShapeParams {
         if self.samples > 1 << 22 {
             return Err(Error::param(
                 "samples",
-                format!("must be at most {} , got {}", 1 << 22, self.samples),
+                format!("must be at most {}, got {}", 1 << 22, self.samples),
             ));
         }
         if let Some(s) = self.smoothing {
@@ -318,7 +318,7 @@ impl Shape {
     /// `n` samples evenly spaced in arc length, starting at the canonical start point.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] unless `3 <= n <=` the number of contour points.
+    /// [`Error::InvalidParameter`] unless `1 <= n <=` the number of contour points.
     pub fn even_samples(&self, n: usize) -> Result<Vec<usize>> {
         sampling::even_sample(&self.contour.points, n)
     }

@@ -307,13 +307,23 @@ enum PolygonCase {
 
 fn polygon_case() -> impl Strategy<Value = PolygonCase> {
     prop_oneof![
-        prop::collection::vec((awkward_f64(), awkward_f64()).prop_map(|(x, y)| [x, y]), 0..40)
-            .prop_map(PolygonCase::Random),
-        (3usize..200, prop::collection::vec((any::<usize>(), 0usize..2, awkward_f64()), 1..4))
+        prop::collection::vec(
+            (awkward_f64(), awkward_f64()).prop_map(|(x, y)| [x, y]),
+            0..40
+        )
+        .prop_map(PolygonCase::Random),
+        (
+            3usize..200,
+            prop::collection::vec((any::<usize>(), 0usize..2, awkward_f64()), 1..4)
+        )
             .prop_map(|(n, p)| PolygonCase::Poisoned(n, p)),
         (3usize..200, -320.0f64..310.0, awkward_f64())
             .prop_map(|(n, e, s)| PolygonCase::Scaled(n, e, s)),
-        (3usize..100, 1usize..5, prop_oneof![Just(0usize), 1usize..100, Just(100_000usize)])
+        (
+            3usize..100,
+            1usize..5,
+            prop_oneof![Just(0usize), 1usize..100, Just(100_000usize)]
+        )
             .prop_map(|(n, k, e)| PolygonCase::Duplicated(n, k, e)),
         (0usize..2000, 0u8..4).prop_map(|(n, k)| PolygonCase::Flat(n, k)),
         prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 3..60).prop_map(PolygonCase::Walk),
@@ -443,19 +453,24 @@ fn parts() -> impl Strategy<Value = Parts> {
         prop::bool::weighted(0.8),
         prop::collection::vec((awkward_f64(), awkward_f64()), 0..6),
         prop::collection::vec(
-            (prop_oneof![8 => 0usize..300, 1 => any::<usize>()], prop_oneof![8 => 0usize..300, 1 => any::<usize>()]),
+            (
+                prop_oneof![8 => 0usize..300, 1 => any::<usize>()],
+                prop_oneof![8 => 0usize..300, 1 => any::<usize>()],
+            ),
             0..6,
         ),
     )
-        .prop_map(|(n, reverse, poison, samples, sort, endings, tangents)| Parts {
-            n,
-            reverse,
-            poison,
-            samples,
-            sort,
-            endings,
-            tangents,
-        })
+        .prop_map(
+            |(n, reverse, poison, samples, sort, endings, tangents)| Parts {
+                n,
+                reverse,
+                poison,
+                samples,
+                sort,
+                endings,
+                tangents,
+            },
+        )
 }
 
 fn build_input(p: &Parts, sc: &ShapeContextParams) -> medialmark::Result<MatchInput> {
@@ -584,99 +599,476 @@ fn catalogue_of_bad_inputs() {
     let mut f: Vec<String> = Vec::new();
     // Polygons.
     let fp = |p: &[Point]| Shape::from_points(p, &d);
-    expect!(f, "2 points", fp(&[[0.0, 0.0], [1.0, 0.0]]), Err(Error::InvalidInput(_)));
-    expect!(f, "NaN", fp(&[[0.0, 0.0], [f64::NAN, 0.0], [0.0, 1.0]]), Err(Error::InvalidInput(_)));
-    expect!(f, "inf", fp(&[[0.0, 0.0], [f64::INFINITY, 0.0], [0.0, 1.0]]), Err(Error::InvalidInput(_)));
-    expect!(f, "1e13", fp(&[[0.0, 0.0], [1e13, 0.0], [0.0, 1.0]]), Err(Error::InvalidInput(_)));
-    expect!(f, "all equal", fp(&[[1.0, 1.0]; 100]), Err(Error::Degenerate(_)));
-    expect!(f, "collinear", fp(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]]), Err(Error::Degenerate(_)));
-    expect!(f, "bow tie", fp(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]), Err(Error::Degenerate(_) | Error::SelfIntersecting { .. }));
-    expect!(f, "spike", fp(&[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0], [1.0, 5.0], [1.0, 2.0], [0.0, 2.0]]), Err(Error::SelfIntersecting { .. }));
-    expect!(f, "scale 1e-300", fp(&scaled(1e-300)), Err(Error::Degenerate(_)));
-    expect!(f, "scale 1e-160", fp(&scaled(1e-160)), Err(Error::Degenerate(_)));
+    expect!(
+        f,
+        "2 points",
+        fp(&[[0.0, 0.0], [1.0, 0.0]]),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "NaN",
+        fp(&[[0.0, 0.0], [f64::NAN, 0.0], [0.0, 1.0]]),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "inf",
+        fp(&[[0.0, 0.0], [f64::INFINITY, 0.0], [0.0, 1.0]]),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "1e13",
+        fp(&[[0.0, 0.0], [1e13, 0.0], [0.0, 1.0]]),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "all equal",
+        fp(&[[1.0, 1.0]; 100]),
+        Err(Error::Degenerate(_))
+    );
+    expect!(
+        f,
+        "collinear",
+        fp(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]]),
+        Err(Error::Degenerate(_))
+    );
+    expect!(
+        f,
+        "bow tie",
+        fp(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]),
+        Err(Error::Degenerate(_) | Error::SelfIntersecting { .. })
+    );
+    expect!(
+        f,
+        "spike",
+        fp(&[
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 2.0],
+            [1.0, 2.0],
+            [1.0, 5.0],
+            [1.0, 2.0],
+            [0.0, 2.0]
+        ]),
+        Err(Error::SelfIntersecting { .. })
+    );
+    expect!(
+        f,
+        "scale 1e-300",
+        fp(&scaled(1e-300)),
+        Err(Error::Degenerate(_))
+    );
+    expect!(
+        f,
+        "scale 1e-160",
+        fp(&scaled(1e-160)),
+        Err(Error::Degenerate(_))
+    );
     expect!(f, "scale 1e-20", fp(&scaled(1e-20)), Ok(_));
     expect!(f, "scale 1e10", fp(&scaled(1e10)), Ok(_));
-    expect!(f, "far from origin", fp(&circle([1e11, 0.0], 1.0, 100)), Ok(_));
-    expect!(f, "repeated last point", fp(&[c50.clone(), vec![c50[0]]].concat()), Ok(_));
-    expect!(f, "every point x1000", fp(&c50.iter().flat_map(|&p| std::iter::repeat_n(p, 1000)).collect::<Vec<_>>()), Ok(_));
-    expect!(f, "clockwise", fp(&c50.iter().rev().copied().collect::<Vec<_>>()), Ok(_));
-    expect!(f, "100x0.01 sliver", fp(&[[0.0, 0.0], [100.0, 0.0], [100.0, 0.01], [0.0, 0.01]]), Ok(_));
+    expect!(
+        f,
+        "far from origin",
+        fp(&circle([1e11, 0.0], 1.0, 100)),
+        Ok(_)
+    );
+    expect!(
+        f,
+        "repeated last point",
+        fp(&[c50.clone(), vec![c50[0]]].concat()),
+        Ok(_)
+    );
+    expect!(
+        f,
+        "every point x1000",
+        fp(&c50
+            .iter()
+            .flat_map(|&p| std::iter::repeat_n(p, 1000))
+            .collect::<Vec<_>>()),
+        Ok(_)
+    );
+    expect!(
+        f,
+        "clockwise",
+        fp(&c50.iter().rev().copied().collect::<Vec<_>>()),
+        Ok(_)
+    );
+    expect!(
+        f,
+        "100x0.01 sliver",
+        fp(&[[0.0, 0.0], [100.0, 0.0], [100.0, 0.01], [0.0, 0.01]]),
+        Ok(_)
+    );
     let with = |p: ShapeParams| Shape::from_points(&c50, &p);
-    expect!(f, "samples 8", with(d.clone().with_samples(8)), Err(Error::InvalidParameter { name: "samples", .. }));
-    expect!(f, "samples 2^23", with(d.clone().with_samples(1 << 23)), Err(Error::InvalidParameter { name: "samples", .. }));
-    expect!(f, "smoothing NaN", with(d.clone().with_smoothing(Some(f64::NAN))), Err(Error::InvalidParameter { name: "smoothing", .. }));
-    expect!(f, "smoothing 1e6", with(d.clone().with_smoothing(Some(1e6))), Err(Error::InvalidParameter { name: "smoothing", .. }));
-    expect!(f, "prune 0.6", with(d.clone().with_medial(MedialParams::default().with_prune(0.6))), Err(Error::InvalidParameter { name: "prune", .. }));
-    expect!(f, "protrusion NaN", with(d.clone().with_medial(MedialParams::default().with_protrusion(f64::NAN))), Err(Error::InvalidParameter { name: "protrusion", .. }));
+    expect!(
+        f,
+        "samples 8",
+        with(d.clone().with_samples(8)),
+        Err(Error::InvalidParameter {
+            name: "samples",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "samples 2^23",
+        with(d.clone().with_samples(1 << 23)),
+        Err(Error::InvalidParameter {
+            name: "samples",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "smoothing NaN",
+        with(d.clone().with_smoothing(Some(f64::NAN))),
+        Err(Error::InvalidParameter {
+            name: "smoothing",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "smoothing 1e6",
+        with(d.clone().with_smoothing(Some(1e6))),
+        Err(Error::InvalidParameter {
+            name: "smoothing",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "prune 0.6",
+        with(
+            d.clone()
+                .with_medial(MedialParams::default().with_prune(0.6))
+        ),
+        Err(Error::InvalidParameter { name: "prune", .. })
+    );
+    expect!(
+        f,
+        "protrusion NaN",
+        with(
+            d.clone()
+                .with_medial(MedialParams::default().with_protrusion(f64::NAN))
+        ),
+        Err(Error::InvalidParameter {
+            name: "protrusion",
+            ..
+        })
+    );
     // Sampling and descriptors.
     let s = Shape::from_points(&ellipse([0.0, 0.0], 30.0, 10.0, 0.0, 200), &d).unwrap();
     let sc = ShapeContextParams::default();
     for g in [0.0, 1.0, f64::NAN, -0.5] {
-        expect!(f, format!("gamma {g}"), s.gamma_samples(g), Err(Error::InvalidParameter { name: "gamma", .. }));
+        expect!(
+            f,
+            format!("gamma {g}"),
+            s.gamma_samples(g),
+            Err(Error::InvalidParameter { name: "gamma", .. })
+        );
     }
-    expect!(f, "even 5000", s.even_samples(5000), Err(Error::InvalidParameter { .. }));
-    expect!(f, "curvature 0", s.curvature_samples(0), Err(Error::InvalidParameter { .. }));
-    expect!(f, "2 samples", s.match_input(vec![0, 5], &sc), Err(Error::InvalidInput(_)));
-    expect!(f, "unsorted samples", s.match_input(vec![5, 3, 9], &sc), Err(Error::InvalidInput(_)));
-    expect!(f, "sample out of range", s.match_input(vec![1, 3, 99_999], &sc), Err(Error::InvalidInput(_)));
-    expect!(f, "radial_bins 0", s.match_input(vec![1, 3, 9], &sc.clone().radial_bins(0)), Err(Error::InvalidParameter { .. }));
-    expect!(f, "r_inner NaN", s.match_input(vec![1, 3, 9], &sc.clone().r_inner(f64::NAN)), Err(Error::InvalidParameter { .. }));
+    expect!(
+        f,
+        "even 5000",
+        s.even_samples(5000),
+        Err(Error::InvalidParameter { .. })
+    );
+    expect!(
+        f,
+        "curvature 0",
+        s.curvature_samples(0),
+        Err(Error::InvalidParameter { .. })
+    );
+    expect!(
+        f,
+        "2 samples",
+        s.match_input(vec![0, 5], &sc),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "unsorted samples",
+        s.match_input(vec![5, 3, 9], &sc),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "sample out of range",
+        s.match_input(vec![1, 3, 99_999], &sc),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "radial_bins 0",
+        s.match_input(vec![1, 3, 9], &sc.clone().radial_bins(0)),
+        Err(Error::InvalidParameter { .. })
+    );
+    expect!(
+        f,
+        "r_inner NaN",
+        s.match_input(vec![1, 3, 9], &sc.clone().r_inner(f64::NAN)),
+        Err(Error::InvalidParameter { .. })
+    );
     // Matching.
     let c = circle([0.0, 0.0], 10.0, 100);
     let cw: Vec<Point> = c.iter().rev().copied().collect();
-    let mi = |c: &[Point], s: Vec<usize>, e: Vec<Point>, t: Vec<[usize; 2]>| MatchInput::new(c.to_vec(), s, e, t, &sc);
-    expect!(f, "clockwise contour", mi(&cw, vec![0, 10, 20], vec![], vec![]), Err(Error::InvalidInput(_)));
-    expect!(f, "tangent count", mi(&c, vec![0, 10, 20], vec![[0.0, 0.0]], vec![]), Err(Error::InvalidInput(_)));
-    expect!(f, "tangent range", mi(&c, vec![0, 10, 20], vec![[0.0, 0.0]], vec![[0, 100]]), Err(Error::InvalidInput(_)));
-    expect!(f, "ending NaN", mi(&c, vec![0, 10, 20], vec![[f64::NAN, 0.0]], vec![[0, 1]]), Err(Error::InvalidInput(_)));
+    let mi = |c: &[Point], s: Vec<usize>, e: Vec<Point>, t: Vec<[usize; 2]>| {
+        MatchInput::new(c.to_vec(), s, e, t, &sc)
+    };
+    expect!(
+        f,
+        "clockwise contour",
+        mi(&cw, vec![0, 10, 20], vec![], vec![]),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "tangent count",
+        mi(&c, vec![0, 10, 20], vec![[0.0, 0.0]], vec![]),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "tangent range",
+        mi(&c, vec![0, 10, 20], vec![[0.0, 0.0]], vec![[0, 100]]),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "ending NaN",
+        mi(&c, vec![0, 10, 20], vec![[f64::NAN, 0.0]], vec![[0, 1]]),
+        Err(Error::InvalidInput(_))
+    );
     let a = mi(&c, vec![0, 10, 20, 30], vec![], vec![]).unwrap();
     let m = |a: &MatchInput, p: MatchParams| match_inputs(a, &a.clone(), &p);
-    expect!(f, "dummy NaN", m(&a, MatchParams::default().dummy_cost(f64::NAN)), Err(Error::InvalidParameter { name: "dummy_cost", .. }));
-    expect!(f, "dummy -1", m(&a, MatchParams::default().dummy_cost(-1.0)), Err(Error::InvalidParameter { name: "dummy_cost", .. }));
-    expect!(f, "dummy inf", m(&a, MatchParams::default().dummy_cost(f64::INFINITY)), Ok(_));
-    expect!(f, "other shape context", m(&a, MatchParams::default().shape_context(sc.clone().radial_bins(3))), Err(Error::InvalidParameter { name: "shape_context", .. }));
+    expect!(
+        f,
+        "dummy NaN",
+        m(&a, MatchParams::default().dummy_cost(f64::NAN)),
+        Err(Error::InvalidParameter {
+            name: "dummy_cost",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "dummy -1",
+        m(&a, MatchParams::default().dummy_cost(-1.0)),
+        Err(Error::InvalidParameter {
+            name: "dummy_cost",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "dummy inf",
+        m(&a, MatchParams::default().dummy_cost(f64::INFINITY)),
+        Ok(_)
+    );
+    expect!(
+        f,
+        "other shape context",
+        m(
+            &a,
+            MatchParams::default().shape_context(sc.clone().radial_bins(3))
+        ),
+        Err(Error::InvalidParameter {
+            name: "shape_context",
+            ..
+        })
+    );
     let mut t = a.clone();
     t.samples = vec![0, 10, 200];
-    expect!(f, "tampered samples", match_inputs(&t, &a, &MatchParams::default()), Err(Error::InvalidInput(_)));
+    expect!(
+        f,
+        "tampered samples",
+        match_inputs(&t, &a, &MatchParams::default()),
+        Err(Error::InvalidInput(_))
+    );
     let mut t = a.clone();
     t.descriptors = mi(&c, vec![0, 10, 20], vec![], vec![]).unwrap().descriptors;
-    expect!(f, "tampered descriptors", match_inputs(&t, &a, &MatchParams::default()), Err(Error::InvalidInput(_)));
+    expect!(
+        f,
+        "tampered descriptors",
+        match_inputs(&t, &a, &MatchParams::default()),
+        Err(Error::InvalidInput(_))
+    );
     // Assignment.
-    expect!(f, "lapjv length", lapjv(&[1.0, 2.0, 3.0], 2, 2), Err(Error::InvalidInput(_)));
-    expect!(f, "lapjv NaN", lapjv(&[1.0, f64::NAN, 3.0, 4.0], 2, 2), Err(Error::Assignment(_)));
-    expect!(f, "lapjv -inf", lapjv(&[1.0, f64::NEG_INFINITY, 3.0, 4.0], 2, 2), Err(Error::Assignment(_)));
-    expect!(f, "lapjv infeasible", lapjv(&[f64::INFINITY, f64::INFINITY, 3.0, 4.0], 2, 2), Err(Error::Assignment(_)));
+    expect!(
+        f,
+        "lapjv length",
+        lapjv(&[1.0, 2.0, 3.0], 2, 2),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "lapjv NaN",
+        lapjv(&[1.0, f64::NAN, 3.0, 4.0], 2, 2),
+        Err(Error::Assignment(_))
+    );
+    expect!(
+        f,
+        "lapjv -inf",
+        lapjv(&[1.0, f64::NEG_INFINITY, 3.0, 4.0], 2, 2),
+        Err(Error::Assignment(_))
+    );
+    expect!(
+        f,
+        "lapjv infeasible",
+        lapjv(&[f64::INFINITY, f64::INFINITY, 3.0, 4.0], 2, 2),
+        Err(Error::Assignment(_))
+    );
     expect!(f, "lapjv 0x3", lapjv(&[], 0, 3), Ok(_));
     // Groupwise.
     let gp = GroupwiseParams::default();
-    expect!(f, "1 shape", landmark(std::slice::from_ref(&s), &gp, None), Err(Error::InvalidInput(_)));
-    expect!(f, "density 0", landmark(&[s.clone(), s.clone()], &gp.clone().with_density(0), None), Err(Error::InvalidParameter { name: "density", .. }));
-    expect!(f, "groupwise gamma 2", landmark(&[s.clone(), s.clone()], &gp.clone().with_gamma(2.0), None), Err(Error::InvalidParameter { name: "gamma", .. }));
+    expect!(
+        f,
+        "1 shape",
+        landmark(std::slice::from_ref(&s), &gp, None),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "density 0",
+        landmark(&[s.clone(), s.clone()], &gp.clone().with_density(0), None),
+        Err(Error::InvalidParameter {
+            name: "density",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "groupwise gamma 2",
+        landmark(&[s.clone(), s.clone()], &gp.clone().with_gamma(2.0), None),
+        Err(Error::InvalidParameter { name: "gamma", .. })
+    );
     let disc = Shape::from_points(&circle([0.0, 0.0], 10.0, 300), &d).unwrap();
-    expect!(f, "two discs (no endings)", landmark(&[disc.clone(), disc], &gp, None), Ok(_));
+    expect!(
+        f,
+        "two discs (no endings)",
+        landmark(&[disc.clone(), disc], &gp, None),
+        Ok(_)
+    );
     let p = Progress::new();
     p.cancel();
-    expect!(f, "cancelled", landmark(&[s.clone(), s.clone()], &gp, Some(&p)), Err(Error::Cancelled));
+    expect!(
+        f,
+        "cancelled",
+        landmark(&[s.clone(), s.clone()], &gp, Some(&p)),
+        Err(Error::Cancelled)
+    );
     // Masks.
     let mp = MaskParams::default();
-    expect!(f, "0x0 pixels", binarize(Pixels::U8(&[]), 0, 0, &mp), Err(Error::InvalidInput(_)));
-    expect!(f, "size mismatch", binarize(Pixels::U8(&[0, 1, 2]), 2, 2, &mp), Err(Error::InvalidInput(_)));
-    expect!(f, "all 0", binarize(Pixels::U8(&[0; 16]), 4, 4, &mp), Err(Error::EmptyMask));
-    expect!(f, "all 255", binarize(Pixels::U8(&[255; 16]), 4, 4, &mp), Err(Error::FullMask));
-    expect!(f, "NaN pixel", binarize(Pixels::F64(&[0.0, f64::NAN, 1.0, 0.0]), 2, 2, &mp), Err(Error::InvalidInput(_)));
-    expect!(f, "inf pixel, automatic rule", binarize(Pixels::F64(&[0.0, f64::INFINITY, 1.0, 0.0]), 2, 2, &mp), Err(Error::InvalidInput(_)));
-    expect!(f, "label and threshold", binarize(Pixels::U8(&[0, 1, 0, 0]), 2, 2, &mp.clone().with_threshold(0.5).with_label(1)), Err(Error::InvalidParameter { name: "label", .. }));
-    expect!(f, "threshold inf", binarize(Pixels::U8(&[0, 1, 0, 0]), 2, 2, &mp.clone().with_threshold(f64::INFINITY)), Err(Error::InvalidParameter { name: "threshold", .. }));
-    expect!(f, "Mask::new mismatch", Mask::new(3, 3, vec![true; 4]), Err(Error::InvalidInput(_)));
+    expect!(
+        f,
+        "0x0 pixels",
+        binarize(Pixels::U8(&[]), 0, 0, &mp),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "size mismatch",
+        binarize(Pixels::U8(&[0, 1, 2]), 2, 2, &mp),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "all 0",
+        binarize(Pixels::U8(&[0; 16]), 4, 4, &mp),
+        Err(Error::EmptyMask)
+    );
+    expect!(
+        f,
+        "all 255",
+        binarize(Pixels::U8(&[255; 16]), 4, 4, &mp),
+        Err(Error::FullMask)
+    );
+    expect!(
+        f,
+        "NaN pixel",
+        binarize(Pixels::F64(&[0.0, f64::NAN, 1.0, 0.0]), 2, 2, &mp),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "inf pixel, automatic rule",
+        binarize(Pixels::F64(&[0.0, f64::INFINITY, 1.0, 0.0]), 2, 2, &mp),
+        Err(Error::InvalidInput(_))
+    );
+    expect!(
+        f,
+        "label and threshold",
+        binarize(
+            Pixels::U8(&[0, 1, 0, 0]),
+            2,
+            2,
+            &mp.clone().with_threshold(0.5).with_label(1)
+        ),
+        Err(Error::InvalidParameter { name: "label", .. })
+    );
+    expect!(
+        f,
+        "threshold inf",
+        binarize(
+            Pixels::U8(&[0, 1, 0, 0]),
+            2,
+            2,
+            &mp.clone().with_threshold(f64::INFINITY)
+        ),
+        Err(Error::InvalidParameter {
+            name: "threshold",
+            ..
+        })
+    );
+    expect!(
+        f,
+        "Mask::new mismatch",
+        Mask::new(3, 3, vec![true; 4]),
+        Err(Error::InvalidInput(_))
+    );
     let tiny = |w: usize, fg: &dyn Fn(usize, usize) -> bool| {
         Mask::new(w, w, (0..w * w).map(|i| fg(i % w, i / w)).collect()).unwrap()
     };
-    expect!(f, "1-pixel mask", Shape::from_mask(&tiny(5, &|x, y| x == 2 && y == 2), &d), Ok(_) | Err(Error::Degenerate(_)));
-    expect!(f, "1-pixel line", Shape::from_mask(&tiny(9, &|_, y| y == 4), &d), Ok(_) | Err(Error::Degenerate(_)));
-    expect!(f, "touching the border", Shape::from_mask(&tiny(9, &|x, _| x < 5), &d), Ok(_));
-    expect!(f, "missing file", read_mask(std::path::Path::new("/nonexistent/x.png"), &mp), Err(Error::Io { .. }));
+    expect!(
+        f,
+        "1-pixel mask",
+        Shape::from_mask(&tiny(5, &|x, y| x == 2 && y == 2), &d),
+        Ok(_) | Err(Error::Degenerate(_))
+    );
+    expect!(
+        f,
+        "1-pixel line",
+        Shape::from_mask(&tiny(9, &|_, y| y == 4), &d),
+        Ok(_) | Err(Error::Degenerate(_))
+    );
+    expect!(
+        f,
+        "touching the border",
+        Shape::from_mask(&tiny(9, &|x, _| x < 5), &d),
+        Ok(_)
+    );
+    expect!(
+        f,
+        "missing file",
+        read_mask(std::path::Path::new("/nonexistent/x.png"), &mp),
+        Err(Error::Io { .. })
+    );
     let txt = TempFile::new(b"hello", "png");
-    expect!(f, "text named .png", read_mask(&txt.0, &mp), Err(Error::Image { .. }));
-    expect!(f, "a directory", read_mask(&std::env::temp_dir(), &mp), Err(Error::Io { .. }));
+    expect!(
+        f,
+        "text named .png",
+        read_mask(&txt.0, &mp),
+        Err(Error::Image { .. })
+    );
+    expect!(
+        f,
+        "a directory",
+        read_mask(&std::env::temp_dir(), &mp),
+        Err(Error::Io { .. })
+    );
     assert!(f.is_empty(), "unexpected outcomes:\n{}", f.join("\n"));
 }

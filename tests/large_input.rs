@@ -87,10 +87,12 @@ fn disc_mask(size: usize) {
     );
 }
 
-/// A circle of radius 1000 with 1 % radial noise at `n` points (star-shaped, so simple),
-/// through `Shape::from_points`.
-fn noisy_circle(n: usize) {
-    let label = format!("noisy circle, {n} points");
+/// A circle of radius 1000 with radial noise of relative amplitude `noise` at `n` points
+/// (star-shaped, so simple), through `Shape::from_points`. With `noise = 0.01` and 10⁶ points the
+/// noise (10 units) is ~1600 times the point spacing (0.006): a zigzag of long, overlapping edges,
+/// the worst case of the self-intersection check; `1e-6` is below the spacing.
+fn noisy_circle(n: usize, noise: f64) {
+    let label = format!("noisy circle, {n} points, noise {noise:e}");
     let mut state = 0x5EED_u64;
     let mut next = move || {
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -102,7 +104,7 @@ fn noisy_circle(n: usize) {
     let pts: Vec<Point> = (0..n)
         .map(|k| {
             let t = std::f64::consts::TAU * k as f64 / n as f64;
-            let r = 1000.0 * (1.0 + 0.01 * (next() - 0.5));
+            let r = 1000.0 * (1.0 + noise * (next() - 0.5));
             [r * t.cos(), r * t.sin()]
         })
         .collect();
@@ -132,10 +134,16 @@ fn disc_mask_512() {
 #[test]
 #[ignore = "heavy (10^6 points): cargo test --release --test large_input -- --ignored --nocapture --test-threads=1"]
 fn noisy_circle_million_points() {
-    noisy_circle(1_000_000);
+    noisy_circle(1_000_000, 0.01);
+}
+
+#[test]
+#[ignore = "heavy (10^6 points): cargo test --release --test large_input -- --ignored --nocapture --test-threads=1"]
+fn fine_noisy_circle_million_points() {
+    noisy_circle(1_000_000, 1e-6);
 }
 
 #[test]
 fn noisy_circle_ten_thousand_points() {
-    noisy_circle(10_000);
+    noisy_circle(10_000, 0.01);
 }

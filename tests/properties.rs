@@ -80,14 +80,20 @@ fn star() -> impl Strategy<Value = Star> {
 /// `k`-fold symmetric star has several vertices farthest from the centroid, and the canonical
 /// start point is then chosen by a tie rule that a rotation or translation may flip).
 fn asymmetric_star() -> impl Strategy<Value = Star> {
-    (star(), 8usize..400, 0.03f64..0.1, 0.02f64..0.08, 0.0f64..TAU, 0.0f64..TAU).prop_map(
-        |(mut s, n, a1, a2, p1, p2)| {
+    (
+        star(),
+        8usize..400,
+        0.03f64..0.1,
+        0.02f64..0.08,
+        0.0f64..TAU,
+        0.0f64..TAU,
+    )
+        .prop_map(|(mut s, n, a1, a2, p1, p2)| {
             s.n = n;
             s.terms.push((1, a1, p1));
             s.terms.push((2, a2, p2));
             s
-        },
-    )
+        })
 }
 
 /// A similarity transform `p -> s R(θ) p + t`.
