@@ -5,7 +5,8 @@
 Writes gallery_kimia_hands.png (the 11 Kimia-99 hands), gallery_mpeg7.png (two instances each
 of MPEG-7 classes with limbs), readme_hand.png (one synthetic hand, larger) and
 fig1_sampling.png (the paper's Fig. 1: gamma-samples against even and curvature-maxima sampling
-of the same count). Each panel: contour (grey), pruned interior medial axis (blue), endings
+of the same count), and match_kimia_hands.png / match_mpeg7_deer.png (two matches). Each
+panel: contour (grey), pruned interior medial axis (blue), endings
 (red dots) with their two ending tangents (red squares, dotted), gamma-samples at gamma = 1/3
 (green).
 """
@@ -86,6 +87,21 @@ def main() -> None:
             shapes = [mm.Shape.from_mask(p) for p in paths]
         fig = plot.plot_gallery(shapes, titles=[p.stem for p in paths], columns=4,
                                 save=out / "gallery_mpeg7.png")
+        plt.close(fig)
+    # Figures of a match (issue 3): a pair of Kimia hands and a pair of MPEG-7 shapes.
+    pairs = []
+    if datasets.available("kimia99_rotnorm"):
+        k = datasets.kimia_paths(7)
+        pairs.append(("match_kimia_hands.png", k[0], k[4]))
+    if datasets.available("mpeg7_ce1_partb"):
+        d = datasets.mpeg7_paths("deer")
+        pairs.append(("match_mpeg7_deer.png", d[0], d[1]))
+    for name, pa, pb in pairs:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            a, b = mm.Shape.from_mask(pa), mm.Shape.from_mask(pb)
+        fig = plot.plot_match(mm.match(a, b), a, b, title=f"{pa.stem} -> {pb.stem}",
+                              save=out / name)
         plt.close(fig)
     print(f"wrote {out}/")
 

@@ -80,7 +80,7 @@ impl Mask {
 
     /// Number of foreground pixels.
     pub fn count(&self) -> usize {
-        self.data.iter().filter(|&&b| b).count()
+        count_true(&self.data)
     }
 }
 
@@ -517,7 +517,7 @@ fn check_size(width: usize, height: usize, len: usize) -> Result<()> {
 }
 
 fn finish(width: usize, height: usize, data: Vec<bool>) -> Result<Mask> {
-    let fg = data.iter().filter(|&&b| b).count();
+    let fg = count_true(&data);
     if fg == 0 {
         return Err(Error::EmptyMask);
     }
@@ -525,6 +525,13 @@ fn finish(width: usize, height: usize, data: Vec<bool>) -> Result<Mask> {
         return Err(Error::FullMask);
     }
     Mask::new(width, height, data)
+}
+
+/// Number of `true` values, in blocks whose byte sums cannot overflow (vectorises).
+fn count_true(data: &[bool]) -> usize {
+    data.chunks(255)
+        .map(|c| c.iter().fold(0u8, |acc, &b| acc + u8::from(b)) as usize)
+        .sum()
 }
 
 fn luma8(c: &[u8]) -> u8 {
@@ -690,24 +697,37 @@ fn foreground<T: Sample>(
             None => auto_rule(vals).unwrap_or(Rule::Constant(false)),
         }
     };
-    let inv = params.invert;
-    let decide = |v: T| -> bool {
-        inv ^ match &rule {
-            Rule::Label(l) => v.eq_label(*l),
-            Rule::Threshold(t) => v.f() > *t,
-            Rule::AtLeast(m) => v >= *m,
-            Rule::Above(t) => v > *t,
-            Rule::Constant(c) => *c,
-        }
-    };
-    Ok(match transparent {
-        Some(tr) => vals
-            .iter()
-            .zip(tr)
-            .map(|(&v, &t)| !t && decide(v))
-            .collect(),
-        None => vals.iter().map(|&v| decide(v)).collect(),
-    })
+    Ok(apply(vals, transparent, &rule, params.invert))
+}
+
+/// `f` applied to every pixel (`false` for transparent ones): one tight loop per rule, so the
+/// rule is decided once per image and the common cases vectorise.
+#[inline(always)]
+fn map_pixels<T: Sample>(
+    vals: &[T],
+    transparent: Option<&[bool]>,
+    f: impl Fn(T) -> bool,
+) -> Vec<bool> {
+    match transparent {
+        Some(tr) => vals.iter().zip(tr).map(|(&v, &t)| !t & f(v)).collect(),
+        None => vals.iter().map(|&v| f(v)).collect(),
+    }
+}
+
+/// The foreground of `vals` by `rule`, flipped by `inv`; transparent pixels are background.
+fn apply<T: Sample>(
+    vals: &[T],
+    transparent: Option<&[bool]>,
+    rule: &Rule<T>,
+    inv: bool,
+) -> Vec<bool> {
+    match *rule {
+        Rule::Label(l) => map_pixels(vals, transparent, |v| inv ^ v.eq_label(l)),
+        Rule::Threshold(t) => map_pixels(vals, transparent, |v| inv ^ (v.f() > t)),
+        Rule::AtLeast(m) => map_pixels(vals, transparent, |v| inv ^ (v >= m)),
+        Rule::Above(t) => map_pixels(vals, transparent, |v| inv ^ (v > t)),
+        Rule::Constant(c) => map_pixels(vals, transparent, |_| inv ^ c),
+    }
 }
 
 fn with_alpha<T: Sample>(
@@ -724,31 +744,21 @@ fn with_alpha<T: Sample>(
 }
 
 /// The automatic rule; `None` for no values.
+///
+/// One read-only pass in blocks that vectorise: the first value `a`, the first other value `b`,
+/// then whether any pixel is neither. With only `a` and `b` present, "all values in `[0, 1]`"
+/// is a check on those two.
 fn auto_rule<T: Sample>(vals: &[T]) -> Option<Rule<T>> {
     let &a = vals.first()?;
-    let mut b: Option<T> = None;
-    let mut many = false;
-    let mut unit = true;
-    for &v in vals {
-        let fv = v.f();
-        if !(0.0..=1.0).contains(&fv) {
-            unit = false;
-        }
-        if v != a {
-            match b {
-                None => b = Some(v),
-                Some(bb) if bb != v => many = true,
-                _ => {}
-            }
-        }
-        if many && !unit {
-            break;
-        }
-    }
-    let Some(b) = b else {
+    let Some(k) = vals.iter().position(|&v| v != a) else {
         return Some(Rule::Constant(!a.is_zero()));
     };
-    if !many && (T::INTEGER || unit) {
+    let b = vals[k];
+    let many = vals[k..]
+        .chunks(1024)
+        .any(|c| c.iter().fold(false, |acc, &v| acc | ((v != a) & (v != b))));
+    let unit = |v: T| (0.0..=1.0).contains(&v.f());
+    if !many && (T::INTEGER || (unit(a) && unit(b))) {
         return Some(Rule::AtLeast(if a > b { a } else { b }));
     }
     Some(Rule::Above(otsu(vals)))

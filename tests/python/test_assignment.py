@@ -46,7 +46,7 @@ def test_chi2_matrices_from_real_histograms() -> None:
 
     outlines = hands(6, seed=4)
     rng = np.random.default_rng(5)
-    for k in range(200):
+    for k in range(1000):
         a, b = outlines[k % 6], outlines[(k + 1 + k // 6) % 6]
         na, nb = int(rng.integers(5, 61)), int(rng.integers(5, 61))
         pa = a[np.linspace(0, len(a), na, endpoint=False).astype(int)]
