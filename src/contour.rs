@@ -452,26 +452,39 @@ fn smooth(poly: &[Point], sigma: f64, samples: usize) -> Vec<Point> {
     let dense = uniform(poly, n, per);
     let sd = sigma / (per / n as f64);
     let h = (4.0 * sd).ceil() as usize;
-    // Kernel over offsets modulo n (wraps around for sigma comparable to the perimeter).
-    let mut kern: Vec<(usize, f64)> = Vec::new();
     if 2 * h + 1 >= n {
+        // Kernel over offsets modulo n (wraps around for sigma comparable to the perimeter).
         let mut w = vec![0.0; n];
         for o in -(h as i64)..=(h as i64) {
             w[o.rem_euclid(n as i64) as usize] += (-(o as f64).powi(2) / (2.0 * sd * sd)).exp();
         }
-        kern.extend(w.into_iter().enumerate());
-    } else {
-        for o in -(h as i64)..=(h as i64) {
-            let wgt = (-(o as f64).powi(2) / (2.0 * sd * sd)).exp();
-            kern.push((o.rem_euclid(n as i64) as usize, wgt));
-        }
+        let total: f64 = w.iter().sum();
+        return (0..n)
+            .map(|i| {
+                let (mut x, mut y) = (0.0, 0.0);
+                for (o, &wgt) in w.iter().enumerate() {
+                    let p = dense[(i + o) % n];
+                    x += wgt * p[0];
+                    y += wgt * p[1];
+                }
+                [x / total, y / total]
+            })
+            .collect();
     }
-    let total: f64 = kern.iter().map(|k| k.1).sum();
-    (0..n)
-        .map(|i| {
+    let kern: Vec<f64> = (-(h as i64)..=(h as i64))
+        .map(|o| (-(o as f64).powi(2) / (2.0 * sd * sd)).exp())
+        .collect();
+    let total: f64 = kern.iter().sum();
+    // The dense curve padded by h points on both sides, so the window never wraps: same sums,
+    // in the same order, as indexing modulo n.
+    let mut ext: Vec<Point> = Vec::with_capacity(n + 2 * h);
+    ext.extend_from_slice(&dense[n - h..]);
+    ext.extend_from_slice(&dense);
+    ext.extend_from_slice(&dense[..h]);
+    ext.windows(2 * h + 1)
+        .map(|win| {
             let (mut x, mut y) = (0.0, 0.0);
-            for &(o, wgt) in &kern {
-                let p = dense[(i + o) % n];
+            for (&wgt, p) in kern.iter().zip(win) {
                 x += wgt * p[0];
                 y += wgt * p[1];
             }
