@@ -475,21 +475,29 @@ fn smooth(poly: &[Point], sigma: f64, samples: usize) -> Vec<Point> {
         .map(|o| (-(o as f64).powi(2) / (2.0 * sd * sd)).exp())
         .collect();
     let total: f64 = kern.iter().sum();
-    // The dense curve padded by h points on both sides, so the window never wraps: same sums,
-    // in the same order, as indexing modulo n.
-    let mut ext: Vec<Point> = Vec::with_capacity(n + 2 * h);
-    ext.extend_from_slice(&dense[n - h..]);
-    ext.extend_from_slice(&dense);
-    ext.extend_from_slice(&dense[..h]);
-    ext.windows(2 * h + 1)
-        .map(|win| {
-            let (mut x, mut y) = (0.0, 0.0);
-            for (&wgt, p) in kern.iter().zip(win) {
-                x += wgt * p[0];
-                y += wgt * p[1];
-            }
-            [x / total, y / total]
-        })
+    // The dense coordinates padded by h points on both sides, so the window never wraps, and
+    // summed tap by tap over all outputs (vectorises): for every output the same products are
+    // added in the same order as indexing modulo n, so the result is the same to the bit.
+    let pad = |k: usize| {
+        dense[n - h..]
+            .iter()
+            .chain(&dense)
+            .chain(&dense[..h])
+            .map(move |p| p[k])
+    };
+    let (ex, ey): (Vec<f64>, Vec<f64>) = (pad(0).collect(), pad(1).collect());
+    let (mut sx, mut sy) = (vec![0.0; n], vec![0.0; n]);
+    for (o, &wgt) in kern.iter().enumerate() {
+        for (a, &e) in sx.iter_mut().zip(&ex[o..o + n]) {
+            *a += wgt * e;
+        }
+        for (a, &e) in sy.iter_mut().zip(&ey[o..o + n]) {
+            *a += wgt * e;
+        }
+    }
+    sx.iter()
+        .zip(&sy)
+        .map(|(&x, &y)| [x / total, y / total])
         .collect()
 }
 
@@ -555,8 +563,12 @@ pub(crate) fn find_self_intersection(pts: &[Point]) -> Option<(usize, usize)> {
     }
     let nx = ((wx / cell) as usize + 1).min(n + 1);
     let ny = ((wy / cell) as usize + 1).min(n + 1);
-    let cx = |x: f64| (((x - lo[0]) / cell) as usize).min(nx - 1);
-    let cy = |y: f64| (((y - lo[1]) / cell) as usize).min(ny - 1);
+    // Any monotone binning gives the same answer (ranges and the test cell use the same one):
+    // multiply by the reciprocal instead of dividing, and convert through i64 (cheaper than the
+    // saturating f64 -> usize cast; the values are >= 0 and below n + 1).
+    let inv = 1.0 / cell;
+    let cx = |x: f64| (((x - lo[0]) * inv) as i64 as usize).min(nx - 1);
+    let cy = |y: f64| (((y - lo[1]) * inv) as i64 as usize).min(ny - 1);
     let eb: Vec<(Point, Point)> = (0..n)
         .map(|i| {
             let (a, b) = (pts[i], pts[(i + 1) % n]);
@@ -877,6 +889,61 @@ mod tests {
             .zip(b)
             .map(|(p, q)| dist(*p, *q))
             .fold(0.0, f64::max)
+    }
+
+    /// The original smoothing (kernel indexed modulo n), to check [`smooth`] against.
+    fn smooth_reference(poly: &[Point], sigma: f64, samples: usize) -> Vec<Point> {
+        let per = perimeter(poly);
+        let ds = (sigma / 4.0).min(per / (2.0 * samples as f64));
+        let n = ((per / ds).ceil() as usize).clamp(16, 1 << 21);
+        let dense = uniform(poly, n, per);
+        let sd = sigma / (per / n as f64);
+        let h = (4.0 * sd).ceil() as usize;
+        let mut kern: Vec<(usize, f64)> = Vec::new();
+        if 2 * h + 1 >= n {
+            let mut w = vec![0.0; n];
+            for o in -(h as i64)..=(h as i64) {
+                w[o.rem_euclid(n as i64) as usize] += (-(o as f64).powi(2) / (2.0 * sd * sd)).exp();
+            }
+            kern.extend(w.into_iter().enumerate());
+        } else {
+            for o in -(h as i64)..=(h as i64) {
+                let wgt = (-(o as f64).powi(2) / (2.0 * sd * sd)).exp();
+                kern.push((o.rem_euclid(n as i64) as usize, wgt));
+            }
+        }
+        let total: f64 = kern.iter().map(|k| k.1).sum();
+        (0..n)
+            .map(|i| {
+                let (mut x, mut y) = (0.0, 0.0);
+                for &(o, wgt) in &kern {
+                    let p = dense[(i + o) % n];
+                    x += wgt * p[0];
+                    y += wgt * p[1];
+                }
+                [x / total, y / total]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn smooth_matches_reference() {
+        let shape = test_shape();
+        let per = perimeter(&shape);
+        // narrow kernels (padded path) and kernels wrapping around the whole curve
+        for &(sigma, samples) in &[
+            (0.05, 1024),
+            (0.5, 257),
+            (1.5, 64),
+            (per / 3.0, 16),
+            (per, 3),
+        ] {
+            let a = smooth(&shape, sigma, samples);
+            let b = smooth_reference(&shape, sigma, samples);
+            assert_eq!(a.len(), b.len());
+            let d = max_diff(&a, &b);
+            assert!(d <= 1e-12 * per, "sigma {sigma}: {d}");
+        }
     }
 
     #[test]

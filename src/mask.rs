@@ -432,16 +432,28 @@ struct Run {
 
 /// The runs of pixels equal to `value`, in raster order.
 fn runs(data: &[bool], w: usize, h: usize, value: bool) -> Vec<Run> {
+    /// Block size of the branch-free scans (vectorised `any` over a block).
+    const B: usize = 32;
     let mut out = Vec::new();
     for y in 0..h {
         let row = &data[y * w..(y + 1) * w];
         let mut x = 0;
         while x < w {
+            // skip whole blocks without `value`, then single pixels
+            while x + B <= w && !row[x..x + B].iter().fold(false, |a, &b| a | (b == value)) {
+                x += B;
+            }
+            if x == w {
+                break;
+            }
             if row[x] != value {
                 x += 1;
                 continue;
             }
             let x0 = x;
+            while x + B <= w && row[x..x + B].iter().fold(true, |a, &b| a & (b == value)) {
+                x += B;
+            }
             while x < w && row[x] == value {
                 x += 1;
             }
@@ -708,10 +720,20 @@ fn map_pixels<T: Sample>(
     transparent: Option<&[bool]>,
     f: impl Fn(T) -> bool,
 ) -> Vec<bool> {
+    let mut out = vec![false; vals.len()];
     match transparent {
-        Some(tr) => vals.iter().zip(tr).map(|(&v, &t)| !t & f(v)).collect(),
-        None => vals.iter().map(|&v| f(v)).collect(),
+        Some(tr) => {
+            for ((o, &v), &t) in out.iter_mut().zip(vals).zip(tr) {
+                *o = !t & f(v);
+            }
+        }
+        None => {
+            for (o, &v) in out.iter_mut().zip(vals) {
+                *o = f(v);
+            }
+        }
     }
+    out
 }
 
 /// The foreground of `vals` by `rule`, flipped by `inv`; transparent pixels are background.
@@ -807,6 +829,38 @@ fn otsu<T: Sample>(vals: &[T]) -> T {
         }
     }
     best.1
+}
+
+/// The original automatic rule, kept to check [`auto_rule`] against.
+#[cfg(test)]
+fn auto_rule_reference<T: Sample>(vals: &[T]) -> Option<Rule<T>> {
+    let &a = vals.first()?;
+    let mut b: Option<T> = None;
+    let mut many = false;
+    let mut unit = true;
+    for &v in vals {
+        let fv = v.f();
+        if !(0.0..=1.0).contains(&fv) {
+            unit = false;
+        }
+        if v != a {
+            match b {
+                None => b = Some(v),
+                Some(bb) if bb != v => many = true,
+                _ => {}
+            }
+        }
+        if many && !unit {
+            break;
+        }
+    }
+    let Some(b) = b else {
+        return Some(Rule::Constant(!a.is_zero()));
+    };
+    if !many && (T::INTEGER || unit) {
+        return Some(Rule::AtLeast(if a > b { a } else { b }));
+    }
+    Some(Rule::Above(otsu(vals)))
 }
 
 /// The original two-flood-fill implementation, kept to check [`largest_component`] against.
@@ -1135,6 +1189,98 @@ mod tests {
             // densities from sparse specks to nearly full, so holes and ties both occur
             let p = (trial % 10) as u64 * 10 + 5;
             let data: Vec<bool> = (0..w * h).map(|_| next() % 100 < p).collect();
+            let m = Mask::new(w, h, data).unwrap();
+            match (largest_component(&m), largest_component_reference(&m)) {
+                (Ok(a), Ok(b)) => {
+                    assert_eq!(a.mask.data(), b.mask.data(), "trial {trial}");
+                    assert_eq!(a.dropped, b.dropped, "trial {trial}");
+                    assert_eq!(a.holes_filled, b.holes_filled, "trial {trial}");
+                }
+                (a, b) => assert_eq!(a.is_err(), b.is_err(), "trial {trial}"),
+            }
+        }
+    }
+
+    #[test]
+    fn auto_rule_matches_reference() {
+        let mut st = 0x9876_5432u64;
+        let mut next = || {
+            st = st.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = st;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        fn same<T: Sample>(v: &[T]) -> bool {
+            let (a, b) = (auto_rule(v), auto_rule_reference(v));
+            match (a, b) {
+                (Some(a), Some(b)) => {
+                    apply(v, None, &a, false) == apply(v, None, &b, false)
+                        && apply(v, None, &a, true) == apply(v, None, &b, true)
+                }
+                (a, b) => a.is_none() && b.is_none(),
+            }
+        }
+        assert!(same::<u8>(&[]));
+        for trial in 0..400 {
+            let n = 1 + (next() % 3000) as usize;
+            let k = 1 + (next() % 4); // number of distinct values
+            let vals: Vec<u64> = (0..k).map(|_| next()).collect();
+            let pick: Vec<usize> = (0..n)
+                .map(|_| {
+                    // long constant stretches, so the first other value may come late
+                    if next() % 50 == 0 {
+                        (next() % k) as usize
+                    } else {
+                        0
+                    }
+                })
+                .collect();
+            let u: Vec<u8> = pick.iter().map(|&i| vals[i] as u8).collect();
+            let b: Vec<bool> = pick.iter().map(|&i| vals[i] % 2 == 1).collect();
+            let i: Vec<i64> = pick.iter().map(|&i| vals[i] as i64).collect();
+            let f: Vec<f64> = pick
+                .iter()
+                .map(|&i| {
+                    if trial % 2 == 0 {
+                        (vals[i] % 1000) as f64 / 999.0
+                    } else {
+                        (vals[i] % 1000) as f64 - 500.0
+                    }
+                })
+                .collect();
+            let g: Vec<f32> = f.iter().map(|&x| x as f32).collect();
+            assert!(same(&u) && same(&b) && same(&i), "trial {trial}");
+            assert!(same(&f) && same(&g), "trial {trial}");
+        }
+    }
+
+    #[test]
+    fn largest_component_matches_reference_on_blobs() {
+        // wide masks of rectangles: long runs exercise the block scans of `runs`
+        let mut st = 0x5555_1234u64;
+        let mut next = || {
+            st = st.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = st;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        for trial in 0..60 {
+            let w = 1 + (next() % 200) as usize;
+            let h = 1 + (next() % 60) as usize;
+            let mut data = vec![trial % 7 == 0; w * h];
+            for _ in 0..(next() % 12) {
+                let (x0, y0) = ((next() % w as u64) as usize, (next() % h as u64) as usize);
+                let (x1, y1) = (
+                    (x0 + (next() % 120) as usize).min(w),
+                    (y0 + (next() % 30) as usize).min(h),
+                );
+                let v = next() % 3 != 0;
+                for y in y0..y1 {
+                    data[y * w + x0..y * w + x1].fill(v);
+                }
+            }
             let m = Mask::new(w, h, data).unwrap();
             match (largest_component(&m), largest_component_reference(&m)) {
                 (Ok(a), Ok(b)) => {
