@@ -3,7 +3,7 @@ pipeline, and medialmark.match (medial), at ~100 and ~200 points per shape.
 
     python benches/compare_matching.py [--pairs 20]
 
-Times are per pair (ms, median over pairs). medialmark "shapes->corr": from two built Shapes to
+Times are per pair (ms): the median over 7 calls after a warm-up, then the median over pairs. medialmark "shapes->corr": from two built Shapes to
 the Correspondence (descriptors included; its own gamma-sample count, shown in parentheses);
 "outlines->corr": Shape construction included; "shape_context n": mm's Belongie baseline on n
 evenly spaced samples, the same problem size as the peers; "medial ~n": the medial method with
@@ -60,13 +60,15 @@ def belongie(a: np.ndarray, b: np.ndarray) -> float:
     return float(c[r, k].sum())
 
 
-def timed(f, reps: int = 3) -> float:
-    best = np.inf
+def timed(f, reps: int = 7) -> float:
+    """Median ms of ``reps`` calls after one warm-up call."""
+    f()
+    times = []
     for _ in range(reps):
         t = time.perf_counter()
         f()
-        best = min(best, time.perf_counter() - t)
-    return best * 1e3
+        times.append(time.perf_counter() - t)
+    return float(np.median(times)) * 1e3
 
 
 def gamma_for(shape: mm.Shape, n: int) -> float:

@@ -177,14 +177,25 @@ pub fn mean_pairwise_distance(points: &[Point]) -> Result<f64> {
             "shape contexts need at least 2 points, got {n}"
         )));
     }
-    let mut sum = 0.0;
+    // Four partial sums in a fixed order: deterministic, and lets the square roots vectorise.
+    let mut total = 0.0;
     for (i, p) in points.iter().enumerate() {
-        for q in &points[i + 1..] {
-            let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
-            sum += (dx * dx + dy * dy).sqrt();
+        let rest = &points[i + 1..];
+        let mut acc = [0.0f64; 4];
+        let mut chunks = rest.chunks_exact(4);
+        for c in &mut chunks {
+            for (a, q) in acc.iter_mut().zip(c) {
+                let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+                *a += (dx * dx + dy * dy).sqrt();
+            }
         }
+        for q in chunks.remainder() {
+            let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+            acc[0] += (dx * dx + dy * dy).sqrt();
+        }
+        total += (acc[0] + acc[1]) + (acc[2] + acc[3]);
     }
-    Ok(sum / ((n * (n - 1) / 2) as f64))
+    Ok(total / ((n * (n - 1) / 2) as f64))
 }
 
 fn check_finite(points: &[Point], what: &str) -> Result<()> {
@@ -310,6 +321,13 @@ pub fn shape_contexts_with_scale(
         })
         .collect();
 
+    let upper = &boundary[1..=upper_last];
+    let lower = &boundary[lower_first.min(na)..];
+    let side = |bs: &[[f64; 2]], dx: f64, dy: f64| -> usize {
+        bs.iter()
+            .map(|u| usize::from(u[0] * dy - u[1] * dx >= 0.0))
+            .sum()
+    };
     let mut data = vec![0.0; queries.len() * bins];
     for (qi, (q, hist)) in queries.iter().zip(data.chunks_exact_mut(bins)).enumerate() {
         let (c, s) = match angles {
@@ -327,24 +345,20 @@ pub fn shape_contexts_with_scale(
             if d2 <= coincident2 {
                 continue;
             }
-            let rb = thresholds.iter().take_while(|&&t| d2 >= t).count();
+            // The thresholds increase, so counting all that d2 reaches equals counting the
+            // leading ones; the full count has no data-dependent branch.
+            let rb: usize = thresholds.iter().map(|&t| usize::from(d2 >= t)).sum();
             if rb >= nr {
                 continue;
             }
             // Rotate by −angle so that the reference direction becomes +x.
             let dx = c * dx0 + s * dy0;
             let dy = c * dy0 - s * dx0;
+            // Consecutive points are neighbours on the contour, so this branch predicts well.
             let ab = if dy > 0.0 || (dy == 0.0 && dx >= 0.0) {
-                boundary[1..=upper_last]
-                    .iter()
-                    .filter(|u| u[0] * dy - u[1] * dx >= 0.0)
-                    .count()
+                side(upper, dx, dy)
             } else {
-                lower_first - 1
-                    + boundary[lower_first.min(na)..]
-                        .iter()
-                        .filter(|u| u[0] * dy - u[1] * dx >= 0.0)
-                        .count()
+                lower_first - 1 + side(lower, dx, dy)
             };
             hist[rb * na + ab.min(na - 1)] += 1.0;
             count += 1;
