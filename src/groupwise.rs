@@ -283,8 +283,8 @@ pub fn landmark(
             } else {
                 std::borrow::Cow::Borrowed(&inputs[k])
             };
-            let m = match_inputs(ref_in, &target, &params.matching)
-                .map_err(|e| e.in_shape(k, None))?;
+            let m =
+                match_inputs(ref_in, &target, &params.matching).map_err(|e| e.in_shape(k, None))?;
             Ok(transfer(ref_in, &target, &m))
         })
         .collect::<Result<Vec<_>>>()?;

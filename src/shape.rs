@@ -128,7 +128,6 @@ impl Clone for Shape {
     }
 }
 
-
 const _: () = {
     const fn assert_send_sync<T: Send + Sync>() {}
     assert_send_sync::<Shape>();

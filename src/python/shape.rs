@@ -45,7 +45,11 @@ pub(crate) fn count(name: &str, value: i64) -> PyResult<usize> {
 }
 
 /// Any array-like to an (N, 2) float64 point list, with a ValueError for the wrong shape.
-pub(crate) fn points_from_any(py: Python<'_>, obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Point>> {
+pub(crate) fn points_from_any(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<Vec<Point>> {
     let np = py.import("numpy")?;
     let arr = np.call_method1("asarray", (obj,))?;
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
@@ -57,7 +61,12 @@ pub(crate) fn points_from_any(py: Python<'_>, obj: &Bound<'_, PyAny>, what: &str
     // numpy's own ValueError ("could not convert string to float: ...") for non-numbers.
     let arr = arr.call_method1("astype", ("float64",))?;
     let typed = arr.cast::<PyArray2<f64>>()?.readonly();
-    Ok(typed.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect())
+    Ok(typed
+        .as_array()
+        .rows()
+        .into_iter()
+        .map(|r| [r[0], r[1]])
+        .collect())
 }
 
 pub(crate) fn points_to_array<'py>(py: Python<'py>, points: &[Point]) -> Bound<'py, PyArray2<f64>> {
@@ -196,7 +205,12 @@ impl PyShape {
         prune: Option<f64>,
     ) -> PyResult<PyShape> {
         let pts = points_from_any(py, points, "points")?;
-        let params = shape_params(count("samples", samples)?, smoothing, prune, MaskParams::default());
+        let params = shape_params(
+            count("samples", samples)?,
+            smoothing,
+            prune,
+            MaskParams::default(),
+        );
         let shape = py
             .detach(|| Shape::from_points(&pts, &params))
             .map_err(to_pyerr)?;
