@@ -665,7 +665,7 @@ fn catalogue_of_bad_inputs() {
         f,
         "scale 1e-160",
         fp(&scaled(1e-160)),
-        Err(Error::Degenerate(_))
+        Err(Error::InvalidInput(_))
     );
     expect!(f, "scale 1e-20", fp(&scaled(1e-20)), Ok(_));
     expect!(f, "scale 1e10", fp(&scaled(1e10)), Ok(_));
