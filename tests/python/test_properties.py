@@ -166,7 +166,9 @@ def test_rotation_keeps_the_mean_pair_cost_not_always_the_correspondence(
     m, m2 = mm.match(a, b, rotation_invariant=True), mm.match(a, b2, rotation_invariant=True)
     # Measured on 240 random pairs: max 0.04 (chi-squared per pair is in [0, 1]).
     assert abs(m.cost / len(m) - m2.cost / len(m2)) <= 0.08
-    assert abs(len(m2) - len(m)) <= max(2, 0.25 * len(m))
+    # The pair count follows the segments the anchors cut; with a handful of samples (a near
+    # circle has ~10) one anchor more or less changes it by a few.
+    assert abs(len(m2) - len(m)) <= max(4, 0.25 * len(m))
 
 
 @SETTINGS
