@@ -191,10 +191,6 @@ def plot_gallery(
     return fig  # type: ignore[no-any-return]
 
 
-def _as_points(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    return np.asarray(x, dtype=np.float64)
-
-
 def _arc(start: int, end: int, n: int) -> npt.NDArray[np.int64]:
     """Contour indices from ``start`` to ``end`` inclusive, forward cyclically.
 
