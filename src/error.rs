@@ -62,6 +62,10 @@ pub enum Error {
     /// A long run was cancelled through its progress handle (for example by Ctrl-C in Python).
     #[error("cancelled")]
     Cancelled,
+    /// A [`Runner`](crate::groupwise::Runner) that computes blocks of matches elsewhere (a process
+    /// pool, a cluster) failed: what failed and why.
+    #[error("runner: {0}")]
+    Runner(String),
     /// An error about the contents of a file that was read successfully (for example an image
     /// with no foreground): the file and what was wrong with it.
     #[error("{}: {source}", path.display())]

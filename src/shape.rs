@@ -107,6 +107,9 @@ pub struct Shape {
     lfs: Vec<f64>,
     dropped: Vec<usize>,
     holes_filled: usize,
+    /// The pruning the medial axis was computed with (kept so the shape can be rebuilt from its
+    /// contour, see [`Shape::from_contour`]).
+    medial: MedialParams,
     /// γ-samples already computed, by the bits of γ (a few entries): matching asks for them once
     /// per pair, and for a given γ the answer never changes.
     sample_cache: Mutex<Vec<(u64, Vec<usize>)>>,
@@ -123,6 +126,7 @@ impl Clone for Shape {
             lfs: self.lfs.clone(),
             dropped: self.dropped.clone(),
             holes_filled: self.holes_filled,
+            medial: self.medial.clone(),
             sample_cache: Mutex::new(Vec::new()),
         }
     }
@@ -231,7 +235,16 @@ impl Shape {
             .with_samples(params.samples)
             .with_smoothing(smoothing);
         let contour = contour::resample(outline, &cp)?;
-        let skeleton = medial::medial_axis(&contour.points, &params.medial)?;
+        Shape::finish(contour, &params.medial, dropped, holes_filled)
+    }
+
+    fn finish(
+        contour: Contour,
+        medial: &MedialParams,
+        dropped: Vec<usize>,
+        holes_filled: usize,
+    ) -> Result<Shape> {
+        let skeleton = medial::medial_axis(&contour.points, medial)?;
         let lfs = lfs::local_feature_size(&contour.points, &skeleton)?;
         Ok(Shape {
             contour,
@@ -239,8 +252,70 @@ impl Shape {
             lfs,
             dropped,
             holes_filled,
+            medial: medial.clone(),
             sample_cache: Mutex::new(Vec::new()),
         })
+    }
+
+    /// Rebuilds a shape from the parts that determine it: the dense contour of an earlier shape
+    /// ([`Shape::contour`], [`Shape::perimeter`], [`Shape::area`]) taken as it is — no smoothing,
+    /// resampling or change of start — and the pruning ([`Shape::medial_params`]); the medial axis
+    /// and the local feature size are recomputed. From the parts of a shape this gives back that
+    /// shape exactly (every computation is deterministic), which is how shapes are serialised
+    /// (Python's pickle): about 16 bytes per contour point instead of the whole skeleton.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for fewer than 16 points, non-finite coordinates, or a perimeter or
+    /// area that is not finite and positive; the errors of the medial axis for a contour that is
+    /// not a simple positively oriented polygon.
+    ///
+    /// # Runtime
+    /// O(n log n), as the medial axis and LFS stages of [`Shape::from_points`].
+    pub fn from_contour(
+        points: Vec<Point>,
+        perimeter: f64,
+        area: f64,
+        medial: &MedialParams,
+        dropped: Vec<usize>,
+        holes_filled: usize,
+    ) -> Result<Shape> {
+        if points.len() < 16 {
+            return Err(Error::InvalidInput(format!(
+                "a dense contour needs at least 16 points, got {}",
+                points.len()
+            )));
+        }
+        if let Some(i) = points
+            .iter()
+            .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+        {
+            return Err(Error::InvalidInput(format!(
+                "contour point {i} is not finite"
+            )));
+        }
+        for (name, v) in [("perimeter", perimeter), ("area", area)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::InvalidInput(format!(
+                    "contour {name} must be finite and positive, got {v}"
+                )));
+            }
+        }
+        if crate::geometry::signed_area(&points) <= 0.0 {
+            return Err(Error::InvalidInput(
+                "a dense contour must be positively oriented".into(),
+            ));
+        }
+        let contour = Contour {
+            points,
+            perimeter,
+            area,
+        };
+        Shape::finish(contour, medial, dropped, holes_filled)
+    }
+
+    /// The medial-axis pruning this shape was built with.
+    pub fn medial_params(&self) -> &MedialParams {
+        &self.medial
     }
 
     /// The dense contour: closed, uniform arc-length spacing, positive shoelace area, starting at

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import concurrent.futures
 import os
 import warnings
 from collections.abc import Callable, Iterable
@@ -188,7 +189,14 @@ class Landmarks:
     reference
         Index (into ``points``) of the reference shape whose samples became the landmarks.
     costs
-        (S, S) total match costs, ``costs[i, j]`` of ``match(i, j)``.
+        (C, S) total match costs, ``costs[c, j]`` of ``match(cost_rows[c], j)`` (0 where
+        ``j == cost_rows[c]``). With ``reference="exact"`` C = S and this is the full matrix.
+    cost_rows
+        (C,) the shapes whose cost rows were computed: all of them for ``reference="exact"``,
+        the candidates tried for ``reference="sampled"``.
+    pair_counts
+        (C, S) corresponding pairs of each of those matches. The reference is the row ``c``
+        with the least ``sum_j costs[c, j] / max(pair_counts[c, j], 1)`` (ties: lower index).
     matched
         (S, L) bool: whether each landmark came from a match (else arc-length interpolation).
     sources
@@ -210,6 +218,10 @@ class Landmarks:
     failed: list[tuple[str, str]]
     method: str = "medial"
     gamma: float = 1 / 3
+    cost_rows: npt.NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    pair_counts: npt.NDArray[np.int64] = field(
+        default_factory=lambda: np.zeros((0, 0), dtype=np.int64)
+    )
 
     @property
     def n_shapes(self) -> int:
@@ -241,10 +253,16 @@ def landmark(
     dummy_cost: float = 0.25,
     rotation_invariant: bool = False,
     density: int = 4,
+    reference: str = "auto",
+    candidates: int = 16,
+    rounds: int = 4,
+    seed: int = 0,
+    executor: concurrent.futures.Executor | None = None,
+    block_size: int | None = None,
     progress: bool | Callable[[int, int], None] | None = None,
     shape_options: dict[str, Any] | None = None,
 ) -> Landmarks:
-    """Groupwise landmarks: match every ordered pair, take a reference, carry its samples.
+    """Groupwise landmarks: match the shapes, take a reference, carry its samples to the others.
 
     Parameters
     ----------
@@ -269,6 +287,22 @@ def landmark(
         reference's samples are carried to them (evenly spaced); the consecutive assignment picks
         among them in order, so landmarks are not snapped to the other shapes' sparse
         gamma-samples. 1 uses their gamma-samples.
+    reference
+        How the reference shape is chosen. ``"exact"``: from all S(S-1) ordered matches (the
+        paper). ``"sampled"``: a medoid local search -- ``candidates`` shapes drawn with ``seed``
+        are matched against all S shapes, then the ``candidates`` shapes nearest to the best so
+        far, for at most ``rounds`` rounds, until the best stops changing; at most
+        ``rounds * candidates * (S - 1)`` matches and a cost table of that many rows instead of
+        S x S. ``"auto"`` (default): exact up to 500 shapes, sampled above.
+    candidates, rounds, seed
+        Parameters of ``reference="sampled"``.
+    executor
+        A :class:`concurrent.futures.Executor` (a ``ProcessPoolExecutor``, or a Dask cluster's
+        ``distributed.Client(...).get_executor()``) to compute the blocks of matches on; each
+        block runs in Rust on all cores of its worker. None: here, on all cores. The result is
+        identical either way. Shapes travel pickled (their dense contours).
+    block_size
+        Matches per block (default 4096 here, 256 with an executor). Does not change the result.
     progress
         ``True`` for a progress bar on stderr (when it is a terminal), or a callable
         ``progress(done, total)``; None: a bar only when stderr is a terminal and the run is long.
@@ -308,18 +342,31 @@ def landmark(
             f"groupwise landmarking needs at least 2 usable shapes, got {len(built)}"
             + (f" ({detail})" if detail else "")
         )
+    if block_size is None:
+        block_size = 4096 if executor is None else 256
+    config = _core.GroupwiseConfig(
+        gamma=gamma,
+        method=method,
+        samples=samples,
+        drop_unmatched=unmatched == "drop",
+        dummy_cost=dummy_cost,
+        rotation_invariant=rotation_invariant,
+        density=density,
+        reference=reference,
+        candidates=candidates,
+        rounds=rounds,
+        seed=seed,
+        block_size=block_size,
+    )
+    runner = None
+    if executor is not None:
+        from medialmark._executor import ExecutorRunner
+
+        runner = ExecutorRunner(executor, built, config)
     callback = _progress_callback(progress, len(built))
     try:
-        pts, matched, ref, _ref_samples, costs, _counts = _core.landmark_shapes(
-            built,
-            gamma=gamma,
-            method=method,
-            samples=samples,
-            drop_unmatched=unmatched == "drop",
-            dummy_cost=dummy_cost,
-            rotation_invariant=rotation_invariant,
-            density=density,
-            progress=callback,
+        pts, matched, ref, _ref_samples, cost_rows, costs, counts = _core.landmark_shapes(
+            built, config, runner=runner, progress=callback
         )
     finally:
         close = getattr(callback, "close", None)
@@ -335,6 +382,8 @@ def landmark(
         failed=failed,
         method=method,
         gamma=gamma,
+        cost_rows=np.asarray(cost_rows, dtype=np.int64),
+        pair_counts=np.asarray(counts, dtype=np.int64),
     )
 
 
@@ -387,5 +436,5 @@ def _progress_callback(
         return progress
     tty = hasattr(sys.stderr, "isatty") and sys.stderr.isatty()
     if progress is True or (progress is None and tty):
-        return _Bar(f"matching {n * (n - 1)} pairs") if tty else None
+        return _Bar(f"landmarking {n} shapes") if tty else None
     return None

@@ -8,21 +8,26 @@ import numpy.typing as npt
 
 __version__: str
 __all__ = [
+    "BlockContext",
     "Correspondence",
     "DegenerateShapeError",
+    "GroupwiseConfig",
     "ImageReadError",
     "MedialAxis",
     "MedialmarkError",
     "Shape",
     "__version__",
+    "_shape_from_state",
     "chi2_cost",
     "landmark_shapes",
     "linear_assignment",
+    "match_block",
     "match_shapes",
     "rasterize",
     "shape_context",
     "synthetic_hands",
     "synthetic_kidneys",
+    "transfer_block",
 ]
 
 class MedialmarkError(Exception): ...
@@ -49,6 +54,7 @@ class MedialAxis:
     def tangents(self) -> npt.NDArray[np.float64]: ...
     @property
     def tangent_indices(self) -> npt.NDArray[np.int64]: ...
+    def __reduce__(self) -> tuple[Any, tuple[Shape, str]]: ...
 
 @final
 class Shape:
@@ -91,6 +97,7 @@ class Shape:
     def even_samples(self, n: int) -> npt.NDArray[np.int64]: ...
     def curvature_samples(self, n: int) -> npt.NDArray[np.int64]: ...
     def __len__(self) -> int: ...
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
 @final
 class Correspondence:
@@ -137,6 +144,7 @@ class Correspondence:
     @property
     def fallback(self) -> bool: ...
     def __len__(self) -> int: ...
+    def __reduce__(self) -> tuple[Any, tuple[Shape, Shape]]: ...
 
 def match_shapes(
     a: Shape,
@@ -152,29 +160,77 @@ def match_shapes(
     r_outer: float = 2.0,
     rotation_invariant: bool = False,
 ) -> Correspondence: ...
+
+@final
+class GroupwiseConfig:
+    def __new__(
+        cls,
+        *,
+        gamma: float = ...,
+        method: str = "medial",
+        samples: int | None = None,
+        drop_unmatched: bool = False,
+        dummy_cost: float = 0.25,
+        radial_bins: int = 5,
+        angular_bins: int = 12,
+        r_inner: float = 0.125,
+        r_outer: float = 2.0,
+        rotation_invariant: bool = False,
+        density: int = 4,
+        reference: str = "auto",
+        candidates: int = 16,
+        rounds: int = 4,
+        seed: int = 0,
+        block_size: int = 4096,
+    ) -> GroupwiseConfig: ...
+    def __reduce__(self) -> tuple[Any, tuple[()]]: ...
+
+@final
+class BlockContext:
+    def advance(self, n: int) -> None: ...
+    def cancelled(self) -> bool: ...
+
 def landmark_shapes(
     shapes: Sequence[Shape],
+    config: GroupwiseConfig,
     *,
-    gamma: float = ...,
-    method: str = "medial",
-    samples: int | None = None,
-    drop_unmatched: bool = False,
-    dummy_cost: float = 0.25,
-    radial_bins: int = 5,
-    angular_bins: int = 12,
-    r_inner: float = 0.125,
-    r_outer: float = 2.0,
-    rotation_invariant: bool = False,
-    density: int = 4,
+    runner: Callable[[str, list[Any], int | None, BlockContext], list[Any]] | None = None,
     progress: Callable[[int, int], Any] | None = None,
 ) -> tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.bool_],
     int,
     list[int],
+    list[int],
     npt.NDArray[np.float64],
     npt.NDArray[np.int64],
 ]: ...
+def match_block(
+    config: GroupwiseConfig,
+    samples: int | None,
+    row_shapes: Sequence[Shape],
+    rows: Sequence[int],
+    col_shapes: Sequence[Shape],
+    cols: Sequence[int],
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]: ...
+def transfer_block(
+    config: GroupwiseConfig,
+    samples: int | None,
+    reference_shape: Shape,
+    reference: int,
+    target_shapes: Sequence[Shape],
+    targets: Sequence[int],
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
+def _shape_from_state(
+    contour: npt.ArrayLike,
+    perimeter: float,
+    area: float,
+    prune: float,
+    protrusion: float,
+    dropped: list[int],
+    holes_filled: int,
+    source: str | None,
+) -> Shape: ...
 def linear_assignment(
     cost: npt.ArrayLike,
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], float]: ...

@@ -28,7 +28,7 @@ import shutil
 import sys
 import tempfile
 import warnings
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -206,10 +206,28 @@ def _csv_text(rows: Sequence[Sequence[object]]) -> str:
     return buf.getvalue()
 
 
-def _costs_csv(costs: np.ndarray, names: Sequence[str]) -> str:
+def _costs_csv(costs: np.ndarray, names: Sequence[str], rows_of: Iterable[int]) -> str:
+    """One row per computed cost row (all shapes for the exact reference choice)."""
     rows: list[list[object]] = [["shape", *names]]
-    rows += [[n, *(float(c) for c in row)] for n, row in zip(names, costs)]
+    rows += [[names[i], *(float(c) for c in row)] for i, row in zip(rows_of, costs)]
     return _csv_text(rows)
+
+
+def _executor(scheduler: str | None) -> tuple[Any, Any]:
+    """Connect to the Dask scheduler of ``--scheduler ADDRESS``: (client, executor) or Nones."""
+    if not scheduler:
+        return None, None
+    try:
+        from distributed import Client
+    except ImportError as exc:
+        raise CliError(
+            "--scheduler needs Dask's distributed package: pip install 'medialmark[dask]'"
+        ) from exc
+    try:
+        client = Client(scheduler, timeout=30)  # type: ignore[no-untyped-call]
+    except (OSError, TimeoutError) as exc:
+        raise CliError(f"cannot connect to the Dask scheduler at {scheduler}: {exc}") from exc
+    return client, client.get_executor()  # type: ignore[no-untyped-call]
 
 
 def _json(obj: Any) -> str:
@@ -305,20 +323,28 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     failed = [*bad, *failed]
     if len(shapes) < 2:
         raise CliError(f"need at least 2 usable shapes, got {len(shapes)} of {len(paths)} inputs")
-    lm = mm.landmark(
-        shapes,
-        gamma=args.gamma,
-        method=args.method,
-        samples=args.samples,
-        unmatched="drop" if args.drop_unmatched else "interpolate",
-        strict=args.strict,
-        progress=None,
-    )
+    client, executor = _executor(args.scheduler)
+    try:
+        lm = mm.landmark(
+            shapes,
+            gamma=args.gamma,
+            method=args.method,
+            samples=args.samples,
+            unmatched="drop" if args.drop_unmatched else "interpolate",
+            strict=args.strict,
+            reference=args.reference,
+            candidates=args.candidates,
+            executor=executor,
+            progress=None,
+        )
+    finally:
+        if client is not None:
+            client.close()
     short = _short_names(names)
     plot = _plot_module() if args.plot else None
     with _staging(out) as stage:
         written = _write_all_formats(stage, lm.points, short)
-        _write_text(stage / "costs.csv", _costs_csv(lm.costs, short))
+        _write_text(stage / "costs.csv", _costs_csv(lm.costs, short, lm.cost_rows))
         written.append("costs.csv")
         if plot is not None:
             if _figure(
@@ -362,6 +388,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "sources": names,
             "names": short,
             "reference": {"index": lm.reference, "source": names[lm.reference]},
+            "cost_rows": len(lm.cost_rows),
             "matched_fraction": float(np.mean(lm.matched)),
             "failed": [{"source": s, "message": m} for s, m in failed],
             "parameters": {
@@ -370,6 +397,9 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 "samples": args.samples,
                 "unmatched": "drop" if args.drop_unmatched else "interpolate",
                 "strict": args.strict,
+                "reference": args.reference,
+                "candidates": args.candidates,
+                "scheduler": args.scheduler,
                 "shape_options": opts,
             },
             "outputs": [*written, "summary.json"],
@@ -632,7 +662,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
             fam = stage / name
             fam.mkdir()
             _write_all_formats(fam, lm.points, names)
-            _write_text(fam / "costs.csv", _costs_csv(lm.costs, names))
+            _write_text(fam / "costs.csv", _costs_csv(lm.costs, names, lm.cost_rows))
             # model and the Table-1 comparison
             model = mm.ShapeModel.fit(lm.points)
             model.save(fam / "model.npz")
@@ -741,6 +771,21 @@ def _parser() -> argparse.ArgumentParser:
         help="keep only landmarks matched on every shape (default: interpolate)",
     )
     lp.add_argument("--strict", action="store_true", help="stop at the first unusable input")
+    lp.add_argument(
+        "--reference",
+        choices=("auto", "exact", "sampled"),
+        default="auto",
+        help="how the reference is chosen: from all pairs (exact), by a medoid search from a "
+        "seeded sample (sampled), or exact up to 500 shapes (auto, the default)",
+    )
+    lp.add_argument(
+        "--candidates", type=int, default=16, help="shapes per round of the sampled search"
+    )
+    lp.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="compute the matches on a running Dask cluster (e.g. tcp://host:8786)",
+    )
     lp.add_argument(
         "--plot", action="store_true", help="also write landmarks.png, shapes.png, match.png"
     )

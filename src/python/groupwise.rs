@@ -1,71 +1,73 @@
 //! `medialmark._core.landmark_shapes`: groupwise landmarking with the GIL released, a progress
-//! callback called from the calling thread, and Ctrl-C honoured.
+//! callback called from the calling thread, Ctrl-C honoured, and the blocks of matches computed
+//! either here or by a Python runner (an executor); `match_block` and `transfer_block` are what
+//! such a runner computes on its workers.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyArray2, PyArray3};
+use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray2, PyReadonlyArray3};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-use crate::groupwise::{landmark, GroupwiseParams, Landmarks, Progress, Unmatched};
+use crate::groupwise::{
+    self as core, landmark_with, CostBlock, GroupwiseParams, Job, Landmarks, Local, PairCost,
+    Progress, Reference, Runner, TransferBlock, Transferred, Unmatched,
+};
 use crate::matching::MatchParams;
 use crate::python::errors::to_pyerr;
 use crate::python::matching::{parse_method, sc_params};
 use crate::python::shape::{count, PyShape};
 use crate::shape::Shape;
+use crate::{Error, Point};
 
-/// The raw result handed to the Python `Landmarks` dataclass.
-type Raw<'py> = (
-    Bound<'py, PyArray3<f64>>,
-    Bound<'py, PyArray2<bool>>,
-    usize,
-    Vec<usize>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<i64>>,
-);
+/// The process that loaded this module (set by the module's init).
+static HOME_PID: OnceLock<u32> = OnceLock::new();
+/// The pool of a forked child process, with that process's id.
+static CHILD_POOL: Mutex<Option<(u32, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
 
-fn to_arrays<'py>(py: Python<'py>, lm: &Landmarks) -> Raw<'py> {
-    let s = lm.points.len();
-    let l = lm.reference_samples.len();
-    let flat: Vec<f64> = lm
-        .points
-        .iter()
-        .flatten()
-        .flat_map(|p| [p[0], p[1]])
-        .collect();
-    let pts = Array3::from_shape_vec((s, l, 2), flat).unwrap_or_else(|_| Array3::zeros((0, 0, 2)));
-    let matched: Vec<bool> = lm.matched.iter().flatten().copied().collect();
-    let matched = Array2::from_shape_vec((s, l), matched)
-        .unwrap_or_else(|_| Array2::from_elem((0, 0), false));
-    let costs =
-        Array2::from_shape_vec((s, s), lm.costs.clone()).unwrap_or_else(|_| Array2::zeros((0, 0)));
-    let counts: Vec<i64> = lm.pair_counts.iter().map(|&c| c as i64).collect();
-    let counts = Array2::from_shape_vec((s, s), counts).unwrap_or_else(|_| Array2::zeros((0, 0)));
-    (
-        pts.into_pyarray(py),
-        matched.into_pyarray(py),
-        lm.reference,
-        lm.reference_samples.clone(),
-        costs.into_pyarray(py),
-        counts.into_pyarray(py),
-    )
+/// Records the process that loaded the module; see [`pooled`].
+pub(crate) fn init_fork_guard() {
+    let _ = HOME_PID.set(std::process::id());
 }
 
-/// Groupwise landmarks of a list of shapes; see `medialmark.landmark`.
+/// Runs `f`, which may use rayon, so that it also works in a forked child.
 ///
-/// `progress(done, total)` is called from this thread about ten times a second while the
-/// matches run on rayon's threads without the GIL. A KeyboardInterrupt cancels the run.
-#[pyfunction]
-#[pyo3(signature = (shapes, *, gamma = 1.0 / 3.0, method = "medial", samples = None, drop_unmatched = false,
-    dummy_cost = 0.25, radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0,
-    rotation_invariant = false, density = 4, progress = None))]
-#[allow(clippy::too_many_arguments)]
-pub fn landmark_shapes<'py>(
-    py: Python<'py>,
-    shapes: Vec<PyRef<'py, PyShape>>,
+/// rayon's global pool does not survive `fork()`: in a forked child — a `ProcessPoolExecutor`
+/// worker under the "fork" start method, Linux's default before Python 3.14 — its threads are
+/// gone and the first parallel call would wait for them forever. In any process other than the
+/// one that loaded the module, `f` therefore runs on a pool built for that process.
+fn pooled<T: Send>(f: impl FnOnce() -> T + Send) -> PyResult<T> {
+    let pid = std::process::id();
+    if HOME_PID.get().is_none_or(|&home| home == pid) {
+        return Ok(f());
+    }
+    let pool = {
+        let mut slot = CHILD_POOL
+            .lock()
+            .map_err(|_| PyRuntimeError::new_err("thread pool lock poisoned"))?;
+        match slot.as_ref() {
+            Some((p, pool)) if *p == pid => Arc::clone(pool),
+            _ => {
+                let pool = Arc::new(
+                    rayon::ThreadPoolBuilder::new()
+                        .build()
+                        .map_err(|e| PyRuntimeError::new_err(format!("thread pool: {e}")))?,
+                );
+                *slot = Some((pid, Arc::clone(&pool)));
+                pool
+            }
+        }
+    };
+    Ok(pool.install(f))
+}
+
+/// The keyword arguments a `GroupwiseConfig` was made with (for pickling and `repr`).
+#[derive(Clone, Debug, IntoPyObject)]
+struct ConfigArgs {
     gamma: f64,
-    method: &str,
+    method: String,
     samples: Option<i64>,
     drop_unmatched: bool,
     dummy_cost: f64,
@@ -75,73 +77,454 @@ pub fn landmark_shapes<'py>(
     r_outer: f64,
     rotation_invariant: bool,
     density: i64,
+    reference: String,
+    candidates: i64,
+    rounds: i64,
+    seed: u64,
+    block_size: i64,
+}
+
+/// The parameters of a groupwise run, checked once (see `medialmark.landmark`).
+#[pyclass(name = "GroupwiseConfig", module = "medialmark._core", frozen)]
+pub struct PyConfig {
+    params: GroupwiseParams,
+    args: ConfigArgs,
+}
+
+#[pymethods]
+impl PyConfig {
+    #[new]
+    #[pyo3(signature = (*, gamma = 1.0 / 3.0, method = "medial", samples = None, drop_unmatched = false,
+        dummy_cost = 0.25, radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0,
+        rotation_invariant = false, density = 4, reference = "auto", candidates = 16, rounds = 4,
+        seed = 0, block_size = 4096))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        gamma: f64,
+        method: &str,
+        samples: Option<i64>,
+        drop_unmatched: bool,
+        dummy_cost: f64,
+        radial_bins: i64,
+        angular_bins: i64,
+        r_inner: f64,
+        r_outer: f64,
+        rotation_invariant: bool,
+        density: i64,
+        reference: &str,
+        candidates: i64,
+        rounds: i64,
+        seed: u64,
+        block_size: i64,
+    ) -> PyResult<PyConfig> {
+        let args = ConfigArgs {
+            gamma,
+            method: method.to_owned(),
+            samples,
+            drop_unmatched,
+            dummy_cost,
+            radial_bins,
+            angular_bins,
+            r_inner,
+            r_outer,
+            rotation_invariant,
+            density,
+            reference: reference.to_owned(),
+            candidates,
+            rounds,
+            seed,
+            block_size,
+        };
+        let sc = sc_params(
+            count("radial_bins", radial_bins)?,
+            count("angular_bins", angular_bins)?,
+            r_inner,
+            r_outer,
+            rotation_invariant,
+        );
+        let reference = match reference {
+            "auto" => Reference::Auto,
+            "exact" => Reference::Exact,
+            "sampled" => Reference::Sampled {
+                candidates: count("candidates", candidates)?,
+                rounds: count("rounds", rounds)?,
+                seed,
+            },
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "reference must be 'auto', 'exact' or 'sampled', got {other:?}"
+                )))
+            }
+        };
+        let params = GroupwiseParams::default()
+            .with_gamma(gamma)
+            .with_samples(samples.map(|v| count("samples", v)).transpose()?)
+            .with_matching(
+                MatchParams::default()
+                    .method(parse_method(method)?)
+                    .shape_context(sc)
+                    .dummy_cost(dummy_cost),
+            )
+            .with_unmatched(if drop_unmatched {
+                Unmatched::Drop
+            } else {
+                Unmatched::Interpolate
+            })
+            .with_density(count("density", density)?)
+            .with_reference(reference)
+            .with_block_size(count("block_size", block_size)?);
+        params.validate().map_err(to_pyerr)?;
+        Ok(PyConfig { params, args })
+    }
+
+    /// Pickle support: rebuilt from its keyword arguments.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let cls = py.import("medialmark._core")?.getattr("GroupwiseConfig")?;
+        let kwargs = self.args.clone().into_pyobject(py)?;
+        let partial = py
+            .import("functools")?
+            .getattr("partial")?
+            .call((cls,), Some(&kwargs))?;
+        Ok((partial, pyo3::types::PyTuple::empty(py)))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("GroupwiseConfig({:?})", self.args)
+    }
+}
+
+impl PyConfig {
+    /// The parameters with the baselines' sample count fixed by the run.
+    fn resolved(&self, samples: Option<i64>) -> PyResult<GroupwiseParams> {
+        let mut p = self.params.clone();
+        if let Some(n) = samples {
+            p.samples = Some(count("samples", n)?);
+        }
+        Ok(p)
+    }
+}
+
+/// What a Python runner gets besides its blocks: progress counting and the cancel flag.
+#[pyclass(name = "BlockContext", module = "medialmark._core", frozen)]
+pub struct PyBlockContext {
+    progress: Arc<Progress>,
+}
+
+#[pymethods]
+impl PyBlockContext {
+    /// Counts `n` more matches as done (shown by the progress bar).
+    fn advance(&self, n: usize) {
+        self.progress.advance(n);
+    }
+    /// Whether the run was cancelled (Ctrl-C): the runner should stop and raise.
+    fn cancelled(&self) -> bool {
+        self.progress.cancelled()
+    }
+}
+
+/// A [`Runner`] that hands each batch of blocks to a Python callable
+/// `runner(kind, blocks, samples, ctx)` and reads back the arrays `match_block` /
+/// `transfer_block` returned for them. A Python exception raised by the runner is kept and
+/// re-raised as it is.
+struct PyRunner {
+    callable: Py<PyAny>,
+    progress: Arc<Progress>,
+    error: Mutex<Option<PyErr>>,
+}
+
+impl PyRunner {
+    fn fail(&self, err: PyErr) -> Error {
+        let msg = err.to_string();
+        if let Ok(mut slot) = self.error.lock() {
+            slot.get_or_insert(err);
+        }
+        Error::Runner(msg)
+    }
+
+    fn call<'py>(
+        &self,
+        py: Python<'py>,
+        kind: &str,
+        blocks: Bound<'py, PyAny>,
+        samples: Option<usize>,
+    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        let ctx = PyBlockContext {
+            progress: Arc::clone(&self.progress),
+        };
+        let out = self.callable.bind(py).call1((kind, blocks, samples, ctx))?;
+        out.extract()
+    }
+}
+
+impl Runner for PyRunner {
+    fn costs(&self, job: &Job<'_>, blocks: &[CostBlock]) -> crate::Result<Vec<Vec<PairCost>>> {
+        Python::attach(|py| -> PyResult<Vec<Vec<PairCost>>> {
+            let spec: Vec<(Vec<usize>, Vec<usize>)> = blocks
+                .iter()
+                .map(|b| (b.rows.clone(), b.cols.clone()))
+                .collect();
+            let out = self.call(
+                py,
+                "costs",
+                spec.into_pyobject(py)?.into_any(),
+                job.params.samples,
+            )?;
+            out.iter()
+                .map(|item| {
+                    let (c, n): (PyReadonlyArray2<'_, f64>, PyReadonlyArray2<'_, i64>) =
+                        item.extract()?;
+                    let (c, n) = (c.as_array(), n.as_array());
+                    Ok(c.iter()
+                        .zip(n.iter())
+                        .map(|(&c, &n)| (c, usize::try_from(n).unwrap_or(0)))
+                        .collect())
+                })
+                .collect()
+        })
+        .map_err(|e| self.fail(e))
+    }
+
+    fn transfers(
+        &self,
+        job: &Job<'_>,
+        blocks: &[TransferBlock],
+    ) -> crate::Result<Vec<Vec<Transferred>>> {
+        Python::attach(|py| -> PyResult<Vec<Vec<Transferred>>> {
+            let spec: Vec<(usize, Vec<usize>)> = blocks
+                .iter()
+                .map(|b| (b.reference, b.targets.clone()))
+                .collect();
+            let out = self.call(
+                py,
+                "transfers",
+                spec.into_pyobject(py)?.into_any(),
+                job.params.samples,
+            )?;
+            out.iter()
+                .map(|item| {
+                    let (p, m): (PyReadonlyArray3<'_, f64>, PyReadonlyArray2<'_, bool>) =
+                        item.extract()?;
+                    let (p, m) = (p.as_array(), m.as_array());
+                    Ok(p.outer_iter()
+                        .zip(m.outer_iter())
+                        .map(|(pts, mm)| {
+                            let pts: Vec<Point> = pts.outer_iter().map(|r| [r[0], r[1]]).collect();
+                            (pts, mm.to_vec())
+                        })
+                        .collect())
+                })
+                .collect()
+        })
+        .map_err(|e| self.fail(e))
+    }
+}
+
+/// `match_block`'s result: costs and pair counts, (rows, cols).
+type BlockCosts<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>);
+/// `transfer_block`'s result: landmarks (T, L, 2) and whether each was matched (T, L).
+type BlockTransfers<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<bool>>);
+
+/// The raw result handed to the Python `Landmarks` dataclass.
+type Raw<'py> = (
+    Bound<'py, PyArray3<f64>>,
+    Bound<'py, PyArray2<bool>>,
+    usize,
+    Vec<usize>,
+    Vec<usize>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<i64>>,
+);
+
+fn points_array<'py>(
+    py: Python<'py>,
+    points: &[Vec<Point>],
+    l: usize,
+) -> Bound<'py, PyArray3<f64>> {
+    let flat: Vec<f64> = points.iter().flatten().flat_map(|p| [p[0], p[1]]).collect();
+    Array3::from_shape_vec((points.len(), l, 2), flat)
+        .unwrap_or_else(|_| Array3::zeros((0, 0, 2)))
+        .into_pyarray(py)
+}
+
+fn bool_array<'py>(py: Python<'py>, rows: &[Vec<bool>], l: usize) -> Bound<'py, PyArray2<bool>> {
+    let flat: Vec<bool> = rows.iter().flatten().copied().collect();
+    Array2::from_shape_vec((rows.len(), l), flat)
+        .unwrap_or_else(|_| Array2::from_elem((0, 0), false))
+        .into_pyarray(py)
+}
+
+fn to_arrays<'py>(py: Python<'py>, lm: &Landmarks) -> Raw<'py> {
+    let s = lm.points.len();
+    let l = lm.reference_samples.len();
+    let c = lm.cost_rows.len();
+    let costs =
+        Array2::from_shape_vec((c, s), lm.costs.clone()).unwrap_or_else(|_| Array2::zeros((0, 0)));
+    let counts: Vec<i64> = lm.pair_counts.iter().map(|&c| c as i64).collect();
+    let counts = Array2::from_shape_vec((c, s), counts).unwrap_or_else(|_| Array2::zeros((0, 0)));
+    (
+        points_array(py, &lm.points, l),
+        bool_array(py, &lm.matched, l),
+        lm.reference,
+        lm.reference_samples.clone(),
+        lm.cost_rows.clone(),
+        costs.into_pyarray(py),
+        counts.into_pyarray(py),
+    )
+}
+
+/// Runs `work` on a worker thread while this thread, holding the GIL only briefly, calls
+/// `progress(done, total)` about ten times a second and turns Ctrl-C into a cancel.
+fn supervise<T: Send + 'static>(
+    py: Python<'_>,
+    counter: &Arc<Progress>,
+    progress: Option<&Bound<'_, PyAny>>,
+    work: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    let worker = std::thread::spawn(work);
+    loop {
+        let finished = py.detach(|| {
+            let t0 = std::time::Instant::now();
+            while t0.elapsed() < Duration::from_millis(100) {
+                if worker.is_finished() {
+                    return true;
+                }
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            worker.is_finished()
+        });
+        let interrupted = py.check_signals().err().or_else(|| {
+            let (done, total) = counter.get();
+            progress.and_then(|cb| cb.call1((done, total)).err())
+        });
+        if let Some(e) = interrupted {
+            counter.cancel();
+            let _ = py.detach(|| worker.join());
+            return Err(e);
+        }
+        if finished {
+            break;
+        }
+    }
+    py.detach(|| worker.join())
+        .map_err(|_| PyRuntimeError::new_err("groupwise worker thread panicked"))
+}
+
+/// Groupwise landmarks of a list of shapes; see `medialmark.landmark`.
+///
+/// `progress(done, total)` is called from this thread about ten times a second while the
+/// matches run without the GIL. A KeyboardInterrupt cancels the run. With `runner`, the blocks
+/// of matches go to `runner(kind, blocks, samples, ctx)` instead of this process's threads.
+#[pyfunction]
+#[pyo3(signature = (shapes, config, *, runner = None, progress = None))]
+pub fn landmark_shapes<'py>(
+    py: Python<'py>,
+    shapes: Vec<PyRef<'py, PyShape>>,
+    config: &PyConfig,
+    runner: Option<Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Raw<'py>> {
-    let method = parse_method(method)?;
-    let samples = samples.map(|v| count("samples", v)).transpose()?;
-    let density = count("density", density)?;
-    let sc = sc_params(
-        count("radial_bins", radial_bins)?,
-        count("angular_bins", angular_bins)?,
-        r_inner,
-        r_outer,
-        rotation_invariant,
-    );
-    let params = GroupwiseParams::default()
-        .with_gamma(gamma)
-        .with_samples(samples)
-        .with_matching(
-            MatchParams::default()
-                .method(method)
-                .shape_context(sc)
-                .dummy_cost(dummy_cost),
-        )
-        .with_unmatched(if drop_unmatched {
-            Unmatched::Drop
-        } else {
-            Unmatched::Interpolate
-        })
-        .with_density(density);
+    let params = config.params.clone();
     // The core takes a slice of Shape: copy the geometry once (cheap next to the matching).
-    let owned: Vec<Shape> = shapes.iter().map(|s| Shape::clone(&s.inner)).collect();
+    let owned: Arc<Vec<Shape>> = Arc::new(shapes.iter().map(|s| Shape::clone(&s.inner)).collect());
     drop(shapes);
-    let owned = Arc::new(owned);
     let counter = Arc::new(Progress::new());
+    let py_runner = runner.map(|r| {
+        Arc::new(PyRunner {
+            callable: r.unbind(),
+            progress: Arc::clone(&counter),
+            error: Mutex::new(None),
+        })
+    });
     let result = {
-        let (shared, progress_handle) = (Arc::clone(&owned), Arc::clone(&counter));
-        let worker = std::thread::spawn(move || landmark(&shared, &params, Some(&progress_handle)));
-        loop {
-            let finished = py.detach(|| {
-                let t0 = std::time::Instant::now();
-                while t0.elapsed() < Duration::from_millis(100) {
-                    if worker.is_finished() {
-                        return true;
-                    }
-                    std::thread::sleep(Duration::from_millis(5));
-                }
-                worker.is_finished()
-            });
-            if let Err(e) = py.check_signals() {
-                counter.cancel();
-                let _ = py.detach(|| worker.join());
-                return Err(e);
-            }
-            if let Some(cb) = &progress {
-                let (done, total) = counter.get();
-                if let Err(e) = cb.call1((done, total)) {
-                    counter.cancel();
-                    let _ = py.detach(|| worker.join());
-                    return Err(e);
-                }
-            }
-            if finished {
-                break;
-            }
-        }
-        py.detach(|| worker.join()).map_err(|_| {
-            pyo3::exceptions::PyRuntimeError::new_err("groupwise worker thread panicked")
-        })?
+        let (shared, handle, remote) =
+            (Arc::clone(&owned), Arc::clone(&counter), py_runner.clone());
+        supervise(py, &counter, progress.as_ref(), move || {
+            pooled(|| match &remote {
+                Some(r) => landmark_with(&shared, &params, Some(&handle), r.as_ref()),
+                None => landmark_with(&shared, &params, Some(&handle), &Local),
+            })
+        })??
     };
-    let lm = result.map_err(to_pyerr)?;
-    Ok(to_arrays(py, &lm))
+    let kept = py_runner.and_then(|r| r.error.lock().ok().and_then(|mut e| e.take()));
+    match result {
+        Ok(lm) => Ok(to_arrays(py, &lm)),
+        Err(Error::Runner(_)) if kept.is_some() => {
+            Err(kept.unwrap_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("runner failed")))
+        }
+        Err(e) => Err(to_pyerr(e)),
+    }
+}
+
+fn indexed<'a>(
+    shapes: &'a [PyRef<'_, PyShape>],
+    ids: &[usize],
+    what: &str,
+) -> PyResult<Vec<(usize, &'a Shape)>> {
+    if shapes.len() != ids.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} {what} shapes but {} indices",
+            shapes.len(),
+            ids.len()
+        )));
+    }
+    Ok(ids
+        .iter()
+        .zip(shapes)
+        .map(|(&i, s)| (i, s.inner.as_ref()))
+        .collect())
+}
+
+/// One block of matches, computed here on all threads with the GIL released: `costs[a, b]` and
+/// `pairs[a, b]` of `match(rows[a], cols[b])` (0 where the indices are equal). `row_shapes` and
+/// `col_shapes` are the shapes with those indices in the run.
+#[pyfunction]
+pub fn match_block<'py>(
+    py: Python<'py>,
+    config: &PyConfig,
+    samples: Option<i64>,
+    row_shapes: Vec<PyRef<'py, PyShape>>,
+    rows: Vec<usize>,
+    col_shapes: Vec<PyRef<'py, PyShape>>,
+    cols: Vec<usize>,
+) -> PyResult<BlockCosts<'py>> {
+    let params = config.resolved(samples)?;
+    let r = indexed(&row_shapes, &rows, "row")?;
+    let c = indexed(&col_shapes, &cols, "column")?;
+    let res = py
+        .detach(|| pooled(|| core::cost_block(&r, &c, &params, None)))?
+        .map_err(to_pyerr)?;
+    let costs: Vec<f64> = res.iter().map(|x| x.0).collect();
+    let counts: Vec<i64> = res.iter().map(|x| x.1 as i64).collect();
+    let shape = (rows.len(), cols.len());
+    let costs =
+        Array2::from_shape_vec(shape, costs).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let counts =
+        Array2::from_shape_vec(shape, counts).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok((costs.into_pyarray(py), counts.into_pyarray(py)))
+}
+
+/// One block of final transfers, computed here on all threads with the GIL released: the
+/// reference's landmarks on each target, `(points (T, L, 2), matched (T, L))`.
+#[pyfunction]
+pub fn transfer_block<'py>(
+    py: Python<'py>,
+    config: &PyConfig,
+    samples: Option<i64>,
+    reference_shape: PyRef<'py, PyShape>,
+    reference: usize,
+    target_shapes: Vec<PyRef<'py, PyShape>>,
+    targets: Vec<usize>,
+) -> PyResult<BlockTransfers<'py>> {
+    let params = config.resolved(samples)?;
+    let t = indexed(&target_shapes, &targets, "target")?;
+    let r = (reference, reference_shape.inner.as_ref());
+    let res = py
+        .detach(|| pooled(|| core::transfer_block(r, &t, &params, None)))?
+        .map_err(to_pyerr)?;
+    let l = res.first().map_or(0, |x| x.0.len());
+    let (pts, matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) = res.into_iter().unzip();
+    Ok((points_array(py, &pts, l), bool_array(py, &matched, l)))
 }

@@ -86,6 +86,23 @@ pub struct PyCorrespondence {
     a: Arc<MatchInput>,
     b: Arc<MatchInput>,
     m: Correspondence,
+    /// How it was made, for pickling: the two shapes and the keyword arguments of
+    /// `match_shapes`. Unpickling recomputes the match (deterministic, so the copy is exact).
+    recipe: (PyShape, PyShape, Recipe),
+}
+
+/// The keyword arguments of `match_shapes` a correspondence was made with.
+#[derive(Clone, Debug, IntoPyObject)]
+struct Recipe {
+    gamma: f64,
+    method: String,
+    samples: Option<i64>,
+    dummy_cost: f64,
+    radial_bins: i64,
+    angular_bins: i64,
+    r_inner: f64,
+    r_outer: f64,
+    rotation_invariant: bool,
 }
 
 impl PyCorrespondence {
@@ -96,6 +113,22 @@ impl PyCorrespondence {
 
 #[pymethods]
 impl PyCorrespondence {
+    /// Pickle support: the two shapes and the parameters; unpickling recomputes the match,
+    /// which gives back this correspondence exactly.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (PyShape, PyShape))> {
+        let (a, b, recipe) = &self.recipe;
+        let f = py.import("medialmark._core")?.getattr("match_shapes")?;
+        let kwargs = recipe.clone().into_pyobject(py)?;
+        let partial = py
+            .import("functools")?
+            .getattr("partial")?
+            .call((f,), Some(&kwargs))?;
+        Ok((partial, (a.share(), b.share())))
+    }
+
     /// The method: 'medial', 'shape_context' or 'arclength'.
     #[getter]
     fn method(&self) -> &'static str {
@@ -309,6 +342,17 @@ pub fn match_shapes(
     r_outer: f64,
     rotation_invariant: bool,
 ) -> PyResult<PyCorrespondence> {
+    let recipe = Recipe {
+        gamma,
+        method: method.to_owned(),
+        samples,
+        dummy_cost,
+        radial_bins,
+        angular_bins,
+        r_inner,
+        r_outer,
+        rotation_invariant,
+    };
     let method = parse_method(method)?;
     let samples = samples.map(|v| count("samples", v)).transpose()?;
     if let Some(n) = samples {
@@ -352,6 +396,7 @@ pub fn match_shapes(
         a: Arc::new(ia),
         b: Arc::new(ib),
         m,
+        recipe: (a.share(), b.share(), recipe),
     })
 }
 

@@ -19,19 +19,22 @@ mod _core {
     #[pymodule_export]
     use super::errors::{DegenerateShapeError, ImageReadError, MedialmarkError};
     #[pymodule_export]
-    use super::groupwise::landmark_shapes;
+    use super::groupwise::{
+        landmark_shapes, match_block, transfer_block, PyBlockContext, PyConfig,
+    };
     #[pymodule_export]
     use super::matching::{
         chi2_cost, linear_assignment, match_shapes, shape_context, PyCorrespondence,
     };
     #[pymodule_export]
-    use super::shape::{PyMedialAxis, PyShape};
+    use super::shape::{_shape_from_state, PyMedialAxis, PyShape};
     #[pymodule_export]
     use super::synthetic::{rasterize, synthetic_hands, synthetic_kidneys};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        super::groupwise::init_fork_guard();
         Ok(())
     }
 }

@@ -192,6 +192,16 @@ pub struct PyShape {
     pub(crate) source: Option<String>,
 }
 
+impl PyShape {
+    /// Another handle on the same shape.
+    pub(crate) fn share(&self) -> PyShape {
+        PyShape {
+            inner: Arc::clone(&self.inner),
+            source: self.source.clone(),
+        }
+    }
+}
+
 #[pymethods]
 impl PyShape {
     /// Builds a shape from a closed (N, 2) outline, x = column, y = row.
@@ -348,6 +358,31 @@ impl PyShape {
         self.inner.contour().len()
     }
 
+    /// Pickle support: the dense contour, the pruning and the source; unpickling recomputes the
+    /// medial axis and LFS from them (about a millisecond), which gives back this shape exactly.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let rebuild = py
+            .import("medialmark._core")?
+            .getattr("_shape_from_state")?;
+        let s = &self.inner;
+        let m = s.medial_params();
+        let args = (
+            points_to_array(py, s.contour()),
+            s.perimeter(),
+            s.area(),
+            m.prune,
+            m.protrusion,
+            s.dropped_components().to_vec(),
+            s.holes_filled(),
+            self.source.clone(),
+        )
+            .into_pyobject(py)?;
+        Ok((rebuild, args))
+    }
+
     fn __repr__(&self) -> String {
         let ax = self.inner.medial_axis();
         format!(
@@ -441,6 +476,24 @@ impl PyMedialAxis {
         pairs_to_array(py, &self.axis().tangents)
     }
 
+    /// Pickle support: the axis is rebuilt as the same side of its (pickled) shape.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (PyShape, &'static str))> {
+        let getattr = py.import("builtins")?.getattr("getattr")?;
+        let side = if self.exterior {
+            "exterior_axis"
+        } else {
+            "medial_axis"
+        };
+        let shape = PyShape {
+            inner: Arc::clone(&self.shape),
+            source: None,
+        };
+        Ok((getattr, (shape, side)))
+    }
+
     fn __repr__(&self) -> String {
         let ax = self.axis();
         format!(
@@ -456,4 +509,29 @@ impl PyMedialAxis {
             ax.junctions.len()
         )
     }
+}
+
+/// Rebuilds a pickled `Shape` (see `Shape.__reduce__`).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub fn _shape_from_state(
+    py: Python<'_>,
+    contour: PyArrayLike2<'_, f64, AllowTypeChange>,
+    perimeter: f64,
+    area: f64,
+    prune: f64,
+    protrusion: f64,
+    dropped: Vec<usize>,
+    holes_filled: usize,
+    source: Option<String>,
+) -> PyResult<PyShape> {
+    let pts = points_from_array(&contour, "contour")?;
+    let medial = crate::medial::MedialParams { prune, protrusion };
+    let shape = py
+        .detach(|| Shape::from_contour(pts, perimeter, area, &medial, dropped, holes_filled))
+        .map_err(to_pyerr)?;
+    Ok(PyShape {
+        inner: Arc::new(shape),
+        source,
+    })
 }

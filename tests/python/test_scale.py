@@ -1,0 +1,337 @@
+"""Issue 6: the sampled reference choice, pickling, and blocks of matches on executors.
+
+The executor tests compare bit for bit with the serial run: every block is a pure function of
+its shapes, so any difference would be a bug, not noise.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+import pickle
+import signal
+from typing import Any
+
+import numpy as np
+import pytest
+
+import medialmark as mm
+
+
+@pytest.fixture(scope="module")
+def shapes() -> list[mm.Shape]:
+    polys = mm.synthetic.hands(7, seed=4) + mm.synthetic.kidneys(7, seed=4)
+    return [mm.Shape.from_points(p) for p in polys]
+
+
+@pytest.fixture(scope="module")
+def serial(shapes: list[mm.Shape]) -> mm.Landmarks:
+    return mm.landmark(shapes, progress=False)
+
+
+def _same(a: mm.Landmarks, b: mm.Landmarks) -> None:
+    assert a.reference == b.reference
+    np.testing.assert_array_equal(a.cost_rows, b.cost_rows)
+    assert a.points.tobytes() == b.points.tobytes()
+    assert a.costs.tobytes() == b.costs.tobytes()
+    np.testing.assert_array_equal(a.matched, b.matched)
+
+
+def _criterion(lm: mm.Landmarks) -> dict[int, float]:
+    """The reference criterion of every computed row: summed mean cost per correspondence."""
+    mean = lm.costs / np.maximum(lm.pair_counts, 1)
+    return {int(r): float(mean[i].sum()) for i, r in enumerate(lm.cost_rows)}
+
+
+# --- pickling ---------------------------------------------------------------------------------
+
+
+def test_shape_pickles_exactly_and_cheaply(shapes: list[mm.Shape]) -> None:
+    poly = mm.synthetic.hands(1, seed=9)[0]
+    side = int(poly.max()) + 20
+    s = mm.Shape.from_mask(mm.synthetic.rasterize(poly, side, side))
+    blob = pickle.dumps(s)
+    assert len(blob) < 20 * len(s.contour)  # the contour, not the skeleton
+    t = pickle.loads(blob)
+    assert t.contour.tobytes() == s.contour.tobytes()
+    assert t.lfs.tobytes() == s.lfs.tobytes()
+    np.testing.assert_array_equal(t.gamma_samples(), s.gamma_samples())
+    assert t.medial_axis.vertices.tobytes() == s.medial_axis.vertices.tobytes()
+    np.testing.assert_array_equal(t.medial_axis.tangent_indices, s.medial_axis.tangent_indices)
+    assert t.exterior_axis.vertices.tobytes() == s.exterior_axis.vertices.tobytes()
+    assert (t.perimeter, t.area, t.source) == (s.perimeter, s.area, s.source)
+    ax = pickle.loads(pickle.dumps(s.exterior_axis))
+    assert ax.vertices.tobytes() == s.exterior_axis.vertices.tobytes()
+
+
+def test_pickled_shape_keeps_pruning_and_source(tmp_path: Any) -> None:
+    poly = mm.synthetic.hands(1, seed=3)[0]
+    s = mm.Shape.from_points(poly, prune=0.08)
+    t = pickle.loads(pickle.dumps(s))
+    assert len(t.medial_axis.endings) == len(s.medial_axis.endings)
+    path = tmp_path / "hand.png"
+    from PIL import Image
+
+    side = int(poly.max()) + 20
+    Image.fromarray(mm.synthetic.rasterize(poly, side, side).astype(np.uint8) * 255).save(path)
+    m = mm.Shape.from_mask(path)
+    assert pickle.loads(pickle.dumps(m)).source == str(path)
+
+
+def test_corrupt_pickle_state_is_a_clear_error(shapes: list[mm.Shape]) -> None:
+    c = shapes[0].contour.copy()
+    c[3] = np.nan
+    with pytest.raises(ValueError, match="contour point 3 is not finite"):
+        mm._core._shape_from_state(c, 1.0, 1.0, 0.03, 0.1, [], 0, None)
+    with pytest.raises(ValueError, match="positively oriented"):
+        mm._core._shape_from_state(shapes[0].contour[::-1], 1.0, 1.0, 0.03, 0.1, [], 0, None)
+
+
+def test_results_pickle(shapes: list[mm.Shape], serial: mm.Landmarks) -> None:
+    c = mm.match(shapes[0], shapes[1], method="shape_context", samples=40)
+    d = pickle.loads(pickle.dumps(c))
+    assert (d.method, d.cost) == (c.method, c.cost)
+    np.testing.assert_array_equal(d.pairs, c.pairs)
+    lm = pickle.loads(pickle.dumps(serial))
+    _same(lm, serial)
+    model = mm.ShapeModel.fit(serial.points)
+    m2 = pickle.loads(pickle.dumps(model))
+    np.testing.assert_array_equal(m2.variances, model.variances)
+    cfg = mm._core.GroupwiseConfig(reference="sampled", candidates=3, seed=5)
+    assert repr(pickle.loads(pickle.dumps(cfg))) == repr(cfg)
+
+
+# --- the sampled reference choice -----------------------------------------------------------
+
+
+def test_auto_is_exact_for_small_sets(serial: mm.Landmarks) -> None:
+    s = serial.n_shapes
+    np.testing.assert_array_equal(serial.cost_rows, np.arange(s))
+    assert serial.costs.shape == (s, s)
+
+
+def test_sampled_with_every_candidate_is_exact(
+    shapes: list[mm.Shape], serial: mm.Landmarks
+) -> None:
+    lm = mm.landmark(shapes, progress=False, reference="sampled", candidates=len(shapes))
+    _same(lm, serial)
+
+
+def test_sampled_rows_are_exact_rows_and_its_pick_is_their_best(
+    shapes: list[mm.Shape], serial: mm.Landmarks
+) -> None:
+    lm = mm.landmark(shapes, progress=False, reference="sampled", candidates=3, rounds=3, seed=1)
+    s = len(shapes)
+    rows = lm.cost_rows
+    assert 3 <= len(rows) <= 9 and len(set(rows.tolist())) == len(rows)
+    assert lm.costs.shape == (len(rows), s)
+    # Each computed row is the exact row, bit for bit.
+    assert lm.costs.tobytes() == serial.costs[rows].tobytes()
+    assert lm.reference in rows
+    # The landmarks are those the chosen reference gives in the exact run's machinery.
+    forced = mm.landmark(
+        shapes, progress=False, reference="sampled", candidates=len(shapes), rounds=1
+    )
+    assert forced.reference == serial.reference
+
+
+def test_sampled_search_improves_on_its_seed_sample(
+    shapes: list[mm.Shape], serial: mm.Landmarks
+) -> None:
+    exact = _criterion(serial)
+    assert serial.reference == min(exact, key=lambda r: (exact[r], r))
+    improved = 0
+    for seed in range(6):
+        one = mm.landmark(
+            shapes, progress=False, reference="sampled", candidates=3, rounds=1, seed=seed
+        )
+        more = mm.landmark(
+            shapes, progress=False, reference="sampled", candidates=3, rounds=4, seed=seed
+        )
+        assert len(one.cost_rows) == 3
+        assert set(one.cost_rows.tolist()) <= set(more.cost_rows.tolist())
+        # Each pick is the best of the rows it computed, by the exact criterion.
+        for lm in (one, more):
+            crit = _criterion(lm)
+            assert lm.reference == min(crit, key=lambda r: (crit[r], r))
+            assert all(abs(crit[r] - exact[r]) <= 1e-12 * exact[r] for r in crit)
+        assert exact[more.reference] <= exact[one.reference]
+        improved += exact[more.reference] < exact[one.reference]
+    assert improved > 0  # the local search does something on this set
+
+
+def test_sampled_is_deterministic_by_seed(shapes: list[mm.Shape]) -> None:
+    a = mm.landmark(shapes, progress=False, reference="sampled", candidates=2, seed=7)
+    b = mm.landmark(shapes, progress=False, reference="sampled", candidates=2, seed=7)
+    _same(a, b)
+    seeds = {
+        tuple(
+            mm.landmark(
+                shapes, progress=False, reference="sampled", candidates=2, rounds=1, seed=k
+            ).cost_rows.tolist()
+        )
+        for k in range(6)
+    }
+    assert len(seeds) > 1  # the seed matters
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"reference": "nearest"}, "reference must be"),
+        ({"reference": "sampled", "candidates": 0}, "candidates"),
+        ({"reference": "sampled", "rounds": 0}, "rounds"),
+        ({"reference": "sampled", "candidates": -1}, "candidates"),
+        ({"block_size": 0}, "block_size"),
+    ],
+)
+def test_bad_reference_parameters(
+    shapes: list[mm.Shape], kwargs: dict[str, Any], message: str
+) -> None:
+    with pytest.raises(ValueError, match=message):
+        mm.landmark(shapes[:3], progress=False, **kwargs)
+
+
+def test_progress_counts_the_transfers_too(shapes: list[mm.Shape]) -> None:
+    seen: list[tuple[int, int]] = []
+    mm.landmark(shapes, progress=lambda d, t: seen.append((d, t)))
+    s = len(shapes)
+    assert seen[-1] == (s * (s - 1) + s - 1, s * (s - 1) + s - 1)
+
+
+# --- blocks and executors ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("block_size", [1, 7, 50, 100000])
+def test_block_size_does_not_change_the_result(
+    shapes: list[mm.Shape], serial: mm.Landmarks, block_size: int
+) -> None:
+    _same(mm.landmark(shapes, progress=False, block_size=block_size), serial)
+
+
+def test_thread_pool_executor(shapes: list[mm.Shape], serial: mm.Landmarks) -> None:
+    with cf.ThreadPoolExecutor(3) as ex:
+        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=9), serial)
+
+
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_process_pool_executor_is_bit_identical(
+    shapes: list[mm.Shape], serial: mm.Landmarks, method: str
+) -> None:
+    # "fork" is Linux's default before Python 3.14; rayon's pool does not survive a fork, so the
+    # core builds a pool for the forked worker (a hang here would mean that guard is broken).
+    ctx = multiprocessing.get_context(method)
+    with cf.ProcessPoolExecutor(2, mp_context=ctx) as ex:
+        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=20), serial)
+        sampled = mm.landmark(
+            shapes, progress=False, reference="sampled", candidates=3, executor=ex, block_size=5
+        )
+    _same(sampled, mm.landmark(shapes, progress=False, reference="sampled", candidates=3))
+
+
+def test_baselines_on_an_executor(shapes: list[mm.Shape]) -> None:
+    # The baselines' sample count is resolved once (the median) and sent with every block.
+    local = mm.landmark(shapes, progress=False, method="arclength")
+    with cf.ThreadPoolExecutor(2) as ex:
+        _same(mm.landmark(shapes, progress=False, method="arclength", executor=ex), local)
+
+
+def test_not_an_executor_is_a_type_error(shapes: list[mm.Shape]) -> None:
+    with pytest.raises(TypeError, match=r"concurrent\.futures\.Executor"):
+        mm.landmark(shapes[:3], progress=False, executor=object())  # type: ignore[arg-type]
+
+
+class _KillAfter(cf.Executor):
+    """Forwards to `inner`, and SIGKILLs `victim()` just before the `n`-th submission."""
+
+    def __init__(self, inner: Any, n: int, victim: Any) -> None:
+        self.inner, self.n, self.victim, self.count = inner, n, victim, 0
+
+    def submit(self, fn: Any, /, *args: Any, **kwargs: Any) -> Any:
+        self.count += 1
+        if self.count == self.n:
+            os.kill(self.victim(), signal.SIGKILL)
+        return self.inner.submit(fn, *args, **kwargs)
+
+
+def test_dead_process_pool_worker_is_a_clear_error(shapes: list[mm.Shape]) -> None:
+    ctx = multiprocessing.get_context("spawn")
+    with cf.ProcessPoolExecutor(2, mp_context=ctx) as ex:
+        ex.submit(int).result()  # start the workers
+        workers = [p.pid for p in multiprocessing.active_children()]
+        assert workers
+        killing = _KillAfter(ex, 3, lambda: workers[0])
+        with pytest.raises(mm.MedialmarkError, match=r"block \d+ of \d+ failed on the executor"):
+            mm.landmark(shapes, progress=False, executor=killing, block_size=10)
+
+
+def test_a_bad_shape_in_a_block_keeps_its_own_error() -> None:
+    # A baseline with more samples than a shape has contour points fails inside the block; the
+    # executor passes the core's ValueError through unchanged.
+    shapes = [mm.Shape.from_points(p, samples=64) for p in mm.synthetic.hands(3, seed=1)]
+    with cf.ThreadPoolExecutor(2) as ex, pytest.raises(ValueError, match=r"`samples`.*at most 64"):
+        mm.landmark(shapes, progress=False, method="arclength", samples=500, executor=ex)
+
+
+# --- Dask --------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def dask_client() -> Any:
+    distributed = pytest.importorskip("distributed", reason="Dask's distributed is not installed")
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    client = distributed.Client(cluster)
+    yield client
+    client.close()
+    cluster.close()
+
+
+def test_dask_local_cluster_is_bit_identical(
+    dask_client: Any, shapes: list[mm.Shape], serial: mm.Landmarks
+) -> None:
+    ex = dask_client.get_executor()
+    for block_size in (10, 300):
+        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=block_size), serial)
+
+
+def test_dask_worker_killed_mid_run_loses_nothing(
+    dask_client: Any, shapes: list[mm.Shape], serial: mm.Landmarks
+) -> None:
+    pids = list(dask_client.run(os.getpid).values())
+    assert len(pids) == 2
+    killing = _KillAfter(dask_client.get_executor(), 4, lambda: pids[0])
+    lm = mm.landmark(shapes, progress=False, executor=killing, block_size=10)
+    assert killing.count > 4  # the kill happened with blocks still to submit
+    _same(lm, serial)
+    dask_client.wait_for_workers(2, timeout=60)  # the nanny restarts it
+
+
+def test_cli_scheduler(dask_client: Any, tmp_path: Any) -> None:
+    import subprocess
+    import sys
+
+    folder = tmp_path / "in"
+    folder.mkdir()
+    for i, p in enumerate(mm.synthetic.hands(5, seed=6)):
+        np.savetxt(folder / f"h{i}.csv", p, delimiter=",")
+    address = dask_client.scheduler.address
+    out_a, out_b = tmp_path / "a", tmp_path / "b"
+    base = [sys.executable, "-m", "medialmark", "landmark", str(folder)]
+    r = subprocess.run([*base, "--out", str(out_a), "--scheduler", address], capture_output=True)
+    assert r.returncode == 0, r.stderr.decode()
+    r = subprocess.run([*base, "--out", str(out_b)], capture_output=True)
+    assert r.returncode == 0, r.stderr.decode()
+    a, b = np.load(out_a / "landmarks.npz"), np.load(out_b / "landmarks.npz")
+    assert a["points"].tobytes() == b["points"].tobytes()
+    summary = (out_a / "summary.json").read_text()
+    assert address in summary
+    bad = subprocess.run(
+        [*base, "--out", str(tmp_path / "c"), "--scheduler", "tcp://127.0.0.1:9"],
+        capture_output=True,
+        timeout=120,
+    )
+    assert bad.returncode == 1
+    assert b"cannot connect to the Dask scheduler" in bad.stderr
