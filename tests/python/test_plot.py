@@ -80,8 +80,13 @@ def test_plot_modes(tmp_path: Path) -> None:
     rng = np.random.default_rng(1)
     t = np.linspace(0, 2 * np.pi, 24, endpoint=False)
     shapes = np.stack(
-        [np.stack([(1 + rng.normal(0, 0.2)) * np.cos(t), (1 + rng.normal(0, 0.1)) * np.sin(t)], 1)
-         + rng.normal(0, 0.01, (24, 2)) for _ in range(12)]
+        [
+            np.stack(
+                [(1 + rng.normal(0, 0.2)) * np.cos(t), (1 + rng.normal(0, 0.1)) * np.sin(t)], 1
+            )
+            + rng.normal(0, 0.01, (24, 2))
+            for _ in range(12)
+        ]
     )
     model = ShapeModel.fit(shapes)
     fig = plot.plot_modes(model, n_modes=2, sigmas=(-2, 0, 2), save=tmp_path / "modes.png")
