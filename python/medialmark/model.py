@@ -32,6 +32,7 @@ Arrays use ``(S, L, 2)`` for ``S`` shapes of ``L`` landmarks with ``(x, y)`` coo
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 from collections.abc import Sequence
@@ -39,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from threadpoolctl import threadpool_limits
 
 from .io import atomic_write, package_version
 
@@ -346,6 +348,19 @@ def mean_point_distance(a: npt.ArrayLike, b: npt.ArrayLike) -> FloatArray:
     """
     d = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
     return np.asarray(np.sqrt(np.sum(d * d, axis=-1)).mean(axis=-1), dtype=np.float64)
+
+
+def _one_blas_thread() -> contextlib.AbstractContextManager[object]:
+    """Limit the BLAS library to one thread (threadpoolctl) for loops of small factorisations.
+
+    :func:`generalization` runs S singular value decompositions of (S-1) x 2L matrices. For
+    matrices this small a multi-threaded OpenBLAS spends its time synchronising: 218 folds of
+    217 x 128 took 13.9 s with OpenBLAS's default threads on a loaded 2-core machine and 0.76 s
+    with one (``benches`` note in BENCHMARKS.md). threadpoolctl is the standard tool for this
+    (scikit-learn uses it); the results are the same either way.
+    """
+    limits: contextlib.AbstractContextManager[object] = threadpool_limits(limits=1, user_api="blas")
+    return limits
 
 
 def _pca(flat: FloatArray, n_modes: int | None) -> tuple[FloatArray, FloatArray, FloatArray, float]:
@@ -762,11 +777,18 @@ def generalization(
 
     """
     xs = _as_shapes(points)
-    s_count, n_lm, _ = xs.shape
+    s_count = xs.shape[0]
     if s_count < 3:
         raise ValueError(f"points: generalization needs at least 3 shapes, got {s_count}")
     m_max = _check_max_modes(max_modes, s_count - 2)
     aligned, _, _ = generalized_procrustes(xs, scale=scale)
+    with _one_blas_thread():
+        return _loo_errors(aligned, m_max)
+
+
+def _loo_errors(aligned: FloatArray, m_max: int) -> tuple[FloatArray, FloatArray]:
+    """Run the leave-one-out loop of :func:`generalization` on aligned shapes."""
+    s_count, n_lm, _ = aligned.shape
     flat = aligned.reshape(s_count, 2 * n_lm)
     errors = np.empty((s_count, m_max))
     keep = np.ones(s_count, dtype=bool)
