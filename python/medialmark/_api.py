@@ -242,6 +242,51 @@ def _source_name(x: object, index: int) -> str:
     return str(index)
 
 
+def _build_one(x: ShapeLike, opts: dict[str, Any]) -> Shape | BaseException:
+    try:
+        return as_shape(x, **opts)
+    except (MedialmarkError, OSError, ValueError) as exc:
+        return exc
+
+
+def _build_shapes(
+    items: list[ShapeLike], opts: dict[str, Any], strict: bool
+) -> tuple[list[Shape], list[str], list[tuple[str, str]]]:
+    """Build the Shapes of ``items`` in order, on one thread per core.
+
+    Mask decoding, tracing and the medial axis run in Rust with the GIL released, so threads
+    overlap them (the Shape objects are made here, not pickled across processes). Warnings are
+    silenced for the whole batch unless ``strict`` (the filter is process-wide, so it is set once,
+    here, not per thread).
+    """
+    built: list[Shape] = []
+    sources: list[str] = []
+    failed: list[tuple[str, str]] = []
+    pending = [i for i, x in enumerate(items) if not isinstance(x, Shape)]
+    results: dict[int, Shape | BaseException] = {}
+    with warnings.catch_warnings():
+        if not strict:
+            warnings.simplefilter("ignore")
+        workers = min(os.cpu_count() or 1, max(1, len(pending)))
+        if workers > 1 and len(pending) > 8:
+            with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+                done = pool.map(lambda i: _build_one(items[i], opts), pending)
+                results = dict(zip(pending, done))
+        else:
+            results = {i: _build_one(items[i], opts) for i in pending}
+    for i, x in enumerate(items):
+        name = _source_name(x, i)
+        got = x if isinstance(x, Shape) else results[i]
+        if isinstance(got, Shape):
+            built.append(got)
+            sources.append(name)
+            continue
+        if strict:
+            raise type(got)(f"shape {i} ({name}): {got}") from got
+        failed.append((name, str(got)))
+    return built, sources, failed
+
+
 def landmark(
     shapes: Iterable[ShapeLike],
     *,
@@ -320,22 +365,7 @@ def landmark(
     """
     if unmatched not in ("interpolate", "drop"):
         raise ValueError(f"unmatched must be 'interpolate' or 'drop', got {unmatched!r}")
-    opts = dict(shape_options or {})
-    built: list[Shape] = []
-    sources: list[str] = []
-    failed: list[tuple[str, str]] = []
-    for i, x in enumerate(shapes):
-        name = _source_name(x, i)
-        try:
-            with warnings.catch_warnings():
-                if not strict:
-                    warnings.simplefilter("ignore")
-                built.append(as_shape(x, **opts))
-            sources.append(name)
-        except (MedialmarkError, OSError, ValueError) as exc:
-            if strict:
-                raise type(exc)(f"shape {i} ({name}): {exc}") from exc
-            failed.append((name, str(exc)))
+    built, sources, failed = _build_shapes(list(shapes), dict(shape_options or {}), strict)
     if len(built) < 2:
         detail = "; ".join(f"{n}: {m}" for n, m in failed[:3])
         raise MedialmarkError(

@@ -18,6 +18,7 @@ when the command succeeds, so an interrupted or failed run leaves no partial fil
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import csv
 import glob
 import io
@@ -133,26 +134,48 @@ def _load_shapes(
     gamma: float,
     strict: bool,
 ) -> tuple[list[mm.Shape], list[str], list[tuple[str, str]]]:
-    """Build a Shape from every path; report each unusable one on stderr and keep going."""
+    """Build a Shape from every path; report each unusable one on stderr and keep going.
+
+    The paths are read on one thread per core (the Rust core releases the GIL); the warnings of
+    the batch are recorded together and printed afterwards in input order (each names its file).
+    """
+
+    def build(p: Path) -> mm.Shape | Exception:
+        try:
+            shape = mm.as_shape(p, **opts)
+            shape.gamma_samples(gamma)  # fail here, by name, rather than inside the matching
+        except (mm.MedialmarkError, OSError, ValueError) as exc:
+            return exc
+        return shape
+
+    workers = min(os.cpu_count() or 1, max(1, len(paths)))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        if workers > 1 and len(paths) > 8:
+            with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+                results = list(pool.map(build, paths))
+        else:
+            results = [build(p) for p in paths]
+    order = {str(p): i for i, p in enumerate(paths)}
+
+    def position(message: str) -> int:
+        head = message.split(": ", 1)[0]
+        return order.get(head, len(paths))
+
+    for w in sorted(caught, key=lambda w: (position(str(w.message)), str(w.message))):
+        _eprint("warning", str(w.message))
     shapes: list[mm.Shape] = []
     names: list[str] = []
     failed: list[tuple[str, str]] = []
-    for p in paths:
-        try:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                shape = mm.as_shape(p, **opts)
-                shape.gamma_samples(gamma)  # fail here, by name, rather than inside the matching
-            for w in caught:
-                _eprint("warning", _named(p, str(w.message)))
-        except (mm.MedialmarkError, OSError, ValueError) as exc:
-            msg = str(exc) or type(exc).__name__
+    for p, got in zip(paths, results):
+        if isinstance(got, Exception):
+            msg = str(got) or type(got).__name__
             if strict:
-                raise CliError(_named(p, msg)) from exc
+                raise CliError(_named(p, msg)) from got
             _eprint("error", _named(p, msg))
             failed.append((str(p), msg))
             continue
-        shapes.append(shape)
+        shapes.append(got)
         names.append(str(p))
     return shapes, names, failed
 
