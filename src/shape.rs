@@ -9,7 +9,7 @@
 //! ([`crate::lfs::local_feature_size`]).
 
 use std::path::Path;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use crate::contour::{self, Contour, ContourParams};
 use crate::descriptor::ShapeContextParams;
@@ -99,9 +99,14 @@ impl ShapeParams {
 
 /// One closed shape: dense canonical contour, pruned medial axis (both sides), local feature size.
 ///
-/// `Shape` is immutable, `Send` and `Sync`.
+/// `Shape` is immutable, `Send` and `Sync`, and cheap to clone: clones share one copy of the
+/// geometry (a shape of 1024 contour points holds about 100 kB), so a batch can be handed to
+/// another thread or API without doubling its memory.
+#[derive(Debug, Clone)]
+pub struct Shape(Arc<ShapeData>);
+
 #[derive(Debug)]
-pub struct Shape {
+struct ShapeData {
     contour: Contour,
     skeleton: Skeleton,
     lfs: Vec<f64>,
@@ -117,20 +122,6 @@ pub struct Shape {
 
 /// How many γ values [`Shape::gamma_samples`] remembers.
 const SAMPLE_CACHE: usize = 4;
-
-impl Clone for Shape {
-    fn clone(&self) -> Self {
-        Shape {
-            contour: self.contour.clone(),
-            skeleton: self.skeleton.clone(),
-            lfs: self.lfs.clone(),
-            dropped: self.dropped.clone(),
-            holes_filled: self.holes_filled,
-            medial: self.medial.clone(),
-            sample_cache: Mutex::new(Vec::new()),
-        }
-    }
-}
 
 const _: () = {
     const fn assert_send_sync<T: Send + Sync>() {}
@@ -246,7 +237,7 @@ impl Shape {
     ) -> Result<Shape> {
         let skeleton = medial::medial_axis(&contour.points, medial)?;
         let lfs = lfs::local_feature_size(&contour.points, &skeleton)?;
-        Ok(Shape {
+        Ok(Shape(Arc::new(ShapeData {
             contour,
             skeleton,
             lfs,
@@ -254,7 +245,7 @@ impl Shape {
             holes_filled,
             medial: medial.clone(),
             sample_cache: Mutex::new(Vec::new()),
-        })
+        })))
     }
 
     /// Rebuilds a shape from the parts that determine it: the dense contour of an earlier shape
@@ -315,55 +306,55 @@ impl Shape {
 
     /// The medial-axis pruning this shape was built with.
     pub fn medial_params(&self) -> &MedialParams {
-        &self.medial
+        &self.0.medial
     }
 
     /// The dense contour: closed, uniform arc-length spacing, positive shoelace area, starting at
     /// the canonical point (farthest from the area centroid).
     pub fn contour(&self) -> &[Point] {
-        &self.contour.points
+        &self.0.contour.points
     }
 
     /// Local feature size at every contour point: the distance to the pruned medial axis,
     /// interior and exterior (Amenta's definition).
     pub fn lfs(&self) -> &[f64] {
-        &self.lfs
+        &self.0.lfs
     }
 
     /// The pruned interior medial axis.
     pub fn medial_axis(&self) -> &MedialAxis {
-        &self.skeleton.interior
+        &self.0.skeleton.interior
     }
 
     /// The pruned exterior medial axis (inside the convex hull, outside the shape).
     pub fn exterior_axis(&self) -> &MedialAxis {
-        &self.skeleton.exterior
+        &self.0.skeleton.exterior
     }
 
     /// Both sides of the medial axis.
     pub fn skeleton(&self) -> &Skeleton {
-        &self.skeleton
+        &self.0.skeleton
     }
 
     /// Length of the dense contour.
     pub fn perimeter(&self) -> f64 {
-        self.contour.perimeter
+        self.0.contour.perimeter
     }
 
     /// Area enclosed by the dense contour.
     pub fn area(&self) -> f64 {
-        self.contour.area
+        self.0.contour.area
     }
 
     /// Pixel counts of the mask components that were dropped (largest first); empty for
     /// polygons and single-component masks.
     pub fn dropped_components(&self) -> &[usize] {
-        &self.dropped
+        &self.0.dropped
     }
 
     /// Number of hole pixels that were filled in the mask.
     pub fn holes_filled(&self) -> usize {
-        self.holes_filled
+        self.0.holes_filled
     }
 
     /// γ-samples: the smallest set of contour points such that every contour point `p` has a
@@ -374,13 +365,13 @@ impl Shape {
     pub fn gamma_samples(&self, gamma: f64) -> Result<Vec<usize>> {
         let key = gamma.to_bits();
         // A poisoned lock only means another thread panicked mid-insert: recompute.
-        if let Ok(cache) = self.sample_cache.lock() {
+        if let Ok(cache) = self.0.sample_cache.lock() {
             if let Some((_, s)) = cache.iter().find(|(k, _)| *k == key) {
                 return Ok(s.clone());
             }
         }
-        let s = sampling::gamma_sample(&self.contour.points, &self.lfs, gamma)?;
-        if let Ok(mut cache) = self.sample_cache.lock() {
+        let s = sampling::gamma_sample(&self.0.contour.points, &self.0.lfs, gamma)?;
+        if let Ok(mut cache) = self.0.sample_cache.lock() {
             if cache.len() >= SAMPLE_CACHE {
                 cache.remove(0);
             }
@@ -394,7 +385,7 @@ impl Shape {
     /// # Errors
     /// [`Error::InvalidParameter`] unless `1 <= n <=` the number of contour points.
     pub fn even_samples(&self, n: usize) -> Result<Vec<usize>> {
-        sampling::even_sample(&self.contour.points, n)
+        sampling::even_sample(&self.0.contour.points, n)
     }
 
     /// `n` samples at curvature maxima (the paper's Fig. 1 comparison).
@@ -402,7 +393,7 @@ impl Shape {
     /// # Errors
     /// As [`Shape::even_samples`].
     pub fn curvature_samples(&self, n: usize) -> Result<Vec<usize>> {
-        sampling::curvature_sample(&self.contour.points, n)
+        sampling::curvature_sample(&self.0.contour.points, n)
     }
 
     /// What matching needs from this shape: the given samples, the endings and their tangents,
@@ -415,10 +406,10 @@ impl Shape {
         samples: Vec<usize>,
         params: &ShapeContextParams,
     ) -> Result<MatchInput> {
-        let axis = &self.skeleton.interior;
+        let axis = &self.0.skeleton.interior;
         let endings: Vec<Point> = axis.endings.iter().map(|&v| axis.vertices[v]).collect();
         MatchInput::new(
-            self.contour.points.clone(),
+            self.0.contour.points.clone(),
             samples,
             endings,
             axis.tangents.clone(),

@@ -427,7 +427,7 @@ pub fn landmark_shapes<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Raw<'py>> {
     let params = config.params.clone();
-    // The core takes a slice of Shape: copy the geometry once (cheap next to the matching).
+    // The core takes a slice of Shape; cloning one shares its geometry (an Arc), no copy.
     let owned: Arc<Vec<Shape>> = Arc::new(shapes.iter().map(|s| Shape::clone(&s.inner)).collect());
     drop(shapes);
     let counter = Arc::new(Progress::new());
