@@ -34,7 +34,9 @@
 //! 5. **Fallback.** With no kept anchor (e.g. a circle has no medial endings) the same order
 //!    preserving programme runs over the whole contour for every cyclic start: sample 0 of the
 //!    shape with fewer samples is matched to each sample of the other in turn and the cheapest
-//!    result is kept ([`Correspondence::fallback`] is then `true`).
+//!    result is kept ([`Correspondence::fallback`] is then `true`). Optimal paths of different
+//!    starts do not cross, so a divide and conquer over the starts (Maes 1990) confines each
+//!    start's programme to the strip between two solved ones: O(n·m·log n), not O(n·m·(n − m)).
 //!
 //! The pairs are returned in the curve order of `a` (increasing sample index of `a`); every pair's
 //! cost is the χ² of the two samples' shape contexts and [`Correspondence::cost`] is their sum.
@@ -443,7 +445,7 @@ pub struct Correspondence {
 /// # Runtime
 /// Medial: O(e_a·e_b·bins) for the endings, O(k² log k) for k anchors and O(Σ m·(n−m+1)·bins) over
 /// the segments — near-linear in the sample count when the anchors are well spread; the fallback
-/// is O(n_a·n_b·(bins + |n_a − n_b| + 1)). ShapeContext: O(n_a·n_b·bins + n³) (assignment).
+/// is O(n_a·n_b·(bins + log(max(n_a, n_b)))). ShapeContext: O(n_a·n_b·bins + n³) (assignment).
 /// ArcLength: O(n_a·n_b·bins).
 pub fn match_inputs(
     a: &MatchInput,
@@ -676,21 +678,7 @@ fn fallback(a: &MatchInput, b: &MatchInput, out: &mut Correspondence) {
     } else {
         (b.samples.len(), a.samples.len())
     };
-    let mut dp = DpBuffers::default();
-    let mut best: Option<(f64, usize, f64, Vec<usize>)> = None;
-    for s in 0..nl {
-        let (c, chosen) = consecutive_assignment(
-            ns - 1,
-            nl - 1,
-            |i, j| m[(i + 1) * nl + (s + 1 + j) % nl],
-            &mut dp,
-        );
-        let total = m[s] + c;
-        if best.as_ref().is_none_or(|b| total < b.0) {
-            best = Some((total, s, c, chosen));
-        }
-    }
-    let Some((_, s, c, chosen)) = best else {
+    let Some((s, c, chosen)) = cyclic_assignment(&m, ns, nl) else {
         return;
     };
     let mut pairs = vec![[0, s]];
@@ -710,6 +698,167 @@ fn fallback(a: &MatchInput, b: &MatchInput, out: &mut Correspondence) {
         cost: c,
     });
     out.pairs = pairs;
+}
+
+/// The best cyclic consecutive assignment of the `ns` short-side samples to the `nl >= ns`
+/// long-side ones, `m` the row-major ns × nl cost matrix: short 0 goes to some long `s`, shorts
+/// `1..ns` to strictly increasing positions after it, at most one turn around the long side.
+/// Returns `(s, cost of shorts 1.., their positions j as offsets after s + 1)` for the first `s`
+/// of least total cost — what running [`consecutive_assignment`] from every start gives.
+///
+/// Divide and conquer over the starts (Maes, "On a cyclic string-to-string correction problem",
+/// IPL 1990): the optimal paths of two starts s1 < s2 do not cross (two crossing monotone paths
+/// share a cell and can swap tails), and the tie rule (leftmost path) picks such non-crossing
+/// ones. So the path of a start between s1 and s2 lies between theirs, and the programme of each
+/// start runs only on that strip. O(ns · nl · log nl) instead of O(ns · nl · (nl − ns + 1)).
+/// With floating-point costs a near-tie within rounding can, in principle, let two optimal
+/// paths cross; the result is then still a valid assignment whose cost is optimal up to that
+/// rounding.
+fn cyclic_assignment(m: &[f64], ns: usize, nl: usize) -> Option<(usize, f64, Vec<usize>)> {
+    if ns == 0 || ns > nl {
+        return None;
+    }
+    // Paths in unrolled long coordinates: path[s][i - 1] = position of short i (i >= 1), in
+    // (s, s + nl).
+    let mut paths: Vec<Option<Vec<usize>>> = vec![None; nl + 1];
+    let mut totals = vec![f64::INFINITY; nl];
+    let mut costs = vec![0.0; nl];
+    let mut dp = BoundedDp::default();
+    let free = vec![(0, usize::MAX); ns.saturating_sub(1)];
+    let (c0, p0) = dp.solve(m, ns, nl, 0, &free);
+    totals[0] = m[0] + c0;
+    costs[0] = c0;
+    paths[nl] = Some(p0.iter().map(|&p| p + nl).collect());
+    paths[0] = Some(p0);
+    // Explicit stack of (lo, hi) start intervals whose ends are solved.
+    let mut stack = vec![(0usize, nl)];
+    let mut bounds = Vec::with_capacity(ns);
+    while let Some((lo, hi)) = stack.pop() {
+        if hi - lo < 2 {
+            continue;
+        }
+        let mid = lo + (hi - lo) / 2;
+        bounds.clear();
+        if let (Some(pl), Some(ph)) = (&paths[lo], &paths[hi]) {
+            bounds.extend(pl.iter().zip(ph).map(|(&l, &h)| (l, h)));
+        }
+        let (c, p) = dp.solve(m, ns, nl, mid, &bounds);
+        totals[mid] = m[mid] + c;
+        costs[mid] = c;
+        paths[mid] = Some(p);
+        stack.push((mid, hi));
+        stack.push((lo, mid));
+    }
+    let mut best = 0;
+    for s in 1..nl {
+        if totals[s] < totals[best] {
+            best = s;
+        }
+    }
+    let path = paths[best].take()?;
+    let chosen = path.iter().map(|&p| p - (best + 1)).collect();
+    Some((best, costs[best], chosen))
+}
+
+/// Buffers of [`BoundedDp::solve`].
+#[derive(Default)]
+struct BoundedDp {
+    /// Per short i (1-based row i - 1): first feasible position and offset into `d`/`take`.
+    rows: Vec<(usize, usize, usize)>,
+    d: Vec<f64>,
+    take: Vec<bool>,
+}
+
+impl BoundedDp {
+    /// The consecutive assignment of shorts `1..ns` for start `s` (short 0 at long `s`), each
+    /// short `i` restricted to unrolled positions `bounds[i - 1]` (inclusive) as well as to
+    /// `(s, s + nl)`. Same recurrence and tie rule as [`consecutive_assignment`] (ties skip, so
+    /// matches go to earlier positions). Returns the cost and the positions.
+    fn solve(
+        &mut self,
+        m: &[f64],
+        ns: usize,
+        nl: usize,
+        s: usize,
+        bounds: &[(usize, usize)],
+    ) -> (f64, Vec<usize>) {
+        let k = ns - 1; // shorts to place
+        if k == 0 {
+            return (0.0, Vec::new());
+        }
+        self.rows.clear();
+        let mut size = 0;
+        let mut prev_lo = s;
+        for i in 1..=k {
+            let (bl, bh) = bounds.get(i - 1).copied().unwrap_or((0, usize::MAX));
+            let lo = (s + i).max(bl).max(prev_lo + 1);
+            let hi = (s + nl - ns + i).min(bh);
+            let hi = hi.max(lo); // bounds from valid paths never cross; guard anyway
+            self.rows.push((lo, hi, size));
+            size += hi - lo + 1;
+            prev_lo = lo;
+        }
+        self.d.clear();
+        self.d.resize(size, f64::INFINITY);
+        self.take.clear();
+        self.take.resize(size, false);
+        let cost = |i: usize, p: usize| m[i * nl + p % nl];
+        for r in 0..k {
+            let (lo, hi, off) = self.rows[r];
+            let i = r + 1;
+            for p in lo..=hi {
+                // Best for shorts 1..i-1 with the last at or before p - 1.
+                let before = if r == 0 {
+                    if p > s {
+                        0.0
+                    } else {
+                        f64::INFINITY
+                    }
+                } else {
+                    let (plo, phi, poff) = self.rows[r - 1];
+                    if p == 0 || p - 1 < plo {
+                        f64::INFINITY
+                    } else {
+                        self.d[poff + (p - 1).min(phi) - plo]
+                    }
+                };
+                let matched = before + cost(i, p);
+                let skip = if p > lo {
+                    self.d[off + p - 1 - lo]
+                } else {
+                    f64::INFINITY
+                };
+                if skip <= matched {
+                    self.d[off + p - lo] = skip;
+                } else {
+                    self.d[off + p - lo] = matched;
+                    self.take[off + p - lo] = true;
+                }
+            }
+        }
+        let (lo, hi, off) = self.rows[k - 1];
+        let total = self.d[off + hi - lo];
+        let mut path = vec![0; k];
+        let (mut r, mut p) = (k - 1, hi);
+        loop {
+            let (lo, hi, off) = self.rows[r];
+            let p_here = p.min(hi);
+            if p_here < lo {
+                break; // infeasible strip (not reached with valid bounds)
+            }
+            if self.take[off + p_here - lo] {
+                path[r] = p_here;
+                if r == 0 {
+                    break;
+                }
+                r -= 1;
+                p = p_here - 1;
+            } else {
+                p = p_here - 1;
+            }
+        }
+        (total, path)
+    }
 }
 
 #[derive(Default)]
@@ -880,6 +1029,71 @@ mod tests {
         }
         fn below(&mut self, n: usize) -> usize {
             (self.next() % n as u64) as usize
+        }
+    }
+
+    /// The cyclic programme by brute force over the starts (the implementation before the
+    /// divide and conquer): the oracle of `cyclic_assignment`.
+    fn cyclic_by_every_start(m: &[f64], ns: usize, nl: usize) -> (usize, f64, Vec<usize>) {
+        let mut dp = DpBuffers::default();
+        let mut best: Option<(f64, usize, f64, Vec<usize>)> = None;
+        for s in 0..nl {
+            let (c, chosen) = consecutive_assignment(
+                ns - 1,
+                nl - 1,
+                |i, j| m[(i + 1) * nl + (s + 1 + j) % nl],
+                &mut dp,
+            );
+            let total = m[s] + c;
+            if best.as_ref().is_none_or(|b| total < b.0) {
+                best = Some((total, s, c, chosen));
+            }
+        }
+        let (_, s, c, chosen) = best.unwrap();
+        (s, c, chosen)
+    }
+
+    #[test]
+    fn cyclic_divide_and_conquer_equals_every_start() {
+        let mut rng = Rng(11);
+        let mut cases = 0;
+        for nl in 1usize..=40 {
+            for ns in [1, 2, 3, nl / 3, nl / 2, nl.saturating_sub(1), nl] {
+                if ns == 0 || ns > nl {
+                    continue;
+                }
+                for trial in 0..6 {
+                    let m: Vec<f64> = (0..ns * nl)
+                        .map(|_| {
+                            if trial % 2 == 0 {
+                                rng.unit()
+                            } else {
+                                rng.below(4) as f64 // many exact ties
+                            }
+                        })
+                        .collect();
+                    let want = cyclic_by_every_start(&m, ns, nl);
+                    let got = cyclic_assignment(&m, ns, nl).unwrap();
+                    assert_eq!(got.0, want.0, "start, ns {ns} nl {nl} trial {trial}");
+                    assert_eq!(got.2, want.2, "path, ns {ns} nl {nl} trial {trial}");
+                    assert_eq!(got.1.to_bits(), want.1.to_bits());
+                    cases += 1;
+                }
+            }
+        }
+        assert!(cases > 1000);
+        // Larger, chi-squared-like costs with structure (a smooth valley plus noise).
+        for (ns, nl) in [(87, 672), (200, 230), (150, 150)] {
+            let m: Vec<f64> = (0..ns * nl)
+                .map(|k| {
+                    let (i, j) = (k / nl, k % nl);
+                    let d = (i as f64 / ns as f64 - j as f64 / nl as f64 + 0.3).rem_euclid(1.0);
+                    (d - 0.5).abs() + 0.2 * rng.unit()
+                })
+                .collect();
+            let want = cyclic_by_every_start(&m, ns, nl);
+            let got = cyclic_assignment(&m, ns, nl).unwrap();
+            assert_eq!((got.0, &got.2), (want.0, &want.2), "ns {ns} nl {nl}");
         }
     }
 
