@@ -178,6 +178,24 @@ fn bench_match(c: &mut Criterion) {
         |bench, (a, b)| bench.iter(|| match_inputs(black_box(a), black_box(b), &params).unwrap()),
     );
     group.finish();
+
+    // The whole-contour fallback (no anchor: dummy cost 0 leaves every ending unmatched), short
+    // side n against a long side 4n: the cyclic programme over every start.
+    let mut group = c.benchmark_group("match_fallback");
+    let fallback = MatchParams::default().dummy_cost(0.0);
+    for n in [50, 100, 200] {
+        let sa = Shape::from_points(&hands[0], &ShapeParams::default()).unwrap();
+        let sb = Shape::from_points(&hands[1], &ShapeParams::default()).unwrap();
+        let sc = ShapeContextParams::default();
+        let a = sa.match_input(sa.even_samples(n).unwrap(), &sc).unwrap();
+        let b = sb
+            .match_input(sb.even_samples(4 * n).unwrap(), &sc)
+            .unwrap();
+        group.bench_with_input(BenchmarkId::from_parameter(n), &(a, b), |bench, (a, b)| {
+            bench.iter(|| match_inputs(black_box(a), black_box(b), &fallback).unwrap())
+        });
+    }
+    group.finish();
 }
 
 criterion_group! {
