@@ -100,6 +100,12 @@ def test_results_pickle(shapes: list[mm.Shape], serial: mm.Landmarks) -> None:
     np.testing.assert_array_equal(m2.variances, model.variances)
     cfg = mm._core.GroupwiseConfig(reference="sampled", candidates=3, seed=5)
     assert repr(pickle.loads(pickle.dumps(cfg))) == repr(cfg)
+    from medialmark import evaluate
+
+    table = evaluate.compare_models(shapes[:6], n_samples=20)
+    again = pickle.loads(pickle.dumps(table))
+    assert type(again) is type(table)
+    assert again.to_markdown() == table.to_markdown()
 
 
 # --- the sampled reference choice -----------------------------------------------------------
