@@ -90,19 +90,27 @@ def main() -> None:
     if args.child is not None:
         child(args.child)
         return
-    print(f"{'S':>5} {'matches':>8} {'medialmark s':>13} {'ms/match':>9} {'peak MiB':>9}"
-          f" {'L':>5} {'numpy/scipy s':>14} {'ratio':>7}")
+    print(
+        f"{'S':>5} {'matches':>8} {'medialmark s':>13} {'ms/match':>9} {'peak MiB':>9}"
+        f" {'L':>5} {'numpy/scipy s':>14} {'ratio':>7}"
+    )
     for s in args.sizes:
-        out = subprocess.run([sys.executable, __file__, "--child", str(s)],
-                             capture_output=True, text=True, check=True)
+        out = subprocess.run(
+            [sys.executable, __file__, "--child", str(s)],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         r = json.loads(out.stdout.strip().splitlines()[-1])
         pairs = s * (s - 1)
         peer = ""
         if s <= 40:
             t_peer = belongie(masks(s))
             peer = f"{t_peer:>14.2f} {t_peer / r['seconds']:>6.1f}x"
-        print(f"{s:>5} {pairs:>8} {r['seconds']:>13.3f} {r['seconds'] / pairs * 1e3:>9.3f}"
-              f" {r['peak_mib']:>9.1f} {r['L']:>5} {peer}")
+        print(
+            f"{s:>5} {pairs:>8} {r['seconds']:>13.3f} {r['seconds'] / pairs * 1e3:>9.3f}"
+            f" {r['peak_mib']:>9.1f} {r['L']:>5} {peer}"
+        )
 
 
 if __name__ == "__main__":

@@ -32,8 +32,9 @@ def resample(poly: np.ndarray, n: int) -> np.ndarray:
     return np.stack([np.interp(t, s, closed[:, 0]), np.interp(t, s, closed[:, 1])], axis=1)
 
 
-def belongie_histograms(p: np.ndarray, nr: int = 5, nt: int = 12, r_in: float = 0.125,
-                        r_out: float = 2.0) -> np.ndarray:
+def belongie_histograms(
+    p: np.ndarray, nr: int = 5, nt: int = 12, r_in: float = 0.125, r_out: float = 2.0
+) -> np.ndarray:
     d = p[None, :, :] - p[:, None, :]
     r = np.hypot(d[..., 0], d[..., 1])
     r = r / r[np.triu_indices(len(p), 1)].mean()
@@ -97,10 +98,12 @@ def main() -> None:
     sets = {"hands": hands(args.pairs + 1, seed=0)}
     if available("momocs_outlines"):
         sets["hearts"] = list(load_momocs("hearts")[0][: args.pairs + 1])
-    print("| set | points | opencv ms | numpy/scipy ms | mm medial shapes->corr ms (γ-samples) "
-          "| mm medial outlines->corr ms | mm shape_context n ms | opencv/mm | numpy/mm "
-          "| opencv/mm_sc | numpy/mm_sc | mm medial ~n ms (γ, samples) | opencv/medial~n "
-          "| numpy/medial~n |")
+    print(
+        "| set | points | opencv ms | numpy/scipy ms | mm medial shapes->corr ms (γ-samples) "
+        "| mm medial outlines->corr ms | mm shape_context n ms | opencv/mm | numpy/mm "
+        "| opencv/mm_sc | numpy/mm_sc | mm medial ~n ms (γ, samples) | opencv/medial~n "
+        "| numpy/medial~n |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, outs in sets.items():
         for n in (100, 200):
@@ -123,17 +126,29 @@ def main() -> None:
                 ks.append(len(sa.gamma_samples()))
                 t_gn.append(timed(lambda: mm.match(sa, sb, gamma=g_n)))
                 k_gn.append(len(sa.gamma_samples(g_n)))
-                t_mm_full.append(timed(lambda: mm.match(mm.Shape.from_points(a),
-                                                        mm.Shape.from_points(b))))
-            med = {k: float(np.median(v)) if v else float("nan")
-                   for k, v in (("cv", t_cv), ("np", t_np), ("mm", t_mm), ("full", t_mm_full), ("sc", t_sc))}
-            print(f"| {name} | {n} | {med['cv']:.2f} | {med['np']:.2f} | {med['mm']:.3f} "
-                  f"({int(np.median(ks))}) | {med['full']:.2f} | {med['sc']:.3f} | "
-                  f"{med['cv'] / med['mm']:.1f} | {med['np'] / med['mm']:.1f} | "
-                  f"{med['cv'] / med['sc']:.1f} | {med['np'] / med['sc']:.1f} | "
-                  f"{float(np.median(t_gn)):.3f} ({g_n:.3f}, {int(np.median(k_gn))}) | "
-                  f"{med['cv'] / float(np.median(t_gn)):.1f} | "
-                  f"{med['np'] / float(np.median(t_gn)):.1f} |", flush=True)
+                t_mm_full.append(
+                    timed(lambda: mm.match(mm.Shape.from_points(a), mm.Shape.from_points(b)))
+                )
+            med = {
+                k: float(np.median(v)) if v else float("nan")
+                for k, v in (
+                    ("cv", t_cv),
+                    ("np", t_np),
+                    ("mm", t_mm),
+                    ("full", t_mm_full),
+                    ("sc", t_sc),
+                )
+            }
+            print(
+                f"| {name} | {n} | {med['cv']:.2f} | {med['np']:.2f} | {med['mm']:.3f} "
+                f"({int(np.median(ks))}) | {med['full']:.2f} | {med['sc']:.3f} | "
+                f"{med['cv'] / med['mm']:.1f} | {med['np'] / med['mm']:.1f} | "
+                f"{med['cv'] / med['sc']:.1f} | {med['np'] / med['sc']:.1f} | "
+                f"{float(np.median(t_gn)):.3f} ({g_n:.3f}, {int(np.median(k_gn))}) | "
+                f"{med['cv'] / float(np.median(t_gn)):.1f} | "
+                f"{med['np'] / float(np.median(t_gn)):.1f} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

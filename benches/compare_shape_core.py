@@ -95,8 +95,10 @@ def main() -> None:
         print(f"{size:>6} {t_ours * 1e3:>14.3f} {t_sk * 1e3:>11.2f} {t_sk / t_ours:>6.1f}x")
 
     print("\n== boundary points -> medial axis")
-    print(f"{'points':>7} {'medialmark ms':>14} {'scipy+shapely ms':>17} {'ratio':>7}"
-          f" {'Triangle CDT ms':>16} {'ratio':>7}")
+    print(
+        f"{'points':>7} {'medialmark ms':>14} {'scipy+shapely ms':>17} {'ratio':>7}"
+        f" {'Triangle CDT ms':>16} {'ratio':>7}"
+    )
     for n in (2000, 20000):
         pts = circle_like(n)
 
@@ -106,8 +108,10 @@ def main() -> None:
         t_ours = timeit(ours_pts)
         t_sp = timeit(lambda pts=pts: scipy_voronoi_medial(pts), repeat=5)
         t_tr = timeit(lambda pts=pts: triangle_cdt(pts), repeat=5)
-        print(f"{n:>7} {t_ours * 1e3:>14.3f} {t_sp * 1e3:>17.2f} {t_sp / t_ours:>6.1f}x"
-              f" {t_tr * 1e3:>16.2f} {t_tr / t_ours:>6.2f}x")
+        print(
+            f"{n:>7} {t_ours * 1e3:>14.3f} {t_sp * 1e3:>17.2f} {t_sp / t_ours:>6.1f}x"
+            f" {t_tr * 1e3:>16.2f} {t_tr / t_ours:>6.2f}x"
+        )
 
 
 if __name__ == "__main__":

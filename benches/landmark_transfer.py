@@ -25,8 +25,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--pairs", type=int, default=500)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--imm-smoothing", type=float, default=None,
-                    help="Gaussian smoothing (input units) of the 33-point IMM polygons")
+    ap.add_argument(
+        "--imm-smoothing",
+        type=float,
+        default=None,
+        help="Gaussian smoothing (input units) of the 33-point IMM polygons",
+    )
     ap.add_argument("--sets", default="hearts,nsfishes,imm_endo,imm_epi")
     args = ap.parse_args()
     rows = []
@@ -48,8 +52,14 @@ def main() -> None:
             if args.imm_smoothing is not None:
                 shape_options["smoothing"] = args.imm_smoothing
         t0 = time.perf_counter()
-        res = evaluate(outlines, lms, pairs=n_pairs, seed=args.seed, methods=METHODS,
-                       shape_options=shape_options)
+        res = evaluate(
+            outlines,
+            lms,
+            pairs=n_pairs,
+            seed=args.seed,
+            methods=METHODS,
+            shape_options=shape_options,
+        )
         dt = time.perf_counter() - t0
         for m in METHODS:
             r = res[m]
