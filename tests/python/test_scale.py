@@ -221,14 +221,14 @@ def test_thread_pool_executor(shapes: list[mm.Shape], serial: mm.Landmarks) -> N
         _same(mm.landmark(shapes, progress=False, executor=ex, block_size=9), serial)
 
 
-@pytest.mark.parametrize("method", ["fork", "spawn"])
+@pytest.mark.parametrize(("method", "workers"), [("fork", 1), ("fork", 3), ("spawn", 2)])
 def test_process_pool_executor_is_bit_identical(
-    shapes: list[mm.Shape], serial: mm.Landmarks, method: str
+    shapes: list[mm.Shape], serial: mm.Landmarks, method: str, workers: int
 ) -> None:
     # "fork" is Linux's default before Python 3.14; rayon's pool does not survive a fork, so the
     # core builds a pool for the forked worker (a hang here would mean that guard is broken).
     ctx = multiprocessing.get_context(method)
-    with cf.ProcessPoolExecutor(2, mp_context=ctx) as ex:
+    with cf.ProcessPoolExecutor(workers, mp_context=ctx) as ex:
         _same(mm.landmark(shapes, progress=False, executor=ex, block_size=20), serial)
         sampled = mm.landmark(
             shapes, progress=False, reference="sampled", candidates=3, executor=ex, block_size=5
