@@ -242,41 +242,40 @@ def _source_name(x: object, index: int) -> str:
     return str(index)
 
 
-def _build_one(x: ShapeLike, opts: dict[str, Any]) -> Shape | BaseException:
+def _build_one(x: ShapeLike, opts: dict[str, Any], gamma: float) -> Shape | BaseException:
     try:
-        return as_shape(x, **opts)
+        shape = as_shape(x, **opts)
+        # Fail here, by name, rather than inside the matching (and warm the gamma-sample cache).
+        shape.gamma_samples(gamma)
     except (MedialmarkError, OSError, ValueError) as exc:
         return exc
+    return shape
 
 
 def _build_shapes(
-    items: list[ShapeLike], opts: dict[str, Any], strict: bool
+    items: list[ShapeLike], opts: dict[str, Any], strict: bool, gamma: float
 ) -> tuple[list[Shape], list[str], list[tuple[str, str]]]:
-    """Build the Shapes of ``items`` in order, on one thread per core.
+    """Build (or check) the Shapes of ``items`` in order, on one thread per core.
 
-    Mask decoding, tracing and the medial axis run in Rust with the GIL released, so threads
-    overlap them (the Shape objects are made here, not pickled across processes). Warnings are
-    silenced for the whole batch unless ``strict`` (the filter is process-wide, so it is set once,
-    here, not per thread).
+    Mask decoding, tracing, the medial axis and the gamma-samples run in Rust with the GIL
+    released, so threads overlap them (the Shape objects are made here, not pickled across
+    processes). Warnings are silenced for the whole batch unless ``strict`` (the filter is
+    process-wide, so it is set once, here, not per thread).
     """
     built: list[Shape] = []
     sources: list[str] = []
     failed: list[tuple[str, str]] = []
-    pending = [i for i, x in enumerate(items) if not isinstance(x, Shape)]
-    results: dict[int, Shape | BaseException] = {}
     with warnings.catch_warnings():
         if not strict:
             warnings.simplefilter("ignore")
-        workers = min(os.cpu_count() or 1, max(1, len(pending)))
-        if workers > 1 and len(pending) > 8:
+        workers = min(os.cpu_count() or 1, max(1, len(items)))
+        if workers > 1 and len(items) > 8:
             with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-                done = pool.map(lambda i: _build_one(items[i], opts), pending)
-                results = dict(zip(pending, done))
+                results = list(pool.map(lambda x: _build_one(x, opts, gamma), items))
         else:
-            results = {i: _build_one(items[i], opts) for i in pending}
-    for i, x in enumerate(items):
+            results = [_build_one(x, opts, gamma) for x in items]
+    for i, (x, got) in enumerate(zip(items, results)):
         name = _source_name(x, i)
-        got = x if isinstance(x, Shape) else results[i]
         if isinstance(got, Shape):
             built.append(got)
             sources.append(name)
@@ -365,15 +364,9 @@ def landmark(
     """
     if unmatched not in ("interpolate", "drop"):
         raise ValueError(f"unmatched must be 'interpolate' or 'drop', got {unmatched!r}")
-    built, sources, failed = _build_shapes(list(shapes), dict(shape_options or {}), strict)
-    if len(built) < 2:
-        detail = "; ".join(f"{n}: {m}" for n, m in failed[:3])
-        raise MedialmarkError(
-            f"groupwise landmarking needs at least 2 usable shapes, got {len(built)}"
-            + (f" ({detail})" if detail else "")
-        )
     if block_size is None:
         block_size = 4096 if executor is None else 256
+    # Built first: every parameter is checked before any file is read.
     config = _core.GroupwiseConfig(
         gamma=gamma,
         method=method,
@@ -388,6 +381,13 @@ def landmark(
         seed=seed,
         block_size=block_size,
     )
+    built, sources, failed = _build_shapes(list(shapes), dict(shape_options or {}), strict, gamma)
+    if len(built) < 2:
+        detail = "; ".join(f"{n}: {m}" for n, m in failed[:3])
+        raise MedialmarkError(
+            f"groupwise landmarking needs at least 2 usable shapes, got {len(built)}"
+            + (f" ({detail})" if detail else "")
+        )
     runner = None
     if executor is not None:
         from medialmark._executor import ExecutorRunner

@@ -708,7 +708,9 @@ def test_sigint_leaves_no_partial_files(tmp_path: Path) -> None:
     import signal
 
     folder = tmp_path / "in"
-    _write_masks(folder, 30, 30)
+    # 300 masks: about 7 s on two cores (60 took 0.7 s once the fallback was sped up, and the
+    # run finished before the signal).
+    _write_masks(folder, 150, 150)
     out = tmp_path / "out"
     proc = subprocess.Popen(
         _cli("landmark", str(folder), "--out", str(out)),
@@ -735,4 +737,4 @@ def test_sigint_leaves_no_partial_files(tmp_path: Path) -> None:
             assert proc.returncode == 130 or "landmarks.npz" in written
             if "summary.json" in written:
                 pts, names = mm.read_landmarks(out / "landmarks.npz")
-                assert pts.shape[0] == 60 and names is not None
+                assert pts.shape[0] == 300 and names is not None
