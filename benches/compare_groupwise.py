@@ -1,10 +1,12 @@
 """Groupwise landmarking, masks to landmarks, against a numpy/scipy Belongie pipeline.
 
     pip install '.[bench]' && python benches/compare_groupwise.py [--sizes 20 40 100 200]
+        [--reference exact|auto|sampled]
 
 For S synthetic hand masks (256 x 256, deterministic family): medialmark's ``mm.landmark`` from
 the masks (shape construction, gamma-samples, descriptors, all S^2 - S matches, reference,
-landmark transfer) — time and peak resident memory, each size in a fresh subprocess — and, for
+landmark transfer; ``--reference exact`` by default, so every size does the paper's S^2 - S
+matches) — time and peak resident memory, each size in a fresh subprocess — and, for
 S <= 40, the numpy/scipy pipeline a user would otherwise write: 100 uniform samples per shape
 from skimage's ``find_contours``, log-polar histograms, chi-squared, ``linear_sum_assignment`` for
 every ordered pair. Growth with S is printed as the time per match.
@@ -33,17 +35,20 @@ def masks(count: int, size: int = 256) -> list[np.ndarray]:
     return out
 
 
-def child(count: int) -> None:
+def child(count: int, reference: str) -> None:
     import resource
 
     import medialmark as mm
 
     ms = masks(count)
     t0 = time.perf_counter()
-    lm = mm.landmark(ms, progress=False)
+    lm = mm.landmark(ms, progress=False, reference=reference)
     dt = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(json.dumps({"seconds": dt, "peak_mib": peak, "L": lm.n_landmarks}))
+    # Matches done: every computed cost row against the other shapes, then the transfers.
+    matches = (len(lm.cost_rows) + 1) * (count - 1)
+    out = {"seconds": dt, "peak_mib": peak, "L": lm.n_landmarks, "matches": matches}
+    print(json.dumps(out))
 
 
 def belongie(ms: list[np.ndarray], n: int = 100) -> float:
@@ -85,10 +90,11 @@ def belongie(ms: list[np.ndarray], n: int = 100) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", type=int, nargs="+", default=[20, 40, 100, 200])
+    ap.add_argument("--reference", default="exact", choices=("exact", "auto", "sampled"))
     ap.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child is not None:
-        child(args.child)
+        child(args.child, args.reference)
         return
     print(
         f"{'S':>5} {'matches':>8} {'medialmark s':>13} {'ms/match':>9} {'peak MiB':>9}"
@@ -96,13 +102,13 @@ def main() -> None:
     )
     for s in args.sizes:
         out = subprocess.run(
-            [sys.executable, __file__, "--child", str(s)],
+            [sys.executable, __file__, "--child", str(s), "--reference", args.reference],
             capture_output=True,
             text=True,
             check=True,
         )
         r = json.loads(out.stdout.strip().splitlines()[-1])
-        pairs = s * (s - 1)
+        pairs = r["matches"]
         peer = ""
         if s <= 40:
             t_peer = belongie(masks(s))
