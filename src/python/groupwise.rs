@@ -244,47 +244,43 @@ impl PyRunner {
         Error::Runner(msg)
     }
 
-    fn call<'py>(
+    /// Calls `runner(kind, spec, samples, ctx)` with the GIL and parses each returned block.
+    fn run<T, S>(
         &self,
-        py: Python<'py>,
         kind: &str,
-        blocks: Bound<'py, PyAny>,
+        spec: S,
         samples: Option<usize>,
-    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
-        let ctx = PyBlockContext {
-            progress: Arc::clone(&self.progress),
-        };
-        let out = self.callable.bind(py).call1((kind, blocks, samples, ctx))?;
-        out.extract()
+        parse: impl Fn(&Bound<'_, PyAny>) -> PyResult<T>,
+    ) -> crate::Result<Vec<T>>
+    where
+        S: for<'py> IntoPyObject<'py>,
+    {
+        Python::attach(|py| -> PyResult<Vec<T>> {
+            let ctx = PyBlockContext {
+                progress: Arc::clone(&self.progress),
+            };
+            let out = self.callable.bind(py).call1((kind, spec, samples, ctx))?;
+            let items: Vec<Bound<'_, PyAny>> = out.extract()?;
+            items.iter().map(&parse).collect()
+        })
+        .map_err(|e| self.fail(e))
     }
 }
 
 impl Runner for PyRunner {
     fn costs(&self, job: &Job<'_>, blocks: &[CostBlock]) -> crate::Result<Vec<Vec<PairCost>>> {
-        Python::attach(|py| -> PyResult<Vec<Vec<PairCost>>> {
-            let spec: Vec<(Vec<usize>, Vec<usize>)> = blocks
-                .iter()
-                .map(|b| (b.rows.clone(), b.cols.clone()))
-                .collect();
-            let out = self.call(
-                py,
-                "costs",
-                spec.into_pyobject(py)?.into_any(),
-                job.params.samples,
-            )?;
-            out.iter()
-                .map(|item| {
-                    let (c, n): (PyReadonlyArray2<'_, f64>, PyReadonlyArray2<'_, i64>) =
-                        item.extract()?;
-                    let (c, n) = (c.as_array(), n.as_array());
-                    Ok(c.iter()
-                        .zip(n.iter())
-                        .map(|(&c, &n)| (c, usize::try_from(n).unwrap_or(0)))
-                        .collect())
-                })
-                .collect()
+        let spec: Vec<(Vec<usize>, Vec<usize>)> = blocks
+            .iter()
+            .map(|b| (b.rows.clone(), b.cols.clone()))
+            .collect();
+        self.run("costs", spec, job.params.samples, |item| {
+            let (c, n): (PyReadonlyArray2<'_, f64>, PyReadonlyArray2<'_, i64>) = item.extract()?;
+            let (c, n) = (c.as_array(), n.as_array());
+            Ok(c.iter()
+                .zip(n.iter())
+                .map(|(&c, &n)| (c, usize::try_from(n).unwrap_or(0)))
+                .collect())
         })
-        .map_err(|e| self.fail(e))
     }
 
     fn transfers(
@@ -292,33 +288,21 @@ impl Runner for PyRunner {
         job: &Job<'_>,
         blocks: &[TransferBlock],
     ) -> crate::Result<Vec<Vec<Transferred>>> {
-        Python::attach(|py| -> PyResult<Vec<Vec<Transferred>>> {
-            let spec: Vec<(usize, Vec<usize>)> = blocks
-                .iter()
-                .map(|b| (b.reference, b.targets.clone()))
-                .collect();
-            let out = self.call(
-                py,
-                "transfers",
-                spec.into_pyobject(py)?.into_any(),
-                job.params.samples,
-            )?;
-            out.iter()
-                .map(|item| {
-                    let (p, m): (PyReadonlyArray3<'_, f64>, PyReadonlyArray2<'_, bool>) =
-                        item.extract()?;
-                    let (p, m) = (p.as_array(), m.as_array());
-                    Ok(p.outer_iter()
-                        .zip(m.outer_iter())
-                        .map(|(pts, mm)| {
-                            let pts: Vec<Point> = pts.outer_iter().map(|r| [r[0], r[1]]).collect();
-                            (pts, mm.to_vec())
-                        })
-                        .collect())
+        let spec: Vec<(usize, Vec<usize>)> = blocks
+            .iter()
+            .map(|b| (b.reference, b.targets.clone()))
+            .collect();
+        self.run("transfers", spec, job.params.samples, |item| {
+            let (p, m): (PyReadonlyArray3<'_, f64>, PyReadonlyArray2<'_, bool>) = item.extract()?;
+            let (p, m) = (p.as_array(), m.as_array());
+            Ok(p.outer_iter()
+                .zip(m.outer_iter())
+                .map(|(pts, mm)| {
+                    let pts: Vec<Point> = pts.outer_iter().map(|r| [r[0], r[1]]).collect();
+                    (pts, mm.to_vec())
                 })
-                .collect()
+                .collect())
         })
-        .map_err(|e| self.fail(e))
     }
 }
 
