@@ -75,36 +75,17 @@ class ExecutorRunner:
     def __call__(
         self, kind: str, blocks: list[Any], samples: int | None, ctx: _core.BlockContext
     ) -> list[Any]:
-        shapes, config = self._shapes, self._config
         futures: list[cf.Future[Any]] = []
         sizes: list[int] = []
-        for block in blocks:
-            f: cf.Future[Any]
-            if kind == "costs":
-                rows, cols = block
-                f = self._executor.submit(
-                    _costs,
-                    config,
-                    samples,
-                    [shapes[i] for i in rows],
-                    rows,
-                    [shapes[j] for j in cols],
-                    cols,
-                )
-                sizes.append(sum(1 for i in rows for j in cols if i != j))
-            else:
-                ref, targets = block
-                f = self._executor.submit(
-                    _transfers,
-                    config,
-                    samples,
-                    shapes[ref],
-                    ref,
-                    [shapes[k] for k in targets],
-                    targets,
-                )
-                sizes.append(len(targets))
+        for i, block in enumerate(blocks):
+            try:
+                f, size = self._submit(kind, block, samples)
+            except Exception as exc:  # a broken pool refuses new work at submit
+                for g in futures:
+                    g.cancel()
+                raise _failed(kind, i, len(blocks), exc) from exc
             futures.append(f)
+            sizes.append(size)
         index = {id(f): i for i, f in enumerate(futures)}
         results: list[Any] = [None] * len(futures)
         pending = set(futures)
@@ -122,6 +103,28 @@ class ExecutorRunner:
                 f.cancel()
         return results
 
+    def _submit(self, kind: str, block: Any, samples: int | None) -> tuple[cf.Future[Any], int]:
+        """Submit one block; return its future and its number of matches."""
+        shapes, config = self._shapes, self._config
+        f: cf.Future[Any]
+        if kind == "costs":
+            rows, cols = block
+            f = self._executor.submit(
+                _costs,
+                config,
+                samples,
+                [shapes[i] for i in rows],
+                rows,
+                [shapes[j] for j in cols],
+                cols,
+            )
+            return f, sum(1 for i in rows for j in cols if i != j)
+        ref, targets = block
+        f = self._executor.submit(
+            _transfers, config, samples, shapes[ref], ref, [shapes[k] for k in targets], targets
+        )
+        return f, len(targets)
+
     @staticmethod
     def _result(f: cf.Future[Any], kind: str, i: int, n: int) -> Any:
         try:
@@ -129,7 +132,12 @@ class ExecutorRunner:
         except (MedialmarkError, ValueError):
             raise  # the block's own error (it names the shape): not the executor's fault
         except Exception as exc:  # anything else is the executor failing
-            raise MedialmarkError(
-                f"{kind} block {i + 1} of {n} failed on the executor "
-                f"({type(exc).__name__}: {exc}); no result was returned"
-            ) from exc
+            raise _failed(kind, i, n, exc) from exc
+
+
+def _failed(kind: str, i: int, n: int, exc: BaseException) -> MedialmarkError:
+    """Build the error for block ``i`` of ``n``, which the executor failed to compute."""
+    return MedialmarkError(
+        f"{kind} block {i + 1} of {n} failed on the executor "
+        f"({type(exc).__name__}: {exc}); no result was returned"
+    )
