@@ -344,6 +344,50 @@ def choose_k(grid: Sequence[int], gamma: float, lm_kwargs: dict[str, Any]) -> tu
     return best, text
 
 
+# ---------------------------------------------------------------- sliding semilandmarks
+
+# (row label, which landmarks, criterion, min_spacing)
+SLIDING = (
+    ("medial, slid: procrustes", "medial", "procrustes", 0.5),
+    ("even (χ² shift), slid: procrustes", "arclength", "procrustes", 0.5),
+    ("medial, slid: bending", "medial", "bending", 0.5),
+    ("even (χ² shift), slid: bending", "arclength", "bending", 0.5),
+    ("medial, slid: procrustes, no spacing floor", "medial", "procrustes", 0.0),
+)
+
+
+@dataclass
+class Slid:
+    score: Score
+    human_err: float | None
+    closest: float
+    iterations: int
+    converged: bool
+
+
+def slid_human_error(setup: Setup, params: FloatArray) -> float:
+    """As :func:`human_error`, through the map the slid landmarks define (reference -> shape k)."""
+    h = human_params(setup)
+    n = np.array([len(s.contour) for s in setup.shapes], dtype=np.float64)[:, None]
+    u = params / n
+    errs = [
+        np.abs(circular(cyclic_map(u[setup.r], u[k], h[setup.r])[0] - h[k]))
+        for k in range(len(setup.shapes))
+        if k != setup.r
+    ]
+    return 100.0 * float(np.mean(errs))
+
+
+def sliding(setup: Setup) -> dict[str, Slid]:
+    out = {}
+    for label, which, criterion, min_spacing in SLIDING:
+        lms = setup.med if which == "medial" else setup.arc
+        res = mm.slide_semilandmarks(lms, criterion=criterion, min_spacing=min_spacing)
+        err = None if setup.human is None else slid_human_error(setup, res.params)
+        out[label] = Slid(score(res.points), err, res.closest, res.iterations, res.converged)
+    return out
+
+
 # ---------------------------------------------------------------- the table
 
 
@@ -355,6 +399,7 @@ class DatasetResult:
     arclength: Score
     human: Score | None
     folds: int
+    slid: dict[str, Slid]
 
 
 def diagnose(setup: Setup, k_best: int) -> DatasetResult:
@@ -382,7 +427,13 @@ def diagnose(setup: Setup, k_best: int) -> DatasetResult:
     )
     human = None if setup.human is None else score(setup.human, tangential=False)
     return DatasetResult(
-        setup, cells, errors, score(setup.arc.points, tangential=False), human, folds
+        setup,
+        cells,
+        errors,
+        score(setup.arc.points, tangential=False),
+        human,
+        folds,
+        sliding(setup),
     )
 
 
@@ -460,6 +511,30 @@ def markdown(results: Sequence[DatasetResult], k_text: str, lm_kwargs: dict[str,
     for res in results:
         out += decomposition(res)
     out += ["", k_text, ""]
+    out += [
+        "### Sliding semilandmarks (`mm.slide_semilandmarks`, 100 iterations at most)",
+        "",
+        "Cells: λ1+λ2+λ3 / G(3) of the slid landmarks; human err and tang. as above; closest: "
+        "the closest neighbouring pair of any shape, in units of its mean landmark spacing "
+        "(min_spacing 0.5 unless said); it.: iterations (* = converged).",
+        "",
+    ]
+    head, rule = "| landmarks |", "|---|"
+    for res in results:
+        head += f" {res.setup.label} | human err | tang. | closest | it. |"
+        rule += "---:|---:|---:|---:|---:|"
+    out += [head, rule]
+    for label, *_ in SLIDING:
+        row = f"| {label} |"
+        for res in results:
+            sl = res.slid[label]
+            err = "-" if sl.human_err is None else f"{sl.human_err:.1f}"
+            row += (
+                f" {sl.score.cell()} | {err} | {100 * sl.score.tangential:.0f} % "
+                f"| {sl.closest:.2f} | {sl.iterations}{'*' if sl.converged else ''} |"
+            )
+        out.append(row)
+    out.append("")
     return "\n".join(out)
 
 

@@ -74,8 +74,9 @@ def main() -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             shapes = [mm.Shape.from_mask(p) for p in paths]
-        fig = plot.plot_gallery(shapes, titles=[p.stem for p in paths], columns=6,
-                                save=out / "gallery_kimia_hands.png")
+        fig = plot.plot_gallery(
+            shapes, titles=[p.stem for p in paths], columns=6, save=out / "gallery_kimia_hands.png"
+        )
         plt.close(fig)
     if datasets.available("mpeg7_ce1_partb"):
         paths = []
@@ -85,8 +86,9 @@ def main() -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             shapes = [mm.Shape.from_mask(p) for p in paths]
-        fig = plot.plot_gallery(shapes, titles=[p.stem for p in paths], columns=4,
-                                save=out / "gallery_mpeg7.png")
+        fig = plot.plot_gallery(
+            shapes, titles=[p.stem for p in paths], columns=4, save=out / "gallery_mpeg7.png"
+        )
         plt.close(fig)
     # Figures of a match (issue 3): a pair of Kimia hands and a pair of MPEG-7 shapes.
     pairs = []
@@ -100,8 +102,9 @@ def main() -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             a, b = mm.Shape.from_mask(pa), mm.Shape.from_mask(pb)
-        fig = plot.plot_match(mm.match(a, b), a, b, title=f"{pa.stem} -> {pb.stem}",
-                              save=out / name)
+        fig = plot.plot_match(
+            mm.match(a, b), a, b, title=f"{pa.stem} -> {pb.stem}", save=out / name
+        )
         plt.close(fig)
     print(f"wrote {out}/")
 

@@ -34,6 +34,7 @@ from medialmark.model import (
     generalized_procrustes,
     specificity,
 )
+from medialmark.semilandmarks import Sliding, slide_semilandmarks
 
 __all__ = [
     "Correspondence",
@@ -44,6 +45,7 @@ __all__ = [
     "MedialmarkError",
     "Shape",
     "ShapeModel",
+    "Sliding",
     "__version__",
     "as_shape",
     "compactness",
@@ -53,6 +55,7 @@ __all__ = [
     "match",
     "read_landmarks",
     "read_outline",
+    "slide_semilandmarks",
     "specificity",
     "synthetic",
     "write_landmarks",

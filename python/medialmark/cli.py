@@ -363,19 +363,32 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     finally:
         if client is not None:
             client.close()
+    points = lm.points
+    slid: dict[str, Any] | None = None
+    if args.slide:
+        sl = mm.slide_semilandmarks(lm, criterion=args.slide)
+        points = sl.points
+        slid = {
+            "criterion": sl.criterion,
+            "iterations": sl.iterations,
+            "converged": sl.converged,
+            "closest": sl.closest,
+            "objective": [float(sl.objective[0]), float(sl.objective[-1])],
+        }
     short = _short_names(names)
     plot = _plot_module() if args.plot else None
     with _staging(out) as stage:
-        written = _write_all_formats(stage, lm.points, short)
+        written = _write_all_formats(stage, points, short)
         _write_text(stage / "costs.csv", _costs_csv(lm.costs, short, lm.cost_rows))
         written.append("costs.csv")
         if plot is not None:
             if _figure(
                 plot,
                 "plot_landmarks",
-                lm.points,
+                points,
                 save=stage / "landmarks.png",
-                title=f"{lm.n_shapes} shapes, {lm.n_landmarks} landmarks ({args.method})",
+                title=f"{lm.n_shapes} shapes, {lm.n_landmarks} landmarks ({args.method}"
+                + (f", slid: {args.slide})" if args.slide else ")"),
             ):
                 written.append("landmarks.png")
             shown = list(range(min(len(shapes), 16)))
@@ -414,9 +427,11 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "cost_rows": len(lm.cost_rows),
             "matched_fraction": float(np.mean(lm.matched)),
             "failed": [{"source": s, "message": m} for s, m in failed],
+            "sliding": slid,
             "parameters": {
                 "gamma": args.gamma,
                 "method": args.method,
+                "slide": args.slide,
                 "samples": args.samples,
                 "unmatched": "drop" if args.drop_unmatched else "interpolate",
                 "strict": args.strict,
@@ -630,6 +645,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         shape_options=opts,
         names=names,
         dataset=dataset,
+        slide=args.slide,
     )
     for src, msg in table.failed:
         _eprint("error", _named(src, msg))
@@ -810,6 +826,12 @@ def _parser() -> argparse.ArgumentParser:
         help="compute the matches on a running Dask cluster (e.g. tcp://host:8786)",
     )
     lp.add_argument(
+        "--slide",
+        choices=("procrustes", "bending"),
+        help="then slide the landmarks along the outlines as semilandmarks, minimising this "
+        "criterion (default: no sliding; see medialmark.semilandmarks)",
+    )
+    lp.add_argument(
         "--plot", action="store_true", help="also write landmarks.png, shapes.png, match.png"
     )
     _add_shape_options(lp)
@@ -865,6 +887,11 @@ def _parser() -> argparse.ArgumentParser:
     ep.add_argument("--max-modes", type=int, default=10, help="largest M of the curves")
     ep.add_argument("--n-samples", type=int, default=1000, help="specificity samples per M")
     ep.add_argument("--seed", type=int, default=0, help="seed of the specificity samples")
+    ep.add_argument(
+        "--slide",
+        choices=("procrustes", "bending"),
+        help="also report both automatic models after sliding their landmarks as semilandmarks",
+    )
     ep.add_argument("--no-plot", action="store_true", help="write no figures")
     _add_shape_options(ep)
     ep.set_defaults(func=_cmd_evaluate)

@@ -47,6 +47,7 @@ from medialmark._api import ShapeLike, as_shape, landmark
 from medialmark._core import MedialmarkError, Shape
 from medialmark.io import package_version
 from medialmark.model import ShapeModel, compactness, generalization, specificity
+from medialmark.semilandmarks import CRITERIA, slide_semilandmarks
 
 __all__ = ["UNITS", "ModelResult", "Table1", "compare_models"]
 
@@ -61,6 +62,8 @@ UNITS = (
 _METHOD_LABELS = {
     "medial": "medialmark (medial)",
     "arclength": "even arc length",
+    "medial_slid": "medialmark (medial), slid",
+    "arclength_slid": "even arc length, slid",
     "human": "human landmarks",
 }
 
@@ -72,7 +75,9 @@ class ModelResult:
     Attributes
     ----------
     method
-        ``"medial"``, ``"arclength"`` or ``"human"``.
+        ``"medial"``, ``"arclength"``, ``"human"``, or with ``compare_models(slide=...)``
+        ``"medial_slid"`` and ``"arclength_slid"`` (the same landmarks after
+        :func:`~medialmark.slide_semilandmarks`).
     points
         (S, L, 2) landmarks the model was fitted to.
     model
@@ -268,7 +273,11 @@ class Table1:
                 row += f" {_pm(s[k], sse[k])} |" if k < len(s) else " - |"
             out.append(row)
         notes = [f"- {r.label}: {r.note}" for r in res if r.note]
-        matched = [f"{r.label} {100 * r.matched_fraction:.1f}%" for r in res if r.method != "human"]
+        matched = [
+            f"{r.label} {100 * r.matched_fraction:.1f}%"
+            for r in res
+            if r.method in ("medial", "arclength")
+        ]
         if matched:
             notes.append("- landmarks from a match (rest interpolated): " + ", ".join(matched))
         if notes:
@@ -370,6 +379,8 @@ def compare_models(
     shape_options: dict[str, Any] | None = None,
     names: Sequence[str] | None = None,
     dataset: str | None = None,
+    slide: str | None = None,
+    slide_options: dict[str, Any] | None = None,
 ) -> Table1:
     """Compare models from medial landmarks, even arc-length samples and human landmarks.
 
@@ -397,6 +408,13 @@ def compare_models(
         Names of the inputs (default: paths, shape sources or indices).
     dataset
         A name for the table's heading.
+    slide
+        ``"procrustes"`` or ``"bending"``: also report the medial and the arclength landmarks
+        after sliding them as semilandmarks (:func:`medialmark.slide_semilandmarks`) -- both, so
+        that a slid model is compared with a slid baseline. None (default): no sliding.
+    slide_options
+        Further keyword arguments of :func:`~medialmark.slide_semilandmarks` (``min_spacing``,
+        ``max_iter``, ``tol``).
 
     Returns
     -------
@@ -410,6 +428,8 @@ def compare_models(
         When ``human_landmarks`` does not have one landmark set per input.
 
     """
+    if slide is not None and slide not in CRITERIA:
+        raise ValueError(f"slide must be None or one of {CRITERIA}, got {slide!r}")
     opts = dict(shape_options or {})
     if names is not None and len(names) != len(outlines_or_shapes):
         raise ValueError(f"names: expected {len(outlines_or_shapes)}, got {len(names)}")
@@ -446,6 +466,21 @@ def compare_models(
         reference=arc.reference,
         **common,
     )
+    if slide is not None:
+        for key, lms in (("medial_slid", med), ("arclength_slid", arc)):
+            sl = slide_semilandmarks(lms, criterion=slide, **dict(slide_options or {}))
+            results[key] = _evaluate(
+                key,
+                sl.points,
+                matched_fraction=float(np.mean(lms.matched)),
+                reference=lms.reference,
+                note=(
+                    f"slid ({slide}): {sl.iterations} iterations, "
+                    + ("converged" if sl.converged else "not converged")
+                    + f", closest pair {sl.closest:.2f} of the mean spacing"
+                ),
+                **common,
+            )
     if human is not None:
         lh = human.shape[1]
         dof = 2 * lh - 4
@@ -466,5 +501,7 @@ def compare_models(
         "shape_options": {k: v for k, v in opts.items()},
         "L": n_lm,
         "unmatched": "interpolate",
+        "slide": slide,
+        "slide_options": dict(slide_options or {}),
     }
     return Table1(results=results, sources=sources, failed=failed, parameters=params)

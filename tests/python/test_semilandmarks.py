@@ -1,0 +1,195 @@
+"""Tests of sliding semilandmarks (:mod:`medialmark.semilandmarks`)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import medialmark as mm
+from medialmark.evaluate import compare_models
+from medialmark.evaluate_transfer import contour_parameter
+from medialmark.semilandmarks import bending_energy_matrix
+
+from .test_cli import run, write_outlines
+
+
+def _point_at(contour: np.ndarray, t: np.ndarray) -> np.ndarray:
+    n = len(contour)
+    k = np.floor(t).astype(int) % n
+    f = (t - np.floor(t))[:, None]
+    return (1 - f) * contour[k] + f * contour[(k + 1) % n]
+
+
+def _similar_copies(count: int, n_landmarks: int, jitter: float, seed: int):
+    """Similarity copies of one outline; landmarks jittered along it, in order."""
+    rng = np.random.default_rng(seed)
+    base = np.asarray(mm.Shape.from_points(mm.synthetic.kidneys(1, seed=3)[0]).contour)
+    n = len(base)
+    spacing = n / n_landmarks
+    even = np.arange(n_landmarks) * spacing
+    contours, points, params = [], [], []
+    for _ in range(count):
+        ang = rng.uniform(-np.pi, np.pi)
+        rot = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
+        c = rng.uniform(0.5, 2.0) * base @ rot.T + rng.uniform(-50, 50, 2)
+        t = np.mod(even + rng.uniform(-jitter, jitter, n_landmarks) * spacing, n)
+        contours.append(c)
+        points.append(_point_at(c, t))
+        params.append(t)
+    return np.stack(points), contours, np.stack(params), n
+
+
+def _spread(params: np.ndarray, n: int) -> float:
+    """RMS cyclic deviation of each landmark's parameter from its across-shape mean."""
+    ang = np.exp(2j * np.pi * params / n)
+    mean = np.angle(ang.mean(axis=0)) * n / (2 * np.pi)
+    d = np.mod(params - mean + n / 2, n) - n / 2
+    return float(np.sqrt(np.mean(d**2)))
+
+
+def _distance_to_polyline(contour: np.ndarray, p: np.ndarray) -> np.ndarray:
+    t = contour_parameter(contour, p)
+    return np.linalg.norm(_point_at(contour, t) - p, axis=1)
+
+
+@pytest.mark.parametrize("criterion", ["procrustes", "bending"])
+def test_sliding_recovers_correspondence_of_similar_copies(criterion: str) -> None:
+    # Every shape is the same outline up to a similarity, so the only variance is the jitter along
+    # it; sliding must remove it (up to a common shift) and bring the criterion near zero.
+    points, contours, params, n = _similar_copies(8, 24, jitter=0.3, seed=1)
+    before = _spread(params, n)
+    res = mm.slide_semilandmarks(points, contours, criterion=criterion, min_spacing=0.0)
+    assert res.objective[-1] < 1e-3 * res.objective[0]
+    assert _spread(res.params, n) < 0.05 * before
+    model = mm.ShapeModel.fit(res.points)
+    assert model.variances[0] < 1e-3 * mm.ShapeModel.fit(points).variances[0]
+
+
+def test_slid_points_stay_on_their_contours_in_order_and_apart() -> None:
+    lm = mm.landmark(mm.synthetic.hands(6, seed=2))
+    res = mm.slide_semilandmarks(lm, min_spacing=0.5, max_iter=30)
+    contours = [np.asarray(s.contour) for s in lm.shapes]
+    before = np.stack([contour_parameter(c, p) for c, p in zip(contours, lm.points)])
+    for k, c in enumerate(contours):
+        assert np.max(_distance_to_polyline(c, res.points[k])) < 1e-9
+        n = len(c)
+        gaps = np.mod(np.roll(res.params[k], -1) - res.params[k], n)
+        assert np.isclose(gaps.sum(), n)  # once round, in order
+        old = np.mod(np.roll(before[k], -1) - before[k], n)
+        floor = 0.5 * n / lm.n_landmarks
+        assert np.all(gaps >= np.minimum(old, floor) - 1e-9)
+    assert res.closest == pytest.approx(
+        min(
+            float(np.min(np.mod(np.roll(t, -1) - t, len(c)))) * lm.n_landmarks / len(c)
+            for t, c in zip(res.params, contours)
+        )
+    )
+    assert res.objective[-1] < res.objective[0]
+    assert res.iterations <= 30 and len(res.objective) == res.iterations + 1
+
+
+def test_fixed_landmarks_do_not_move_and_max_iter_zero_is_identity() -> None:
+    lm = mm.landmark(mm.synthetic.kidneys(6, seed=0))
+    fixed = [0, 5, lm.n_landmarks - 1]
+    for criterion in ("procrustes", "bending"):
+        res = mm.slide_semilandmarks(lm, criterion=criterion, fixed=fixed, max_iter=20)
+        np.testing.assert_allclose(res.points[:, fixed], lm.points[:, fixed], atol=1e-9)
+        assert np.max(np.abs(res.points - lm.points)) > 1e-3  # the others did slide
+    same = mm.slide_semilandmarks(lm, max_iter=0)
+    np.testing.assert_allclose(same.points, lm.points, atol=1e-9)
+    assert same.iterations == 0 and not same.converged
+
+
+def test_sliding_is_deterministic() -> None:
+    lm = mm.landmark(mm.synthetic.kidneys(8, seed=4))
+    a = mm.slide_semilandmarks(lm, criterion="bending", max_iter=15)
+    b = mm.slide_semilandmarks(
+        lm.points, [s.contour for s in lm.shapes], criterion="bending", max_iter=15
+    )
+    np.testing.assert_array_equal(a.points, b.points)
+    np.testing.assert_array_equal(a.objective, b.objective)
+
+
+def test_bending_energy_matrix_is_zero_on_affine_maps() -> None:
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=(12, 2))
+    b = bending_energy_matrix(x)
+    np.testing.assert_allclose(b, b.T, atol=1e-10)
+    affine = x @ np.array([[1.3, 0.4], [-0.2, 0.8]]).T + [3.0, -1.0]
+    assert abs(affine[:, 0] @ b @ affine[:, 0] + affine[:, 1] @ b @ affine[:, 1]) < 1e-8
+    bent = x + 0.1 * x**2
+    assert bent[:, 0] @ b @ bent[:, 0] + bent[:, 1] @ b @ bent[:, 1] > 1e-4
+    with pytest.raises(ValueError, match="degenerate"):
+        bending_energy_matrix(np.zeros((5, 2)))
+
+
+def test_bad_input_is_named() -> None:
+    lm = mm.landmark(mm.synthetic.kidneys(4, seed=0))
+    contours = [np.asarray(s.contour) for s in lm.shapes]
+    with pytest.raises(ValueError, match="criterion"):
+        mm.slide_semilandmarks(lm, criterion="thin")
+    with pytest.raises(ValueError, match="contours: expected 4"):
+        mm.slide_semilandmarks(lm.points, contours[:3])
+    with pytest.raises(ValueError, match="contours: needed"):
+        mm.slide_semilandmarks(lm.points)
+    with pytest.raises(ValueError, match=r"contours\[2\]"):
+        mm.slide_semilandmarks(lm.points, [*contours[:2], np.zeros((2, 2)), contours[3]])
+    with pytest.raises(ValueError, match="min_spacing"):
+        mm.slide_semilandmarks(lm, min_spacing=1.0)
+    with pytest.raises(ValueError, match="fixed"):
+        mm.slide_semilandmarks(lm, fixed=[lm.n_landmarks])
+    backwards = lm.points.copy()
+    backwards[1] = backwards[1][::-1]
+    with pytest.raises(ValueError, match="shape 1: its landmarks are not in contour order"):
+        mm.slide_semilandmarks(backwards, contours)
+    nan = lm.points.copy()
+    nan[3, 2, 0] = np.nan
+    with pytest.raises(ValueError, match="shape 3"):
+        mm.slide_semilandmarks(nan, contours)
+
+
+def test_compare_models_adds_slid_rows_for_both_automatic_models() -> None:
+    shapes = mm.synthetic.kidneys(10, seed=0)
+    with pytest.raises(ValueError, match="slide"):
+        compare_models(shapes, slide="nope")
+    table = compare_models(shapes, slide="procrustes", n_samples=50, max_modes=3)
+    assert list(table.results) == ["medial", "arclength", "medial_slid", "arclength_slid"]
+    for key in ("medial", "arclength"):
+        slid = table.results[f"{key}_slid"]
+        assert slid.n_landmarks == table.results[key].n_landmarks
+        assert "slid (procrustes)" in slid.note
+        assert slid.first3() < table.results[key].first3()  # sliding removes tangential slip
+    assert "even arc length, slid" in table.to_markdown()
+    assert table.parameters["slide"] == "procrustes"
+
+
+def test_cli_landmark_and_evaluate_slide(tmp_path: Path) -> None:
+    inputs = write_outlines(tmp_path / "in", 6)
+    out = tmp_path / "lm"
+    r = run("landmark", *map(str, inputs), "--out", str(out), "--slide", "bending")
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["parameters"]["slide"] == "bending"
+    assert summary["sliding"]["criterion"] == "bending"
+    pts, _ = mm.read_landmarks(out / "landmarks.npz")
+    plain = tmp_path / "plain"
+    assert run("landmark", *map(str, inputs), "--out", str(plain)).returncode == 0
+    unslid, _ = mm.read_landmarks(plain / "landmarks.npz")
+    assert pts.shape == unslid.shape and np.max(np.abs(pts - unslid)) > 1e-3
+    ev = tmp_path / "ev"
+    r = run(
+        "evaluate",
+        *map(str, inputs),
+        "--out",
+        str(ev),
+        "--slide",
+        "procrustes",
+        "--no-plot",
+        "--n-samples",
+        "50",
+    )
+    assert r.returncode == 0, r.stderr
+    assert "medialmark (medial), slid" in (ev / "table1.md").read_text()
