@@ -236,6 +236,29 @@ def test_process_pool_executor_is_bit_identical(
     _same(sampled, mm.landmark(shapes, progress=False, reference="sampled", candidates=3))
 
 
+def _worker_threads() -> int:
+    return len(os.listdir("/proc/self/task"))
+
+
+def _one_rayon_thread() -> None:
+    os.environ["RAYON_NUM_THREADS"] = "1"
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="needs Linux /proc")
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_rayon_num_threads_in_the_worker_sets_its_pool(
+    shapes: list[mm.Shape], serial: mm.Landmarks, method: str
+) -> None:
+    # The README's advice for several pool workers on one machine: RAYON_NUM_THREADS set in the
+    # worker (here by the initializer) sizes the pool the worker builds on first use.
+    ctx = multiprocessing.get_context(method)
+    with cf.ProcessPoolExecutor(1, mp_context=ctx, initializer=_one_rayon_thread) as ex:
+        before = ex.submit(_worker_threads).result()
+        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=20), serial)
+        after = ex.submit(_worker_threads).result()
+    assert after - before == 1
+
+
 def test_baselines_on_an_executor(shapes: list[mm.Shape]) -> None:
     # The baselines' sample count is resolved once (the median) and sent with every block.
     local = mm.landmark(shapes, progress=False, method="arclength")
