@@ -126,6 +126,16 @@ def test_bending_energy_matrix_is_zero_on_affine_maps() -> None:
         bending_energy_matrix(np.zeros((5, 2)))
 
 
+def test_bending_energy_matrix_matches_morphops() -> None:
+    morphops_tps = pytest.importorskip("morphops.tps", reason="morphops is in the test extra")
+    rng = np.random.default_rng(5)
+    for n in (4, 9, 30):
+        x = rng.normal(size=(n, 2)) * rng.uniform(0.1, 10.0)
+        np.testing.assert_allclose(
+            bending_energy_matrix(x), morphops_tps.bending_energy_matrix(x), rtol=1e-8, atol=1e-12
+        )
+
+
 def test_bad_input_is_named() -> None:
     lm = mm.landmark(mm.synthetic.kidneys(4, seed=0))
     contours = [np.asarray(s.contour) for s in lm.shapes]
