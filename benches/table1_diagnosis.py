@@ -56,7 +56,7 @@ import numpy.typing as npt
 
 import medialmark as mm
 from medialmark import cli, datasets
-from medialmark.evaluate_transfer import contour_parameter
+from medialmark.evaluate_transfer import contour_parameter, cyclic_map, groupwise_transfer_error
 from medialmark.model import ShapeModel, generalization, generalized_procrustes
 
 FloatArray = npt.NDArray[np.float64]
@@ -155,27 +155,6 @@ def point_at(shape: mm.Shape, u: FloatArray) -> FloatArray:
 def circular(d: FloatArray) -> FloatArray:
     """Signed cyclic difference in [-1/2, 1/2)."""
     return np.asarray(np.mod(d + 0.5, 1.0) - 0.5)
-
-
-def cyclic_map(
-    knots_a: FloatArray, knots_b: FloatArray, query: FloatArray
-) -> tuple[FloatArray, int]:
-    """Piecewise-linear cyclic map through knot pairs, period 1; returns (image, fold count).
-
-    The knots are taken in ``a``'s order; each step to the next knot goes forward on ``b``. A fold
-    (a forward step longer than half the perimeter, i.e. an order inversion) is counted.
-    """
-    ka, kb = np.mod(knots_a, 1.0), np.mod(knots_b, 1.0)
-    order = np.argsort(ka, kind="stable")
-    ka, kb = ka[order], kb[order]
-    steps = np.mod(np.diff(kb, append=kb[:1]), 1.0)
-    folds = int(np.sum(steps > 0.5))
-    kbu = kb[0] + np.concatenate([[0.0], np.cumsum(steps[:-1])])
-    total = float(np.sum(steps)) or 1.0
-    xa = np.concatenate([ka[-1:] - 1.0, ka, ka[:1] + 1.0])
-    xb = np.concatenate([kbu[-1:] - total, kbu, kbu[:1] + total])
-    q = np.mod(query - ka[0], 1.0) + ka[0]
-    return np.asarray(np.mod(np.interp(q, xa, xb), 1.0)), folds
 
 
 def knot_map(setup: Setup, knots: Sequence[tuple[FloatArray, FloatArray] | None]) -> Map:
@@ -365,25 +344,16 @@ class Slid:
     converged: bool
 
 
-def slid_human_error(setup: Setup, params: FloatArray) -> float:
-    """As :func:`human_error`, through the map the slid landmarks define (reference -> shape k)."""
-    h = human_params(setup)
-    n = np.array([len(s.contour) for s in setup.shapes], dtype=np.float64)[:, None]
-    u = params / n
-    errs = [
-        np.abs(circular(cyclic_map(u[setup.r], u[k], h[setup.r])[0] - h[k]))
-        for k in range(len(setup.shapes))
-        if k != setup.r
-    ]
-    return 100.0 * float(np.mean(errs))
-
-
 def sliding(setup: Setup) -> dict[str, Slid]:
     out = {}
     for label, which, criterion, min_spacing in SLIDING:
         lms = setup.med if which == "medial" else setup.arc
         res = mm.slide_semilandmarks(lms, criterion=criterion, min_spacing=min_spacing)
-        err = None if setup.human is None else slid_human_error(setup, res.params)
+        err = (
+            None
+            if setup.human is None
+            else groupwise_transfer_error(setup.shapes, res.points, setup.human, setup.r)[0]
+        )
         out[label] = Slid(score(res.points), err, res.closest, res.iterations, res.converged)
     return out
 

@@ -45,6 +45,7 @@ import numpy.typing as npt
 
 from medialmark._api import ShapeLike, as_shape, landmark
 from medialmark._core import MedialmarkError, Shape
+from medialmark.evaluate_transfer import groupwise_transfer_error
 from medialmark.io import package_version
 from medialmark.model import ShapeModel, compactness, generalization, specificity
 from medialmark.semilandmarks import CRITERIA, slide_semilandmarks
@@ -94,6 +95,11 @@ class ModelResult:
         Index of the reference shape (-1 for human landmarks).
     note
         A caveat for this model, or "".
+    human_error
+        Where human landmarks are given, for an automatic model: ``(mean, se)`` in % of the
+        perimeter of :func:`~medialmark.evaluate_transfer.groupwise_transfer_error` -- the
+        reference's human landmarks carried to every other shape by this model's landmarks,
+        against that shape's own. A correspondence measure, unlike the variances. None otherwise.
 
     """
 
@@ -109,6 +115,7 @@ class ModelResult:
     matched_fraction: float = 1.0
     reference: int = -1
     note: str = ""
+    human_error: tuple[float, float] | None = None
 
     @property
     def n_shapes(self) -> int:
@@ -158,6 +165,9 @@ class ModelResult:
             "generalization": curve(self.generalization),
             "generalization_rms": curve((g * math.sqrt(n_lm), gse * math.sqrt(n_lm))),
             "specificity": curve(self.specificity),
+            "human_error_percent_perimeter": None
+            if self.human_error is None
+            else {"mean": _num(self.human_error[0]), "se": _num(self.human_error[1])},
             "note": self.note,
         }
 
@@ -272,6 +282,23 @@ class Table1:
                     row += " - | - |"
                 row += f" {_pm(s[k], sse[k])} |" if k < len(s) else " - |"
             out.append(row)
+        errs = [r for r in res if r.human_error is not None]
+        if errs:
+            out += [
+                "",
+                "Correspondence: the reference's human landmarks carried to every other shape by "
+                "each model's landmarks, along-contour distance to that shape's own, % of the "
+                "perimeter (mean ± se over shapes; lower is better).",
+                "",
+                "| model | L | human landmark error |",
+                "|---|---:|---:|",
+            ]
+            for r in errs:
+                assert r.human_error is not None
+                out.append(
+                    f"| {r.label} | {r.n_landmarks} | "
+                    f"{r.human_error[0]:.2f} ± {r.human_error[1]:.2f} % |"
+                )
         notes = [f"- {r.label}: {r.note}" for r in res if r.note]
         matched = [
             f"{r.label} {100 * r.matched_fraction:.1f}%"
@@ -313,6 +340,7 @@ def _evaluate(
     matched_fraction: float = 1.0,
     reference: int = -1,
     note: str = "",
+    human_error: tuple[float, float] | None = None,
 ) -> ModelResult:
     model = ShapeModel.fit(points)
     s_count = points.shape[0]
@@ -334,6 +362,7 @@ def _evaluate(
         matched_fraction=matched_fraction,
         reference=reference,
         note=note,
+        human_error=human_error,
     )
 
 
@@ -448,6 +477,13 @@ def compare_models(
         human = human[keep]
 
     common: dict[str, Any] = {"max_modes": max_modes, "n_samples": n_samples, "seed": seed}
+
+    def human_error(points: FloatArray, reference: int) -> tuple[float, float] | None:
+        if human is None:
+            return None
+        mean, se, _ = groupwise_transfer_error(shapes, points, human, reference)
+        return mean, se
+
     results: dict[str, ModelResult] = {}
     med = landmark(shapes, gamma=gamma, method="medial", progress=progress)
     n_lm = med.n_landmarks
@@ -456,6 +492,7 @@ def compare_models(
         med.points,
         matched_fraction=float(np.mean(med.matched)),
         reference=med.reference,
+        human_error=human_error(med.points, med.reference),
         **common,
     )
     arc = landmark(shapes, gamma=gamma, method="arclength", samples=n_lm, progress=progress)
@@ -464,6 +501,7 @@ def compare_models(
         arc.points,
         matched_fraction=float(np.mean(arc.matched)),
         reference=arc.reference,
+        human_error=human_error(arc.points, arc.reference),
         **common,
     )
     if slide is not None:
@@ -474,6 +512,7 @@ def compare_models(
                 sl.points,
                 matched_fraction=float(np.mean(lms.matched)),
                 reference=lms.reference,
+                human_error=human_error(sl.points, lms.reference),
                 note=(
                     f"slid ({slide}): {sl.iterations} iterations, "
                     + ("converged" if sl.converged else "not converged")

@@ -21,7 +21,9 @@ from medialmark._core import Correspondence, Shape
 
 __all__ = [
     "contour_parameter",
+    "cyclic_map",
     "evaluate",
+    "groupwise_transfer_error",
     "sample_pairs",
     "summarize",
     "transfer_error",
@@ -66,6 +68,82 @@ def _point_at(contour: FloatArray, t: FloatArray) -> FloatArray:
     k = np.floor(t).astype(np.int64) % n
     u = (t - np.floor(t))[:, None]
     return (1.0 - u) * contour[k] + u * contour[(k + 1) % n]
+
+
+def cyclic_map(
+    knots_a: npt.ArrayLike, knots_b: npt.ArrayLike, query: npt.ArrayLike
+) -> tuple[FloatArray, int]:
+    """Piecewise-linear map of the circle through knot pairs; returns ``(image, folds)``.
+
+    Parameters are perimeter fractions (period 1). The knots are taken in ``a``'s order and each
+    step to the next knot goes forward on ``b``; ``query`` points of ``a`` are mapped by linear
+    interpolation between the bracketing knots. ``folds`` counts the steps longer than half the
+    perimeter (order inversions of the knots on ``b``).
+    """
+    ka, kb = (
+        np.mod(np.asarray(knots_a, np.float64), 1.0),
+        np.mod(np.asarray(knots_b, np.float64), 1.0),
+    )
+    if ka.shape != kb.shape or ka.ndim != 1 or len(ka) == 0:
+        raise ValueError(f"knots: expected two equal 1-D arrays, got {ka.shape} and {kb.shape}")
+    order = np.argsort(ka, kind="stable")
+    ka, kb = ka[order], kb[order]
+    steps = np.mod(np.diff(kb, append=kb[:1]), 1.0)
+    folds = int(np.sum(steps > 0.5))
+    kbu = kb[0] + np.concatenate([[0.0], np.cumsum(steps[:-1])])
+    total = float(np.sum(steps)) or 1.0
+    xa = np.concatenate([ka[-1:] - 1.0, ka, ka[:1] + 1.0])
+    xb = np.concatenate([kbu[-1:] - total, kbu, kbu[:1] + total])
+    q = np.mod(np.asarray(query, np.float64) - ka[0], 1.0) + ka[0]
+    return np.asarray(np.mod(np.interp(q, xa, xb), 1.0)), folds
+
+
+def groupwise_transfer_error(
+    shapes: Sequence[Shape], points: npt.ArrayLike, human: npt.ArrayLike, reference: int
+) -> tuple[float, float, FloatArray]:
+    """How well groupwise landmarks carry the reference's human landmarks to every other shape.
+
+    For each shape ``k != reference`` the landmarks define a map from the reference's contour to
+    ``k``'s (piecewise linear in arc length through the corresponding landmarks, in the
+    reference's contour order: :func:`cyclic_map`); the reference's human landmarks are carried
+    by it and compared with ``k``'s own along the contour.
+
+    Parameters
+    ----------
+    shapes
+        The S shapes (their dense contours, uniformly spaced, give the arc length).
+    points
+        (S, L, 2) groupwise landmarks on them, e.g. ``Landmarks.points``.
+    human
+        (S, H, 2) human landmarks of the same shapes (projected onto the dense contours).
+    reference
+        The shape whose human landmarks are carried.
+
+    Returns
+    -------
+    (mean, se, per_shape): the mean over shapes of each shape's mean along-contour distance, in
+    % of its perimeter, its standard error over shapes, and the (S - 1,) per-shape means.
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    hum = np.asarray(human, dtype=np.float64)
+    n = len(shapes)
+    if pts.ndim != 3 or pts.shape[0] != n or hum.ndim != 3 or hum.shape[0] != n:
+        raise ValueError(f"points and human must be (S={n}, ., 2), got {pts.shape} and {hum.shape}")
+    if not 0 <= reference < n or n < 2:
+        raise ValueError(f"reference {reference} is not one of {n} shapes (need at least 2)")
+    contours = [np.asarray(s.contour, dtype=np.float64) for s in shapes]
+    u = [contour_parameter(c, p) / len(c) for c, p in zip(contours, pts)]
+    h = [contour_parameter(c, q) / len(c) for c, q in zip(contours, hum)]
+    per_shape = []
+    for k in range(n):
+        if k == reference:
+            continue
+        carried, _ = cyclic_map(u[reference], u[k], h[reference])
+        d = np.mod(carried - h[k] + 0.5, 1.0) - 0.5
+        per_shape.append(100.0 * float(np.mean(np.abs(d))))
+    arr = np.asarray(per_shape)
+    se = float(np.std(arr, ddof=1) / np.sqrt(len(arr))) if len(arr) > 1 else float("nan")
+    return float(np.mean(arr)), se, arr
 
 
 def transfer_landmarks(

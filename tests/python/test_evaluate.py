@@ -120,3 +120,59 @@ def test_errors(hands: list[np.ndarray]) -> None:
         compare_models(hands[:4], human_landmarks=np.zeros((3, 5, 2)))
     with pytest.raises(mm.MedialmarkError, match="at least 3"):
         compare_models([hands[0], hands[1], DEGENERATE])
+
+
+def test_cyclic_map_identity_shift_and_folds() -> None:
+    from medialmark.evaluate_transfer import cyclic_map
+
+    knots = np.array([0.05, 0.3, 0.55, 0.8])
+    q = np.linspace(0, 1, 17, endpoint=False)
+    img, folds = cyclic_map(knots, knots, q)
+    np.testing.assert_allclose(img, q, atol=1e-12)
+    assert folds == 0
+    img, _ = cyclic_map(knots, np.mod(knots + 0.9, 1.0), q)  # a rigid shift, across 0
+    np.testing.assert_allclose(np.mod(img - q - 0.9 + 0.5, 1.0) - 0.5, 0.0, atol=1e-12)
+    _, folds = cyclic_map(knots, knots[[0, 2, 1, 3]], q)
+    assert folds == 1
+    with pytest.raises(ValueError, match="knots"):
+        cyclic_map(knots, knots[:3], q)
+
+
+def test_groupwise_transfer_error_is_zero_through_the_human_points_and_sees_a_slip() -> None:
+    from medialmark.evaluate_transfer import contour_parameter, groupwise_transfer_error
+
+    shapes = [mm.Shape.from_points(k) for k in mm.synthetic.kidneys(5, seed=2)]
+    contours = [np.asarray(s.contour) for s in shapes]
+    rng = np.random.default_rng(0)
+    # Human landmarks at shape-dependent arc lengths; dense landmarks through them.
+    human_t = [np.sort(rng.uniform(0, len(c), 6)) for c in contours]
+    human = np.stack([c[t.astype(int)] for c, t in zip(contours, human_t)])
+    mean, _se, per = groupwise_transfer_error(shapes, human, human, reference=0)
+    assert mean < 1e-9 and per.shape == (4,)
+    # Landmarks of shapes 1.. slipped forward by 2 % of the perimeter: the error is 2 %.
+    slipped = []
+    for k, c in enumerate(contours):
+        t = contour_parameter(c, human[k])
+        if k > 0:
+            t = np.mod(t + 0.02 * len(c), len(c))
+        i = np.floor(t).astype(int)
+        f = (t - i)[:, None]
+        slipped.append((1 - f) * c[i % len(c)] + f * c[(i + 1) % len(c)])
+    mean, _, per = groupwise_transfer_error(shapes, np.stack(slipped), human, reference=0)
+    assert mean == pytest.approx(2.0, abs=0.01)
+    np.testing.assert_allclose(per, 2.0, atol=0.01)
+    with pytest.raises(ValueError, match="reference"):
+        groupwise_transfer_error(shapes, human, human, reference=5)
+
+
+def test_table_reports_the_human_landmark_error_of_the_automatic_models(table: Table1) -> None:
+    for key in ("medial", "arclength"):
+        err = table.results[key].human_error
+        assert err is not None and 0.0 <= err[0] < 50.0 and err[1] >= 0.0
+    assert table.results["human"].human_error is None
+    assert "human landmark error" in table.to_markdown()
+    doc = json.loads(table.to_json())
+    assert doc["models"]["medial"]["human_error_percent_perimeter"]["mean"] == pytest.approx(
+        table.results["medial"].human_error[0]  # type: ignore[index]
+    )
+    assert doc["models"]["human"]["human_error_percent_perimeter"] is None
