@@ -335,6 +335,10 @@ def _curve_json(meas: dict[str, Any]) -> dict[str, Any]:
 
 
 def _cmd_landmark(args: argparse.Namespace) -> int:
+    if args.slide and args.method == "shape_context":
+        raise CliError(
+            "--slide needs landmarks in contour order, which --method shape_context does not keep"
+        )
     out = Path(args.out)
     paths, bad = _expand_inputs(args.inputs)
     if bad and args.strict:
@@ -366,7 +370,12 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     points = lm.points
     slid: dict[str, Any] | None = None
     if args.slide:
-        sl = mm.slide_semilandmarks(lm, criterion=args.slide)
+        try:
+            sl = mm.slide_semilandmarks(lm, criterion=args.slide)
+        except ValueError as exc:
+            found = re.match(r"shape (\d+)", str(exc))
+            where = f"{lm.sources[int(found.group(1))]}: " if found else ""
+            raise CliError(f"sliding: {where}{exc}") from exc
         points = sl.points
         slid = {
             "criterion": sl.criterion,

@@ -203,3 +203,20 @@ def test_cli_landmark_and_evaluate_slide(tmp_path: Path) -> None:
     )
     assert r.returncode == 0, r.stderr
     assert "medialmark (medial), slid" in (ev / "table1.md").read_text()
+
+
+def test_cli_slide_refuses_an_order_free_method(tmp_path: Path) -> None:
+    inputs = write_outlines(tmp_path / "in", 4)
+    r = run(
+        "landmark",
+        *map(str, inputs),
+        "--out",
+        str(tmp_path / "o"),
+        "--method",
+        "shape_context",
+        "--slide",
+        "procrustes",
+    )
+    assert r.returncode == 1
+    assert "contour order" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "o").exists()
