@@ -51,12 +51,19 @@ def contour_parameter(contour: npt.ArrayLike, points: npt.ArrayLike) -> FloatArr
     c = np.asarray(contour, dtype=np.float64)
     p = np.atleast_2d(np.asarray(points, dtype=np.float64))
     n = len(c)
+    # Every (query, edge) pair, in matrix products rather than (q, N, 2) temporaries (4x faster
+    # at L = 26, N = 1024). Coordinates are centred on the contour first so that the expanded
+    # squared distances below do not lose precision far from the origin.
+    origin = c.mean(axis=0)
+    c = c - origin
+    p = p - origin
     d = np.roll(c, -1, axis=0) - c  # (N, 2) edge vectors
     dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
-    rel = p[:, None, :] - c[None, :, :]  # (q, N, 2)
-    u = np.clip(np.einsum("qnj,nj->qn", rel, d) / dd, 0.0, 1.0)
-    near = c[None] + u[..., None] * d[None]
-    dist = np.einsum("qnj,qnj->qn", p[:, None] - near, p[:, None] - near)
+    rel_d = p @ d.T - np.einsum("ij,ij->i", c, d)  # (q, N): (p - c_k) . d_k
+    u = np.clip(rel_d / dd, 0.0, 1.0)
+    # |p - c_k - u d_k|^2 = |p - c_k|^2 - 2 u (p - c_k) . d_k + u^2 |d_k|^2
+    rel2 = np.einsum("ij,ij->i", p, p)[:, None] - 2.0 * (p @ c.T) + np.einsum("ij,ij->i", c, c)
+    dist = rel2 - 2.0 * u * rel_d + u * u * dd
     k = np.argmin(dist, axis=1)
     t = k + u[np.arange(len(p)), k]
     return np.asarray(np.mod(t, n), dtype=np.float64)

@@ -176,3 +176,29 @@ def test_table_reports_the_human_landmark_error_of_the_automatic_models(table: T
         table.results["medial"].human_error[0]  # type: ignore[index]
     )
     assert doc["models"]["human"]["human_error_percent_perimeter"] is None
+
+
+def test_contour_parameter_is_the_nearest_point_of_the_polyline() -> None:
+    from medialmark.evaluate_transfer import contour_parameter
+
+    rng = np.random.default_rng(3)
+    for shape in mm.synthetic.hands(3, seed=4):
+        c = np.asarray(mm.Shape.from_points(shape).contour) + rng.uniform(-1e4, 1e4, 2)
+        n = len(c)
+        q = rng.uniform(c.min(axis=0) - 5, c.max(axis=0) + 5, (40, 2))
+        t = contour_parameter(c, q)
+        k = np.floor(t).astype(int)
+        got = c[k % n] + (t - k)[:, None] * (c[(k + 1) % n] - c[k % n])
+        # Brute force: the nearest point of every edge, sampled finely.
+        f = np.linspace(0.0, 1.0, 201)
+        dense = (c[:, None] + f[None, :, None] * (np.roll(c, -1, axis=0) - c)[:, None]).reshape(
+            -1, 2
+        )
+        best = np.min(np.linalg.norm(q[:, None] - dense[None], axis=2), axis=1)
+        near = np.linalg.norm(q - got, axis=1)
+        assert np.all(near <= best + 1e-6)
+        # A point on the contour gets its own parameter back.
+        on = np.array([0.25, 17.5, n - 0.5])
+        i = np.floor(on).astype(int)
+        pts = c[i] + (on - i)[:, None] * (c[(i + 1) % n] - c[i])
+        np.testing.assert_allclose(contour_parameter(c, pts), on, atol=1e-6)
