@@ -127,13 +127,13 @@ class _Contours:
 
     def point(self, t: FloatArray) -> FloatArray:
         """(S, L, 2) points at parameters ``t``."""
-        idx, f = self._index(t)
-        return np.asarray(self.xy[idx] + f[..., None] * self.edge[idx])
+        return self.point_and_tangent(t)[0]
 
-    def tangent(self, t: FloatArray) -> FloatArray:
-        """(S, L, 2) derivative of the point with respect to the parameter (the edge vector)."""
-        idx, _ = self._index(t)
-        return np.asarray(self.edge[idx])
+    def point_and_tangent(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(S, L, 2) points at ``t`` and their derivatives with respect to it (edge vectors)."""
+        idx, f = self._index(t)
+        edge = self.edge[idx]
+        return np.asarray(self.xy[idx] + f[..., None] * edge), np.asarray(edge)
 
 
 def bending_energy_matrix(points: npt.ArrayLike) -> FloatArray:
@@ -274,10 +274,10 @@ def slide_semilandmarks(
     converged = False
     iterations = 0
     for it in range(max_iter + 1):
-        pts = geo.point(t)
+        pts, dpdt = geo.point_and_tangent(t)
         aligned, mean, tr = generalized_procrustes(pts)
         # The tangent of each landmark in the aligned frame: aligned = scale * R p + shift.
-        tan = tr.scale[:, None, None] * np.einsum("sij,slj->sli", tr.rotation, geo.tangent(t))
+        tan = tr.scale[:, None, None] * np.einsum("sij,slj->sli", tr.rotation, dpdt)
         if criterion == "procrustes":
             value = float(np.sum((aligned - mean) ** 2))
         else:
