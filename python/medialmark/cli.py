@@ -39,6 +39,7 @@ import numpy as np
 import medialmark as mm
 from medialmark._api import IMAGE_SUFFIXES, OUTLINE_SUFFIXES
 from medialmark.io import atomic_write, package_version
+from medialmark.quality import Quality, assess
 
 __all__ = ["EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_PARTIAL", "main"]
 
@@ -267,6 +268,17 @@ def _jsonable(x: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
+def _quality(lm: mm.Landmarks, points: np.ndarray) -> Quality:
+    """Quality flags of ``points`` (the landmarks of ``lm``, possibly slid along the outlines)."""
+    return assess(
+        [s.contour for s in lm.shapes],
+        points,
+        fallback=getattr(lm, "fallback", None),
+        transfer_costs=getattr(lm, "transfer_costs", None),
+        reference=lm.reference,
+    )
+
+
 def _plot_module() -> Any:
     from medialmark import plot
 
@@ -385,6 +397,12 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "objective": [float(sl.objective[0]), float(sl.objective[-1])],
         }
     short = _short_names(names)
+    quality = _quality(lm, points)
+    for k in quality.flagged_indices:
+        _eprint("warning", f"shape {k} ({names[k]}): " + "; ".join(quality.reasons(k)))
+    quality_doc = quality.to_dict()
+    for rec in quality_doc["shapes"]:
+        rec["name"] = short[rec["index"]]
     plot = _plot_module() if args.plot else None
     with _staging(out) as stage:
         written = _write_all_formats(stage, points, short)
@@ -400,6 +418,13 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 + (f", slid: {args.slide})" if args.slide else ")"),
             ):
                 written.append("landmarks.png")
+            pages = plot.plot_all_landmarks(
+                ([sh.contour for sh in lm.shapes], points, quality),
+                stage / "landmarks.png",
+                names=short,
+                reference=lm.reference,
+            )
+            written += [p.name for p in pages]
             shown = list(range(min(len(shapes), 16)))
             _close(
                 plot.plot_gallery(
@@ -437,6 +462,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "matched_fraction": float(np.mean(lm.matched)),
             "failed": [{"source": s, "message": m} for s, m in failed],
             "sliding": slid,
+            "quality": quality_doc,
             "parameters": {
                 "gamma": args.gamma,
                 "method": args.method,
@@ -841,7 +867,10 @@ def _parser() -> argparse.ArgumentParser:
         "criterion (default: no sliding; see medialmark.semilandmarks)",
     )
     lp.add_argument(
-        "--plot", action="store_true", help="also write landmarks.png, shapes.png, match.png"
+        "--plot",
+        action="store_true",
+        help="also write landmarks.png, landmarks_p1.png, ... (every shape, flagged ones in red), "
+        "shapes.png, match.png",
     )
     _add_shape_options(lp)
     lp.set_defaults(func=_cmd_landmark)

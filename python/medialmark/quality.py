@@ -1,0 +1,385 @@
+"""Per-shape quality flags of a groupwise landmark result.
+
+A landmark result can look fine on average while a few shapes went wrong: the landmarks of a
+finger piled onto its neighbour, a sequence that runs backwards or folds over, a shape matched
+the wrong way round. :func:`assess` measures, for every shape, four things that such failures
+change and flags the shapes where one of them is out of line:
+
+``fallback``
+    The reference-to-shape match found no usable ending anchor and fell back to matching the
+    whole contour (given by the caller; ``Landmarks.fallback``).
+``max_gap``
+    The largest along-contour gap between consecutive landmarks (cyclically, in landmark
+    order), in % of the perimeter. A skipped protrusion shows up as one gap that spans it.
+``order_breaks``
+    How many landmarks are out of cyclic order along the contour: the landmark sequence should
+    go once around the contour in the positive direction.
+``cost_score``
+    A robust z-score of the shape's transfer cost (``Landmarks.transfer_costs``) against the
+    group: ``(c - median) / (1.4826 MAD)``.
+
+Everything here is plain numpy on the dense contours and the landmarks; nothing is rematched.
+
+>>> import numpy as np
+>>> t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+>>> circle = np.c_[np.cos(t), np.sin(t)]
+>>> u = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+>>> good = np.c_[np.cos(u), np.sin(u)]
+>>> q = assess([circle, circle], np.stack([good, good[::-1]]))
+>>> q.flagged.tolist(), q.reasons(1)
+([False, True], ['12 order breaks'])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from medialmark.evaluate_transfer import contour_parameter
+
+__all__ = ["Quality", "assess", "contour_fractions"]
+
+FloatArray = npt.NDArray[np.float64]
+
+# Steps shorter than this fraction of the perimeter count as "no step": landmarks piled onto one
+# point project to parameters that differ by rounding only, and must not read as backward steps.
+_TIE = 1e-6
+
+
+@dataclass(frozen=True)
+class Quality:
+    """Per-shape quality measures and flags of a landmark result (the result of :func:`assess`).
+
+    Attributes
+    ----------
+    fallback
+        (S,) bool: the whole-contour fallback matching was used for the shape.
+    max_gap
+        (S,) the largest along-contour gap between consecutive landmarks (cyclic, in landmark
+        order; a backward step counts by its backward length), in % of the perimeter.
+    gap_ratio
+        (S,) ``max_gap / gap_baseline``.
+    gap_baseline
+        The typical largest gap: the reference's ``max_gap`` when a reference is given, else the
+        group median.
+    order_breaks
+        (S,) int: landmarks out of cyclic order (0 when the sequence goes once around the
+        contour in the positive direction).
+    winding
+        (S,) int: how many times the landmark sequence winds forward around the contour, the
+        sum of its forward steps (1 when right; a reversed sequence of L landmarks makes
+        ``L - 1``; see :func:`assess`).
+    cost_score
+        (S,) robust z-score of the transfer cost against the group; NaN for the reference and
+        everywhere when no (or too few) costs were given.
+    flagged
+        (S,) bool: any of the flags below fired.
+    flag_fallback, flag_gap, flag_order, flag_cost
+        (S,) bool: which test fired.
+    reference
+        The reference shape's index, or None.
+    thresholds
+        The thresholds used, by keyword name of :func:`assess`.
+    """
+
+    fallback: npt.NDArray[np.bool_]
+    max_gap: FloatArray
+    gap_ratio: FloatArray
+    gap_baseline: float
+    order_breaks: npt.NDArray[np.int64]
+    winding: npt.NDArray[np.int64]
+    cost_score: FloatArray
+    flag_fallback: npt.NDArray[np.bool_]
+    flag_gap: npt.NDArray[np.bool_]
+    flag_order: npt.NDArray[np.bool_]
+    flag_cost: npt.NDArray[np.bool_]
+    reference: int | None
+    thresholds: dict[str, float]
+
+    @property
+    def flagged(self) -> npt.NDArray[np.bool_]:
+        """(S,) bool: the shapes with at least one flag."""
+        out = self.flag_fallback | self.flag_gap | self.flag_order | self.flag_cost
+        return np.asarray(out, dtype=bool)
+
+    @property
+    def n_shapes(self) -> int:
+        """Number of shapes S."""
+        return len(self.max_gap)
+
+    @property
+    def flagged_indices(self) -> list[int]:
+        """Indices of the flagged shapes, worst first (most flags, then highest cost score)."""
+        idx = np.flatnonzero(self.flagged)
+        n_flags = (
+            self.flag_fallback.astype(int)
+            + self.flag_gap.astype(int)
+            + self.flag_order.astype(int)
+            + self.flag_cost.astype(int)
+        )
+        score = np.nan_to_num(self.cost_score, nan=-np.inf)
+        order = sorted(idx.tolist(), key=lambda k: (-n_flags[k], -score[k], -self.max_gap[k], k))
+        return [int(k) for k in order]
+
+    def reasons(self, k: int) -> list[str]:
+        """Why shape ``k`` is flagged, one short phrase per flag (empty when it is not).
+
+        Examples: ``"fallback"``, ``"gap 23.4 % of perimeter"``, ``"3 order breaks"``,
+        ``"cost outlier z=5.1"``.
+        """
+        if not -self.n_shapes <= k < self.n_shapes:
+            raise IndexError(f"shape {k} out of range for {self.n_shapes} shapes")
+        out = []
+        if self.flag_fallback[k]:
+            out.append("fallback")
+        if self.flag_gap[k]:
+            out.append(f"gap {self.max_gap[k]:.1f} % of perimeter")
+        if self.flag_order[k]:
+            n = int(self.order_breaks[k])
+            out.append(f"{n} order break" + ("" if n == 1 else "s"))
+        if self.flag_cost[k]:
+            out.append(f"cost outlier z={self.cost_score[k]:.1f}")
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the thresholds, the baseline and one record per shape (NaN as None)."""
+
+        def num(x: float) -> float | None:
+            return None if not np.isfinite(x) else round(float(x), 4)
+
+        return {
+            "n_flagged": int(np.sum(self.flagged)),
+            "flagged": self.flagged_indices,
+            "reference": self.reference,
+            "gap_baseline": num(self.gap_baseline),
+            "thresholds": dict(self.thresholds),
+            "shapes": [
+                {
+                    "index": k,
+                    "flagged": bool(self.flagged[k]),
+                    "reasons": self.reasons(k),
+                    "fallback": bool(self.fallback[k]),
+                    "max_gap": num(self.max_gap[k]),
+                    "gap_ratio": num(self.gap_ratio[k]),
+                    "order_breaks": int(self.order_breaks[k]),
+                    "winding": int(self.winding[k]),
+                    "cost_score": num(self.cost_score[k]),
+                }
+                for k in range(self.n_shapes)
+            ],
+        }
+
+
+def contour_fractions(contour: npt.ArrayLike, points: npt.ArrayLike) -> FloatArray:
+    """Position of each point's nearest contour point, as a fraction of the perimeter.
+
+    Parameters
+    ----------
+    contour
+        (N, 2) closed polyline (first point not repeated).
+    points
+        (q, 2) points.
+
+    Returns
+    -------
+    (q,) arc length from the contour's first point to the projection of each point, along the
+    contour's own direction, divided by the perimeter, in ``[0, 1)``. Unlike the vertex
+    parameter of :func:`~medialmark.evaluate_transfer.contour_parameter` this does not assume
+    evenly spaced contour points.
+    """
+    c = np.asarray(contour, dtype=np.float64)
+    if c.ndim != 2 or c.shape[1] != 2 or len(c) < 3:
+        raise ValueError(f"contour: expected an (N, 2) array with N >= 3, got {c.shape}")
+    t = contour_parameter(c, points)
+    edges = np.linalg.norm(np.roll(c, -1, axis=0) - c, axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(edges)])
+    perimeter = float(cum[-1])
+    if not perimeter > 0:
+        raise ValueError("contour: zero perimeter")
+    k = np.minimum(np.floor(t).astype(np.int64), len(c) - 1)
+    s = (cum[k] + (t - k) * edges[k]) / perimeter
+    return np.asarray(np.mod(s, 1.0), dtype=np.float64)
+
+
+def _steps(s: FloatArray) -> tuple[FloatArray, int, int]:
+    """Gaps, winding and order breaks of one shape's landmark fractions ``s`` (landmark order).
+
+    Every step ``s[l] -> s[l + 1]`` (cyclically) has a forward length ``d`` in [0, 1). Their sum
+    is an integer ``w``, the number of times the sequence winds around the contour: 1 when it
+    goes once around in the positive direction. A step is *backward* when going back is shorter
+    than going forward (``d > 1/2``); its gap is its backward length. A sequence with ``w = 1``
+    has no backward steps, even with one forward gap over half the perimeter. Otherwise the
+    breaks are the backward steps, or ``|w - 1|`` when that is more (a sequence that goes twice
+    around without stepping back).
+    """
+    d = np.mod(np.roll(s, -1) - s, 1.0)
+    d[(d < _TIE) | (d > 1.0 - _TIE)] = 0.0
+    w = int(np.rint(np.sum(d)))
+    if w == 1:
+        return d, 1, 0
+    back = d > 0.5
+    gaps = np.where(back, 1.0 - d, d)
+    return gaps, w, max(int(np.sum(back)), abs(w - 1))
+
+
+def _robust_z(costs: FloatArray, use: npt.NDArray[np.bool_], rel_floor: float) -> FloatArray:
+    """``(c - median) / (1.4826 MAD)`` over the shapes in ``use``; NaN elsewhere.
+
+    The scale has a floor of ``rel_floor * |median|``: on a very uniform group the MAD can be
+    almost 0, and differences of a few per cent of the typical cost are not outliers.
+    """
+    z = np.full(len(costs), np.nan)
+    vals = costs[use]
+    med = float(np.median(vals))
+    mad = float(np.median(np.abs(vals - med)))
+    scale = max(1.4826 * mad, rel_floor * abs(med), 1e-12)
+    z[use] = (vals - med) / scale
+    return z
+
+
+def assess(
+    contours: Sequence[npt.ArrayLike],
+    points: npt.ArrayLike,
+    *,
+    fallback: npt.ArrayLike | None = None,
+    transfer_costs: npt.ArrayLike | None = None,
+    reference: int | None = None,
+    gap_ratio: float = 2.5,
+    min_gap: float = 8.0,
+    max_order_breaks: int = 0,
+    cost_z: float = 3.5,
+    cost_floor: float = 0.05,
+    min_cost_group: int = 5,
+    flag_fallback: bool = True,
+) -> Quality:
+    """Measure and flag, per shape, the usual failures of a groupwise landmark result.
+
+    Parameters
+    ----------
+    contours
+        S dense closed contours, each (N_k, 2), positively oriented (``Shape.contour``).
+    points
+        (S, L, 2) landmarks in correspondence; on the reference they run in increasing contour
+        order.
+    fallback
+        (S,) bool: the whole-contour fallback matching was used (``Landmarks.fallback``). None:
+        no fallback flags.
+    transfer_costs
+        (S,) the reference-to-shape match cost, mean chi-squared per pair
+        (``Landmarks.transfer_costs``). None: no cost scores.
+    reference
+        The reference shape's index: its cost is left out of the group statistics (it is 0) and
+        its largest gap is the gap baseline. None: the group median is the baseline.
+    gap_ratio, min_gap
+        A shape's largest gap is flagged when it is more than ``gap_ratio`` times the baseline
+        **and** more than ``min_gap`` % of the perimeter. Skipping a protrusion merges the gaps
+        around it with the whole protrusion's outline: on a hand whose landmarks are spaced like
+        the reference's, the gap at least doubles plus a finger's length, so 2.5 times the
+        reference's largest gap is comfortably above the gap-to-gap variation between shapes
+        of one class (1.0-1.6 times on the synthetic hands and the shared data sets) and below
+        a skipped finger (3-6 times). The absolute floor keeps shapes with few landmarks (100/L
+        % apart even when perfect) and near-perfect references from flagging ordinary spacing:
+        below 8 % of the perimeter a gap skips too little outline to hide a part.
+    max_order_breaks
+        Flag a shape with more order breaks than this (default 0: a correct correspondence
+        never steps back along the contour).
+    cost_z
+        Flag a shape whose robust cost z-score exceeds this. 3.5 is Iglewicz & Hoaglin's
+        cut-off for the modified z-score: on normal data about 1 shape in 4000 exceeds it.
+        Only high costs are flagged; a low cost is not a failure.
+    cost_floor
+        Lower bound of the z-score's scale, as a fraction of the median cost, so that a group of
+        almost identical costs does not turn a small difference into a large z.
+    min_cost_group
+        Fewest shapes with a cost (the reference excluded) for a median and MAD to mean
+        anything; fewer gives NaN scores and no cost flags.
+    flag_fallback
+        Flag shapes matched by the fallback (the fallback is a weaker match: it has no ending
+        anchors, so protrusions can slide).
+
+    Returns
+    -------
+    Quality
+
+    Raises
+    ------
+    ValueError
+        When the shapes of the arguments disagree or a contour is degenerate.
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    if pts.ndim != 3 or pts.shape[2] != 2:
+        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    s_count, l_count = pts.shape[:2]
+    if len(contours) != s_count:
+        raise ValueError(f"{len(contours)} contours for {s_count} landmark sets")
+    if l_count < 2:
+        raise ValueError(f"points: need at least 2 landmarks per shape, got {l_count}")
+    if reference is not None and not 0 <= reference < s_count:
+        raise ValueError(f"reference {reference} out of range for {s_count} shapes")
+
+    max_gap = np.zeros(s_count)
+    winding = np.zeros(s_count, dtype=np.int64)
+    breaks = np.zeros(s_count, dtype=np.int64)
+    for k in range(s_count):
+        try:
+            s = contour_fractions(contours[k], pts[k])
+        except ValueError as exc:
+            raise ValueError(f"shape {k}: {exc}") from exc
+        gaps, w, b = _steps(s)
+        max_gap[k] = 100.0 * float(np.max(gaps))
+        winding[k] = w
+        breaks[k] = b
+
+    baseline = float(max_gap[reference]) if reference is not None else float(np.median(max_gap))
+    ratio = max_gap / max(baseline, 1e-12)
+    flag_gap = (ratio > gap_ratio) & (max_gap > min_gap)
+    flag_order = breaks > max_order_breaks
+
+    fb = np.zeros(s_count, dtype=bool)
+    if fallback is not None:
+        fb = np.asarray(fallback, dtype=bool).reshape(-1)
+        if fb.shape != (s_count,):
+            raise ValueError(f"fallback: expected shape ({s_count},), got {fb.shape}")
+    flag_fb = fb.copy() if flag_fallback else np.zeros(s_count, dtype=bool)
+    if reference is not None:
+        flag_fb[reference] = False  # the reference is not matched to itself
+
+    score = np.full(s_count, np.nan)
+    if transfer_costs is not None:
+        c = np.asarray(transfer_costs, dtype=np.float64).reshape(-1)
+        if c.shape != (s_count,):
+            raise ValueError(f"transfer_costs: expected shape ({s_count},), got {c.shape}")
+        use = np.isfinite(c)
+        if reference is not None:
+            use[reference] = False
+        if int(np.sum(use)) >= min_cost_group:
+            score = _robust_z(c, use, cost_floor)
+    flag_cost = np.nan_to_num(score, nan=-np.inf) > cost_z
+
+    return Quality(
+        fallback=fb,
+        max_gap=max_gap,
+        gap_ratio=ratio,
+        gap_baseline=baseline,
+        order_breaks=breaks,
+        winding=winding,
+        cost_score=score,
+        flag_fallback=flag_fb,
+        flag_gap=np.asarray(flag_gap, dtype=bool),
+        flag_order=np.asarray(flag_order, dtype=bool),
+        flag_cost=np.asarray(flag_cost, dtype=bool),
+        reference=reference,
+        thresholds={
+            "gap_ratio": gap_ratio,
+            "min_gap": min_gap,
+            "max_order_breaks": max_order_breaks,
+            "cost_z": cost_z,
+            "cost_floor": cost_floor,
+            "min_cost_group": min_cost_group,
+            "flag_fallback": flag_fallback,
+        },
+    )

@@ -1,0 +1,318 @@
+"""Per-shape quality flags (``medialmark.quality``): crafted failures must be flagged, clean
+groups must not; the figure of every shape and the command line's warnings and summary."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import medialmark as mm
+from medialmark.quality import Quality, assess, contour_fractions
+
+L = 60
+
+
+def point_at(contour: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+    """Points at the given fractions of the perimeter along ``contour``."""
+    closed = np.vstack([contour, contour[:1]])
+    seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)]) / np.sum(seg)
+    f = np.mod(fractions, 1.0)
+    return np.c_[np.interp(f, cum, closed[:, 0]), np.interp(f, cum, closed[:, 1])]
+
+
+def even(contour: np.ndarray, n: int = L, offset: float = 0.0) -> np.ndarray:
+    return point_at(contour, offset + np.arange(n) / n)
+
+
+@pytest.fixture(scope="module")
+def hands() -> list[mm.Shape]:
+    return [mm.Shape.from_points(h) for h in mm.synthetic.hands(10, seed=3)]
+
+
+def transfer_costs(shapes: list[mm.Shape], reference: int) -> np.ndarray:
+    """Mean chi-squared per pair of the reference -> shape medial match (0 on the reference)."""
+    out = np.zeros(len(shapes))
+    for k, s in enumerate(shapes):
+        if k != reference:
+            out[k] = float(np.mean(mm.match(shapes[reference], s).pair_costs))
+    return out
+
+
+def middle_finger(shape: mm.Shape) -> tuple[float, float, float]:
+    """Contour fractions (valley before, valley after, next fingertip) of the highest finger."""
+    c = shape.contour
+    f = contour_fractions(c, c)
+    tip = float(f[np.argmin(c[:, 1])])  # fingers point towards smaller y
+    ends = []
+    for tangents in shape.medial_axis.tangents:  # the middle of each ending's stretch
+        a, b = contour_fractions(c, tangents)
+        ends.append((a + (np.mod(b - a + 0.5, 1.0) - 0.5) / 2) % 1.0)
+    ends = np.sort(ends)
+    # fingertips are the endings near the top; the nearest ones on either side of the tip
+    rel = np.mod(ends - tip + 0.5, 1.0) - 0.5
+    before = tip + float(np.max(rel[rel < -0.02]))
+    after = tip + float(np.min(rel[rel > 0.02]))
+
+    def valley(a: float, b: float) -> float:
+        idx = np.flatnonzero(np.mod(f - a, 1.0) < np.mod(b - a, 1.0))
+        return float(f[idx[np.argmax(c[idx, 1])]])
+
+    return valley(before, tip), valley(tip, after), after % 1.0
+
+
+def clean_points(shapes: list[mm.Shape]) -> np.ndarray:
+    return np.stack([even(s.contour) for s in shapes])
+
+
+def test_contour_fractions_use_arc_length() -> None:
+    # unevenly spaced vertices: the fraction is by arc length, not by vertex index
+    square = np.array([[0, 0], [1, 0], [1, 0.5], [1, 1], [0, 1]], dtype=float)
+    got = contour_fractions(square, [[0.5, 0.0], [1.0, 0.25], [0.0, 0.5]])
+    np.testing.assert_allclose(got, [0.125, 0.3125, 0.875], atol=1e-12)
+
+
+def test_clean_group_has_no_flags(hands: list[mm.Shape]) -> None:
+    costs = transfer_costs(hands, 0)
+    q = assess(
+        [s.contour for s in hands],
+        clean_points(hands),
+        fallback=np.zeros(len(hands), dtype=bool),
+        transfer_costs=costs,
+        reference=0,
+    )
+    assert not q.flagged.any(), [q.reasons(k) for k in range(q.n_shapes)]
+    np.testing.assert_allclose(q.max_gap, 100.0 / L, rtol=0.02)
+    assert (q.order_breaks == 0).all()
+    assert (q.winding == 1).all()
+    assert np.isnan(q.cost_score[0])
+    assert np.isfinite(q.cost_score[1:]).all()
+    assert q.flagged_indices == []
+
+
+def test_a_skipped_finger_is_a_gap(hands: list[mm.Shape]) -> None:
+    pts = clean_points(hands)
+    bad = 4
+    c = hands[bad].contour
+    va, vb, next_tip = middle_finger(hands[bad])
+    f = contour_fractions(c, pts[bad])
+    on_finger = np.flatnonzero(np.mod(f - va, 1.0) < np.mod(vb - va, 1.0))
+    assert 4 <= len(on_finger) <= L // 4  # a finger, not the hand
+    # the finger's landmarks and those of the neighbouring finger's near side, in order,
+    # squeezed together onto that side: the finger itself has none left
+    span = np.mod(next_tip - vb, 1.0)
+    moved = np.flatnonzero(np.mod(f - va, 1.0) < np.mod(next_tip - va, 1.0))
+    moved = moved[np.argsort(np.mod(f[moved] - va, 1.0))]  # along the contour from va
+    pts[bad, moved] = point_at(c, vb + span * (np.arange(len(moved)) + 0.5) / len(moved))
+    q = assess([s.contour for s in hands], pts, reference=0)
+    assert q.flagged.tolist() == [k == bad for k in range(len(hands))]
+    assert q.flag_gap[bad] and not q.flag_order[bad]
+    assert q.max_gap[bad] > 2.5 * q.gap_baseline
+    (reason,) = q.reasons(bad)
+    assert reason.startswith("gap ") and reason.endswith(" % of perimeter")
+    # the thresholds are the keyword arguments
+    relaxed = assess([s.contour for s in hands], pts, reference=0, gap_ratio=50.0)
+    assert not relaxed.flagged.any()
+
+
+def test_b_reversed_and_folded_sequences_are_order_breaks(hands: list[mm.Shape]) -> None:
+    pts = clean_points(hands)
+    pts[2] = pts[2, ::-1]
+    pts[5, 10:16] = pts[5, 10:16][::-1].copy()  # a fold-over of six landmarks
+    pts[7, [30, 31]] = pts[7, [31, 30]]  # two neighbours swapped
+    q = assess([s.contour for s in hands], pts, reference=0)
+    assert np.flatnonzero(q.flagged).tolist() == [2, 5, 7]
+    assert q.order_breaks[2] == L
+    assert q.order_breaks[5] == 5
+    assert q.order_breaks[7] == 1
+    assert q.reasons(2) == [f"{L} order breaks"]
+    assert q.reasons(7) == ["1 order break"]
+    assert q.winding[0] == 1 and q.winding[2] != 1
+    # a backward step counts by its backward length: a reversal is not a gap of 99 % ...
+    assert not q.flag_gap[[2, 7]].any()
+    # ... but the fold's jump over its six landmarks (9 -> 15) is a gap in landmark order
+    assert q.reasons(5) == ["gap 10.0 % of perimeter", "5 order breaks"]
+
+
+def test_piled_landmarks_are_not_order_breaks(hands: list[mm.Shape]) -> None:
+    pts = clean_points(hands)
+    pts[3, 20:30] = pts[3, 30]  # ten landmarks on one point: a gap, not a reversal
+    q = assess([s.contour for s in hands], pts, reference=0)
+    assert q.order_breaks[3] == 0
+    assert q.flag_gap[3]
+    assert q.max_gap[3] == pytest.approx(100.0 * 11 / L, rel=0.05)
+
+
+def test_c_wrong_end_of_a_rotated_shape_is_a_cost_outlier(hands: list[mm.Shape]) -> None:
+    shapes = list(hands)
+    bad = 6
+    c = hands[bad].contour
+    centre = c.mean(axis=0)
+    shapes[bad] = mm.Shape.from_points(2 * centre - c)  # rotated by 180 degrees
+    pts = np.stack([even(s.contour) for s in shapes])
+    # the reference's landmark 0 (the middle fingertip) lands at the other end: on the wrist
+    pts[bad] = even(shapes[bad].contour, offset=0.5)
+    costs = transfer_costs(shapes, 0)
+    q = assess([s.contour for s in shapes], pts, transfer_costs=costs, reference=0)
+    assert q.flagged.tolist() == [k == bad for k in range(len(shapes))]
+    assert q.flag_cost[bad] and not q.flag_gap[bad] and not q.flag_order[bad]
+    assert q.cost_score[bad] > 3.5
+    (reason,) = q.reasons(bad)
+    assert reason.startswith("cost outlier z=")
+    assert float(reason.split("=")[1]) == pytest.approx(q.cost_score[bad], abs=0.05)
+
+
+def test_d_fallback_is_flagged_but_not_on_the_reference(hands: list[mm.Shape]) -> None:
+    fb = np.zeros(len(hands), dtype=bool)
+    fb[[0, 8]] = True
+    contours = [s.contour for s in hands]
+    q = assess(contours, clean_points(hands), fallback=fb, reference=0)
+    assert np.flatnonzero(q.flagged).tolist() == [8]
+    assert q.reasons(8) == ["fallback"]
+    assert q.fallback[8] and q.fallback[0]
+    quiet = assess(contours, clean_points(hands), fallback=fb, reference=0, flag_fallback=False)
+    assert not quiet.flagged.any()
+
+
+def test_cost_scores_need_a_group() -> None:
+    t = np.linspace(0, 2 * np.pi, 100, endpoint=False)
+    circle = np.c_[np.cos(t), np.sin(t)]
+    pts = np.stack([even(circle, 8)] * 4)
+    q = assess([circle] * 4, pts, transfer_costs=[0, 0.1, 0.1, 9.0], reference=0)
+    assert np.isnan(q.cost_score).all() and not q.flagged.any()
+    # a uniform group: the scale floor keeps 4 % differences from becoming outliers
+    pts = np.stack([even(circle, 8)] * 8)
+    costs = [0, 0.100, 0.100, 0.100, 0.100, 0.100, 0.100, 0.104]
+    q = assess([circle] * 8, pts, transfer_costs=costs, reference=0)
+    assert q.cost_score[-1] == pytest.approx(0.8)
+    assert not q.flagged.any()
+
+
+def test_flagged_order_and_json(hands: list[mm.Shape]) -> None:
+    pts = clean_points(hands)
+    pts[2] = pts[2, ::-1]
+    fb = np.zeros(len(hands), dtype=bool)
+    fb[[2, 5]] = True
+    q = assess([s.contour for s in hands], pts, fallback=fb, reference=0)
+    assert q.flagged_indices == [2, 5]  # most flags first
+    doc = json.loads(json.dumps(q.to_dict(), allow_nan=False))
+    assert doc["n_flagged"] == 2 and doc["flagged"] == [2, 5]
+    assert doc["shapes"][2]["reasons"] == ["fallback", f"{L} order breaks"]
+    assert doc["shapes"][0]["cost_score"] is None
+    assert doc["thresholds"]["gap_ratio"] == 2.5
+    with pytest.raises(IndexError):
+        q.reasons(len(hands))
+
+
+def test_bad_arguments(hands: list[mm.Shape]) -> None:
+    contours = [s.contour for s in hands]
+    pts = clean_points(hands)
+    with pytest.raises(ValueError, match="contours for"):
+        assess(contours[:3], pts)
+    with pytest.raises(ValueError, match="fallback"):
+        assess(contours, pts, fallback=[True])
+    with pytest.raises(ValueError, match="transfer_costs"):
+        assess(contours, pts, transfer_costs=[0.0, 1.0])
+    with pytest.raises(ValueError, match="reference"):
+        assess(contours, pts, reference=len(hands))
+    with pytest.raises(ValueError, match="shape 1: contour"):
+        assess([contours[0], contours[1][:2]], pts[:2])
+
+
+def test_quality_of_a_real_result_is_clean() -> None:
+    lm = mm.landmark(mm.synthetic.hands(8, seed=0), progress=False)
+    q = assess([s.contour for s in lm.shapes], lm.points, reference=lm.reference)
+    assert isinstance(q, Quality)
+    assert not q.flagged.any(), [q.reasons(k) for k in range(q.n_shapes)]
+    assert (q.order_breaks == 0).all()
+
+
+# --------------------------------------------------------------------------------------------
+# the figure
+# --------------------------------------------------------------------------------------------
+
+
+def test_plot_all_landmarks_pages_and_marks(hands: list[mm.Shape], tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    from matplotlib.image import imread
+
+    from medialmark import plot
+
+    shapes = [*hands, *hands, *hands][:20]
+    pts = np.stack([even(s.contour) for s in shapes])
+    pts[3] = pts[3, ::-1]
+    contours = [s.contour for s in shapes]
+    q = assess(contours, pts, reference=0)
+    assert np.flatnonzero(q.flagged).tolist() == [3]
+    written = plot.plot_all_landmarks((contours, pts, q), tmp_path / "landmarks.png", per_page=8)
+    assert [p.name for p in written] == [f"landmarks_p{i}.png" for i in (1, 2, 3)]
+    img = imread(written[0])[..., :3]
+    # the flagged shape's red frame: tab:red (0.84, 0.15, 0.16) pixels on page 1 only
+    red = (np.abs(img - [0.839, 0.153, 0.157]).max(axis=2) < 0.05).sum()
+    assert red > 500
+    img3 = imread(written[2])[..., :3]
+    assert (np.abs(img3 - [0.839, 0.153, 0.157]).max(axis=2) < 0.05).sum() < 50
+    # a pattern with {page}, and no quality at all
+    got = plot.plot_all_landmarks((contours[:2], pts[:2], None), tmp_path / "p{page}.png")
+    assert [p.name for p in got] == ["p1.png"]
+
+
+def test_plot_label_step() -> None:
+    from medialmark.plot import _label_step
+
+    assert _label_step(10) == 1
+    assert _label_step(60) == 5
+    assert _label_step(331) == 50
+    assert all(-(-n // _label_step(n)) <= 12 for n in range(1, 3000, 7))
+
+
+# --------------------------------------------------------------------------------------------
+# the command line
+# --------------------------------------------------------------------------------------------
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    return subprocess.run(
+        [sys.executable, "-m", "medialmark", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+
+
+def test_cli_warns_about_flagged_shapes_and_writes_quality(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    folder = tmp_path / "in"
+    folder.mkdir()
+    outlines = mm.synthetic.hands(6, seed=1)
+    for i, h in enumerate(outlines):
+        np.savetxt(folder / f"hand{i:02d}.csv", np.asarray(h), delimiter=",")
+    # an upside-down hand: the medial match has nothing to hold on to
+    h = np.asarray(outlines[2])
+    np.savetxt(folder / "hand99.csv", 2 * h.mean(axis=0) - h, delimiter=",")
+    r = run_cli("landmark", str(folder), "--out", str(tmp_path / "out"), "--plot")
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    quality = summary["quality"]
+    assert len(quality["shapes"]) == 7
+    names = summary["sources"]
+    assert Path(names[6]).name == "hand99.csv"
+    assert 6 in quality["flagged"]
+    assert quality["shapes"][6]["name"] == "hand99.csv"
+    warned = [ln for ln in r.stderr.splitlines() if ln.startswith("medialmark: warning: shape")]
+    assert len(warned) == quality["n_flagged"]
+    for k in quality["flagged"]:
+        rec = quality["shapes"][k]
+        assert rec["reasons"]
+        line = f"medialmark: warning: shape {k} ({names[k]}): " + "; ".join(rec["reasons"])
+        assert line in warned
+    assert (tmp_path / "out" / "landmarks_p1.png").exists()
+    assert "landmarks_p1.png" in summary["outputs"]
