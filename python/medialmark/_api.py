@@ -233,6 +233,14 @@ class Landmarks:
         """Number of landmarks L per shape."""
         return int(self.points.shape[1])
 
+    def __repr__(self) -> str:
+        """Summarise in one line (the generated repr would print every array in full)."""
+        failed = f", {len(self.failed)} failed" if self.failed else ""
+        return (
+            f"Landmarks({self.n_shapes} shapes × {self.n_landmarks} landmarks, "
+            f"reference {self.reference}, method={self.method!r}{failed})"
+        )
+
 
 def _source_name(x: object, index: int) -> str:
     if isinstance(x, (str, os.PathLike)):

@@ -38,7 +38,7 @@ import numpy as np
 
 import medialmark as mm
 from medialmark._api import IMAGE_SUFFIXES, OUTLINE_SUFFIXES
-from medialmark.io import atomic_write, package_version
+from medialmark.io import FORMATS, atomic_write, package_version
 from medialmark.quality import Quality, assess
 
 __all__ = ["EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_PARTIAL", "main"]
@@ -62,6 +62,35 @@ class CliError(Exception):
 
 def _eprint(kind: str, message: str) -> None:
     print(f"medialmark: {kind}: {message}", file=sys.stderr)
+
+
+def _message(exc: BaseException) -> str:
+    """One line for an exception: ``<file>: <reason>`` for OS errors, else its text.
+
+    ``str(OSError)`` reads ``[Errno 2] cannot open X: ... (os error 2): 'X'``, naming the file
+    twice and the error three times; here it is ``X: no such file``.
+    """
+    if isinstance(exc, OSError) and exc.filename is not None:
+        if isinstance(exc, FileNotFoundError):
+            reason = "no such file"
+        elif exc.errno:
+            reason = os.strerror(exc.errno).lower()
+        else:
+            reason = exc.strerror or str(exc)
+        return f"{exc.filename}: {reason}"
+    return str(exc) or type(exc).__name__
+
+
+def _show_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: Any = None,
+    line: str | None = None,
+) -> None:
+    """``warnings.showwarning`` of the command line: ``medialmark: warning: <message>``."""
+    _eprint("warning", str(message))
 
 
 def _named(path: object, message: str) -> str:
@@ -170,7 +199,7 @@ def _load_shapes(
     failed: list[tuple[str, str]] = []
     for p, got in zip(paths, results):
         if isinstance(got, Exception):
-            msg = str(got) or type(got).__name__
+            msg = _message(got)
             if strict:
                 raise CliError(_named(p, msg)) from got
             _eprint("error", _named(p, msg))
@@ -179,6 +208,21 @@ def _load_shapes(
         shapes.append(got)
         names.append(str(p))
     return shapes, names, failed
+
+
+def _read_landmark_file(
+    path: str, fmt: str | None, option: str | None
+) -> tuple[np.ndarray, list[str] | None]:
+    """``mm.read_landmarks``, with the format hint in command-line words (``option``)."""
+    p = Path(path)
+    if fmt is None and not p.is_dir() and p.suffix.lower().lstrip(".") not in FORMATS:
+        hint = (
+            f"give {option} {'|'.join(FORMATS)}"
+            if option
+            else "give it a .csv, .npz, .json or .tps suffix"
+        )
+        raise CliError(f"{p}: cannot tell the landmark format from the file name; {hint}")
+    return mm.read_landmarks(p, fmt=fmt)
 
 
 def _short_names(paths: Sequence[str]) -> list[str]:
@@ -222,11 +266,22 @@ def _write_all_formats(stage: Path, points: np.ndarray, names: Sequence[str]) ->
     return [*LANDMARK_FILES, "pts/"]
 
 
+def _cell(x: object) -> object:
+    """Return a CSV cell: numbers as plain numbers (numpy 2 scalars repr as ``np.float64(...)``)."""
+    if isinstance(x, (bool, np.bool_)):
+        return int(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return repr(float(x))
+    return x
+
+
 def _csv_text(rows: Sequence[Sequence[object]]) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     for r in rows:
-        w.writerow([repr(float(x)) if isinstance(x, (float, np.floating)) else x for x in r])
+        w.writerow([_cell(x) for x in r])
     return buf.getvalue()
 
 
@@ -493,7 +548,7 @@ def _cmd_match(args: argparse.Namespace) -> int:
         try:
             shapes.append(mm.as_shape(p, **opts))
         except (mm.MedialmarkError, OSError, ValueError) as exc:
-            raise CliError(_named(p, str(exc))) from exc
+            raise CliError(_named(p, _message(exc))) from exc
     a, b = shapes
     m = mm.match(a, b, gamma=args.gamma, method=args.method, samples=args.samples)
     pa, pb = np.asarray(m.points_a), np.asarray(m.points_b)
@@ -531,7 +586,7 @@ def _cmd_match(args: argparse.Namespace) -> int:
 def _cmd_model(args: argparse.Namespace) -> int:
     from medialmark.evaluate import UNITS
 
-    points, _names = mm.read_landmarks(args.landmarks)
+    points, _names = _read_landmark_file(args.landmarks, args.format, "--format")
     if points.shape[0] < 2:
         raise CliError(f"{args.landmarks}: a model needs at least 2 shapes, got {points.shape[0]}")
     model = mm.ShapeModel.fit(points, n_modes=args.modes)
@@ -603,7 +658,7 @@ def _dataset(name: str) -> tuple[list[np.ndarray], list[str], np.ndarray | None,
 
 
 def _human_for(path: str, names: Sequence[str], n_inputs: int) -> np.ndarray:
-    pts, file_names = mm.read_landmarks(path)
+    pts, file_names = _read_landmark_file(path, None, None)
     if file_names is not None:
         index: dict[str, int] = {}
         for i, n in enumerate(file_names):
@@ -710,12 +765,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         for name, outlines in families.items():
             shapes = [mm.Shape.from_points(o) for o in outlines]
             rows = []
-            lines = ["shape,sample,contour_index,x,y,lfs"]
+            lines: list[list[object]] = [["shape", "sample", "contour_index", "x", "y", "lfs"]]
             for i, s in enumerate(shapes):
                 idx = s.gamma_samples(args.gamma)
-                c = s.contour
+                c, lfs = s.contour, s.lfs
                 for k, j in enumerate(idx):
-                    lines.append(f"{name}{i},{k},{j},{c[j, 0]!r},{c[j, 1]!r},{s.lfs[j]!r}")
+                    lines.append([f"{name}{i}", k, j, c[j, 0], c[j, 1], lfs[j]])
                 rows.append(
                     {
                         "shape": f"{name}{i}",
@@ -729,7 +784,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
                         "lfs_median": float(np.median(s.lfs)),
                     }
                 )
-            _write_text(stage / f"{name}_gamma_samples.csv", "\n".join(lines) + "\n")
+            _write_text(stage / f"{name}_gamma_samples.csv", _csv_text(lines))
             # groupwise landmarks, every format
             lm = mm.landmark(shapes, gamma=args.gamma, progress=None)
             names = [f"{name}{i}" for i in range(len(shapes))]
@@ -897,6 +952,9 @@ def _parser() -> argparse.ArgumentParser:
         "folder) and write model.npz, measures.json, measures.csv, modes.png and measures.png.",
     )
     op.add_argument("landmarks", metavar="LANDMARKS")
+    op.add_argument(
+        "--format", choices=FORMATS, help="format of LANDMARKS (default: from its suffix)"
+    )
     op.add_argument("--out", required=True, help="output folder")
     op.add_argument("--modes", type=int, help="number of modes kept (default: all)")
     op.add_argument("--n-samples", type=int, default=1000, help="specificity samples per M")
@@ -957,6 +1015,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("default")
+            warnings.showwarning = _show_warning
             return int(args.func(args))
     except KeyboardInterrupt:
         _eprint("error", "interrupted")
@@ -965,10 +1024,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         _eprint("error", str(exc))
         return EXIT_ERROR
     except (mm.MedialmarkError, OSError, ValueError, ImportError) as exc:
-        msg = str(exc) or type(exc).__name__
-        if isinstance(exc, OSError) and exc.filename and str(exc.filename) not in msg:
-            msg = f"{exc.filename}: {exc.strerror or msg}"
-        _eprint("error", msg)
+        _eprint("error", _message(exc))
         return EXIT_ERROR
     except Exception as exc:  # last resort: still one line, never a traceback
         _eprint("error", f"{type(exc).__name__}: {exc}")

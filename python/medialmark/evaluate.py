@@ -506,7 +506,10 @@ def compare_models(
     )
     if slide is not None:
         for key, lms in (("medial_slid", med), ("arclength_slid", arc)):
-            sl = slide_semilandmarks(lms, criterion=slide, **dict(slide_options or {}))
+            with warnings.catch_warnings():
+                # Convergence is reported in the row's note instead.
+                warnings.filterwarnings("ignore", "slide_semilandmarks: stopped", UserWarning)
+                sl = slide_semilandmarks(lms, criterion=slide, **dict(slide_options or {}))
             results[key] = _evaluate(
                 key,
                 sl.points,

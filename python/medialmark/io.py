@@ -27,6 +27,7 @@ every format reproduces the array bit for bit. Every writer is atomic (:func:`at
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -35,10 +36,13 @@ import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Union
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from medialmark._api import Landmarks
 
 __all__ = [
     "FORMATS",
@@ -158,10 +162,54 @@ def _parse_float(token: str, path: Path, line: int) -> float:
     return v
 
 
+def _decode(path: Path) -> str:
+    """Return the file as UTF-8 text, a BOM dropped; ValueError naming the line if it is not."""
+    data = path.read_bytes()
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise _err(path, line, f"not UTF-8 text (byte {exc.start}: {exc.reason})") from None
+
+
 def _read_text(path: Path) -> list[str]:
     """File lines without line terminators (LF, CRLF or CR) and without a UTF-8 BOM."""
-    text = path.read_text(encoding="utf-8-sig")
-    return text.splitlines()
+    return _decode(path).splitlines()
+
+
+#: The nesting depth reported when Python's JSON parser gives up (RecursionError, near 1000
+#: levels); the landmark layout itself needs 4.
+_JSON_MAX_DEPTH = 64
+
+
+def _json_too_deep(text: str) -> tuple[int, int] | None:
+    """(line, column) where ``text`` first nests deeper than :data:`_JSON_MAX_DEPTH`, or None.
+
+    A linear scan over brackets outside strings, run when the standard parser (which recurses
+    once per level) has raised RecursionError, which carries no position.
+    """
+    depth = 0
+    in_string = escaped = False
+    line, col0 = 1, 0
+    for i, ch in enumerate(text):
+        if in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            if depth > _JSON_MAX_DEPTH:
+                return line, i - col0 + 1
+        elif ch in "]}":
+            depth -= 1
+        if ch == "\n":
+            line, col0 = line + 1, i + 1
+    return None
 
 
 def _stack(shapes: list[list[tuple[float, float]]], path: Path) -> FloatArray:
@@ -232,8 +280,11 @@ def read_csv(path: PathLike) -> tuple[FloatArray, list[str] | None]:
 
     """
     p = Path(path)
-    with p.open(newline="", encoding="utf-8-sig") as fh:
-        rows = list(csv.reader(fh))
+    reader = csv.reader(io.StringIO(_decode(p), newline=""))
+    try:
+        rows = list(reader)
+    except csv.Error as exc:
+        raise _err(p, reader.line_num, f"malformed CSV ({exc})") from None
     if not rows or [c.strip().lower() for c in rows[0]] != _CSV_HEADER:
         raise _err(p, 1, f"expected the header {','.join(_CSV_HEADER)}")
     order: list[str] = []
@@ -309,16 +360,32 @@ def read_npz(path: PathLike) -> tuple[FloatArray, list[str] | None]:
         Shape names.
 
     """
+    import zipfile
+
     p = Path(path)
+    member = None
     try:
-        with np.load(p, allow_pickle=False) as data:
+        # Opened here: np.load leaks its own file handle when the archive is truncated.
+        with p.open("rb") as fh, contextlib.ExitStack() as stack:
+            data = np.load(fh, allow_pickle=False)
+            if not isinstance(data, np.lib.npyio.NpzFile):
+                raise _err(p, None, "a single .npy array, not an .npz archive")
+            stack.enter_context(data)
             if "points" not in data:
                 raise _err(p, None, "no 'points' array")
+            member = "points"
             arr = np.asarray(data["points"], dtype=np.float64)
+            member = "names"
             names = [str(n) for n in data["names"]] if "names" in data else None
-    except (OSError, EOFError) as exc:
-        raise _err(p, None, f"not a readable .npz file ({exc})") from exc
-    return _check_points(arr, names), names
+            member = None
+            return _check_points(arr, names), names
+    except FileNotFoundError:
+        raise
+    except (OSError, EOFError, ValueError, TypeError, zipfile.BadZipFile) as exc:
+        if str(p) in str(exc):
+            raise
+        where = f"{p}[{member!r}]" if member else str(p)
+        raise ValueError(f"{where}: not a readable .npz landmark file ({exc})") from exc
 
 
 def write_json(path: PathLike, points: npt.ArrayLike, names: Sequence[str] | None = None) -> None:
@@ -365,10 +432,16 @@ def read_json(path: PathLike) -> tuple[FloatArray, list[str] | None]:
 
     """
     p = Path(path)
+    text = _decode(p)
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
+        doc = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise _err(p, exc.lineno, f"invalid JSON ({exc.msg})") from exc
+        raise _err(p, exc.lineno, f"column {exc.colno}: invalid JSON ({exc.msg})") from None
+    except RecursionError:
+        line, col = _json_too_deep(text) or (None, 0)
+        raise _err(
+            p, line, f"column {col}: JSON nested deeper than {_JSON_MAX_DEPTH} levels"
+        ) from None
     if not isinstance(doc, dict) or not isinstance(doc.get("shapes"), list):
         raise _err(p, None, "expected an object with a 'shapes' list")
     shapes: list[list[tuple[float, float]]] = []
@@ -711,7 +784,7 @@ def _infer_format(p: Path, fmt: str | None) -> str:
 
 def write_landmarks(
     path: PathLike,
-    points: npt.ArrayLike,
+    points: npt.ArrayLike | Landmarks,
     names: Sequence[str] | None = None,
     fmt: str | None = None,
 ) -> None:
@@ -721,14 +794,21 @@ def write_landmarks(
     ----------
     path : str or PathLike
         Destination file, or a directory for ``pts`` (an existing directory implies ``pts``).
-    points : array_like, shape (S, L, 2)
-        Landmark sets.
+    points : array_like, shape (S, L, 2), or Landmarks
+        Landmark sets, or the result of :func:`medialmark.landmark` (its ``points``, and its
+        ``sources`` as the names unless ``names`` is given).
     names : sequence of str, optional
         Shape names.
     fmt : {"csv", "npz", "json", "tps", "pts"}, optional
         Format; by default the suffix of ``path``.
 
     """
+    from medialmark._api import Landmarks
+
+    if isinstance(points, Landmarks):
+        if names is None:
+            names = list(points.sources)
+        points = points.points
     p = Path(path)
     writers = {
         "csv": write_csv,

@@ -422,6 +422,15 @@ class ShapeModel:
     scale: bool = True
     tangent: bool = True
 
+    def __repr__(self) -> str:
+        """Summarise in one line (the generated repr would print every array in full)."""
+        ratio = self.explained_variance_ratio
+        first = f", mode 1 {ratio[0]:.1%} of the variance" if len(ratio) else ""
+        return (
+            f"ShapeModel({self.n_shapes} shapes × {self.n_landmarks} landmarks, "
+            f"{self.n_modes} modes{first})"
+        )
+
     @classmethod
     def fit(
         cls,

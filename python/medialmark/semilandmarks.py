@@ -55,6 +55,7 @@ it needs, which lives in :mod:`medialmark.model`.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -108,6 +109,15 @@ class Sliding:
     iterations: int
     converged: bool
     closest: float
+
+    def __repr__(self) -> str:
+        """Summarise in one line (the generated repr would print every array in full)."""
+        s_count, n_lm = self.points.shape[:2]
+        state = "converged" if self.converged else "not converged"
+        return (
+            f"Sliding({s_count} shapes × {n_lm} landmarks, criterion={self.criterion!r}, "
+            f"{self.iterations} iterations, {state}, closest pair {self.closest:.2f})"
+        )
 
 
 class _Contours:
@@ -233,6 +243,12 @@ def slide_semilandmarks(
     ValueError
         On a malformed array, a contour count that differs from S, a contour with fewer than 3
         points, landmarks out of contour order, an unknown criterion or bad parameters.
+
+    Warns
+    -----
+    UserWarning
+        When it stops at ``max_iter > 0`` iterations without converging (``Sliding.converged``
+        is False; the result then depends on ``max_iter``).
     """
     if criterion not in CRITERIA:
         raise ValueError(f"criterion must be one of {CRITERIA}, got {criterion!r}")
@@ -305,6 +321,14 @@ def slide_semilandmarks(
         )
         t = np.mod(t + step, n)
         iterations += 1
+    if not converged and max_iter > 0:
+        change = abs(history[-2] - history[-1]) / max(abs(history[-2]), 1e-300)
+        warnings.warn(
+            f"slide_semilandmarks: stopped unconverged after max_iter={max_iter} iterations "
+            f"(last relative change {change:.2g}, tol={tol:g})",
+            UserWarning,
+            stacklevel=2,
+        )
     gaps = np.mod(np.roll(t, -1, axis=1) - t, n) * (x.shape[1] / n)
     return Sliding(
         closest=float(gaps.min()),

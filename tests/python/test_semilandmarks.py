@@ -15,6 +15,10 @@ from medialmark.semilandmarks import bending_energy_matrix
 
 from .test_cli import run, write_outlines
 
+# Most runs here stop at max_iter on purpose; the warning itself is tested in
+# test_inputs_conventions.py.
+pytestmark = pytest.mark.filterwarnings("ignore:slide_semilandmarks:UserWarning")
+
 
 def _point_at(contour: np.ndarray, t: np.ndarray) -> np.ndarray:
     n = len(contour)
