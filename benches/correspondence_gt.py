@@ -1,0 +1,866 @@
+"""Ground-truth correspondence (issue 11): known smooth warps of real masks, error along the contour.
+
+    python benches/correspondence_gt.py [--set mpeg7|kimia|both] [--split tune|heldout]
+        [--pairs 60] [--seed 0] [--methods LABEL,LABEL,...] [--json OUT] [--dump DIR]
+
+For a source mask A (a real silhouette, re-rasterised to sqrt(area) = ``--source-size`` pixels so
+that Kimia-99's 128-pixel shapes and MPEG-7's larger ones are comparable) a warp W = S o D is drawn:
+
+D(x) = x + sum_k a_k exp(-|x - c_k|^2 / (2 s_k^2))
+    3-5 Gaussian bumps, centres near the outline, widths 0.2-0.5 sqrt(area(A)), amplitudes scaled so
+    that the outline's largest displacement is a target drawn uniform in 3-8 % of sqrt(area(A));
+    det(grad D) > 0 (with a 0.05 margin) is checked on a grid covering the shape with a margin of
+    0.5 sqrt(area) and the amplitudes shrink until it holds (the draw is repeated if that pushes the
+    displacement below 3 %).
+S(x) = scale R(theta) x + t
+    theta stratified uniform over [0, 360) (pair i of N: (i + U) 360 / N), scale uniform in 0.5-2,
+    t places the result on a canvas with a margin.
+
+Mask B is A re-rasterised through the inverse map: every output pixel centre y (x = column,
+y = row, as ``Shape.contour``) goes to x = D^-1(S^-1(y)) (Newton on D) and takes A's bilinear
+value >= 0.5 there. The "noisy" B adds, seeded, 3-5 specks (discs of radius 1-3 px just outside
+the outline, alternately attached and detached) and 3-5 notches (discs of radius 1-3 px bitten out
+of the outline, never cutting the shape in two) to the same clean B.
+
+Truth: for a point p of A's contour (``mm.Shape.from_mask(A).contour``) the partner is the point
+of B's contour nearest to W(p) (``evaluate_transfer.contour_parameter``). 40 points at even arc
+length on A are carried to B by each method's correspondence (piecewise linear in perimeter
+fraction through its knots, ``evaluate_transfer.cyclic_map``); the error is the cyclic arc-length
+distance on B to the true partner, in % of sqrt(area(B)). Reported: mean, p90, gross rate (share
+of points above 5 %), the worst / best ratio of the 8 rotation bins' (45 degrees each) means, and
+the time per match.
+
+Methods (``--methods``, comma-separated labels):
+
+``medialmark`` / ``medialmark pose=fixed`` / ``xie_heng``
+    ``mm.match(a, b, **kw)`` with ``{}``, ``{"pose": "fixed"}``, ``{"method": "xie_heng"}``; the
+    knots are ``points_a`` / ``points_b``. ``medialmark rotation_invariant`` (shape-context angles
+    from the local tangent, ``{"rotation_invariant": True}``) is a reference row. A keyword the installed build rejects (TypeError or
+    ValueError on a probe pair) gives the row "skipped: not available". Timed from the two masks
+    (two ``Shape.from_mask`` plus the match), fresh shapes for every method.
+``even arc length``
+    Both contours resampled at 1000 points of even arc length; the cyclic shift whose similarity
+    Procrustes fit (complex least squares: rotation, scale, translation) has the least residual,
+    found with one FFT cross-correlation and refined to a fraction of a step by a parabola.
+``elastic`` / ``elastic n=100``
+    fdasrsf (Srivastava et al.'s square-root velocity framework) at 200 / 100 points per curve:
+    ``curve_functions.find_rotation_and_seed_coord`` does rotation and dynamic-programming
+    reparametrisation for a fixed seed (``closed=0``: one DP). fdasrsf's own seed search for closed
+    curves (``closed=1``) runs one DP per 4th start point, 51 DPs or about 20 s at 200 points, so
+    the candidate seeds here are the ``--elastic-seeds`` (default 2) best cyclic shifts of the
+    coordinate Procrustes correlation, at least 5 % of the perimeter apart, each aligned by
+    fdasrsf, and the lowest elastic energy wins. ``elastic full-seed`` (not in the default list;
+    about 20 s a match) is fdasrsf's exhaustive ``closed=1`` search at 200 points. The map from
+    A's points to B's is read off the aligned, reparametrised curve (its points rotated back onto
+    B's resampled polygon and projected onto B's contour). The bench checks once that an identical
+    pair maps to the identity. Peers are timed from the two contours.
+
+Splits: MPEG-7 classes alternately in alphabetical order (lists below), Kimia-99 classes 1, 3, 5, 7
+(tune) and 2, 4, 6, 8, 9 (held out); pair i of a set draws its source shape, its warp and its noise
+from ``numpy.random.default_rng([seed, set, split, i, ...])``. Pair ids are
+``set:split:i:file-stem``. Default run (both sets, held out, 60 pairs each, all default methods):
+a few minutes on 2 cores, most of it fdasrsf's DP.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
+
+import medialmark as mm
+from medialmark import datasets
+from medialmark.evaluate_transfer import contour_parameter, cyclic_map
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+# ---------------------------------------------------------------------------------------------
+# Splits (fixed lists: MPEG-7 class names sorted as mpeg7_paths sorts them, alternately)
+
+MPEG7_TUNE = (
+    "Bone", "Glas", "Heart", "apple", "beetle", "bird", "brick", "camel", "carriage",
+    "cellular_phone", "children", "classic", "cup", "device0", "device2", "device4", "device6",
+    "device8", "dog", "face", "flatfish", "fork", "frog", "hammer", "horse", "jar", "lizzard",
+    "octopus", "personal_car", "rat", "sea_snake", "spoon", "stef", "tree", "turtle",
+)  # fmt: skip
+MPEG7_HELDOUT = (
+    "Comma", "HCircle", "Misk", "bat", "bell", "bottle", "butterfly", "car", "cattle", "chicken",
+    "chopper", "crown", "deer", "device1", "device3", "device5", "device7", "device9", "elephant",
+    "fish", "fly", "fountain", "guitar", "hat", "horseshoe", "key", "lmfish", "pencil", "pocket",
+    "ray", "shoe", "spring", "teddy", "truck", "watch",
+)  # fmt: skip
+KIMIA_TUNE = (1, 3, 5, 7)  # fish, quadruped, aeroplane, hand
+KIMIA_HELDOUT = (2, 4, 6, 8, 9)  # rabbit, human, blob, ray, tool
+SETS = ("mpeg7", "kimia")
+SPLITS = ("tune", "heldout")
+
+N_QUERY = 40  # points carried per pair
+GROSS = 5.0  # % of sqrt(area(B))
+N_BINS = 8  # rotation bins of 45 degrees
+
+# ---------------------------------------------------------------------------------------------
+# Contour helpers
+
+
+def polygon_area(c: FloatArray) -> float:
+    x, y = c[:, 0], c[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def _cum(c: FloatArray) -> tuple[FloatArray, FloatArray]:
+    seg = np.linalg.norm(np.roll(c, -1, axis=0) - c, axis=1)
+    return seg, np.concatenate([[0.0], np.cumsum(seg)])
+
+
+def arc_fraction(c: FloatArray, t: FloatArray) -> FloatArray:
+    """Perimeter fraction of contour parameters ``t`` (``contour_parameter``'s ``k + u``)."""
+    seg, cum = _cum(c)
+    t = np.mod(np.asarray(t, np.float64), len(c))
+    k = np.minimum(np.floor(t).astype(np.int64), len(c) - 1)
+    return np.asarray(np.mod((cum[k] + (t - k) * seg[k]) / cum[-1], 1.0))
+
+
+def point_at_fraction(c: FloatArray, f: FloatArray) -> FloatArray:
+    """Points at perimeter fractions ``f`` of the closed polyline ``c`` (from vertex 0)."""
+    seg, cum = _cum(c)
+    s = np.mod(np.asarray(f, np.float64), 1.0) * cum[-1]
+    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(c) - 1)
+    u = ((s - cum[k]) / np.maximum(seg[k], 1e-300))[:, None]
+    return np.asarray((1.0 - u) * c[k] + u * c[(k + 1) % len(c)])
+
+
+def resample_even(c: FloatArray, n: int) -> FloatArray:
+    return point_at_fraction(c, np.arange(n) / n)
+
+
+def fraction_of_points(c: FloatArray, p: FloatArray) -> FloatArray:
+    return arc_fraction(c, contour_parameter(c, p))
+
+
+# ---------------------------------------------------------------------------------------------
+# The warp W = S o D
+
+
+@dataclass
+class Warp:
+    """W(x) = scale R(theta) D(x) + shift, D(x) = x + sum_k amps_k exp(-|x - c_k|^2 / (2 s_k^2))."""
+
+    centres: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
+    sigmas: FloatArray = field(default_factory=lambda: np.zeros(0))
+    amps: FloatArray = field(default_factory=lambda: np.zeros((0, 2)))
+    theta: float = 0.0  # radians
+    scale: float = 1.0
+    shift: FloatArray = field(default_factory=lambda: np.zeros(2))
+    max_disp: float = 0.0  # largest |D(p) - p| on the source outline, in % of sqrt(area(A))
+
+    @classmethod
+    def identity(cls) -> Warp:
+        return cls()
+
+    def _g(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        diff = x[:, None, :] - self.centres[None, :, :]  # (n, K, 2)
+        g = np.exp(-np.sum(diff * diff, axis=2) / (2.0 * self.sigmas**2))  # (n, K)
+        return diff, g
+
+    def displacement(self, x: npt.ArrayLike) -> FloatArray:
+        x = np.atleast_2d(np.asarray(x, np.float64))
+        if len(self.sigmas) == 0:
+            return np.zeros_like(x)
+        _, g = self._g(x)
+        return np.asarray(g @ self.amps)
+
+    def jacobian_d(self, x: npt.ArrayLike) -> FloatArray:
+        """(n, 2, 2) Jacobian of D: I - sum_k g_k / s_k^2 a_k (x - c_k)^T."""
+        x = np.atleast_2d(np.asarray(x, np.float64))
+        jac = np.broadcast_to(np.eye(2), (len(x), 2, 2)).copy()
+        if len(self.sigmas) == 0:
+            return jac
+        diff, g = self._g(x)
+        w = g / self.sigmas**2  # (n, K)
+        jac -= np.einsum("nk,ki,nkj->nij", w, self.amps, diff)
+        return jac
+
+    def _rot(self) -> FloatArray:
+        c, s = np.cos(self.theta), np.sin(self.theta)
+        return np.array([[c, -s], [s, c]])
+
+    def similarity(self, x: FloatArray) -> FloatArray:
+        return np.asarray(self.scale * x @ self._rot().T + self.shift)
+
+    def similarity_inverse(self, y: FloatArray) -> FloatArray:
+        return np.asarray(((y - self.shift) / self.scale) @ self._rot())
+
+    def forward(self, x: npt.ArrayLike) -> FloatArray:
+        x = np.atleast_2d(np.asarray(x, np.float64))
+        return self.similarity(x + self.displacement(x))
+
+    def inverse_d(self, z: FloatArray, tol: float = 1e-10, iters: int = 60) -> FloatArray:
+        """Solve D(x) = z by Newton's method (D is a diffeomorphism: det(grad D) > 0)."""
+        x = np.array(z, dtype=np.float64)
+        if len(self.sigmas) == 0 or len(x) == 0:
+            return x
+        cap = float(np.sum(np.linalg.norm(self.amps, axis=1))) + 1.0
+        active = np.ones(len(x), dtype=bool)
+        for _ in range(iters):
+            xa = x[active]
+            r = xa + self.displacement(xa) - z[active]
+            done = np.max(np.abs(r), axis=1) < tol
+            if np.all(done):
+                break
+            j = self.jacobian_d(xa)
+            det = j[:, 0, 0] * j[:, 1, 1] - j[:, 0, 1] * j[:, 1, 0]
+            dx = (
+                np.stack(
+                    [
+                        j[:, 1, 1] * r[:, 0] - j[:, 0, 1] * r[:, 1],
+                        -j[:, 1, 0] * r[:, 0] + j[:, 0, 0] * r[:, 1],
+                    ],
+                    axis=1,
+                )
+                / det[:, None]
+            )
+            norm = np.linalg.norm(dx, axis=1, keepdims=True)
+            dx *= np.minimum(1.0, cap / np.maximum(norm, 1e-300))  # no wild first steps
+            x[active] = xa - dx
+            idx = np.flatnonzero(active)
+            active[idx[done]] = False
+        return x
+
+    def inverse(self, y: npt.ArrayLike) -> FloatArray:
+        y = np.atleast_2d(np.asarray(y, np.float64))
+        return self.inverse_d(self.similarity_inverse(y))
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "centres": self.centres.tolist(),
+            "sigmas": self.sigmas.tolist(),
+            "amps": self.amps.tolist(),
+            "rotation_deg": float(np.degrees(self.theta)),
+            "scale": self.scale,
+            "shift": self.shift.tolist(),
+            "max_disp_pct": self.max_disp,
+        }
+
+
+def jacobian_grid(contour: FloatArray, margin: float, step: float) -> FloatArray:
+    lo, hi = contour.min(axis=0) - margin, contour.max(axis=0) + margin
+    xs = np.arange(lo[0], hi[0] + step, step)
+    ys = np.arange(lo[1], hi[1] + step, step)
+    gx, gy = np.meshgrid(xs, ys)
+    return np.column_stack([gx.ravel(), gy.ravel()])
+
+
+def min_jacobian_det(warp: Warp, grid: FloatArray) -> float:
+    j = warp.jacobian_d(grid)
+    return float(np.min(j[:, 0, 0] * j[:, 1, 1] - j[:, 0, 1] * j[:, 1, 0]))
+
+
+def make_deformation(
+    contour: FloatArray,
+    rng: np.random.Generator,
+    *,
+    disp_range: tuple[float, float] = (0.03, 0.08),
+    bumps: tuple[int, int] = (3, 5),
+    widths: tuple[float, float] = (0.2, 0.5),
+    det_margin: float = 0.05,
+) -> Warp:
+    """Draw D (S = identity) for the source outline ``contour``; see the module docstring."""
+    size = np.sqrt(abs(polygon_area(contour)))
+    grid = jacobian_grid(contour, 0.5 * size, size / 40.0)
+    for _attempt in range(100):
+        k = int(rng.integers(bumps[0], bumps[1] + 1))
+        centres = contour[rng.integers(len(contour), size=k)] + rng.normal(0.0, 0.1 * size, (k, 2))
+        sigmas = rng.uniform(*widths, size=k) * size
+        ang = rng.uniform(0.0, 2.0 * np.pi, size=k)
+        amps = np.column_stack([np.cos(ang), np.sin(ang)]) * rng.uniform(0.5, 1.0, size=(k, 1))
+        warp = Warp(centres=centres, sigmas=sigmas, amps=amps)
+        target = rng.uniform(*disp_range) * size
+        peak = float(np.max(np.linalg.norm(warp.displacement(contour), axis=1)))
+        if peak <= 0:
+            continue
+        warp.amps = amps * (target / peak)
+        while min_jacobian_det(warp, grid) <= det_margin:
+            warp.amps *= 0.9
+        peak = float(np.max(np.linalg.norm(warp.displacement(contour), axis=1)))
+        if peak >= disp_range[0] * size * (1.0 - 1e-9):
+            warp.max_disp = 100.0 * peak / size
+            return warp
+    raise RuntimeError("no admissible deformation in 100 draws")
+
+
+def make_warp(
+    contour: FloatArray,
+    rng: np.random.Generator,
+    *,
+    rotation_deg: float | None = None,
+    scale_range: tuple[float, float] = (0.5, 2.0),
+    margin: float = 0.0,
+    **deformation: Any,
+) -> tuple[Warp, tuple[int, int]]:
+    """Draw W = S o D and the (rows, cols) canvas that holds W(contour) with ``margin`` (+ the
+    relative margin 0.15 sqrt(area(B)))."""
+    warp = make_deformation(contour, rng, **deformation)
+    theta = rng.uniform(0.0, 360.0) if rotation_deg is None else rotation_deg
+    warp.theta = float(np.radians(theta))
+    warp.scale = float(rng.uniform(*scale_range))
+    moved = warp.forward(contour)
+    size_b = warp.scale * np.sqrt(abs(polygon_area(contour)))
+    pad = margin + 0.15 * size_b
+    warp.shift = pad - moved.min(axis=0) + rng.uniform(0.0, 1.0, size=2)
+    hi = warp.forward(contour).max(axis=0) + pad
+    return warp, (int(np.ceil(hi[1])) + 1, int(np.ceil(hi[0])) + 1)
+
+
+def sample_bilinear(img: FloatArray, pts: FloatArray) -> FloatArray:
+    """Bilinear value of ``img`` (pixel centres at integer (x = col, y = row)) at ``pts``; 0 outside."""
+    pad = np.pad(img.astype(np.float64), 1)
+    x = np.clip(pts[:, 0] + 1.0, 0.0, pad.shape[1] - 1.000001)
+    y = np.clip(pts[:, 1] + 1.0, 0.0, pad.shape[0] - 1.000001)
+    x0, y0 = np.floor(x).astype(np.int64), np.floor(y).astype(np.int64)
+    fx, fy = x - x0, y - y0
+    return np.asarray(
+        (1 - fy) * ((1 - fx) * pad[y0, x0] + fx * pad[y0, x0 + 1])
+        + fy * ((1 - fx) * pad[y0 + 1, x0] + fx * pad[y0 + 1, x0 + 1])
+    )
+
+
+def render(a: BoolArray, warp: Warp, canvas: tuple[int, int]) -> BoolArray:
+    """Mask B = A o W^-1 on a canvas of ``canvas`` (rows, cols): bilinear >= 0.5."""
+    rows, cols = canvas
+    gy, gx = np.mgrid[0:rows, 0:cols]
+    y = np.column_stack([gx.ravel(), gy.ravel()]).astype(np.float64)
+    z = warp.similarity_inverse(y)
+    fy, fx = np.nonzero(a)
+    reach = float(np.sum(np.linalg.norm(warp.amps, axis=1))) + 2.0 if len(warp.sigmas) else 2.0
+    near = (
+        (z[:, 0] >= fx.min() - reach)
+        & (z[:, 0] <= fx.max() + reach)
+        & (z[:, 1] >= fy.min() - reach)
+        & (z[:, 1] <= fy.max() + reach)
+    )
+    out = np.zeros(rows * cols, dtype=bool)
+    x = warp.inverse_d(z[near])
+    out[near] = sample_bilinear(a.astype(np.float64), x) >= 0.5
+    return out.reshape(rows, cols)
+
+
+def largest_component(m: BoolArray) -> BoolArray:
+    lab, n = ndimage.label(m, structure=np.ones((3, 3)))
+    if n <= 1:
+        return m.astype(bool)
+    sizes = np.bincount(lab.ravel())[1:]
+    return np.asarray(lab == (1 + int(np.argmax(sizes))))
+
+
+def normalise_source(m: BoolArray, size: float, margin: int = 8) -> BoolArray:
+    """Largest component of ``m`` re-rasterised (a pure scaling) to sqrt(area) = ``size`` px."""
+    m = largest_component(m)
+    if size <= 0:
+        return np.pad(m, margin)
+    f = size / np.sqrt(m.sum())
+    fy, fx = np.nonzero(m)
+    lo = np.array([fx.min(), fy.min()], dtype=np.float64)
+    span = np.array([fx.max(), fy.max()], dtype=np.float64) - lo
+    cols, rows = (np.ceil(span * f) + 2 * margin + 1).astype(int)
+    warp = Warp(scale=f, shift=margin - f * lo)
+    return largest_component(render(m, warp, (rows, cols)))
+
+
+def _disc(shape: tuple[int, int], cx: float, cy: float, r: float) -> BoolArray:
+    gy, gx = np.ogrid[0 : shape[0], 0 : shape[1]]
+    return np.asarray((gx - cx) ** 2 + (gy - cy) ** 2 <= r * r)
+
+
+def _n_components(m: BoolArray) -> int:
+    return int(ndimage.label(m, structure=np.ones((3, 3)))[1])
+
+
+def _outline_kept(old: BoolArray, new: BoolArray, r: float) -> bool:
+    """Whether the filled shape changed by at most a disc's area (a speck that bridges two parts
+    of the outline, or a notch that opens a hole to the outside, changes the outline globally)."""
+    fo, fn = ndimage.binary_fill_holes(old), ndimage.binary_fill_holes(new)
+    return int(np.sum(fo ^ fn)) <= int(np.pi * r * r) + 4
+
+
+def add_noise(
+    b: BoolArray,
+    rng: np.random.Generator,
+    *,
+    specks: tuple[int, int] = (3, 5),
+    notches: tuple[int, int] = (3, 5),
+    radius: tuple[float, float] = (1.0, 3.0),
+) -> BoolArray:
+    """Specks just outside the outline (even ones attached, odd ones detached) and notches."""
+    out = b.copy()
+    for i in range(int(rng.integers(specks[0], specks[1] + 1))):
+        attached = i % 2 == 0
+        for _ in range(50):
+            r = float(rng.uniform(*radius))
+            dist_out = ndimage.distance_transform_edt(~out)
+            lo, hi = (1.0, max(1.0, r)) if attached else (r + 2.0, r + 4.0)
+            cand = np.argwhere((dist_out >= lo) & (dist_out <= hi))
+            if len(cand) == 0:
+                continue
+            cy, cx = cand[rng.integers(len(cand))]
+            disc = _disc(out.shape, cx, cy, r)
+            new = out | disc
+            if not _outline_kept(out, new, r):
+                continue
+            if attached and _n_components(new) == _n_components(out):
+                out = new
+                break
+            if not attached and _n_components(new) == _n_components(out) + 1:
+                out = new
+                break
+    for _ in range(int(rng.integers(notches[0], notches[1] + 1))):
+        for _ in range(50):
+            r = float(rng.uniform(*radius))
+            main = ndimage.binary_fill_holes(largest_component(out))  # the outer outline only
+            dist_in = ndimage.distance_transform_edt(main)
+            cand = np.argwhere((dist_in >= 1.0) & (dist_in <= 1.5))
+            if len(cand) == 0:
+                continue
+            cy, cx = cand[rng.integers(len(cand))]
+            new = out & ~_disc(out.shape, cx, cy, r)
+            if _n_components(new) == _n_components(out) and _outline_kept(out, new, r):
+                out = new
+                break
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Pairs
+
+
+@dataclass
+class Pair:
+    pid: str
+    a: BoolArray
+    b: BoolArray
+    b_noisy: BoolArray
+    warp: Warp
+
+
+def _load_mask(path: Path) -> BoolArray:
+    from PIL import Image  # pillow: a matplotlib dependency (bench extra)
+
+    with Image.open(path) as im:
+        return np.asarray(im.convert("L")) > 0
+
+
+def shape_paths(set_name: str, split: str) -> list[Path]:
+    if set_name == "mpeg7":
+        classes = MPEG7_TUNE if split == "tune" else MPEG7_HELDOUT
+        return [p for c in classes for p in datasets.mpeg7_paths(c)]
+    classes_k = KIMIA_TUNE if split == "tune" else KIMIA_HELDOUT
+    return [p for c in classes_k for p in datasets.kimia_paths(c)]
+
+
+def contour_of(mask: BoolArray) -> FloatArray:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "kept the largest foreground component" (specks)
+        return np.asarray(mm.Shape.from_mask(mask).contour, dtype=np.float64)
+
+
+def make_pair(
+    path: Path, set_name: str, split: str, i: int, n: int, seed: int, source_size: float
+) -> Pair:
+    si, sp = SETS.index(set_name), SPLITS.index(split)
+    rng = np.random.default_rng([seed, si, sp, i])
+    a = normalise_source(_load_mask(path), source_size)
+    ca = contour_of(a)
+    rot = (i + rng.uniform()) * 360.0 / n
+    warp, canvas = make_warp(ca, rng, rotation_deg=rot, margin=8.0)
+    b = render(a, warp, canvas)
+    b_noisy = add_noise(b, np.random.default_rng([seed, si, sp, i, 1]))
+    return Pair(f"{set_name}:{split}:{i}:{path.stem}", a, b, b_noisy, warp)
+
+
+def make_pairs(set_name: str, split: str, n: int, seed: int, source_size: float) -> list[Pair]:
+    paths = shape_paths(set_name, split)
+    si, sp = SETS.index(set_name), SPLITS.index(split)
+    pick = np.random.default_rng([seed, si, sp]).integers(len(paths), size=n)
+    return [
+        make_pair(paths[k], set_name, split, i, n, seed, source_size) for i, k in enumerate(pick)
+    ]
+
+
+# ---------------------------------------------------------------------------------------------
+# Truth and evaluation
+
+
+@dataclass
+class Case:
+    """One (A, B) instance: masks, contours, the 40 query fractions on A and their true partners."""
+
+    a: BoolArray
+    b: BoolArray
+    ca: FloatArray
+    cb: FloatArray
+    query: FloatArray  # perimeter fractions on A
+    truth: FloatArray  # perimeter fractions on B
+    unit: float  # perimeter(B) / sqrt(area(B)) * 100: fraction -> % of sqrt(area(B))
+
+
+def make_case(a: BoolArray, b: BoolArray, warp: Warp, n_query: int = N_QUERY) -> Case:
+    ca, cb = contour_of(a), contour_of(b)
+    query = np.arange(n_query) / n_query
+    pa = point_at_fraction(ca, query)
+    truth = fraction_of_points(cb, warp.forward(pa))
+    _, cum = _cum(cb)
+    unit = 100.0 * cum[-1] / np.sqrt(abs(polygon_area(cb)))
+    return Case(a, b, ca, cb, query, truth, float(unit))
+
+
+def case_errors(case: Case, knots_a: FloatArray, knots_b: FloatArray) -> FloatArray:
+    """Along-contour error (% of sqrt(area(B))) of the 40 points carried through the knots."""
+    carried, _ = cyclic_map(knots_a, knots_b, case.query)
+    d = np.abs(np.mod(carried - case.truth + 0.5, 1.0) - 0.5)
+    return np.asarray(d * case.unit)
+
+
+# Methods: fn(case) -> (knots_a, knots_b) in perimeter fractions; the wall time is measured around it.
+Method = Callable[[Case], tuple[FloatArray, FloatArray]]
+
+
+def medialmark_method(kw: dict[str, Any]) -> Method:
+    def run(case: Case) -> tuple[FloatArray, FloatArray]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            sa, sb = mm.Shape.from_mask(case.a), mm.Shape.from_mask(case.b)
+        m = mm.match(sa, sb, **kw)
+        pa, pb = np.asarray(m.points_a), np.asarray(m.points_b)
+        return fraction_of_points(case.ca, pa), fraction_of_points(case.cb, pb)
+
+    return run
+
+
+def even_arclength_shift(ca: FloatArray, cb: FloatArray, n: int = 1000) -> float:
+    """Cyclic shift s (in samples, fractional) of least similarity-Procrustes residual, i -> i + s."""
+    za = resample_even(ca, n) @ np.array([1.0, 1j])
+    zb = resample_even(cb, n) @ np.array([1.0, 1j])
+    za, zb = za - za.mean(), zb - zb.mean()
+    # residual(s) = |zb|^2 - |sum_i conj(za_i) zb_{i+s}|^2 / |za|^2: maximise the correlation
+    corr = np.abs(np.fft.ifft(np.conj(np.fft.fft(za)) * np.fft.fft(zb)))
+    s = int(np.argmax(corr))
+    c0, cm, cp = corr[s], corr[(s - 1) % n], corr[(s + 1) % n]
+    den = cm - 2.0 * c0 + cp
+    off = 0.5 * (cm - cp) / den if den < 0 else 0.0
+    return s + float(np.clip(off, -0.5, 0.5))
+
+
+def even_arclength(case: Case, n: int = 1000) -> tuple[FloatArray, FloatArray]:
+    s = even_arclength_shift(case.ca, case.cb, n)
+    ka = np.arange(n) / n
+    return ka, np.mod(ka + s / n, 1.0)
+
+
+def _closed_beta(c: FloatArray, t: int) -> tuple[FloatArray, FloatArray]:
+    """(2, t) curve of t - 1 even-arc-length points plus the first again, centred; and the centre."""
+    p = resample_even(c, t - 1)
+    centre = p.mean(axis=0)
+    beta = (p - centre).T
+    return np.ascontiguousarray(np.hstack([beta, beta[:, :1]])), centre
+
+
+def elastic_method(t: int = 200, seeds: int = 2, full: bool = False) -> Method:
+    import fdasrsf.curve_functions as cf  # bench-only peer
+
+    def run(case: Case) -> tuple[FloatArray, FloatArray]:
+        beta1, _ = _closed_beta(case.ca, t)
+        beta2, centre2 = _closed_beta(case.cb, t)
+        m = t - 1
+        q1 = cf.curve_to_q(beta1)[0]
+        if full:
+            best, _, rot, _ = cf.find_rotation_and_seed_coord(beta1, beta2, closed=1)
+        else:
+            # Candidate seeds: cf.shift_f(f, tau)[k] = f[k - tau]; score(tau) = |sum_k conj(z1_k)
+            # z2_{k - tau}| (rotation-optimal coordinate correlation), best ones >= 5 % apart.
+            z1 = beta1[0, :m] + 1j * beta1[1, :m]
+            z2 = beta2[0, :m] + 1j * beta2[1, :m]
+            corr = np.abs(np.fft.ifft(np.conj(np.fft.fft(z1)) * np.fft.fft(z2)))  # index s = -tau
+            taus: list[int] = []
+            for s in np.argsort(-corr):
+                tau = int(-s) % m
+                if all(min((tau - u) % m, (u - tau) % m) >= 0.05 * m for u in taus):
+                    taus.append(tau)
+                if len(taus) == seeds:
+                    break
+            best_e = np.inf
+            for tau in taus:
+                b2n = cf.shift_f(beta2, tau)
+                b2best, q2best, r, _ = cf.find_rotation_and_seed_coord(beta1, b2n, closed=0)
+                e = float(np.arccos(np.clip(cf.innerprod_q2(q1, cf.project_curve(q2best)), -1, 1)))
+                if e < best_e:
+                    best_e, best, rot = e, b2best, r
+        pts = best.T @ rot + centre2  # R^T applied to each column, back in B's frame
+        ka = np.arange(m) / m
+        kb = fraction_of_points(case.cb, pts[:m])
+        return ka, kb
+
+    return run
+
+
+def method_table(elastic_seeds: int) -> dict[str, tuple[str, Any]]:
+    """label -> (kind, payload): medialmark rows carry their match keywords."""
+    return {
+        "medialmark": ("mm", {}),
+        "medialmark pose=fixed": ("mm", {"pose": "fixed"}),
+        "xie_heng": ("mm", {"method": "xie_heng"}),
+        "medialmark rotation_invariant": ("mm", {"rotation_invariant": True}),
+        "even arc length": ("peer", even_arclength),
+        "elastic": ("elastic", {"t": 200, "seeds": elastic_seeds}),
+        "elastic n=100": ("elastic", {"t": 100, "seeds": elastic_seeds}),
+        "elastic full-seed": ("elastic", {"t": 200, "full": True}),
+    }
+
+
+DEFAULT_METHODS = (
+    "medialmark",
+    "medialmark pose=fixed",
+    "xie_heng",
+    "medialmark rotation_invariant",
+    "even arc length",
+    "elastic",
+    "elastic n=100",
+)
+
+
+def _probe_pair() -> tuple[BoolArray, BoolArray]:
+    gy, gx = np.mgrid[0:80, 0:80]
+    a = (gx - 40) ** 2 / 30**2 + (gy - 40) ** 2 / 15**2 <= 1
+    b = ((gx - 40) ** 2 / 15**2 + (gy - 40) ** 2 / 28**2 <= 1) | (
+        (gx - 55) ** 2 + (gy - 40) ** 2 <= 36
+    )
+    return a, b
+
+
+def resolve_method(label: str, kind: str, payload: Any) -> Method | None:
+    """The runnable method, or None when the installed medialmark rejects its keywords."""
+    if kind == "mm":
+        a, b = _probe_pair()
+        try:
+            mm.match(a, b, **payload)
+        except (TypeError, ValueError) as exc:
+            print(f"{label}: skipped: not available ({type(exc).__name__}: {exc})", flush=True)
+            return None
+        return medialmark_method(payload)
+    if kind == "elastic":
+        try:
+            return elastic_method(**payload)
+        except ImportError as exc:
+            print(f"{label}: skipped: not available (fdasrsf: {exc})", flush=True)
+            return None
+    return payload  # type: ignore[no-any-return]
+
+
+def check_identity(method: Method, a: BoolArray) -> float:
+    """Largest |map(f) - f| (perimeter fraction) of ``method`` on the pair (A, A)."""
+    case = make_case(a, a, Warp.identity())
+    ka, kb = method(case)
+    f = np.linspace(0.0, 1.0, 200, endpoint=False)
+    carried, _ = cyclic_map(ka, kb, f)
+    return float(np.max(np.abs(np.mod(carried - f + 0.5, 1.0) - 0.5)))
+
+
+# ---------------------------------------------------------------------------------------------
+# Summaries
+
+
+def summarize(err: FloatArray, rot_deg: FloatArray) -> dict[str, Any]:
+    """err (pairs, 40); rot_deg (pairs,)."""
+    flat = err.ravel()
+    bins = np.minimum((np.mod(rot_deg, 360.0) // (360.0 / N_BINS)).astype(int), N_BINS - 1)
+    bin_means = [
+        float(err[bins == k].mean()) if np.any(bins == k) else float("nan") for k in range(N_BINS)
+    ]
+    finite = [m for m in bin_means if np.isfinite(m)]
+    ratio = max(finite) / min(finite) if finite and min(finite) > 0 else float("nan")
+    return {
+        "mean": float(flat.mean()),
+        "p90": float(np.percentile(flat, 90)),
+        "gross_pct": 100.0 * float(np.mean(flat > GROSS)),
+        "bin_means": bin_means,
+        "bin_ratio": ratio,
+    }
+
+
+def print_tables(results: dict[str, Any], labels: Sequence[str], title: str) -> None:
+    print(f"\n### {title}\n")
+    print(
+        "| method | clean mean | clean p90 | clean gross % | clean bin ratio "
+        "| noisy mean | noisy p90 | noisy gross % | noisy bin ratio | ms / match |"
+    )
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for label in labels:
+        r = results.get(label)
+        if r is None:
+            print(f"| {label} | skipped: not available | | | | | | | | |")
+            continue
+        c, n = r["clean"], r["noisy"]
+        fails = r["failures"]
+        note = f" ({fails} failed)" if fails else ""
+        print(
+            f"| {label}{note} | {c['mean']:.2f} | {c['p90']:.2f} | {c['gross_pct']:.1f} "
+            f"| {c['bin_ratio']:.2f} | {n['mean']:.2f} | {n['p90']:.2f} | {n['gross_pct']:.1f} "
+            f"| {n['bin_ratio']:.2f} | {r['ms_per_match']:.1f} |"
+        )
+    print(f"\nMean error per rotation bin ({360 // N_BINS}° each, from 0°), clean / noisy:\n")
+    heads = " | ".join(f"{k * 360 // N_BINS}°" for k in range(N_BINS))
+    print(f"| method | variant | {heads} |")
+    print("|---|---|" + "---:|" * N_BINS)
+    for label in labels:
+        r = results.get(label)
+        if r is None:
+            continue
+        for v in ("clean", "noisy"):
+            cells = " | ".join(f"{m:.2f}" for m in r[v]["bin_means"])
+            print(f"| {label} | {v} | {cells} |")
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--set", choices=("mpeg7", "kimia", "both"), default="both")
+    ap.add_argument("--split", choices=SPLITS, default="heldout")
+    ap.add_argument("--pairs", type=int, default=60, help="pairs per set (default 60)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--methods", default=",".join(DEFAULT_METHODS), help="comma-separated labels")
+    ap.add_argument(
+        "--source-size", type=float, default=100.0, help="sqrt(area(A)) in px; 0 = as stored"
+    )
+    ap.add_argument(
+        "--elastic-seeds", type=int, default=2, help="candidate seeds per elastic match"
+    )
+    ap.add_argument("--json", type=Path, default=None, help="write all numbers here")
+    ap.add_argument("--dump", type=Path, default=None, help="write each pair's masks (npz) here")
+    ap.add_argument("--worst", type=int, default=5, help="list the worst pairs of each method")
+    args = ap.parse_args(argv)
+
+    table = method_table(args.elastic_seeds)
+    labels = [s.strip() for s in args.methods.split(",") if s.strip()]
+    unknown = [x for x in labels if x not in table]
+    if unknown:
+        ap.error(f"unknown methods {unknown}; known: {', '.join(table)}")
+    sets = SETS if args.set == "both" else (args.set,)
+    sets = tuple(s for s in sets if _available(s))
+    if not sets:
+        print(f"no data under {datasets.data_root()}: nothing to do")
+        return
+
+    t0 = time.perf_counter()
+    pairs: list[Pair] = []
+    for s in sets:
+        pairs += make_pairs(s, args.split, args.pairs, args.seed, args.source_size)
+    t_pairs = time.perf_counter() - t0
+    print(
+        f"{len(pairs)} pairs ({', '.join(sets)}, {args.split}, seed {args.seed}) in {t_pairs:.1f} s",
+        flush=True,
+    )
+    cases = {
+        "clean": [make_case(p.a, p.b, p.warp) for p in pairs],
+        "noisy": [make_case(p.a, p.b_noisy, p.warp) for p in pairs],
+    }
+    rot = np.array([np.degrees(p.warp.theta) for p in pairs])
+    if args.dump is not None:
+        args.dump.mkdir(parents=True, exist_ok=True)
+        for p in pairs:
+            np.savez_compressed(
+                args.dump / f"{p.pid.replace(':', '_')}.npz", a=p.a, b=p.b, b_noisy=p.b_noisy
+            )
+
+    results: dict[str, Any] = {}
+    per_pair: dict[str, Any] = {}
+    for label in labels:
+        kind, payload = table[label]
+        method = resolve_method(label, kind, payload)
+        if method is None:
+            continue
+        if kind == "elastic":
+            t1 = time.perf_counter()
+            dev = check_identity(method, pairs[0].a)
+            print(f"{label}: identical pair -> max |map - id| = {dev:.2e} of the perimeter "
+                  f"({1e3 * (time.perf_counter() - t1):.0f} ms)", flush=True)  # fmt: skip
+        out: dict[str, Any] = {"failures": 0}
+        times: list[float] = []
+        pp: dict[str, list[float]] = {}
+        for variant, cs in cases.items():
+            err = np.empty((len(cs), N_QUERY))
+            for i, case in enumerate(cs):
+                t1 = time.perf_counter()
+                try:
+                    ka, kb = method(case)
+                    err[i] = case_errors(case, ka, kb)
+                except Exception as exc:  # a failed match counts as the worst error
+                    out["failures"] += 1
+                    err[i] = 0.5 * case.unit
+                    print(f"  {label} {variant} {pairs[i].pid}: {type(exc).__name__}: {exc}")
+                times.append(time.perf_counter() - t1)
+            out[variant] = summarize(err, rot)
+            for s in sets:
+                sel = np.array([p.pid.startswith(s + ":") for p in pairs])
+                out[f"{variant}_{s}"] = summarize(err[sel], rot[sel])
+            pp[variant] = err.mean(axis=1).tolist()
+        out["ms_per_match"] = 1e3 * float(np.mean(times))
+        results[label] = out
+        per_pair[label] = pp
+        print(
+            f"{label}: clean {out['clean']['mean']:.2f}, noisy {out['noisy']['mean']:.2f} "
+            f"({out['ms_per_match']:.0f} ms/match)",
+            flush=True,
+        )
+
+    print_tables(
+        results, labels, f"{' + '.join(sets)}, {args.split}, {len(pairs)} pairs, seed {args.seed}"
+    )
+    if len(sets) > 1:
+        for s in sets:
+            sub = {
+                k: {**v, "clean": v[f"clean_{s}"], "noisy": v[f"noisy_{s}"]}
+                for k, v in results.items()
+            }
+            print_tables(sub, labels, f"{s} only")
+    if args.worst > 0:
+        print("\nWorst pairs (mean error of the 40 points, % of sqrt(area(B))):\n")
+        for label, pp in per_pair.items():
+            for variant, means in pp.items():
+                order = np.argsort(means)[::-1][: args.worst]
+                worst = ", ".join(f"{pairs[i].pid} {means[i]:.1f}" for i in order)
+                print(f"- {label}, {variant}: {worst}")
+    print(f"\ntotal {time.perf_counter() - t0:.0f} s")
+    if args.json is not None:
+        doc = {
+            "args": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
+            "pairs": [
+                {"id": p.pid, "warp": p.warp.to_json(), "shape_b": list(p.b.shape)} for p in pairs
+            ],
+            "results": results,
+            "per_pair_mean": per_pair,
+        }
+        args.json.write_text(json.dumps(doc, indent=1))
+        print(f"wrote {args.json}")
+
+
+def _available(set_name: str) -> bool:
+    name = "mpeg7_ce1_partb" if set_name == "mpeg7" else "kimia99_rotnorm"
+    if not datasets.available(name):
+        print(f"skip {set_name}: {name} not found under {datasets.data_root()}", file=sys.stderr)
+        return False
+    return True
+
+
+if __name__ == "__main__":
+    main()
