@@ -1,0 +1,161 @@
+"""The ground-truth warp of benches/correspondence_gt.py: Jacobian, inverse, displacement, truth."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from medialmark import datasets
+
+pytest.importorskip("scipy")  # the bench's noise and component filters use scipy.ndimage
+
+BENCH = Path(__file__).resolve().parents[2] / "benches" / "correspondence_gt.py"
+
+
+def _load_bench():
+    spec = importlib.util.spec_from_file_location("correspondence_gt", BENCH)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["correspondence_gt"] = mod  # dataclasses look their module up by name
+    spec.loader.exec_module(mod)
+    return mod
+
+
+gt = _load_bench()
+
+
+def _ellipse(rx: float = 40.0, ry: float = 22.0, pad: int = 16) -> np.ndarray:
+    # an ellipse with a knob on one end: no symmetry, so the best cyclic shift is unique
+    h, w = int(2 * ry + 2 * pad), int(2 * rx + 2 * pad)
+    yy, xx = np.mgrid[0:h, 0:w]
+    cy, cx = (h - 1) / 2, (w - 1) / 2
+    bump = ((xx - cx - 0.9 * rx) ** 2 + (yy - cy) ** 2) <= (0.5 * ry) ** 2
+    return (((xx - cx) / rx) ** 2 + ((yy - cy) / ry) ** 2 <= 1.0) | bump
+
+
+@pytest.fixture(scope="module")
+def source():
+    a = _ellipse()
+    return a, gt.contour_of(a)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_jacobian_positive_and_displacement_in_range(source, seed):
+    _, ca = source
+    rng = np.random.default_rng(seed)
+    warp = gt.make_deformation(ca, rng)
+    size = np.sqrt(abs(gt.polygon_area(ca)))
+    grid = gt.jacobian_grid(ca, 0.5 * size, size / 60.0)
+    assert gt.min_jacobian_det(warp, grid) > 0.0
+    assert 3 <= len(warp.sigmas) <= 5
+    assert np.all((warp.sigmas >= 0.2 * size) & (warp.sigmas <= 0.5 * size))
+    peak = np.max(np.linalg.norm(warp.displacement(ca), axis=1)) / size
+    assert 0.03 - 1e-9 <= peak <= 0.08 + 1e-9
+    assert warp.max_disp == pytest.approx(100 * peak)
+
+
+def test_jacobian_matches_finite_differences(source):
+    _, ca = source
+    warp = gt.make_deformation(ca, np.random.default_rng(7))
+    x = ca[::97] + 3.0
+    h = 1e-5
+    ex, ey = np.array([h, 0.0]), np.array([0.0, h])
+    num = np.stack(
+        [
+            (warp.displacement(x + ex) - warp.displacement(x - ex)) / (2 * h),
+            (warp.displacement(x + ey) - warp.displacement(x - ey)) / (2 * h),
+        ],
+        axis=2,
+    ) + np.eye(2)
+    np.testing.assert_allclose(warp.jacobian_d(x), num, atol=1e-7)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_inverse_map(source, seed):
+    _, ca = source
+    warp, canvas = gt.make_warp(ca, np.random.default_rng(seed), margin=8.0)
+    rng = np.random.default_rng(100 + seed)
+    y = rng.uniform([0, 0], [canvas[1], canvas[0]], size=(500, 2))
+    np.testing.assert_allclose(warp.forward(warp.inverse(y)), y, atol=1e-7)
+    x = rng.uniform(ca.min(axis=0), ca.max(axis=0), size=(200, 2))
+    np.testing.assert_allclose(warp.inverse(warp.forward(x)), x, atol=1e-7)
+    assert 0.0 <= np.degrees(warp.theta) < 360.0 and 0.5 <= warp.scale <= 2.0
+
+
+def test_rendered_mask_follows_the_warp(source):
+    a, ca = source
+    warp, canvas = gt.make_warp(ca, np.random.default_rng(3), margin=8.0)
+    b = gt.render(a, warp, canvas)
+    cb = gt.contour_of(b)
+    # the warped outline lies on B's outline to within about a pixel, and fits the canvas
+    d = np.linalg.norm(
+        gt.point_at_fraction(cb, gt.fraction_of_points(cb, warp.forward(ca))) - warp.forward(ca),
+        axis=1,
+    )
+    assert np.max(d) < 1.5
+    assert not b[0].any() and not b[-1].any() and not b[:, 0].any() and not b[:, -1].any()
+    assert abs(b.sum() - a.sum() * warp.scale**2) < 0.1 * a.sum() * warp.scale**2
+
+
+def test_identity_warp_gives_zero_error_for_even_arclength(source):
+    a, _ = source
+    ident = gt.Warp.identity()
+    b = gt.render(a, ident, a.shape)
+    np.testing.assert_array_equal(b, a)
+    case = gt.make_case(a, b, ident)
+    err = gt.case_errors(case, *gt.even_arclength(case))
+    assert err.shape == (gt.N_QUERY,)
+    assert np.max(err) < 1e-9
+
+
+def test_even_arclength_recovers_a_rotation(source):
+    a, ca = source
+    warp = gt.Warp(theta=np.radians(137.0), scale=1.3)
+    warp.shift = 10.0 - warp.forward(ca).min(axis=0)
+    hi = warp.forward(ca).max(axis=0) + 10.0
+    b = gt.render(a, warp, (int(hi[1]) + 1, int(hi[0]) + 1))
+    case = gt.make_case(a, b, warp)
+    assert np.mean(gt.case_errors(case, *gt.even_arclength(case))) < 2.0
+
+
+def test_noise_keeps_one_shape_and_a_local_outline(source):
+    a, ca = source
+    warp, canvas = gt.make_warp(ca, np.random.default_rng(5), margin=8.0)
+    b = gt.render(a, warp, canvas)
+    noisy = gt.add_noise(b, np.random.default_rng(6))
+    changed = int(np.sum(noisy ^ b))
+    assert 0 < changed < 0.05 * b.sum()
+    assert gt._n_components(noisy) >= 2  # detached specks
+    main = gt.largest_component(noisy)
+    assert np.any(main & ~b) and np.any(b & ~main)  # attached specks and notches
+    # the outline changes only locally
+    cb, cn = gt.contour_of(b), gt.contour_of(noisy)
+    d = np.linalg.norm(gt.point_at_fraction(cn, gt.fraction_of_points(cn, cb)) - cb, axis=1)
+    assert np.max(d) <= 4.0
+
+
+def test_summary_and_rotation_bins():
+    err = np.vstack([np.full(gt.N_QUERY, 1.0), np.full(gt.N_QUERY, 6.0)])
+    s = gt.summarize(err, np.array([10.0, 350.0]))
+    assert s["mean"] == pytest.approx(3.5)
+    assert s["gross_pct"] == pytest.approx(50.0)
+    assert s["bin_means"][0] == 1.0 and s["bin_means"][7] == 6.0
+    assert s["bin_ratio"] == pytest.approx(6.0)
+
+
+@pytest.mark.skipif(
+    not datasets.available("kimia99_rotnorm"),
+    reason=f"Kimia-99 data not found under {datasets.data_root()} (set MEDIALMARK_DATA)",
+)
+def test_real_pair_truth_is_consistent():
+    pair = gt.make_pairs("kimia", "tune", 1, 0, 100.0)[0]
+    assert pair.pid.startswith("kimia:tune:0:trainimage")
+    assert 3.0 - 1e-9 <= pair.warp.max_disp <= 8.0 + 1e-9
+    for b in (pair.b, pair.b_noisy):
+        case = gt.make_case(pair.a, b, pair.warp)
+        err = gt.case_errors(case, *gt.even_arclength(case))
+        assert np.mean(err) < 5.0
