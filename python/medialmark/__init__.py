@@ -16,7 +16,7 @@ True
 from __future__ import annotations
 
 from medialmark import synthetic
-from medialmark._api import Landmarks, as_shape, landmark, match, read_outline
+from medialmark._api import Landmarks, as_shape, expand_inputs, landmark, match, read_outline
 from medialmark._core import (
     Correspondence,
     DegenerateShapeError,
@@ -49,6 +49,7 @@ __all__ = [
     "__version__",
     "as_shape",
     "compactness",
+    "expand_inputs",
     "generalization",
     "generalized_procrustes",
     "landmark",

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import concurrent.futures
+import errno
+import glob
 import os
+import re
 import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -22,6 +25,7 @@ __all__ = [
     "Landmarks",
     "ShapeLike",
     "as_shape",
+    "expand_inputs",
     "landmark",
     "match",
     "read_outline",
@@ -79,6 +83,198 @@ def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
     return arr
 
 
+#: Share of the foreground pixels in dropped components above which :func:`as_shape` warns.
+DROPPED_SHARE_WARNING = 0.2
+
+_COLOUR_HINT = (
+    "a mask must be grey or binary: make one first (threshold or segment the image), or give "
+    "a threshold (threshold= in Python, --threshold on the command line) to read the image "
+    "as grey levels"
+)
+
+
+def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None:
+    """Warn when the kept component touches the image border or the dropped ones are large.
+
+    ``size`` is the image's (height, width). The contour runs along pixel edges, so a component
+    with a pixel in column 0 has contour points at x = -0.5; smoothing keeps the contour inside
+    the convex hull of the traced one, so a component one pixel away stays at x >= 0.5.
+    """
+    dropped = list(shape.dropped_components)
+    if dropped:
+        lost = float(sum(dropped))
+        share = lost / (lost + shape.area)
+        if share > DROPPED_SHARE_WARNING:
+            warnings.warn(
+                f"{source}: the dropped components held {share:.0%} of the foreground "
+                f"(only the largest of {len(dropped) + 1} is kept): a fragmented mask, or the "
+                "wrong threshold?",
+                UserWarning,
+                stacklevel=3,
+            )
+    if size is None:
+        return
+    c = np.asarray(shape.contour)
+    height, width = size
+    lo, hi = c.min(axis=0), c.max(axis=0)
+    sides = [
+        name
+        for name, hit in (
+            ("left", lo[0] < 0.49),
+            ("top", lo[1] < 0.49),
+            ("right", hi[0] > width - 1.49),
+            ("bottom", hi[1] > height - 1.49),
+        )
+        if hit
+    ]
+    if sides:
+        warnings.warn(
+            f"{source}: the shape touches the image border ({', '.join(sides)}): it may be cut "
+            "off, or the foreground may be the background (invert?)",
+            UserWarning,
+            stacklevel=3,
+        )
+
+
+def _mask_file(p: Path, kwargs: dict[str, Any]) -> Shape:
+    """:meth:`Shape.from_mask` of an image file, refusing colour images unless thresholded."""
+    from medialmark._image import image_info
+
+    if not p.exists():
+        raise FileNotFoundError(errno.ENOENT, "no such file", str(p))
+    info = image_info(p)
+    if info is not None and info.colour and kwargs.get("threshold") is None:
+        raise ValueError(f"{p}: a colour image ({info.format}, {info.kind}); {_COLOUR_HINT}")
+    shape = Shape.from_mask(p, **kwargs)
+    _check_kept(shape, str(p), None if info is None else (info.height, info.width))
+    return shape
+
+
+def _natural_key(path: Path) -> tuple[Any, ...]:
+    parts = re.split(r"(\d+)", str(path))
+    return tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts)
+
+
+def expand_inputs(
+    items: str | os.PathLike[str] | Iterable[str | os.PathLike[str]],
+) -> tuple[list[Path], list[tuple[str, str]], list[Path]]:
+    """Expand files, folders and glob patterns into the input files, as the command line does.
+
+    A folder gives every image (:data:`IMAGE_SUFFIXES`) and outline file
+    (:data:`OUTLINE_SUFFIXES`) inside it, naturally sorted (``a2`` before ``a10``); since
+    ``.csv`` and ``.txt`` are also the suffixes of notes and tables, an outline-suffixed file of a
+    folder that does not parse as an outline (:func:`read_outline`) is skipped rather than failed.
+    A glob gives every file it matches, a path itself. Duplicates are dropped.
+
+    Parameters
+    ----------
+    items
+        One path, folder or pattern, or several.
+
+    Returns
+    -------
+    paths : list of Path
+        The input files, in order.
+    bad : list of (str, str)
+        Items that name nothing, with the reason.
+    skipped : list of Path
+        Files of a folder listing that are not outlines (see :func:`skipped_note`).
+    """
+    if isinstance(items, (str, os.PathLike)):
+        items = [items]
+    suffixes = IMAGE_SUFFIXES | OUTLINE_SUFFIXES
+    found: list[Path] = []
+    bad: list[tuple[str, str]] = []
+    skipped: list[Path] = []
+    for raw in items:
+        item = os.fspath(raw)
+        p = Path(item)
+        if p.is_dir():
+            files = sorted(
+                (f for f in p.iterdir() if f.is_file() and f.suffix.lower() in suffixes),
+                key=_natural_key,
+            )
+            for f in files:
+                if f.suffix.lower() in OUTLINE_SUFFIXES:
+                    try:
+                        read_outline(f)
+                    except ValueError:
+                        skipped.append(f)
+                        continue
+                found.append(f)
+            if not files:
+                bad.append((item, "no image or outline files in this folder"))
+        elif p.exists():
+            found.append(p)
+        elif glob.has_magic(item):
+            hits = (Path(f) for f in glob.glob(item) if Path(f).is_file())
+            matched = sorted(hits, key=_natural_key)
+            if not matched:
+                bad.append((item, "no files match this pattern"))
+            found.extend(matched)
+        else:
+            bad.append((item, "no such file or directory"))
+    seen: set[str] = set()
+    unique = []
+    for f in found:
+        key = str(f.resolve())
+        if key not in seen:
+            seen.add(key)
+            unique.append(f)
+    return unique, bad, skipped
+
+
+def skipped_note(skipped: list[Path]) -> str:
+    """Return the one-line note on the files :func:`expand_inputs` skipped."""
+    return (
+        f"skipped {len(skipped)} file{'s' if len(skipped) != 1 else ''} of the input folders "
+        f"that are not outlines (two numeric columns x, y): {', '.join(map(str, skipped))}"
+    )
+
+
+def _gamma_for_count(shapes: list[Shape], n: int, label: str = "n_landmarks") -> float:
+    """Return the gamma whose median gamma-sample count over ``shapes`` is closest to ``n``.
+
+    The count falls as gamma grows, so a bisection on log(gamma) over (0.001, 0.999) finds it; the
+    median is taken over at most 32 of the shapes, evenly spread (each count is a millisecond).
+    Ties go to the larger gamma (fewer, better separated samples). ``label`` names the
+    parameter in the error message (``--landmarks`` on the command line).
+    """
+    pick = sorted({int(i) for i in np.linspace(0, len(shapes) - 1, min(len(shapes), 32))})
+    subset = [shapes[i] for i in pick]
+
+    def count(g: float) -> float:
+        sizes = []
+        for s in subset:
+            try:
+                sizes.append(len(s.gamma_samples(g)))
+            except (MedialmarkError, ValueError):
+                continue
+        if not sizes:
+            raise MedialmarkError(f"no shape can be gamma-sampled at gamma={g:.4g}")
+        return float(np.median(sizes))
+
+    lo, hi = np.log(1e-3), np.log(0.999)
+    c_lo, c_hi = count(float(np.exp(lo))), count(float(np.exp(hi)))
+    if not c_hi <= n <= c_lo:
+        raise ValueError(
+            f"{label} {n} is out of reach: these shapes have a median of {c_hi:g} to "
+            f"{c_lo:g} gamma-samples for gamma in (0.001, 0.999)"
+        )
+    best = min((abs(c_hi - n), -hi, hi), (abs(c_lo - n), -lo, lo))
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        c = count(float(np.exp(mid)))
+        best = min(best, (abs(c - n), -mid, mid))
+        if c == n:
+            break
+        if c > n:
+            lo = mid
+        else:
+            hi = mid
+    return float(np.exp(best[2]))
+
+
 def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
     """Coerce ``x`` to a :class:`Shape`.
 
@@ -86,13 +282,26 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
     (:data:`IMAGE_SUFFIXES`) and as an outline otherwise (:data:`OUTLINE_SUFFIXES`). A float
     array of shape (N, 2) is an outline; any other 2-D array (or a bool/integer one) is a mask.
     Keyword arguments go to :meth:`Shape.from_mask` / :meth:`Shape.from_points`.
+
+    Masks are checked more than :meth:`Shape.from_mask` does: a colour image file (judged from
+    its header; a palette of grey levels is grey) is refused like an (H, W, 3) array unless a
+    ``threshold`` is given, which reads it as grey levels; and a ``UserWarning`` naming the
+    input says when the kept component touches the image border or when the smaller components
+    dropped held more than :data:`DROPPED_SHARE_WARNING` of the foreground.
+
+    Raises
+    ------
+    FileNotFoundError
+        When a path does not exist.
+    ValueError
+        On a colour image without ``threshold``, and on unusable input.
     """
     if isinstance(x, Shape):
         return x
     if isinstance(x, (str, os.PathLike)):
         p = Path(x)
         if p.suffix.lower() in IMAGE_SUFFIXES:
-            return Shape.from_mask(p, **kwargs)
+            return _mask_file(p, kwargs)
         if p.suffix.lower() in OUTLINE_SUFFIXES:
             mask_only = {"threshold", "label", "invert"}
             try:
@@ -106,14 +315,19 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
                 if str(p) in str(exc):
                     raise
                 raise type(exc)(f"{p}: {exc}") from exc
-        if not p.exists():
-            raise FileNotFoundError(2, "no such file", str(p))
-        return Shape.from_mask(p, **kwargs)
+        return _mask_file(p, kwargs)
     arr = np.asarray(x)
     if arr.ndim == 2 and arr.shape[1] == 2 and arr.dtype.kind == "f":
         mask_only = {"threshold", "label", "invert"}
         return Shape.from_points(arr, **{k: v for k, v in kwargs.items() if k not in mask_only})
-    return Shape.from_mask(arr, **kwargs)
+    if arr.ndim == 3 and arr.shape[2] in (3, 4):
+        raise ValueError(
+            f"mask: an (H, W, {arr.shape[2]}) colour image; a mask must be grey or binary: make "
+            "one first, e.g. image.mean(axis=2) > t, or pass a single channel"
+        )
+    shape = Shape.from_mask(arr, **kwargs)
+    _check_kept(shape, "mask", arr.shape[:2] if arr.ndim == 2 else None)
+    return shape
 
 
 def match(
@@ -260,6 +474,49 @@ def _build_one(x: ShapeLike, opts: dict[str, Any], gamma: float) -> Shape | Base
     return shape
 
 
+def _landmark_inputs(
+    shapes: Iterable[ShapeLike] | str | os.PathLike[str],
+) -> tuple[list[ShapeLike], list[tuple[str, str]]]:
+    """Return the inputs of :func:`landmark`: one string or path is expanded (folder, glob)."""
+    if not isinstance(shapes, (str, os.PathLike)):
+        return list(shapes), []
+    paths, bad, skipped = expand_inputs(shapes)
+    if skipped:
+        warnings.warn(skipped_note(skipped), UserWarning, stacklevel=3)
+    return list(paths), bad
+
+
+def _recheck(
+    built: list[Shape],
+    sources: list[str],
+    failed: list[tuple[str, str]],
+    gamma: float,
+    strict: bool,
+) -> tuple[list[Shape], list[str], list[tuple[str, str]]]:
+    """Gamma-sample every shape at the chosen gamma; move the ones that fail to ``failed``."""
+    keep: list[Shape] = []
+    names: list[str] = []
+    failed = list(failed)
+    for shape, name in zip(built, sources):
+        try:
+            shape.gamma_samples(gamma)
+        except (MedialmarkError, ValueError) as exc:
+            if strict:
+                raise type(exc)(f"{name}: {exc}") from exc
+            failed.append((name, str(exc)))
+            continue
+        keep.append(shape)
+        names.append(name)
+    return keep, names, failed
+
+
+def _failed_note(failed: list[tuple[str, str]], total: int) -> str:
+    """Return the one-line warning on the inputs :func:`landmark` left out."""
+    shown = "; ".join(f"{n} ({m})" for n, m in failed[:10])
+    more = f"; and {len(failed) - 10} more (see Landmarks.failed)" if len(failed) > 10 else ""
+    return f"landmark: left out {len(failed)} of {total} inputs: {shown}{more}"
+
+
 def _build_shapes(
     items: list[ShapeLike], opts: dict[str, Any], strict: bool, gamma: float
 ) -> tuple[list[Shape], list[str], list[tuple[str, str]]]:
@@ -295,9 +552,10 @@ def _build_shapes(
 
 
 def landmark(
-    shapes: Iterable[ShapeLike],
+    shapes: Iterable[ShapeLike] | str | os.PathLike[str],
     *,
-    gamma: float = 1 / 3,
+    gamma: float | None = None,
+    n_landmarks: int | None = None,
     method: str = "medial",
     samples: int | None = None,
     unmatched: str = "interpolate",
@@ -319,9 +577,18 @@ def landmark(
     Parameters
     ----------
     shapes
-        Shapes, paths (masks or outline files) or arrays; see :func:`as_shape`.
+        Shapes, paths (masks or outline files) or arrays; see :func:`as_shape`. A single string
+        or path is a file, a folder or a glob pattern, expanded as on the command line
+        (:func:`expand_inputs`; files of a folder that are not outlines are skipped with one
+        warning).
     gamma
-        The gamma of the gamma-samples.
+        The gamma of the gamma-samples (default 1/3).
+    n_landmarks
+        Instead of ``gamma``: about how many landmarks to make. ``method="medial"``: gamma is
+        chosen by bisection so that the median gamma-sample count over (up to 32 of) the shapes
+        is closest to ``n_landmarks``; L is the reference's count, so it is close to
+        ``n_landmarks`` but not always equal (the result's ``gamma`` says which was used).
+        The baselines take exactly ``n_landmarks`` samples (``samples``).
     method
         ``"medial"``, ``"shape_context"`` or ``"arclength"`` (see :func:`match`).
     samples
@@ -372,10 +639,20 @@ def landmark(
     """
     if unmatched not in ("interpolate", "drop"):
         raise ValueError(f"unmatched must be 'interpolate' or 'drop', got {unmatched!r}")
+    if n_landmarks is not None:
+        if gamma is not None:
+            raise ValueError("give gamma or n_landmarks, not both")
+        if isinstance(n_landmarks, bool) or not isinstance(n_landmarks, (int, np.integer)):
+            raise ValueError(f"n_landmarks must be an integer, got {n_landmarks!r}")
+        if n_landmarks < 3:
+            raise ValueError(f"n_landmarks must be >= 3, got {n_landmarks}")
+        if method != "medial" and samples is None:
+            samples = int(n_landmarks)
+    gamma = 1 / 3 if gamma is None else gamma
     if block_size is None:
         block_size = 4096 if executor is None else 256
     # Built first: every parameter is checked before any file is read.
-    config = _core.GroupwiseConfig(
+    settings: dict[str, Any] = dict(
         gamma=gamma,
         method=method,
         samples=samples,
@@ -389,13 +666,22 @@ def landmark(
         seed=seed,
         block_size=block_size,
     )
-    built, sources, failed = _build_shapes(list(shapes), dict(shape_options or {}), strict, gamma)
+    config = _core.GroupwiseConfig(**settings)
+    items, bad = _landmark_inputs(shapes)
+    built, sources, failed = _build_shapes(items, dict(shape_options or {}), strict, gamma)
+    failed = [*bad, *failed]
+    if n_landmarks is not None and method == "medial" and len(built) >= 2:
+        gamma = _gamma_for_count(built, int(n_landmarks))
+        config = _core.GroupwiseConfig(**{**settings, "gamma": gamma})
+        built, sources, failed = _recheck(built, sources, failed, gamma, strict)
     if len(built) < 2:
         detail = "; ".join(f"{n}: {m}" for n, m in failed[:3])
         raise MedialmarkError(
             f"groupwise landmarking needs at least 2 usable shapes, got {len(built)}"
             + (f" ({detail})" if detail else "")
         )
+    if failed:
+        warnings.warn(_failed_note(failed, len(built) + len(failed)), UserWarning, stacklevel=2)
     runner = None
     if executor is not None:
         from medialmark._executor import ExecutorRunner

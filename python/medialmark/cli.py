@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import csv
-import glob
 import io
 import json
 import os
@@ -37,7 +36,7 @@ from typing import Any
 import numpy as np
 
 import medialmark as mm
-from medialmark._api import IMAGE_SUFFIXES, OUTLINE_SUFFIXES
+from medialmark._api import _gamma_for_count, expand_inputs, skipped_note
 from medialmark.io import FORMATS, atomic_write, package_version
 from medialmark.quality import Quality, assess
 
@@ -103,45 +102,12 @@ def _write_text(path: Path, text: str) -> None:
     atomic_write(path, text)
 
 
-def _natural_key(path: Path) -> tuple[Any, ...]:
-    parts = re.split(r"(\d+)", str(path))
-    return tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts)
-
-
 def _expand_inputs(items: Sequence[str]) -> tuple[list[Path], list[tuple[str, str]]]:
-    """Files, folders (every image / outline file inside, naturally sorted) and globs."""
-    suffixes = IMAGE_SUFFIXES | OUTLINE_SUFFIXES
-    found: list[Path] = []
-    bad: list[tuple[str, str]] = []
-    for item in items:
-        p = Path(item)
-        if p.is_dir():
-            files = sorted(
-                (f for f in p.iterdir() if f.is_file() and f.suffix.lower() in suffixes),
-                key=_natural_key,
-            )
-            if not files:
-                bad.append((item, "no image or outline files in this folder"))
-            found.extend(files)
-        elif p.exists():
-            found.append(p)
-        elif glob.has_magic(item):
-            files = sorted(
-                (Path(f) for f in glob.glob(item) if Path(f).is_file()), key=_natural_key
-            )
-            if not files:
-                bad.append((item, "no files match this pattern"))
-            found.extend(files)
-        else:
-            bad.append((item, "no such file or directory"))
-    seen: set[str] = set()
-    unique = []
-    for f in found:
-        key = str(f.resolve())
-        if key not in seen:
-            seen.add(key)
-            unique.append(f)
-    return unique, bad
+    """Files, folders and globs (:func:`medialmark.expand_inputs`); one note on skipped files."""
+    paths, bad, skipped = expand_inputs(items)
+    if skipped:
+        _eprint("warning", skipped_note(skipped))
+    return paths, bad
 
 
 def _shape_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -223,6 +189,40 @@ def _read_landmark_file(
         )
         raise CliError(f"{p}: cannot tell the landmark format from the file name; {hint}")
     return mm.read_landmarks(p, fmt=fmt)
+
+
+def _gamma_for_landmarks(
+    args: argparse.Namespace,
+    shapes: list[mm.Shape],
+    names: list[str],
+    failed: list[tuple[str, str]],
+) -> tuple[list[mm.Shape], list[str], list[tuple[str, str]]]:
+    """``--landmarks N``: set ``args.gamma`` (or ``args.samples``) and recheck the shapes at it."""
+    n = args.landmarks
+    if n < 3:
+        raise CliError(f"--landmarks must be >= 3, got {n}")
+    if args.method != "medial":
+        args.samples = n if args.samples is None else args.samples
+        return shapes, names, failed
+    try:
+        args.gamma = _gamma_for_count(shapes, n, label="--landmarks")
+    except ValueError as exc:
+        raise CliError(str(exc)) from exc
+    keep: list[mm.Shape] = []
+    kept: list[str] = []
+    failed = list(failed)
+    for shape, name in zip(shapes, names):
+        try:
+            shape.gamma_samples(args.gamma)
+        except (mm.MedialmarkError, ValueError) as exc:
+            if args.strict:
+                raise CliError(_named(name, _message(exc))) from exc
+            _eprint("error", _named(name, _message(exc)))
+            failed.append((name, _message(exc)))
+            continue
+        keep.append(shape)
+        kept.append(name)
+    return keep, kept, failed
 
 
 def _short_names(paths: Sequence[str]) -> list[str]:
@@ -413,8 +413,12 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     for item, msg in bad:
         _eprint("error", _named(item, msg))
     opts = _shape_options(args)
-    shapes, names, failed = _load_shapes(paths, opts, gamma=args.gamma, strict=args.strict)
+    gamma = 1 / 3 if args.gamma is None else args.gamma
+    shapes, names, failed = _load_shapes(paths, opts, gamma=gamma, strict=args.strict)
     failed = [*bad, *failed]
+    if args.landmarks is not None and len(shapes) >= 2:
+        shapes, names, failed = _gamma_for_landmarks(args, shapes, names, failed)
+    args.gamma = gamma if args.gamma is None else args.gamma
     if len(shapes) < 2:
         raise CliError(f"need at least 2 usable shapes, got {len(shapes)} of {len(paths)} inputs")
     client, executor = _executor(args.scheduler)
@@ -520,6 +524,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "quality": quality_doc,
             "parameters": {
                 "gamma": args.gamma,
+                "landmarks": args.landmarks,
                 "method": args.method,
                 "slide": args.slide,
                 "samples": args.samples,
@@ -891,7 +896,16 @@ def _parser() -> argparse.ArgumentParser:
     )
     lp.add_argument("inputs", nargs="+", metavar="INPUT")
     lp.add_argument("--out", required=True, help="output folder")
-    lp.add_argument("--gamma", type=float, default=1 / 3, help=gamma_help)
+    count = lp.add_mutually_exclusive_group()
+    count.add_argument("--gamma", type=float, help=gamma_help)
+    count.add_argument(
+        "--landmarks",
+        type=int,
+        metavar="N",
+        help="about N landmarks instead of a gamma: the gamma whose median gamma-sample count "
+        "over the shapes is closest to N (L is the reference's count; exactly N for the "
+        "baseline methods)",
+    )
     lp.add_argument("--method", choices=methods, default="medial", help="correspondence method")
     lp.add_argument("--samples", type=int, help="samples per shape of the baseline methods")
     lp.add_argument(

@@ -206,11 +206,12 @@ def test_interrupted_run_leaves_no_partial_files(
 def test_strict_stops_at_first_bad_input(tmp_path: Path) -> None:
     folder = tmp_path / "in"
     write_outlines(folder, 3)
-    (folder / "hand00x.csv").write_text("not,numbers\n1\n")
+    # (a .csv that is not an outline would be skipped from a folder listing, not failed)
+    (folder / "hand00x.png").write_bytes(b"\x89PNG\r\n\x1a\n truncated")
     r = run("landmark", str(folder), "--out", str(tmp_path / "out"), "--strict")
     assert r.returncode == 1
     assert_one_line_error(r.stderr)
-    assert "hand00x.csv" in r.stderr
+    assert "hand00x.png" in r.stderr
 
 
 def test_evaluate_with_human_landmarks(tmp_path: Path) -> None:

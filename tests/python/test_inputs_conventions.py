@@ -196,7 +196,8 @@ def test_write_landmarks_accepts_landmarks(tmp_path: Path, hands: list[np.ndarra
 
 
 def test_short_reprs(hands: list[np.ndarray]) -> None:
-    lm = mm.landmark([*hands, np.zeros((3, 2))])
+    with pytest.warns(UserWarning, match="left out 1"):
+        lm = mm.landmark([*hands, np.zeros((3, 2))])
     assert len(lm.failed) == 1
     text = repr(lm)
     assert "\n" not in text and len(text) < 200
@@ -269,3 +270,220 @@ def test_good_npz_still_reads(tmp_path: Path) -> None:
     mm.write_landmarks(p, np.ones((2, 3, 2)), names=["a", "b"])
     pts, names = mm.read_landmarks(p)
     assert names == ["a", "b"] and pts.shape == (2, 3, 2)
+
+
+# ------------------------------------------------------------------------------------------
+# 3. a colour image file is refused like the same image as an array
+# ------------------------------------------------------------------------------------------
+
+
+def _colour_photo() -> np.ndarray:
+    rgb = np.zeros((60, 80, 3), np.uint8)
+    rgb[10:50, 20:60] = (200, 30, 30)
+    rgb[:, :5] = (0, 0, 255)
+    return rgb
+
+
+@pytest.mark.parametrize(
+    ("suffix", "mode"),
+    [(".png", "RGB"), (".png", "RGBA"), (".png", "P"), (".jpg", "RGB"), (".bmp", "RGB"),
+     (".gif", "P"), (".tif", "RGB"), (".ppm", "RGB")],
+)  # fmt: skip
+def test_colour_image_file_is_refused_like_the_array(
+    tmp_path: Path, suffix: str, mode: str
+) -> None:
+    image = pytest.importorskip("PIL.Image")
+    rgb = _colour_photo()
+    p = tmp_path / f"photo{suffix}"
+    image.fromarray(rgb).convert(mode).save(p)
+    with pytest.raises(ValueError, match="colour image"):
+        mm.as_shape(rgb)
+    with pytest.raises(ValueError, match=rf"^{p}: a colour image .*--threshold"):
+        mm.as_shape(p)
+    # an explicit threshold keeps the old reading: grey levels, thresholded
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # a palette's quantised stripe may be a second component
+        shape = mm.as_shape(p, threshold=50)
+    assert shape.area == pytest.approx(40 * 40, rel=0.1)
+
+
+@pytest.mark.parametrize(
+    ("suffix", "mode"),
+    [(".png", "L"), (".png", "1"), (".png", "LA"), (".gif", "L"), (".bmp", "1"), (".bmp", "L"),
+     (".tif", "L"), (".jpg", "L"), (".pgm", "L")],
+)  # fmt: skip
+def test_grey_and_grey_palette_images_are_masks(tmp_path: Path, suffix: str, mode: str) -> None:
+    image = pytest.importorskip("PIL.Image")
+    mask = np.zeros((60, 80), np.uint8)
+    mask[10:50, 20:60] = 255
+    p = tmp_path / f"mask{suffix}"
+    image.fromarray(mask).convert(mode).save(p)
+    assert mm.as_shape(p).area == pytest.approx(40 * 40, rel=0.1)
+
+
+def test_colour_image_cli_error_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    image = pytest.importorskip("PIL.Image")
+    p = tmp_path / "photo.png"
+    image.fromarray(_colour_photo()).save(p)
+    code, _, err = _cli(capsys, "match", str(p), str(p))
+    assert code == cli.EXIT_ERROR
+    assert err.startswith(f"medialmark: error: {p}: a colour image") and err.count("\n") == 1
+    assert _cli(capsys, "match", str(p), str(p), "--threshold", "50")[0] == 0
+
+
+def test_image_info_of_the_shared_data_is_grey() -> None:
+    from medialmark import _image, datasets
+
+    files = [*datasets.mpeg7_paths()[::50], *datasets.kimia_paths()[::10]]
+    if not files:
+        pytest.skip("shared data not found")
+    infos = [_image.image_info(f) for f in files]
+    assert all(i is not None and not i.colour for i in infos), infos
+
+
+# ------------------------------------------------------------------------------------------
+# 4. warnings: the kept component touches the border; a large share was dropped
+# ------------------------------------------------------------------------------------------
+
+
+def test_border_touching_component_warns(tmp_path: Path) -> None:
+    image = pytest.importorskip("PIL.Image")
+    mask = np.zeros((40, 50), np.uint8)
+    mask[5:40, 10:50] = 255
+    p = tmp_path / "edge.png"
+    image.fromarray(mask).save(p)
+    with pytest.warns(UserWarning, match=rf"^{p}: the shape touches the image border \(right, bot"):
+        mm.as_shape(p)
+    with pytest.warns(UserWarning, match=r"^mask: the shape touches the image border \(right"):
+        mm.as_shape(mask > 0)
+    inside = np.zeros((40, 50), bool)
+    inside[1:39, 1:49] = True  # one pixel from every side: no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mm.as_shape(inside)
+
+
+def test_large_dropped_share_warns(tmp_path: Path) -> None:
+    image = pytest.importorskip("PIL.Image")
+    mask = np.zeros((60, 60), np.uint8)
+    mask[5:30, 5:30] = 255
+    mask[40:55, 40:55] = 255  # 225 of 850 pixels: 26 %
+    p = tmp_path / "two.png"
+    image.fromarray(mask).save(p)
+    with pytest.warns(UserWarning, match="dropped") as record:
+        mm.as_shape(p)
+    messages = [str(w.message) for w in record]
+    assert any(m.startswith(f"{p}: the dropped components held 2") for m in messages), messages
+    small = mask.copy()
+    small[40:55, 40:55] = 0
+    small[45:50, 45:50] = 255  # 25 of 650 pixels: only the core's note on what was dropped
+    with pytest.warns(UserWarning, match="dropped") as record:
+        mm.as_shape(small > 0)
+    assert [str(w.message) for w in record] == [
+        "mask: kept the largest foreground component and dropped 1 smaller one of 25 pixels"
+    ]
+
+
+# ------------------------------------------------------------------------------------------
+# 5. folders, globs and single paths; skipped non-outline files; dropped inputs warn
+# ------------------------------------------------------------------------------------------
+
+
+def _folder_with_notes(folder: Path) -> list[Path]:
+    paths = write_outlines(folder, 3)
+    (folder / "notes.txt").write_text("hands drawn by the synthetic generator\nseed 0\n")
+    (folder / "measurements.csv").write_text("name,length,width\nhand00,3.5,2\n")
+    (folder / "README.md").write_text("not an input suffix: never looked at\n")
+    return paths
+
+
+def test_folder_skips_files_that_are_not_outlines(tmp_path: Path) -> None:
+    paths = _folder_with_notes(tmp_path / "in")
+    found, bad, skipped = mm.expand_inputs(tmp_path / "in")
+    assert found == paths and bad == []
+    assert [p.name for p in skipped] == ["measurements.csv", "notes.txt"]
+    # named explicitly, a bad outline file is an input that fails, not a skipped one
+    found, bad, skipped = mm.expand_inputs([str(tmp_path / "in" / "notes.txt")])
+    assert found == [tmp_path / "in" / "notes.txt"] and skipped == []
+    found, bad, _ = mm.expand_inputs(str(tmp_path / "in" / "hand0[12].csv"))
+    assert found == paths[1:]
+    assert mm.expand_inputs(str(tmp_path / "none*"))[1] == [
+        (str(tmp_path / "none*"), "no files match this pattern")
+    ]
+
+
+def test_landmark_accepts_a_folder_a_glob_and_warns_once_on_skipped(tmp_path: Path) -> None:
+    paths = _folder_with_notes(tmp_path / "in")
+    with pytest.warns(UserWarning, match=r"^skipped 2 files .*measurements\.csv, .*notes\.txt$"):
+        lm = mm.landmark(str(tmp_path / "in"))
+    assert lm.sources == [str(p) for p in paths] and lm.failed == []
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        by_glob = mm.landmark(str(tmp_path / "in" / "hand*.csv"))
+        by_path = mm.landmark(tmp_path / "in" / "hand*.csv")
+    np.testing.assert_array_equal(by_glob.points, lm.points)
+    np.testing.assert_array_equal(by_path.points, lm.points)
+    with pytest.raises(mm.MedialmarkError, match="at least 2 usable shapes, got 1"):
+        mm.landmark(str(paths[0]))
+
+
+def test_cli_folder_notes_skipped_files_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _folder_with_notes(tmp_path / "in")
+    code, out, err = _cli(capsys, "landmark", str(tmp_path / "in"), "--out", str(tmp_path / "o"))
+    assert code == cli.EXIT_OK, err
+    assert err.count("\n") == 1 and err.startswith("medialmark: warning: skipped 2 files"), err
+    assert "notes.txt" in err and "measurements.csv" in err
+    assert "3 shapes" in out
+
+
+def test_landmark_warns_when_it_leaves_inputs_out(hands: list[np.ndarray]) -> None:
+    with pytest.warns(UserWarning, match=r"^landmark: left out 1 of 5 inputs: 4 \(") as record:
+        lm = mm.landmark([*hands, np.zeros((3, 2))])
+    assert len(record) == 1
+    assert [n for n, _ in lm.failed] == ["4"]
+
+
+# ------------------------------------------------------------------------------------------
+# 6. n_landmarks / --landmarks instead of gamma
+# ------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("n", [60, 120])
+def test_n_landmarks_gives_about_n(hands: list[np.ndarray], n: int) -> None:
+    lm = mm.landmark(hands, n_landmarks=n)
+    assert abs(lm.n_landmarks - n) <= 0.1 * n, (lm.n_landmarks, lm.gamma)
+    again = mm.landmark(hands, gamma=lm.gamma)
+    np.testing.assert_array_equal(again.points, lm.points)
+    arc = mm.landmark(hands, n_landmarks=n, method="arclength")
+    assert arc.n_landmarks == n
+
+
+def test_n_landmarks_is_checked(hands: list[np.ndarray]) -> None:
+    with pytest.raises(ValueError, match="not both"):
+        mm.landmark(hands, gamma=0.3, n_landmarks=40)
+    with pytest.raises(ValueError, match=">= 3"):
+        mm.landmark(hands, n_landmarks=2)
+    with pytest.raises(ValueError, match=r"n_landmarks 5 is out of reach"):
+        mm.landmark(hands, n_landmarks=5)
+
+
+def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    write_outlines(tmp_path / "in", 4)
+    out = tmp_path / "o"
+    code, _, err = _cli(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "70",
+                        "--out", str(out))  # fmt: skip
+    assert code == 0, err
+    pts, _ = mm.read_landmarks(out / "landmarks.npz")
+    assert abs(pts.shape[1] - 70) <= 7
+    with pytest.raises(SystemExit) as info:  # argparse's usage error
+        cli.main(["landmark", str(tmp_path / "in"), "--landmarks", "70", "--gamma", "0.3",
+                  "--out", str(out)])  # fmt: skip
+    assert info.value.code == 2
+    assert "not allowed with argument" in capsys.readouterr().err
+    code, _, err = _cli(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "4",
+                        "--out", str(out))  # fmt: skip
+    assert code == 1 and err.startswith("medialmark: error: --landmarks 4 is out of reach")

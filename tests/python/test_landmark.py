@@ -76,7 +76,8 @@ def test_bad_unmatched_value(hands: list[np.ndarray]) -> None:
 
 def test_degenerate_input_is_left_out_and_reported(hands: list[np.ndarray]) -> None:
     inputs = [hands[0], hands[1], DEGENERATE, hands[2]]
-    lm = mm.landmark(inputs)
+    with pytest.warns(UserWarning, match=r"left out 1 of 4 inputs: 2 \("):
+        lm = mm.landmark(inputs)
     assert lm.n_shapes == 3
     assert lm.sources == ["0", "1", "3"]
     assert len(lm.failed) == 1
