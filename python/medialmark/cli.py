@@ -27,6 +27,7 @@ import re
 import shutil
 import sys
 import tempfile
+import time
 import warnings
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
@@ -38,7 +39,7 @@ import numpy as np
 import medialmark as mm
 from medialmark._api import _gamma_for_count, expand_inputs, skipped_note
 from medialmark.io import FORMATS, atomic_write, package_version
-from medialmark.quality import Quality, assess
+from medialmark.quality import Quality, assess_landmarks
 
 __all__ = ["EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_PARTIAL", "main"]
 
@@ -325,13 +326,15 @@ def _jsonable(x: Any) -> Any:
 
 def _quality(lm: mm.Landmarks, points: np.ndarray) -> Quality:
     """Quality flags of ``points`` (the landmarks of ``lm``, possibly slid along the outlines)."""
-    return assess(
-        [s.contour for s in lm.shapes],
-        points,
-        fallback=getattr(lm, "fallback", None),
-        transfer_costs=getattr(lm, "transfer_costs", None),
-        reference=lm.reference,
-    )
+    return assess_landmarks(lm, points)
+
+
+def _report_module() -> Any:
+    """``medialmark.report``, after checking that matplotlib is there (for ``--report``)."""
+    from medialmark import report
+
+    _plot_module()
+    return report
 
 
 def _plot_module() -> Any:
@@ -407,6 +410,9 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "--slide needs landmarks in contour order, which --method shape_context does not keep"
         )
     out = Path(args.out)
+    report = _report_module() if args.report else None
+    clock = time.perf_counter()
+    timings: dict[str, float] = {}
     paths, bad = _expand_inputs(args.inputs)
     if bad and args.strict:
         raise CliError(_named(bad[0][0], bad[0][1]))
@@ -421,6 +427,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     args.gamma = gamma if args.gamma is None else args.gamma
     if len(shapes) < 2:
         raise CliError(f"need at least 2 usable shapes, got {len(shapes)} of {len(paths)} inputs")
+    timings["reading shapes"] = time.perf_counter() - clock
     client, executor = _executor(args.scheduler)
     try:
         lm = mm.landmark(
@@ -438,6 +445,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     finally:
         if client is not None:
             client.close()
+    timings["landmarking"] = time.perf_counter() - clock - sum(timings.values())
     points = lm.points
     slid: dict[str, Any] | None = None
     if args.slide:
@@ -455,6 +463,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "closest": sl.closest,
             "objective": [float(sl.objective[0]), float(sl.objective[-1])],
         }
+        timings["sliding"] = time.perf_counter() - clock - sum(timings.values())
     short = _short_names(names)
     quality = _quality(lm, points)
     for k in quality.flagged_indices:
@@ -537,6 +546,21 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             },
             "outputs": [*written, "summary.json"],
         }
+        if report is not None:
+            timings["writing"] = time.perf_counter() - clock - sum(timings.values())
+            report.landmarks_report(
+                lm,
+                stage / "report.html",
+                points=points,
+                quality=quality,
+                names=short,
+                failed=failed,
+                title=f"medialmark landmark: {lm.n_shapes} shapes",
+                inputs={"inputs": " ".join(args.inputs), "files found": len(paths)},
+                parameters=summary["parameters"],
+                timings=timings,
+            )
+            summary["outputs"] = [*written, "report.html", "summary.json"]
         _write_text(stage / "summary.json", _json(summary))
     print(
         f"medialmark landmark: {lm.n_shapes} shapes x {lm.n_landmarks} landmarks "
@@ -704,6 +728,42 @@ def _write_table(stage: Path, table: Any, plot: Any) -> list[str]:
     return written
 
 
+def _evaluate_report(
+    report: Any,
+    path: Path,
+    table: Any,
+    items: Sequence[Any],
+    names: Sequence[str],
+    opts: dict[str, Any],
+    failed: Sequence[tuple[str, str]],
+    seconds: float,
+    args: argparse.Namespace,
+) -> None:
+    """Write the ``evaluate --report`` page: the medial landmarks on every shape, the curves."""
+    med = table.results["medial"]
+    used: list[Any] = []
+    left = iter(zip(names, items))
+    for source in table.sources:  # the shapes compare_models kept, in input order
+        used.append(next(x for n, x in left if n == source))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # reported when compare_models read them
+        contours = [mm.as_shape(x, **opts).contour for x in used]
+    report.write_report(
+        path,
+        contours=contours,
+        points=med.points,
+        names=_short_names(table.sources),
+        reference=med.reference,
+        model=med.model,
+        table=table,
+        failed=failed,
+        title=f"medialmark evaluate: {table.parameters.get('dataset') or 'shapes'}",
+        inputs={"inputs": " ".join(args.inputs) or args.dataset},
+        parameters=table.parameters,
+        timings={"models and measures": seconds},
+    )
+
+
 def _cmd_evaluate(args: argparse.Namespace) -> int:
     from medialmark.evaluate import compare_models
 
@@ -729,6 +789,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     if args.no_human:
         human = None
     plot = None if args.no_plot else _plot_module()
+    report = _report_module() if args.report else None
+    clock = time.perf_counter()
     table = compare_models(
         items,
         human_landmarks=human,
@@ -746,8 +808,13 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         _eprint("error", _named(src, msg))
     failed = [*bad, *table.failed]
     out = Path(args.out)
+    seconds = time.perf_counter() - clock
     with _staging(out) as stage:
         _write_table(stage, table, plot)
+        if report is not None:
+            _evaluate_report(
+                report, stage / "report.html", table, items, names, opts, failed, seconds, args
+            )
     print(table.to_markdown())
     print(
         f"medialmark evaluate: wrote {out}/"
@@ -941,6 +1008,12 @@ def _parser() -> argparse.ArgumentParser:
         help="also write landmarks.png, landmarks_p1.png, ... (every shape, flagged ones in red), "
         "shapes.png, match.png",
     )
+    lp.add_argument(
+        "--report",
+        action="store_true",
+        help="also write report.html: one self-contained page with every shape, its landmarks "
+        "and quality flags (flagged first), the reference, the mean shape and modes",
+    )
     _add_shape_options(lp)
     lp.set_defaults(func=_cmd_landmark)
 
@@ -1003,6 +1076,12 @@ def _parser() -> argparse.ArgumentParser:
         help="also report both automatic models after sliding their landmarks as semilandmarks",
     )
     ep.add_argument("--no-plot", action="store_true", help="write no figures")
+    ep.add_argument(
+        "--report",
+        action="store_true",
+        help="also write report.html: every shape with the medial landmarks and their quality "
+        "flags, the mean shape and modes, the measure curves and the table, in one page",
+    )
     _add_shape_options(ep)
     ep.set_defaults(func=_cmd_evaluate)
 

@@ -477,6 +477,37 @@ def _page_path(pattern: str | Path, page: int) -> Path:
     return p.with_name(f"{p.stem}_p{page}{p.suffix or '.png'}")
 
 
+def _landmark_panel(
+    ax: Axes,
+    contour: npt.NDArray[np.float64],
+    points: npt.NDArray[np.float64],
+    colours: npt.NDArray[np.float64],
+    step: int,
+    *,
+    fontsize: float = 6.0,
+    size: float = 9.0,
+) -> None:
+    """One shape: contour, landmark sequence, landmarks by colour, every ``step``-th numbered."""
+    c = np.vstack([contour, contour[:1]])
+    p = points
+    ax.plot(c[:, 0], c[:, 1], "-", color="0.55", lw=0.9, zorder=1)
+    ax.plot(p[:, 0], p[:, 1], "-", color="0.8", lw=0.5, zorder=2)
+    ax.scatter(p[:, 0], p[:, 1], c=colours, s=size, zorder=3, linewidths=0)
+    ax.scatter(p[:1, 0], p[:1, 1], s=4.5 * size, facecolors="none", edgecolors="k", zorder=4)
+    span = float(np.max(np.ptp(c, axis=0))) or 1.0
+    centre = c.mean(axis=0)
+    for j in range(0, len(p), step):
+        # the number sits just outside the contour, along the ray from the centroid
+        out = p[j] - centre
+        out = out / (np.linalg.norm(out) or 1.0)
+        q = p[j] + 0.045 * span * out
+        ax.annotate(str(j), q, fontsize=fontsize, ha="center", va="center", color="0.1", zorder=5)
+    lo, hi = np.minimum(c.min(0), p.min(0)), np.maximum(c.max(0), p.max(0))
+    pad = 0.09 * float(np.max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(hi[1] + pad, lo[1] - pad)
+
+
 def plot_all_landmarks(
     result: Landmarks | tuple[Sequence[npt.ArrayLike], npt.ArrayLike, Quality | None],
     out_path_pattern: str | Path,
@@ -566,24 +597,7 @@ def plot_all_landmarks(
             if k >= last:
                 axx.axis("off")
                 continue
-            c = np.vstack([contours[k], contours[k][:1]])
-            p = pts[k]
-            axx.plot(c[:, 0], c[:, 1], "-", color="0.55", lw=0.9, zorder=1)
-            axx.plot(p[:, 0], p[:, 1], "-", color="0.8", lw=0.5, zorder=2)
-            axx.scatter(p[:, 0], p[:, 1], c=colours, s=9, zorder=3, linewidths=0)
-            axx.scatter(p[:1, 0], p[:1, 1], s=40, facecolors="none", edgecolors="k", zorder=4)
-            span = float(np.max(np.ptp(c, axis=0))) or 1.0
-            centre = c.mean(axis=0)
-            for j in range(0, l_count, step):
-                # the number sits just outside the contour, along the ray from the centroid
-                out = p[j] - centre
-                out = out / (np.linalg.norm(out) or 1.0)
-                q = p[j] + 0.045 * span * out
-                axx.annotate(str(j), q, fontsize=6, ha="center", va="center", color="0.1", zorder=5)
-            lo, hi = np.minimum(c.min(0), p.min(0)), np.maximum(c.max(0), p.max(0))
-            pad = 0.09 * float(np.max(hi - lo))
-            axx.set_xlim(lo[0] - pad, hi[0] + pad)
-            axx.set_ylim(hi[1] + pad, lo[1] - pad)
+            _landmark_panel(axx, contours[k], pts[k], colours, step)
             # the index, as in summary.json and the command line's warnings
             head = f"{k}" + (f": {names[k]}" if names is not None else "")
             if k == reference:

@@ -16,7 +16,8 @@ change and flags the shapes where one of them is out of line:
     go once around the contour in the positive direction.
 ``cost_score``
     A robust z-score of the shape's transfer cost (``Landmarks.transfer_costs``) against the
-    group: ``(c - median) / (1.4826 MAD)``.
+    group, ``(c - median) / (1.4826 MAD)``; a shape is a cost outlier when that exceeds 3.5
+    *and* its cost is more than 4 times the median (``cost_ratio``).
 
 Everything here is plain numpy on the dense contours and the landmarks; nothing is rematched.
 
@@ -34,14 +35,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from medialmark.evaluate_transfer import contour_parameter
 
-__all__ = ["Quality", "assess", "contour_fractions"]
+if TYPE_CHECKING:
+    from medialmark._api import Landmarks
+
+__all__ = ["Quality", "assess", "assess_landmarks", "contour_fractions"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -76,6 +80,8 @@ class Quality:
     cost_score
         (S,) robust z-score of the transfer cost against the group; NaN for the reference and
         everywhere when no (or too few) costs were given.
+    cost_ratio
+        (S,) the transfer cost divided by the group's median (NaN where ``cost_score`` is).
     flagged
         (S,) bool: any of the flags below fired.
     flag_fallback, flag_gap, flag_order, flag_cost
@@ -93,6 +99,7 @@ class Quality:
     order_breaks: npt.NDArray[np.int64]
     winding: npt.NDArray[np.int64]
     cost_score: FloatArray
+    cost_ratio: FloatArray
     flag_fallback: npt.NDArray[np.bool_]
     flag_gap: npt.NDArray[np.bool_]
     flag_order: npt.NDArray[np.bool_]
@@ -129,7 +136,7 @@ class Quality:
         """Why shape ``k`` is flagged, one short phrase per flag (empty when it is not).
 
         Examples: ``"fallback"``, ``"gap 23.4 % of perimeter"``, ``"3 order breaks"``,
-        ``"cost outlier z=5.1"``.
+        ``"cost outlier z=5.1 (6.2x median)"``.
         """
         if not -self.n_shapes <= k < self.n_shapes:
             raise IndexError(f"shape {k} out of range for {self.n_shapes} shapes")
@@ -142,7 +149,9 @@ class Quality:
             n = int(self.order_breaks[k])
             out.append(f"{n} order break" + ("" if n == 1 else "s"))
         if self.flag_cost[k]:
-            out.append(f"cost outlier z={self.cost_score[k]:.1f}")
+            out.append(
+                f"cost outlier z={self.cost_score[k]:.1f} ({self.cost_ratio[k]:.1f}x median)"
+            )
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -168,6 +177,7 @@ class Quality:
                     "order_breaks": int(self.order_breaks[k]),
                     "winding": int(self.winding[k]),
                     "cost_score": num(self.cost_score[k]),
+                    "cost_ratio": num(self.cost_ratio[k]),
                 }
                 for k in range(self.n_shapes)
             ],
@@ -252,6 +262,7 @@ def assess(
     min_gap: float = 8.0,
     max_order_breaks: int = 0,
     cost_z: float = 3.5,
+    min_cost_ratio: float = 4.0,
     cost_floor: float = 0.05,
     min_cost_group: int = 5,
     flag_fallback: bool = True,
@@ -287,10 +298,14 @@ def assess(
     max_order_breaks
         Flag a shape with more order breaks than this (default 0: a correct correspondence
         never steps back along the contour).
-    cost_z
-        Flag a shape whose robust cost z-score exceeds this. 3.5 is Iglewicz & Hoaglin's
-        cut-off for the modified z-score: on normal data about 1 shape in 4000 exceeds it.
-        Only high costs are flagged; a low cost is not a failure.
+    cost_z, min_cost_ratio
+        Flag a shape whose robust cost z-score exceeds ``cost_z`` **and** whose cost is more
+        than ``min_cost_ratio`` times the group's median. 3.5 is Iglewicz & Hoaglin's cut-off
+        for the modified z-score. The z-score alone is not enough: transfer costs are skewed
+        to the right, and on clean groups (synthetic hands and kidneys, MPEG-7 bell, bat,
+        apple) shapes reached z = 3.8-5.7 with costs 1.5-3.3 times the median; the failures
+        seen (a kidney among hands, a hand or a bell matched upside down) cost 6-10 times the
+        median. 4 sits between. Only high costs are flagged; a low cost is not a failure.
     cost_floor
         Lower bound of the z-score's scale, as a fraction of the median cost, so that a group of
         almost identical costs does not turn a small difference into a large z.
@@ -349,6 +364,7 @@ def assess(
         flag_fb[reference] = False  # the reference is not matched to itself
 
     score = np.full(s_count, np.nan)
+    cost_ratio = np.full(s_count, np.nan)
     if transfer_costs is not None:
         c = np.asarray(transfer_costs, dtype=np.float64).reshape(-1)
         if c.shape != (s_count,):
@@ -358,7 +374,10 @@ def assess(
             use[reference] = False
         if int(np.sum(use)) >= min_cost_group:
             score = _robust_z(c, use, cost_floor)
-    flag_cost = np.nan_to_num(score, nan=-np.inf) > cost_z
+            cost_ratio[use] = c[use] / max(float(np.median(c[use])), 1e-300)
+    flag_cost = (np.nan_to_num(score, nan=-np.inf) > cost_z) & (
+        np.nan_to_num(cost_ratio, nan=-np.inf) > min_cost_ratio
+    )
 
     return Quality(
         fallback=fb,
@@ -368,6 +387,7 @@ def assess(
         order_breaks=breaks,
         winding=winding,
         cost_score=score,
+        cost_ratio=cost_ratio,
         flag_fallback=flag_fb,
         flag_gap=np.asarray(flag_gap, dtype=bool),
         flag_order=np.asarray(flag_order, dtype=bool),
@@ -378,8 +398,49 @@ def assess(
             "min_gap": min_gap,
             "max_order_breaks": max_order_breaks,
             "cost_z": cost_z,
+            "min_cost_ratio": min_cost_ratio,
             "cost_floor": cost_floor,
             "min_cost_group": min_cost_group,
             "flag_fallback": flag_fallback,
         },
+    )
+
+
+def per_shape(lm: Landmarks, name: str) -> npt.NDArray[Any] | None:
+    """Return ``lm.<name>`` when it holds one value per shape, else None.
+
+    A :class:`~medialmark.Landmarks` made by hand (or by an older medialmark) may lack the
+    per-shape fields, or hold them empty.
+    """
+    value = getattr(lm, name, None)
+    if value is None or len(value) != lm.n_shapes:
+        return None
+    return np.asarray(value)
+
+
+def assess_landmarks(
+    lm: Landmarks, points: npt.ArrayLike | None = None, **thresholds: Any
+) -> Quality:
+    """:func:`assess` a :func:`~medialmark.landmark` result.
+
+    Parameters
+    ----------
+    lm
+        The result: its shapes' contours, ``fallback``, ``transfer_costs`` and reference.
+    points
+        Landmarks to assess instead of ``lm.points`` (e.g. slid along the outlines).
+    **thresholds
+        Keyword arguments of :func:`assess` (``gap_ratio``, ``cost_z``, ...).
+
+    Returns
+    -------
+    Quality
+    """
+    return assess(
+        [s.contour for s in lm.shapes],
+        lm.points if points is None else points,
+        fallback=per_shape(lm, "fallback"),
+        transfer_costs=per_shape(lm, "transfer_costs"),
+        reference=lm.reference,
+        **thresholds,
     )

@@ -3,6 +3,7 @@ groups must not; the figure of every shape and the command line's warnings and s
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import subprocess
@@ -36,12 +37,12 @@ def hands() -> list[mm.Shape]:
     return [mm.Shape.from_points(h) for h in mm.synthetic.hands(10, seed=3)]
 
 
-def transfer_costs(shapes: list[mm.Shape], reference: int) -> np.ndarray:
+def transfer_costs(shapes: list[mm.Shape], reference: int, **options: str) -> np.ndarray:
     """Mean chi-squared per pair of the reference -> shape medial match (0 on the reference)."""
     out = np.zeros(len(shapes))
     for k, s in enumerate(shapes):
         if k != reference:
-            out[k] = float(np.mean(mm.match(shapes[reference], s).pair_costs))
+            out[k] = float(np.mean(mm.match(shapes[reference], s, **options).pair_costs))
     return out
 
 
@@ -158,14 +159,18 @@ def test_c_wrong_end_of_a_rotated_shape_is_a_cost_outlier(hands: list[mm.Shape])
     pts = np.stack([even(s.contour) for s in shapes])
     # the reference's landmark 0 (the middle fingertip) lands at the other end: on the wrist
     pts[bad] = even(shapes[bad].contour, offset=0.5)
-    costs = transfer_costs(shapes, 0)
+    # the cost of that correspondence: the match in the reference's pose, not the rotated one
+    # that pose="auto" would find (and that would put the landmarks right)
+    fixed = {"pose": "fixed"} if "pose" in inspect.signature(mm.match).parameters else {}
+    costs = transfer_costs(shapes, 0, **fixed)
     q = assess([s.contour for s in shapes], pts, transfer_costs=costs, reference=0)
     assert q.flagged.tolist() == [k == bad for k in range(len(shapes))]
     assert q.flag_cost[bad] and not q.flag_gap[bad] and not q.flag_order[bad]
     assert q.cost_score[bad] > 3.5
+    assert q.cost_ratio[bad] > 4.0
     (reason,) = q.reasons(bad)
     assert reason.startswith("cost outlier z=")
-    assert float(reason.split("=")[1]) == pytest.approx(q.cost_score[bad], abs=0.05)
+    assert float(reason.split("=")[1].split()[0]) == pytest.approx(q.cost_score[bad], abs=0.05)
 
 
 def test_d_fallback_is_flagged_but_not_on_the_reference(hands: list[mm.Shape]) -> None:
@@ -192,6 +197,14 @@ def test_cost_scores_need_a_group() -> None:
     q = assess([circle] * 8, pts, transfer_costs=costs, reference=0)
     assert q.cost_score[-1] == pytest.approx(0.8)
     assert not q.flagged.any()
+    # a high z alone is not an outlier: the cost must also be 4 times the median
+    costs = [0, 0.100, 0.101, 0.102, 0.103, 0.104, 0.105, 0.350]
+    q = assess([circle] * 8, pts, transfer_costs=costs, reference=0)
+    assert q.cost_score[-1] > 20 and q.cost_ratio[-1] == pytest.approx(0.35 / 0.103)
+    assert not q.flagged.any()
+    q = assess([circle] * 8, pts, transfer_costs=[*costs[:-1], 0.5], reference=0)
+    assert q.flagged.tolist() == [False] * 7 + [True]
+    assert q.reasons(7) == [f"cost outlier z={q.cost_score[7]:.1f} (4.9x median)"]
 
 
 def test_flagged_order_and_json(hands: list[mm.Shape]) -> None:
@@ -295,18 +308,17 @@ def test_cli_warns_about_flagged_shapes_and_writes_quality(tmp_path: Path) -> No
     outlines = mm.synthetic.hands(6, seed=1)
     for i, h in enumerate(outlines):
         np.savetxt(folder / f"hand{i:02d}.csv", np.asarray(h), delimiter=",")
-    # an upside-down hand: the medial match has nothing to hold on to
-    h = np.asarray(outlines[2])
-    np.savetxt(folder / "hand99.csv", 2 * h.mean(axis=0) - h, delimiter=",")
+    # a kidney among the hands: its landmarks bunch up and its match is expensive
+    np.savetxt(folder / "kidney.csv", np.asarray(mm.synthetic.kidneys(1)[0]), delimiter=",")
     r = run_cli("landmark", str(folder), "--out", str(tmp_path / "out"), "--plot")
     assert r.returncode == 0, r.stderr
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     quality = summary["quality"]
     assert len(quality["shapes"]) == 7
     names = summary["sources"]
-    assert Path(names[6]).name == "hand99.csv"
-    assert 6 in quality["flagged"]
-    assert quality["shapes"][6]["name"] == "hand99.csv"
+    assert Path(names[6]).name == "kidney.csv"
+    assert quality["flagged"] == [6]
+    assert quality["shapes"][6]["name"] == "kidney.csv"
     warned = [ln for ln in r.stderr.splitlines() if ln.startswith("medialmark: warning: shape")]
     assert len(warned) == quality["n_flagged"]
     for k in quality["flagged"]:
