@@ -484,7 +484,8 @@ def write_report(
         f"landmarks exceeds {th['gap_ratio']:g}× the reference's largest gap "
         f"({quality.gap_baseline:.1f} %) and {th['min_gap']:g} % of the perimeter, when its "
         "landmarks leave the contour order, or when its transfer cost is a robust outlier "
-        f"(z &gt; {th['cost_z']:g}). Click a column to sort; open this page as "
+        f"(z &gt; {th['cost_z']:g} and over {th['min_cost_ratio']:g}× the median). "
+        "Click a column to sort; open this page as "
         "<code>report.html#flagged</code> to start with the flagged shapes only.</p>",
         '<div class="controls">'
         f'<label><input type="checkbox" id="flagged-only"> flagged only ({n_flagged})</label>'
