@@ -137,13 +137,17 @@ def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None
 
 
 def _mask_file(p: Path, kwargs: dict[str, Any]) -> Shape:
-    """:meth:`Shape.from_mask` of an image file, refusing colour images unless thresholded."""
+    """:meth:`Shape.from_mask` of an image file, refusing colour images unless thresholded.
+
+    An image with transparency is not refused: the core reads its transparent pixels as the
+    background (a sprite), whatever the colours of the rest.
+    """
     from medialmark._image import image_info
 
     if not p.exists():
         raise FileNotFoundError(errno.ENOENT, "no such file", str(p))
     info = image_info(p)
-    if info is not None and info.colour and kwargs.get("threshold") is None:
+    if info is not None and info.colour and not info.alpha and kwargs.get("threshold") is None:
         raise ValueError(f"{p}: a colour image ({info.format}, {info.kind}); {_COLOUR_HINT}")
     shape = Shape.from_mask(p, **kwargs)
     _check_kept(shape, str(p), None if info is None else (info.height, info.width))
@@ -285,7 +289,9 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
 
     Masks are checked more than :meth:`Shape.from_mask` does: a colour image file (judged from
     its header; a palette of grey levels is grey) is refused like an (H, W, 3) array unless a
-    ``threshold`` is given, which reads it as grey levels; and a ``UserWarning`` naming the
+    ``threshold`` is given, which reads it as grey levels, or it has transparency (an alpha
+    channel or a transparent palette colour: its transparent pixels are the background, as
+    :meth:`Shape.from_mask` documents); and a ``UserWarning`` naming the
     input says when the kept component touches the image border or when the smaller components
     dropped held more than :data:`DROPPED_SHARE_WARNING` of the foreground.
 

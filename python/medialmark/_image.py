@@ -7,7 +7,9 @@ dependency, so the few header fields needed are read here: PNG (colour type, and
 a palette image), JPEG (components of the frame header), BMP (bit count and palette), GIF (the
 colour table), TIFF (photometric interpretation, samples per pixel, colour map) and PNM/PAM.
 A palette image counts as grey when every palette entry has r = g = b (the MPEG-7 GIFs, 1-bit
-BMPs).
+BMPs). Whether there is an alpha channel or a transparent colour is reported too: the core reads
+transparent pixels as background (``src/mask.rs``), so such an image is a mask whatever its
+colours (a sprite).
 """
 
 from __future__ import annotations
@@ -34,6 +36,8 @@ class ImageInfo:
         Whether the pixels have colour (not only grey levels, with or without alpha).
     kind
         A few words on the pixel type, for messages (``"RGB"``, ``"palette of colours"``...).
+    alpha
+        Whether the image has an alpha channel or a transparent colour.
     """
 
     format: str
@@ -41,6 +45,7 @@ class ImageInfo:
     height: int
     colour: bool
     kind: str
+    alpha: bool = False
 
 
 def _grey_triples(table: bytes, step: int) -> bool:
@@ -56,20 +61,23 @@ def _png(fh: BinaryIO) -> ImageInfo | None:
     colour_type = head[25]
     kinds = {0: "grey", 2: "RGB", 3: "palette", 4: "grey with alpha", 6: "RGBA"}
     kind = kinds.get(colour_type, f"colour type {colour_type}")
-    if colour_type != 3:
-        return ImageInfo("png", width, height, colour_type in (2, 6), kind)
+    colour, alpha = colour_type in (2, 3, 6), colour_type in (4, 6)
     fh.seek(8)
-    while True:  # the PLTE chunk comes before the first IDAT
+    while True:  # PLTE and tRNS (transparency) come before the first IDAT
         chunk = fh.read(8)
         if len(chunk) < 8:
-            return ImageInfo("png", width, height, True, "palette")
+            break
         length, name = struct.unpack(">I4s", chunk)
-        if name == b"PLTE":
-            grey = _grey_triples(fh.read(length), 3)
-            return ImageInfo("png", width, height, not grey, "palette of " + _of(grey))
         if name == b"IDAT":
-            return ImageInfo("png", width, height, True, "palette")
-        fh.seek(length + 4, os.SEEK_CUR)
+            break
+        if name == b"PLTE" and colour_type == 3:
+            grey = _grey_triples(fh.read(length), 3)
+            colour, kind = not grey, "palette of " + _of(grey)
+            fh.seek(4, os.SEEK_CUR)
+        else:
+            alpha = alpha or name == b"tRNS"
+            fh.seek(length + 4, os.SEEK_CUR)
+    return ImageInfo("png", width, height, colour, kind, alpha)
 
 
 def _of(grey: bool) -> str:
@@ -139,26 +147,32 @@ def _gif(fh: BinaryIO) -> ImageInfo | None:
     if len(head) < 13:
         return None
     width, height, packed = struct.unpack("<HHB", head[6:11])
-    if packed & 0x80:
-        grey = _grey_triples(fh.read(3 * 2 ** ((packed & 7) + 1)), 3)
-        return ImageInfo("gif", width, height, not grey, "palette of " + _of(grey))
-    while True:  # no global table: the first frame's local one
+    table = fh.read(3 * 2 ** ((packed & 7) + 1)) if packed & 0x80 else None
+    alpha = False
+    while True:  # up to the first frame: its transparency, and its table if there is no global
         block = fh.read(1)
         if block == b"\x21":
-            fh.read(1)
+            label = fh.read(1)
+            first = True
             while True:
                 size = fh.read(1)
                 if not size or size == b"\x00":
                     break
-                fh.seek(size[0], os.SEEK_CUR)
+                data = fh.read(size[0])
+                if label == b"\xf9" and first and data:
+                    alpha = bool(data[0] & 1)  # graphic control: transparent colour flag
+                first = False
         elif block == b"\x2c":
             desc = fh.read(9)
-            if len(desc) < 9 or not desc[8] & 0x80:
-                return ImageInfo("gif", width, height, False, "no colour table")
-            grey = _grey_triples(fh.read(3 * 2 ** ((desc[8] & 7) + 1)), 3)
-            return ImageInfo("gif", width, height, not grey, "palette of " + _of(grey))
+            if len(desc) == 9 and desc[8] & 0x80:
+                table = fh.read(3 * 2 ** ((desc[8] & 7) + 1))
+            break
         else:
-            return None
+            break
+    if table is None:
+        return ImageInfo("gif", width, height, False, "no colour table", alpha)
+    grey = _grey_triples(table, 3)
+    return ImageInfo("gif", width, height, not grey, "palette of " + _of(grey), alpha)
 
 
 def _tiff(fh: BinaryIO) -> ImageInfo | None:
@@ -190,17 +204,18 @@ def _tiff(fh: BinaryIO) -> ImageInfo | None:
     width, height = value(256, 0), value(257, 0)
     samples = value(277, 1)
     photometric = value(262, 2 if samples >= 3 else 1)
+    alpha = value(338, 0) in (1, 2)  # ExtraSamples: associated or unassociated alpha
     if photometric in (0, 1):
-        return ImageInfo("tiff", width, height, False, "grey")
+        return ImageInfo("tiff", width, height, False, "grey", alpha)
     if photometric == 3 and 320 in tags:
         _typ, n, _data = tags[320]
         fh.seek(value(320, 0))
         cmap = struct.unpack(order + f"{n}H", fh.read(2 * n))
         third = n // 3
         grey = cmap[:third] == cmap[third : 2 * third] == cmap[2 * third :]
-        return ImageInfo("tiff", width, height, not grey, "palette of " + _of(grey))
+        return ImageInfo("tiff", width, height, not grey, "palette of " + _of(grey), alpha)
     kinds = {2: "RGB", 3: "palette", 5: "CMYK", 6: "YCbCr colour", 8: "CIELab colour"}
-    return ImageInfo("tiff", width, height, True, kinds.get(photometric, "colour"))
+    return ImageInfo("tiff", width, height, True, kinds.get(photometric, "colour"), alpha)
 
 
 def _pnm(fh: BinaryIO) -> ImageInfo | None:
@@ -218,7 +233,8 @@ def _pnm(fh: BinaryIO) -> ImageInfo | None:
         tupl = fields.get("TUPLTYPE", "")
         colour = tupl.startswith("RGB") or (depth >= 3 and not tupl.startswith("GRAY"))
         width, height = int(fields.get("WIDTH", "0")), int(fields.get("HEIGHT", "0"))
-        return ImageInfo("pnm", width, height, colour, tupl or f"depth {depth}")
+        alpha = tupl.endswith("_ALPHA")
+        return ImageInfo("pnm", width, height, colour, tupl or f"depth {depth}", alpha)
     tokens: list[bytes] = []
     for line in data[2:].split(b"\n"):
         tokens += line.split(b"#", 1)[0].split()

@@ -286,8 +286,8 @@ def _colour_photo() -> np.ndarray:
 
 @pytest.mark.parametrize(
     ("suffix", "mode"),
-    [(".png", "RGB"), (".png", "RGBA"), (".png", "P"), (".jpg", "RGB"), (".bmp", "RGB"),
-     (".gif", "P"), (".tif", "RGB"), (".ppm", "RGB")],
+    [(".png", "RGB"), (".png", "P"), (".jpg", "RGB"), (".bmp", "RGB"), (".gif", "P"),
+     (".tif", "RGB"), (".ppm", "RGB")],
 )  # fmt: skip
 def test_colour_image_file_is_refused_like_the_array(
     tmp_path: Path, suffix: str, mode: str
@@ -318,6 +318,27 @@ def test_grey_and_grey_palette_images_are_masks(tmp_path: Path, suffix: str, mod
     mask[10:50, 20:60] = 255
     p = tmp_path / f"mask{suffix}"
     image.fromarray(mask).convert(mode).save(p)
+    assert mm.as_shape(p).area == pytest.approx(40 * 40, rel=0.1)
+
+
+@pytest.mark.parametrize(("suffix", "mode"), [(".png", "RGBA"), (".png", "P"), (".gif", "P"),
+                                              (".tif", "RGBA")])  # fmt: skip
+def test_colour_sprite_with_transparency_is_a_mask(tmp_path: Path, suffix: str, mode: str) -> None:
+    """Transparent pixels are the background (the core's rule), whatever the colours."""
+    image = pytest.importorskip("PIL.Image")
+    rgba = np.zeros((60, 80, 4), np.uint8)
+    rgba[10:50, 20:60] = (200, 30, 30, 255)  # one colour: all of it is the object
+    im = image.fromarray(rgba)
+    p = tmp_path / f"sprite{suffix}"
+    if mode == "P":
+        pal = im.convert("RGB").quantize(2)
+        pal.save(p, transparency=int(np.asarray(pal)[0, 0]))
+    else:
+        im.save(p)
+    from medialmark import _image
+
+    info = _image.image_info(p)
+    assert info is not None and info.colour and info.alpha, info
     assert mm.as_shape(p).area == pytest.approx(40 * 40, rel=0.1)
 
 
