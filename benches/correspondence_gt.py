@@ -28,7 +28,11 @@ length on A are carried to B by each method's correspondence (piecewise linear i
 fraction through its knots, ``evaluate_transfer.cyclic_map``); the error is the cyclic arc-length
 distance on B to the true partner, in % of sqrt(area(B)). Reported: mean, p90, gross rate (share
 of points above 5 %), the worst / best ratio of the 8 rotation bins' (45 degrees each) means, and
-the time per match.
+the time per match. The tables are given over all cases and again without the flagged ones: a
+case is flagged when B's clean outline is not W(A's outline) to within 3 px (Hausdorff; a thin
+slit or gap closed or opened in the re-rasterisation), or when a cyclic shift at least 5 % of the
+perimeter away from the truth fits B by a similarity with less than twice the residual of the
+truth (a near-symmetric source: rotating devices, stars; the truth is then ambiguous).
 
 Methods (``--methods``, comma-separated labels):
 
@@ -462,7 +466,8 @@ def _load_mask(path: Path) -> BoolArray:
 def shape_paths(set_name: str, split: str) -> list[Path]:
     if set_name == "mpeg7":
         classes = MPEG7_TUNE if split == "tune" else MPEG7_HELDOUT
-        return [p for c in classes for p in datasets.mpeg7_paths(c)]
+        every = datasets.mpeg7_paths()  # one directory scan, sorted by class then instance
+        return [p for p in every if p.stem.rsplit("-", 1)[0] in classes]
     classes_k = KIMIA_TUNE if split == "tune" else KIMIA_HELDOUT
     return [p for c in classes_k for p in datasets.kimia_paths(c)]
 
@@ -511,6 +516,26 @@ class Case:
     query: FloatArray  # perimeter fractions on A
     truth: FloatArray  # perimeter fractions on B
     unit: float  # perimeter(B) / sqrt(area(B)) * 100: fraction -> % of sqrt(area(B))
+    gap: float = 0.0  # px: Hausdorff distance between W(A's contour) and B's contour
+    symmetry: float = np.inf  # best similarity residual away from the truth / residual at it
+
+
+def _nearest_distance(c: FloatArray, p: FloatArray) -> FloatArray:
+    return np.asarray(np.linalg.norm(point_at_fraction(c, fraction_of_points(c, p)) - p, axis=1))
+
+
+def symmetry_ratio(ca: FloatArray, cb: FloatArray, shift: float, n: int = 1000) -> float:
+    """Similarity-Procrustes residual of the best cyclic shift >= 5 % of the perimeter away from
+    ``shift`` (perimeter fraction), over the least residual within 1 % of it. Below 2, a
+    (near-)symmetric copy explains B about as well as the truth does: the case is ambiguous."""
+    za = resample_even(ca, n) @ np.array([1.0, 1j])
+    zb = resample_even(cb, n) @ np.array([1.0, 1j])
+    za, zb = za - za.mean(), zb - zb.mean()
+    corr = np.abs(np.fft.ifft(np.conj(np.fft.fft(za)) * np.fft.fft(zb)))
+    resid = 1.0 - corr**2 / (np.sum(np.abs(za) ** 2) * np.sum(np.abs(zb) ** 2))
+    k = np.arange(n)
+    d = np.abs(np.mod((k - shift * n) / n + 0.5, 1.0) - 0.5)
+    return float(resid[d >= 0.05].min() / max(resid[d <= 0.01].min(), 1e-12))
 
 
 def make_case(a: BoolArray, b: BoolArray, warp: Warp, n_query: int = N_QUERY) -> Case:
@@ -520,7 +545,23 @@ def make_case(a: BoolArray, b: BoolArray, warp: Warp, n_query: int = N_QUERY) ->
     truth = fraction_of_points(cb, warp.forward(pa))
     _, cum = _cum(cb)
     unit = 100.0 * cum[-1] / np.sqrt(abs(polygon_area(cb)))
-    return Case(a, b, ca, cb, query, truth, float(unit))
+    wa = warp.forward(ca)
+    gap = max(float(_nearest_distance(cb, wa).max()), float(_nearest_distance(wa, cb).max()))
+    shift = float(np.angle(np.mean(np.exp(2j * np.pi * (truth - query)))) / (2 * np.pi))
+    return Case(a, b, ca, cb, query, truth, float(unit), gap, symmetry_ratio(ca, cb, shift))
+
+
+GAP_MAX = 3.0  # px: beyond this B's outline is not W(A's) (a thin gap closed or opened)
+SYMMETRY_MIN = 2.0
+
+
+def flagged(clean: Case, case: Case) -> str:
+    """Why a case is set aside in the "unflagged" table ('' if it is not)."""
+    if clean.gap > GAP_MAX:
+        return f"outline changed ({clean.gap:.1f} px)"
+    if case.symmetry < SYMMETRY_MIN:
+        return f"near-symmetric ({case.symmetry:.2f})"
+    return ""
 
 
 def case_errors(case: Case, knots_a: FloatArray, knots_b: FloatArray) -> FloatArray:
@@ -775,6 +816,12 @@ def main(argv: Sequence[str] | None = None) -> None:
         "noisy": [make_case(p.a, p.b_noisy, p.warp) for p in pairs],
     }
     rot = np.array([np.degrees(p.warp.theta) for p in pairs])
+    flags = {
+        v: [flagged(cases["clean"][i], c) for i, c in enumerate(cs)] for v, cs in cases.items()
+    }
+    for v, fl in flags.items():
+        listed = [f"{pairs[i].pid} {f}" for i, f in enumerate(fl) if f]
+        print(f"flagged ({v}, {len(listed)}): {'; '.join(listed) or 'none'}", flush=True)
     if args.dump is not None:
         args.dump.mkdir(parents=True, exist_ok=True)
         for p in pairs:
@@ -810,6 +857,8 @@ def main(argv: Sequence[str] | None = None) -> None:
                     print(f"  {label} {variant} {pairs[i].pid}: {type(exc).__name__}: {exc}")
                 times.append(time.perf_counter() - t1)
             out[variant] = summarize(err, rot)
+            keep = np.array([not f for f in flags[variant]])
+            out[f"{variant}_unflagged"] = summarize(err[keep], rot[keep])
             for s in sets:
                 sel = np.array([p.pid.startswith(s + ":") for p in pairs])
                 out[f"{variant}_{s}"] = summarize(err[sel], rot[sel])
@@ -825,6 +874,16 @@ def main(argv: Sequence[str] | None = None) -> None:
 
     print_tables(
         results, labels, f"{' + '.join(sets)}, {args.split}, {len(pairs)} pairs, seed {args.seed}"
+    )
+    n_flag = {v: sum(map(bool, fl)) for v, fl in flags.items()}
+    sub = {
+        k: {**v, "clean": v["clean_unflagged"], "noisy": v["noisy_unflagged"]}
+        for k, v in results.items()
+    }
+    print_tables(
+        sub,
+        labels,
+        f"unflagged cases only ({n_flag['clean']} clean, {n_flag['noisy']} noisy set aside)",
     )
     if len(sets) > 1:
         for s in sets:
@@ -845,7 +904,15 @@ def main(argv: Sequence[str] | None = None) -> None:
         doc = {
             "args": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
             "pairs": [
-                {"id": p.pid, "warp": p.warp.to_json(), "shape_b": list(p.b.shape)} for p in pairs
+                {
+                    "id": p.pid,
+                    "warp": p.warp.to_json(),
+                    "shape_b": list(p.b.shape),
+                    "gap_px": cases["clean"][i].gap,
+                    "symmetry": {v: cases[v][i].symmetry for v in cases},
+                    "flag": {v: flags[v][i] for v in cases},
+                }
+                for i, p in enumerate(pairs)
             ],
             "results": results,
             "per_pair_mean": per_pair,

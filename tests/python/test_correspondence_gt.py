@@ -159,3 +159,23 @@ def test_real_pair_truth_is_consistent():
         case = gt.make_case(pair.a, b, pair.warp)
         err = gt.case_errors(case, *gt.even_arclength(case))
         assert np.mean(err) < 5.0
+
+
+def test_flags_symmetric_sources_and_changed_outlines(source):
+    a, ca = source
+    warp, canvas = gt.make_warp(ca, np.random.default_rng(11), margin=8.0)
+    case = gt.make_case(a, gt.render(a, warp, canvas), warp)
+    assert case.gap < gt.GAP_MAX and case.symmetry > gt.SYMMETRY_MIN
+    assert gt.flagged(case, case) == ""
+    yy, xx = np.mgrid[0:90, 0:90]
+    disc = (xx - 45) ** 2 + (yy - 45) ** 2 <= 30**2
+    warp, canvas = gt.make_warp(gt.contour_of(disc), np.random.default_rng(12), margin=8.0)
+    sym = gt.make_case(disc, gt.render(disc, warp, canvas), warp)
+    assert sym.symmetry < gt.SYMMETRY_MIN
+    assert gt.flagged(sym, sym).startswith("near-symmetric")
+    # B with a part missing is not W(A): its outline is flagged as changed
+    ident = gt.Warp.identity()
+    b = gt.render(a, ident, a.shape)
+    b[:, : a.shape[1] // 4] = False
+    cut = gt.make_case(a, b, ident)
+    assert cut.gap > gt.GAP_MAX and gt.flagged(cut, cut).startswith("outline changed")
