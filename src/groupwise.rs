@@ -267,6 +267,15 @@ pub struct Landmarks {
     /// Row-major C × S total match costs, `costs[c * S + j]` = cost of
     /// `match(cost_rows[c], j)`; 0 where `j == cost_rows[c]`.
     pub costs: Vec<f64>,
+    /// Per shape: whether its transfer match used the whole-contour fallback (false on the
+    /// reference).
+    pub fallback: Vec<bool>,
+    /// Per shape: mean χ² per pair of the reference → shape match (0 on the reference).
+    pub transfer_costs: Vec<f64>,
+    /// Per shape: the rotation (radians) that brought it into the reference's frame.
+    pub rotations: Vec<f64>,
+    /// Per shape: whether its mirror image matched the reference.
+    pub reflected: Vec<bool>,
     /// Row-major C × S number of corresponding pairs of each match.
     pub pair_counts: Vec<usize>,
 }
@@ -294,9 +303,23 @@ pub struct TransferBlock {
 /// row and column are the same shape.
 pub type PairCost = (f64, usize);
 
-/// One target of a [`TransferBlock`]'s result: the landmark positions, and whether each came
-/// from a match (else it was interpolated).
-pub type Transferred = (Vec<Point>, Vec<bool>);
+/// One target of a [`TransferBlock`]'s result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transferred {
+    /// The landmark positions on the target.
+    pub points: Vec<Point>,
+    /// Whether each came from a match (else it was interpolated).
+    pub matched: Vec<bool>,
+    /// Whether the match used the whole-contour fallback ([`Correspondence::fallback`]).
+    pub fallback: bool,
+    /// Mean χ² per pair of the reference → target match.
+    pub cost: f64,
+    /// The rotation (radians) that brought the target into the reference's frame
+    /// ([`Correspondence::rotation`]).
+    pub rotation: f64,
+    /// Whether the target's mirror image matched ([`Correspondence::reflected`]).
+    pub reflected: bool,
+}
 
 /// What a [`Runner`] works on: the shapes, the parameters (with the baselines' sample count
 /// already fixed, so every block uses the same one), and the run's progress.
@@ -376,7 +399,7 @@ impl Runner for Local {
 /// The samples `method` puts in correspondence on one shape.
 fn samples_for(shape: &Shape, params: &GroupwiseParams) -> Result<Vec<usize>> {
     match (params.matching.method, params.samples) {
-        (Method::Medial, _) => shape.gamma_samples(params.gamma),
+        (m, _) if m.is_medial() => shape.gamma_samples(params.gamma),
         (_, Some(n)) => {
             let most = shape.contour().len();
             if !(3..=most).contains(&n) {
@@ -409,7 +432,7 @@ fn match_input_for(index: usize, shape: &Shape, params: &GroupwiseParams) -> Res
 pub fn resolve(shapes: &[Shape], params: &GroupwiseParams) -> Result<GroupwiseParams> {
     params.validate()?;
     let mut out = params.clone();
-    if params.matching.method != Method::Medial && params.samples.is_none() {
+    if !params.matching.method.is_medial() && params.samples.is_none() {
         let mut counts: Vec<usize> = shapes
             .par_iter()
             .enumerate()
@@ -504,7 +527,15 @@ pub fn transfer_block(
             if let Some(p) = progress {
                 p.advance(1);
             }
-            Ok(transfer(&ref_in, &target, &m))
+            let (points, matched) = transfer(&ref_in, &target, &m);
+            Ok(Transferred {
+                points,
+                matched,
+                fallback: m.fallback,
+                cost: m.cost / m.pairs.len().max(1) as f64,
+                rotation: m.rotation,
+                reflected: m.reflected,
+            })
         })
         .collect()
 }
@@ -762,6 +793,10 @@ pub fn landmark_with(
     let results = runner.transfers(&job, &blocks)?;
     let mut points: Vec<Vec<Point>> = vec![Vec::new(); s];
     let mut matched: Vec<Vec<bool>> = vec![Vec::new(); s];
+    let mut fallback = vec![false; s];
+    let mut transfer_costs = vec![0.0; s];
+    let mut rotations = vec![0.0; s];
+    let mut reflected = vec![false; s];
     let contour = shapes[r].contour();
     points[r] = reference_samples.iter().map(|&i| contour[i]).collect();
     matched[r] = vec![true; l];
@@ -780,15 +815,19 @@ pub fn landmark_with(
                 res.len()
             )));
         }
-        for (&k, (p, m)) in b.targets.iter().zip(res) {
-            if p.len() != l || m.len() != l {
+        for (&k, t) in b.targets.iter().zip(res) {
+            if t.points.len() != l || t.matched.len() != l {
                 return Err(Error::Runner(format!(
                     "shape {k}: {} landmarks returned, {l} expected",
-                    p.len()
+                    t.points.len()
                 )));
             }
-            points[k] = p;
-            matched[k] = m;
+            points[k] = t.points;
+            matched[k] = t.matched;
+            fallback[k] = t.fallback;
+            transfer_costs[k] = t.cost;
+            rotations[k] = t.rotation;
+            reflected[k] = t.reflected;
         }
     }
     let mut reference_samples = reference_samples;
@@ -820,6 +859,10 @@ pub fn landmark_with(
         cost_rows,
         costs,
         pair_counts,
+        fallback,
+        transfer_costs,
+        rotations,
+        reflected,
     })
 }
 
@@ -841,17 +884,19 @@ fn transfer(a: &MatchInput, b: &MatchInput, m: &Correspondence) -> (Vec<Point>, 
     let l = a.samples.len();
     let (na, nb) = (a.contour.len() as f64, b.contour.len() as f64);
     let mut partner: Vec<Option<usize>> = vec![None; l];
-    for &[i, j] in &m.pairs {
+    let mut position: Vec<f64> = vec![0.0; l];
+    for (&[i, j], &t) in m.pairs.iter().zip(&m.positions_b) {
         if i < l {
             partner[i] = Some(j);
+            position[i] = t;
         }
     }
     let matched: Vec<bool> = partner.iter().map(Option::is_some).collect();
     let anchors: Vec<usize> = (0..l).filter(|&i| partner[i].is_some()).collect();
     let mut points = Vec::with_capacity(l);
     for i in 0..l {
-        if let Some(j) = partner[i] {
-            points.push(b.contour[b.samples[j]]);
+        if partner[i].is_some() {
+            points.push(at(&b.contour, position[i]));
             continue;
         }
         if anchors.is_empty() {
@@ -868,11 +913,12 @@ fn transfer(a: &MatchInput, b: &MatchInput, m: &Correspondence) -> (Vec<Point>, 
         let span_a = (ta(i1) - ta(i0)).rem_euclid(na);
         let off_a = (ta(i) - ta(i0)).rem_euclid(na);
         let f = if span_a > 0.0 { off_a / span_a } else { 0.0 };
-        let (j0, j1) = (partner[i0].unwrap_or(0), partner[i1].unwrap_or(0));
-        let tb0 = b.samples[j0] as f64;
-        let mut span_b = (b.samples[j1] as f64 - tb0).rem_euclid(nb);
+        let (tb0, tb1) = (position[i0], position[i1]);
+        // Forward along b, or backward when b's mirror image matched.
+        let dir = if m.reflected { -1.0 } else { 1.0 };
+        let mut span_b = dir * (dir * (tb1 - tb0)).rem_euclid(nb);
         if i0 == i1 {
-            span_b = nb;
+            span_b = dir * nb;
         }
         points.push(at(&b.contour, tb0 + f * span_b));
     }

@@ -345,6 +345,12 @@ def match(
     samples: int | None = None,
     dummy_cost: float = 0.25,
     rotation_invariant: bool = False,
+    pose: str = "auto",
+    reflection: bool = False,
+    density: int = 4,
+    regularization: float = 20.0,
+    refine: bool = True,
+    pose_candidates: int = 4,
     radial_bins: int = 5,
     angular_bins: int = 12,
     r_inner: float = 0.125,
@@ -359,15 +365,37 @@ def match(
     gamma
         The gamma of the gamma-samples (``method="medial"``).
     method
-        ``"medial"`` (Xie & Heng: ending assignment, order-consistent segments, per-segment
-        consecutive assignment), ``"shape_context"`` (Belongie et al.: one global assignment of
-        evenly spaced samples) or ``"arclength"`` (even spacing, best cyclic shift).
+        ``"medial"`` (the default: endings aligned in cyclic order along the outline,
+        order-consistent segments, per-segment consecutive assignment with an arc-length
+        regularisation), ``"xie_heng"`` (the paper as published: endings by linear assignment,
+        the plain per-segment consecutive assignment on gamma-samples of both shapes),
+        ``"shape_context"`` (Belongie et al.: one global assignment of evenly spaced samples) or
+        ``"arclength"`` (even spacing, best cyclic shift).
     samples
         Sample count of the baselines (default: the number of gamma-samples of ``a``).
     dummy_cost
         Cost of leaving an ending unmatched (chi-squared of normalised histograms is in [0, 1]).
     rotation_invariant
-        Measure shape-context angles relative to the local tangent.
+        Measure shape-context angles relative to the local tangent (rarely useful: ``pose``
+        already makes the match rotation invariant, with more discriminative descriptors).
+    pose
+        ``"auto"`` (default): estimate the rotation of ``b`` relative to ``a`` and match in the
+        aligned frame, so the result does not depend on either shape's rotation. ``"fixed"``: the
+        shapes are already in a common pose; compare them as given.
+    reflection
+        Also try the mirror image of ``b`` (left and right hands, leaves) and keep it when it
+        matches more cheaply (``Correspondence.reflected``).
+    density
+        ``method="medial"``: ``b`` offers ``density`` times as many evenly spaced candidate points
+        as ``a`` has gamma-samples, so a partner may lie between ``b``'s gamma-samples; 1 uses
+        ``b``'s gamma-samples.
+    regularization
+        ``method="medial"``: weight of the arc-length regularisation in the segment programme.
+    refine
+        ``method="medial"``: move each partner on ``b`` to where an elastic registration of the
+        two outlines within a band around the medial correspondence puts it (``positions_b``).
+    pose_candidates
+        ``pose="auto"``: the number of candidate rotations matched in full.
     radial_bins, angular_bins, r_inner, r_outer
         Shape-context binning (Belongie's defaults).
 
@@ -379,9 +407,11 @@ def match(
 
     Notes
     -----
-    ``match(a, b)`` and ``match(b, a)`` solve the same problems with the roles swapped: when every
-    stage has a unique optimum (the generic case) the pairs are each other's swap and the costs are
-    equal; with exact ties the tie rules may pick different optima.
+    With ``density=1`` (or ``method="xie_heng"``) and ``pose="fixed"``, ``match(a, b)`` and
+    ``match(b, a)`` solve the same problems with the roles swapped: when every stage has a unique
+    optimum (the generic case) the pairs are each other's swap and the costs are equal. By
+    default ``b`` offers denser candidates than ``a`` and the pose is estimated from ``a``'s
+    frame, so the two directions may differ slightly.
     """
     return _core.match_shapes(
         as_shape(a),
@@ -391,6 +421,12 @@ def match(
         samples=samples,
         dummy_cost=dummy_cost,
         rotation_invariant=rotation_invariant,
+        pose=pose,
+        reflection=reflection,
+        density=density,
+        regularization=regularization,
+        refine=refine,
+        pose_candidates=pose_candidates,
         radial_bins=radial_bins,
         angular_bins=angular_bins,
         r_inner=r_inner,
@@ -427,6 +463,18 @@ class Landmarks:
         Inputs left out, as ``(source, message)``.
     method, gamma
         How they were made.
+    cost_rows, pair_counts
+        See ``costs``.
+    fallback
+        (S,) bool: the reference -> shape match found no usable ending pair and matched the
+        whole contour instead (False on the reference).
+    transfer_costs
+        (S,) mean chi-squared per pair of the reference -> shape match (0 on the reference).
+    rotations
+        (S,) the rotation (radians, counter-clockwise in x, y) that brought each shape into the
+        reference's frame (``pose="auto"``; 0 with ``pose="fixed"``).
+    reflected
+        (S,) bool: the shape's mirror image matched (``reflection=True`` only).
     """
 
     points: npt.NDArray[np.float64]
@@ -442,6 +490,10 @@ class Landmarks:
     pair_counts: npt.NDArray[np.int64] = field(
         default_factory=lambda: np.zeros((0, 0), dtype=np.int64)
     )
+    fallback: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    transfer_costs: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    rotations: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    reflected: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
     @property
     def n_shapes(self) -> int:
@@ -568,6 +620,11 @@ def landmark(
     strict: bool = False,
     dummy_cost: float = 0.25,
     rotation_invariant: bool = False,
+    pose: str = "auto",
+    reflection: bool = False,
+    regularization: float = 20.0,
+    refine: bool = True,
+    pose_candidates: int = 4,
     density: int = 4,
     reference: str = "auto",
     candidates: int = 16,
@@ -605,8 +662,8 @@ def landmark(
         landmarks. ``"drop"``: keep only the samples matched in every shape (the paper).
     strict
         Raise on the first unreadable or degenerate input instead of leaving it out.
-    dummy_cost, rotation_invariant
-        As in :func:`match`.
+    dummy_cost, rotation_invariant, pose, reflection, regularization, refine, pose_candidates
+        As in :func:`match`. With ``pose="auto"`` every shape may be in any rotation.
     density
         ``method="medial"``: candidate points per landmark offered on the other shapes when the
         reference's samples are carried to them (evenly spaced); the consecutive assignment picks
@@ -665,6 +722,11 @@ def landmark(
         drop_unmatched=unmatched == "drop",
         dummy_cost=dummy_cost,
         rotation_invariant=rotation_invariant,
+        pose=pose,
+        reflection=reflection,
+        regularization=regularization,
+        refine=refine,
+        pose_candidates=pose_candidates,
         density=density,
         reference=reference,
         candidates=candidates,
@@ -695,25 +757,27 @@ def landmark(
         runner = ExecutorRunner(executor, built, config)
     callback = _progress_callback(progress, len(built))
     try:
-        pts, matched, ref, _ref_samples, cost_rows, costs, counts = _core.landmark_shapes(
-            built, config, runner=runner, progress=callback
-        )
+        raw = _core.landmark_shapes(built, config, runner=runner, progress=callback)
     finally:
         close = getattr(callback, "close", None)
         if close is not None:
             close()
     return Landmarks(
-        points=np.asarray(pts),
-        reference=int(ref),
-        costs=np.asarray(costs),
-        matched=np.asarray(matched),
+        points=np.asarray(raw["points"]),
+        reference=int(raw["reference"]),
+        costs=np.asarray(raw["costs"]),
+        matched=np.asarray(raw["matched"]),
         sources=sources,
         shapes=built,
         failed=failed,
         method=method,
         gamma=gamma,
-        cost_rows=np.asarray(cost_rows, dtype=np.int64),
-        pair_counts=np.asarray(counts, dtype=np.int64),
+        cost_rows=np.asarray(raw["cost_rows"], dtype=np.int64),
+        pair_counts=np.asarray(raw["pair_counts"], dtype=np.int64),
+        fallback=np.asarray(raw["fallback"], dtype=bool),
+        transfer_costs=np.asarray(raw["transfer_costs"], dtype=np.float64),
+        rotations=np.asarray(raw["rotations"], dtype=np.float64),
+        reflected=np.asarray(raw["reflected"], dtype=bool),
     )
 
 

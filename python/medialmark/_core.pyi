@@ -108,6 +108,8 @@ class Correspondence:
     @property
     def points_b(self) -> npt.NDArray[np.float64]: ...
     @property
+    def positions_b(self) -> npt.NDArray[np.float64]: ...
+    @property
     def indices_a(self) -> npt.NDArray[np.int64]: ...
     @property
     def indices_b(self) -> npt.NDArray[np.int64]: ...
@@ -143,6 +145,10 @@ class Correspondence:
     def pair_segments(self) -> npt.NDArray[np.int64]: ...
     @property
     def fallback(self) -> bool: ...
+    @property
+    def rotation(self) -> float: ...
+    @property
+    def reflected(self) -> bool: ...
     def __len__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[Shape, Shape]]: ...
 
@@ -159,6 +165,12 @@ def match_shapes(
     r_inner: float = 0.125,
     r_outer: float = 2.0,
     rotation_invariant: bool = False,
+    pose: str = "auto",
+    reflection: bool = False,
+    density: int = 4,
+    regularization: float = 20.0,
+    refine: bool = True,
+    pose_candidates: int = 4,
 ) -> Correspondence: ...
 
 @final
@@ -176,6 +188,11 @@ class GroupwiseConfig:
         r_inner: float = 0.125,
         r_outer: float = 2.0,
         rotation_invariant: bool = False,
+        pose: str = "auto",
+        reflection: bool = False,
+        regularization: float = 20.0,
+    refine: bool = True,
+        pose_candidates: int = 4,
         density: int = 4,
         reference: str = "auto",
         candidates: int = 16,
@@ -196,15 +213,7 @@ def landmark_shapes(
     *,
     runner: Callable[[str, list[Any], int | None, BlockContext], list[Any]] | None = None,
     progress: Callable[[int, int], Any] | None = None,
-) -> tuple[
-    npt.NDArray[np.float64],
-    npt.NDArray[np.bool_],
-    int,
-    list[int],
-    list[int],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.int64],
-]: ...
+) -> dict[str, Any]: ...
 def match_block(
     config: GroupwiseConfig,
     samples: int | None,
@@ -220,7 +229,7 @@ def transfer_block(
     reference: int,
     target_shapes: Sequence[Shape],
     targets: Sequence[int],
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.float64]]: ...
 def _shape_from_state(
     contour: npt.ArrayLike,
     perimeter: float,

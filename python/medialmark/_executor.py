@@ -53,7 +53,7 @@ def _transfers(
     reference: int,
     target_shapes: list[Shape],
     targets: list[int],
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.float64]]:
     """One transfer block, on a worker."""
     return _core.transfer_block(config, samples, reference_shape, reference, target_shapes, targets)
 

@@ -55,6 +55,10 @@
 //! fewer samples at their proportional arc-length position on the other (`j = ⌊i·n_long/n_short⌋`,
 //! plus a cyclic shift), with the shift of minimum summed χ².
 
+mod endings;
+pub mod pose;
+pub mod refine;
+
 use crate::assign::lapjv;
 use crate::descriptor::{
     chi2, chi2_matrix, mean_pairwise_distance, shape_contexts_with_scale, ShapeContextParams,
@@ -218,8 +222,13 @@ pub const REFERENCE_POINTS: usize = 128;
 
 /// [`REFERENCE_POINTS`] evenly spaced points of the (uniformly spaced) dense contour.
 fn reference_points(contour: &[Point]) -> Vec<Point> {
+    reference_points_n(contour, REFERENCE_POINTS)
+}
+
+/// `count` (at most the contour's length) evenly spaced points of the dense contour.
+fn reference_points_n(contour: &[Point], count: usize) -> Vec<Point> {
     let n = contour.len();
-    let count = REFERENCE_POINTS.min(n);
+    let count = count.min(n);
     (0..count).map(|k| contour[k * n / count]).collect()
 }
 
@@ -293,12 +302,85 @@ fn validate_parts(
 /// Which correspondence method [`match_inputs`] runs (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
-    /// Xie & Heng: ending assignment, order-consistent anchors, per-segment dynamic programme.
+    /// medialmark's default: endings aligned in cyclic order, order-consistent anchors, and a
+    /// per-segment dynamic programme with an arc-length regularisation.
     Medial,
+    /// Xie & Heng as published: endings by linear assignment, order-consistent anchors, and the
+    /// plain per-segment dynamic programme on χ².
+    XieHeng,
     /// Belongie et al.: one global assignment of the samples on χ², no order constraint.
     ShapeContext,
     /// Proportional arc-length positions with the best cyclic shift.
     ArcLength,
+}
+
+impl Method {
+    /// The name used on the Python side and the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Medial => "medial",
+            Method::XieHeng => "xie_heng",
+            Method::ShapeContext => "shape_context",
+            Method::ArcLength => "arclength",
+        }
+    }
+    /// `true` for the two methods built on the medial axis ([`Method::Medial`],
+    /// [`Method::XieHeng`]): they match γ-samples and use endings.
+    pub fn is_medial(self) -> bool {
+        matches!(self, Method::Medial | Method::XieHeng)
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Method> {
+        match s {
+            "medial" => Ok(Method::Medial),
+            "xie_heng" => Ok(Method::XieHeng),
+            "shape_context" => Ok(Method::ShapeContext),
+            "arclength" => Ok(Method::ArcLength),
+            other => Err(Error::param(
+                "method",
+                format!(
+                    "must be 'medial', 'xie_heng', 'shape_context' or 'arclength', got {other:?}"
+                ),
+            )),
+        }
+    }
+}
+
+/// How [`match_inputs`] treats the pose (rotation) of the second shape relative to the first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pose {
+    /// Estimate the rotation (see [`pose`]) and match in the aligned frame: the result does not
+    /// depend on the rotation of either input. The default.
+    Auto,
+    /// The shapes are already in a common pose: compare them as given (absolute angles).
+    Fixed,
+}
+
+impl Pose {
+    /// `"auto"` or `"fixed"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Pose::Auto => "auto",
+            Pose::Fixed => "fixed",
+        }
+    }
+}
+
+impl std::str::FromStr for Pose {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Pose> {
+        match s {
+            "auto" => Ok(Pose::Auto),
+            "fixed" => Ok(Pose::Fixed),
+            other => Err(Error::param(
+                "pose",
+                format!("must be 'auto' or 'fixed', got {other:?}"),
+            )),
+        }
+    }
 }
 
 /// Parameters of [`match_inputs`].
@@ -314,7 +396,25 @@ pub struct MatchParams {
     /// al.'s outlier handling; χ² of normalised histograms lies in [0, 1]). Ending pairs costing
     /// this much or more are never matched. `+inf` keeps every assigned pair.
     pub dummy_cost: f64,
+    /// Pose handling (default [`Pose::Auto`]).
+    pub pose: Pose,
+    /// Also try the mirror image of the second shape (left and right hands, leaves); default
+    /// `false`. The mirrored pose is kept when it matches more cheaply.
+    pub reflection: bool,
+    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [`pose`]).
+    pub pose_candidates: usize,
+    /// Weight of the arc-length regularisation of [`Method::Medial`]'s segment programme
+    /// (default [`DEFAULT_REGULARIZATION`]): a pair whose relative positions along its segment
+    /// differ by δ (in fractions of the perimeter) costs `regularization · δ²` on top of its χ².
+    /// 0 gives the paper's programme.
+    pub regularization: f64,
+    /// [`Method::Medial`]: refine the partners on `b` elastically within a band around the
+    /// medial correspondence ([`refine`]); default `true`.
+    pub refine: bool,
 }
+
+/// Default [`MatchParams::regularization`].
+pub const DEFAULT_REGULARIZATION: f64 = 20.0;
 
 impl Default for MatchParams {
     fn default() -> Self {
@@ -322,6 +422,11 @@ impl Default for MatchParams {
             method: Method::Medial,
             shape_context: ShapeContextParams::default(),
             dummy_cost: 0.25,
+            pose: Pose::Auto,
+            reflection: false,
+            pose_candidates: 4,
+            regularization: DEFAULT_REGULARIZATION,
+            refine: true,
         }
     }
 }
@@ -342,17 +447,51 @@ impl MatchParams {
         self.dummy_cost = v;
         self
     }
+    /// Sets [`pose`](Self::pose).
+    pub fn pose(mut self, v: Pose) -> Self {
+        self.pose = v;
+        self
+    }
+    /// Sets [`reflection`](Self::reflection).
+    pub fn reflection(mut self, v: bool) -> Self {
+        self.reflection = v;
+        self
+    }
+    /// Sets [`pose_candidates`](Self::pose_candidates).
+    pub fn pose_candidates(mut self, v: usize) -> Self {
+        self.pose_candidates = v;
+        self
+    }
+    /// Sets [`refine`](Self::refine).
+    pub fn refine(mut self, v: bool) -> Self {
+        self.refine = v;
+        self
+    }
+    /// Sets [`regularization`](Self::regularization).
+    pub fn regularization(mut self, v: f64) -> Self {
+        self.regularization = v;
+        self
+    }
     /// Checks the ranges.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when `dummy_cost` is NaN or negative, or the shape context
-    /// parameters are invalid.
+    /// [`Error::InvalidParameter`] when `dummy_cost` is NaN or negative, `pose_candidates` is 0,
+    /// `regularization` is negative or not finite, or the shape context parameters are invalid.
     pub fn validate(&self) -> Result<()> {
         self.shape_context.validate()?;
         if self.dummy_cost.is_nan() || self.dummy_cost < 0.0 {
             return Err(Error::param(
                 "dummy_cost",
                 format!("must be >= 0, got {}", self.dummy_cost),
+            ));
+        }
+        if self.pose_candidates == 0 {
+            return Err(Error::param("pose_candidates", "must be at least 1"));
+        }
+        if !(self.regularization.is_finite() && self.regularization >= 0.0) {
+            return Err(Error::param(
+                "regularization",
+                format!("must be finite and >= 0, got {}", self.regularization),
             ));
         }
         Ok(())
@@ -367,7 +506,8 @@ pub struct Segment {
     pub a: [usize; 2],
     /// The same in `b`.
     pub b: [usize; 2],
-    /// Summed χ² of the interior pairs chosen by the dynamic programme (anchors excluded).
+    /// The dynamic programme's objective over the interior pairs (anchors excluded): their summed
+    /// χ², plus the arc-length regularisation of [`Method::Medial`].
     pub cost: f64,
 }
 
@@ -407,8 +547,20 @@ pub struct Correspondence {
     /// Corresponding segments between consecutive anchors ([`Method::Medial`]; one whole-contour
     /// segment from the best start in the fallback; empty for the baselines).
     pub segments: Vec<Segment>,
-    /// `true` when [`Method::Medial`] found no usable anchor and used the whole-contour fallback.
+    /// `true` when a medial method found no usable anchor and used the whole-contour fallback.
     pub fallback: bool,
+    /// The rotation (radians, counter-clockwise in x, y) applied to `b` — after mirroring it when
+    /// [`reflected`](Self::reflected) — to bring it into `a`'s frame; 0 with [`Pose::Fixed`].
+    pub rotation: f64,
+    /// Per pair, the partner's position on `b` as a continuous contour parameter (contour index
+    /// `k + f` is `f` of the way from point `k` to `k + 1`). The sample's own index for every
+    /// method but [`Method::Medial`] with [`MatchParams::refine`], which moves it to where the
+    /// elastic refinement puts it ([`refine`]).
+    pub positions_b: Vec<f64>,
+    /// `true` when the mirror image of `b` matched (only with [`MatchParams::reflection`]). The
+    /// pairs still index `b`'s own samples, but run backwards along `b`; [`Segment::b`] and
+    /// [`Anchor::b`] index them too.
+    pub reflected: bool,
 }
 
 /// Puts the samples of `a` and `b` in correspondence with `params.method` (see the module docs).
@@ -461,6 +613,193 @@ pub fn match_inputs(
             "the inputs were built with other shape context parameters than the match parameters",
         ));
     }
+    let poses: Vec<(f64, bool)> = match params.pose {
+        Pose::Fixed if params.reflection => vec![(0.0, false), (0.0, true)],
+        Pose::Fixed => vec![(0.0, false)],
+        Pose::Auto => pose::candidates(a, b, params.reflection, params.pose_candidates)
+            .into_iter()
+            .map(|c| (c.rotation, c.reflected))
+            .collect(),
+    };
+    let mut m = if poses.is_empty() || poses == [(0.0, false)] {
+        match_in_frame(a, b, params)?
+    } else {
+        best_pose(a, b, params, &poses)?
+    };
+    if params.method == Method::Medial && params.refine && !m.fallback {
+        let n = b.contour.len();
+        let refined = if m.rotation == 0.0 && !m.reflected {
+            refine::refine(a, b, &m)
+        } else {
+            let (bt, map) = pose::transformed(b, m.rotation, m.reflected)?;
+            let mut inverse = vec![0; map.len()];
+            for (new, &old) in map.iter().enumerate() {
+                inverse[old] = new;
+            }
+            let mut local = m.clone();
+            local.pairs.iter_mut().for_each(|p| p[1] = inverse[p[1]]);
+            refine::refine(a, &bt, &local).map(|v| {
+                if m.reflected {
+                    v.into_iter()
+                        .map(|t| (n as f64 - t).rem_euclid(n as f64))
+                        .collect()
+                } else {
+                    v
+                }
+            })
+        };
+        if let Some(v) = refined {
+            m.positions_b = v;
+        }
+    }
+    Ok(m)
+}
+
+/// The best of the candidate poses (see [`pose`]), with its refinement.
+fn best_pose(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+    poses: &[(f64, bool)],
+) -> Result<Correspondence> {
+    let mut best: Option<(f64, Correspondence)> = None;
+    let consider = |m: Correspondence, best: &mut Option<(f64, Correspondence)>| {
+        let mean = m.cost / m.pairs.len().max(1) as f64;
+        if best.as_ref().is_none_or(|(c, _)| mean < *c) {
+            *best = Some((mean, m));
+        }
+    };
+    for &(rotation, reflected) in poses {
+        consider(posed(a, b, params, rotation, reflected)?, &mut best);
+    }
+    if params.pose == Pose::Auto {
+        if let Some((_, m)) = &best {
+            // Refinement: the rotation that superimposes the chosen pairs.
+            let (rotation, reflected) = (m.rotation, m.reflected);
+            let (bt, map) = pose::transformed(b, rotation, reflected)?;
+            let mut inverse = vec![0; map.len()];
+            for (new, &old) in map.iter().enumerate() {
+                inverse[old] = new;
+            }
+            let pa: Vec<Point> = m.pairs.iter().map(|&[i, _]| a.contour[a.samples[i]]).collect();
+            let pb: Vec<Point> = m
+                .pairs
+                .iter()
+                .map(|&[_, j]| bt.contour[bt.samples[inverse[j]]])
+                .collect();
+            if let Some(delta) = pose::procrustes_rotation(&pa, &pb) {
+                if delta.abs() > REFINE_MIN_ANGLE {
+                    consider(
+                        posed(a, b, params, rotation + delta, reflected)?,
+                        &mut best,
+                    );
+                }
+            }
+        }
+    }
+    best.map(|(_, m)| m)
+        .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))
+}
+
+/// Matches two [`Shape`](crate::Shape)s with `params`: the samples a method puts in
+/// correspondence are chosen, the inputs built and [`match_inputs`] run. Returns the two inputs
+/// (their samples index the pairs) and the correspondence.
+///
+/// - Medial methods: `a` offers its γ-samples (`gamma`). [`Method::XieHeng`] matches them with
+///   `b`'s γ-samples, as the paper does; [`Method::Medial`] offers on `b` `density ×` as many
+///   evenly spaced candidate points (at most the dense contour), so that a sample's partner may
+///   lie between `b`'s γ-samples (`density = 1`: `b`'s γ-samples).
+/// - Baselines: `samples` evenly spaced samples on both (default: as many as `a` has γ-samples).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] (`samples`) for a sample count below 3 or above the dense contour,
+/// (`density`) for 0; the errors of [`Shape::gamma_samples`](crate::Shape::gamma_samples),
+/// [`MatchInput::new`] and [`match_inputs`].
+pub fn match_shapes(
+    a: &crate::Shape,
+    b: &crate::Shape,
+    gamma: f64,
+    samples: Option<usize>,
+    density: usize,
+    params: &MatchParams,
+) -> Result<(MatchInput, MatchInput, Correspondence)> {
+    params.validate()?;
+    if density == 0 {
+        return Err(Error::param("density", "must be at least 1"));
+    }
+    let most = a.contour().len().min(b.contour().len());
+    if let Some(n) = samples {
+        if !(3..=most).contains(&n) {
+            return Err(Error::param(
+                "samples",
+                format!(
+                    "need at least 3 samples and at most {most} (the dense contour points), got {n}"
+                ),
+            ));
+        }
+    }
+    let (sa, sb) = match params.method {
+        Method::XieHeng => (a.gamma_samples(gamma)?, b.gamma_samples(gamma)?),
+        Method::Medial => {
+            let sa = a.gamma_samples(gamma)?;
+            let sb = if density > 1 {
+                b.even_samples((density * sa.len()).min(b.contour().len()))?
+            } else {
+                b.gamma_samples(gamma)?
+            };
+            (sa, sb)
+        }
+        Method::ShapeContext | Method::ArcLength => {
+            let n = match samples {
+                Some(n) => n,
+                None => a.gamma_samples(gamma)?.len().clamp(3, most),
+            };
+            (a.even_samples(n)?, b.even_samples(n)?)
+        }
+    };
+    let ia = a.match_input(sa, &params.shape_context)?;
+    let ib = b.match_input(sb, &params.shape_context)?;
+    let m = match_inputs(&ia, &ib, params)?;
+    Ok((ia, ib, m))
+}
+
+/// Refinement rotations smaller than this (radians, 1°) are not re-matched.
+const REFINE_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
+
+/// The match of `a` with `b` mirrored (if `reflected`) and rotated by `rotation`, with the pairs,
+/// anchors and segments expressed in `b`'s own sample positions.
+fn posed(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+    rotation: f64,
+    reflected: bool,
+) -> Result<Correspondence> {
+    let (bt, map) = pose::transformed(b, rotation, reflected)?;
+    let mut m = match_in_frame(a, &bt, params)?;
+    m.rotation = rotation;
+    m.reflected = reflected;
+    if reflected {
+        for p in &mut m.pairs {
+            p[1] = map[p[1]];
+        }
+        m.positions_b = m
+            .pairs
+            .iter()
+            .map(|&[_, j]| b.samples[j] as f64)
+            .collect();
+        for x in &mut m.anchors {
+            x.b = map[x.b];
+        }
+        for g in &mut m.segments {
+            g.b = [map[g.b[0]], map[g.b[1]]];
+        }
+    }
+    Ok(m)
+}
+
+/// [`match_inputs`] for two inputs already in a common frame.
+fn match_in_frame(a: &MatchInput, b: &MatchInput, params: &MatchParams) -> Result<Correspondence> {
     let mut out = Correspondence {
         method: params.method,
         pairs: Vec::new(),
@@ -472,9 +811,12 @@ pub fn match_inputs(
         anchors: Vec::new(),
         segments: Vec::new(),
         fallback: false,
+        rotation: 0.0,
+        positions_b: Vec::new(),
+        reflected: false,
     };
     match params.method {
-        Method::Medial => medial(a, b, params, &mut out)?,
+        Method::Medial | Method::XieHeng => medial(a, b, params, &mut out)?,
         Method::ShapeContext => {
             let (na, nb) = (a.samples.len(), b.samples.len());
             let m = chi2_matrix(&a.descriptors, &b.descriptors);
@@ -489,6 +831,11 @@ pub fn match_inputs(
         .map(|&[i, j]| chi2(a.descriptors.row(i), b.descriptors.row(j)))
         .collect();
     out.cost = out.pair_costs.iter().sum();
+    out.positions_b = out
+        .pairs
+        .iter()
+        .map(|&[_, j]| b.samples[j] as f64)
+        .collect();
     Ok(out)
 }
 
@@ -556,7 +903,13 @@ fn medial(
 ) -> Result<()> {
     let (ea, eb) = (a.endings.len(), b.endings.len());
     out.ending_cost = chi2_matrix(&a.ending_descriptors, &b.ending_descriptors);
-    if ea > 0 && eb > 0 {
+    let paper = params.method == Method::XieHeng;
+    if ea > 0 && eb > 0 && !paper {
+        let order_a = endings::cyclic_order(&a.tangents, a.contour.len());
+        let order_b = endings::cyclic_order(&b.tangents, b.contour.len());
+        out.ending_assignment =
+            endings::align_cyclic(&out.ending_cost, &order_a, &order_b, eb, params.dummy_cost);
+    } else if ea > 0 && eb > 0 {
         let clamped: Vec<f64> = out
             .ending_cost
             .iter()
@@ -621,18 +974,34 @@ fn medial(
         let ia = gap(p.a, q.a, na).saturating_sub(1); // interior sample counts
         let ib = gap(p.b, q.b, nb).saturating_sub(1);
         let (a0, b0) = (p.a + 1, p.b + 1);
-        let cost = if ia <= ib {
-            let (c, chosen) = consecutive_assignment(
-                ia,
-                ib,
-                |i, j| {
-                    chi2(
-                        a.descriptors.row((a0 + i) % na),
-                        b.descriptors.row((b0 + j) % nb),
-                    )
-                },
-                &mut dp,
+        // Arc-length regularisation: relative position along the segment, in perimeter units.
+        let (nca, ncb) = (a.contour.len(), b.contour.len());
+        let span = |c: usize, d: usize, n: usize| if k == 1 { n } else { (d + n - c) % n };
+        let (sa, sb) = (a.samples[p.a], b.samples[p.b]);
+        let la = span(sa, a.samples[q.a], nca).max(1) as f64;
+        let lb = span(sb, b.samples[q.b], ncb).max(1) as f64;
+        let scale = 0.5 * (la / nca as f64 + lb / ncb as f64);
+        let fa: Vec<f64> = (0..ia)
+            .map(|i| ((a.samples[(a0 + i) % na] + nca - sa) % nca) as f64 / la)
+            .collect();
+        let fb: Vec<f64> = (0..ib)
+            .map(|j| ((b.samples[(b0 + j) % nb] + ncb - sb) % ncb) as f64 / lb)
+            .collect();
+        let lambda = if paper { 0.0 } else { params.regularization };
+        let pair_cost = |i: usize, j: usize| {
+            let c = chi2(
+                a.descriptors.row((a0 + i) % na),
+                b.descriptors.row((b0 + j) % nb),
             );
+            if lambda > 0.0 {
+                let d = (fa[i] - fb[j]) * scale;
+                c + lambda * d * d
+            } else {
+                c
+            }
+        };
+        let cost = if ia <= ib {
+            let (c, chosen) = consecutive_assignment(ia, ib, pair_cost, &mut dp);
             pairs.extend(
                 chosen
                     .iter()
@@ -641,17 +1010,8 @@ fn medial(
             );
             c
         } else {
-            let (c, chosen) = consecutive_assignment(
-                ib,
-                ia,
-                |j, i| {
-                    chi2(
-                        a.descriptors.row((a0 + i) % na),
-                        b.descriptors.row((b0 + j) % nb),
-                    )
-                },
-                &mut dp,
-            );
+            let (c, chosen) =
+                consecutive_assignment(ib, ia, |j, i| pair_cost(i, j), &mut dp);
             pairs.extend(
                 chosen
                     .iter()
@@ -1390,16 +1750,21 @@ mod tests {
         }
         assert!(worst < 0.25, "worst angular offset {worst}");
 
-        let ba = match_inputs(&b, &a, &MatchParams::default()).unwrap();
-        assert!(
-            (ab.cost - ba.cost).abs() < 1e-9,
-            "{} vs {}",
-            ab.cost,
-            ba.cost
-        );
-        let mut swapped: Vec<[usize; 2]> = ba.pairs.iter().map(|&[j, i]| [i, j]).collect();
-        swapped.sort_unstable();
-        assert_eq!(swapped, ab.pairs);
+        // Symmetric in a common pose (the estimated pose is a's frame, so not bit-symmetric).
+        for method in [Method::Medial, Method::XieHeng] {
+            let fixed = MatchParams::default().pose(Pose::Fixed).method(method);
+            let ab = match_inputs(&a, &b, &fixed).unwrap();
+            let ba = match_inputs(&b, &a, &fixed).unwrap();
+            assert!(
+                (ab.cost - ba.cost).abs() < 1e-9,
+                "{method:?}: {} vs {}",
+                ab.cost,
+                ba.cost
+            );
+            let mut swapped: Vec<[usize; 2]> = ba.pairs.iter().map(|&[j, i]| [i, j]).collect();
+            swapped.sort_unstable();
+            assert_eq!(swapped, ab.pairs, "{method:?}");
+        }
     }
 
     #[test]

@@ -10,14 +10,15 @@ use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::groupwise::{
     self as core, landmark_with, CostBlock, GroupwiseParams, Job, Landmarks, Local, PairCost,
     Progress, Reference, Runner, TransferBlock, Transferred, Unmatched,
 };
-use crate::matching::MatchParams;
+use crate::matching::{MatchParams, DEFAULT_REGULARIZATION};
 use crate::python::errors::to_pyerr;
-use crate::python::matching::{parse_method, sc_params};
+use crate::python::matching::{parse_method, parse_pose, sc_params};
 use crate::python::shape::{count, PyShape};
 use crate::shape::Shape;
 use crate::{Error, Point};
@@ -76,6 +77,11 @@ struct ConfigArgs {
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
+    pose: String,
+    reflection: bool,
+    regularization: f64,
+    refine: bool,
+    pose_candidates: i64,
     density: i64,
     reference: String,
     candidates: i64,
@@ -96,8 +102,9 @@ impl PyConfig {
     #[new]
     #[pyo3(signature = (*, gamma = 1.0 / 3.0, method = "medial", samples = None, drop_unmatched = false,
         dummy_cost = 0.25, radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0,
-        rotation_invariant = false, density = 4, reference = "auto", candidates = 16, rounds = 4,
-        seed = 0, block_size = 4096))]
+        rotation_invariant = false, pose = "auto", reflection = false,
+        regularization = DEFAULT_REGULARIZATION, refine = true, pose_candidates = 4, density = 4,
+        reference = "auto", candidates = 16, rounds = 4, seed = 0, block_size = 4096))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         gamma: f64,
@@ -110,6 +117,11 @@ impl PyConfig {
         r_inner: f64,
         r_outer: f64,
         rotation_invariant: bool,
+        pose: &str,
+        reflection: bool,
+        regularization: f64,
+        refine: bool,
+        pose_candidates: i64,
         density: i64,
         reference: &str,
         candidates: i64,
@@ -128,6 +140,11 @@ impl PyConfig {
             r_inner,
             r_outer,
             rotation_invariant,
+            pose: pose.to_owned(),
+            reflection,
+            regularization,
+            refine,
+            pose_candidates,
             density,
             reference: reference.to_owned(),
             candidates,
@@ -163,7 +180,12 @@ impl PyConfig {
                 MatchParams::default()
                     .method(parse_method(method)?)
                     .shape_context(sc)
-                    .dummy_cost(dummy_cost),
+                    .dummy_cost(dummy_cost)
+                    .pose(parse_pose(pose)?)
+                    .reflection(reflection)
+                    .regularization(regularization)
+        .refine(refine)
+                    .pose_candidates(count("pose_candidates", pose_candidates)?),
             )
             .with_unmatched(if drop_unmatched {
                 Unmatched::Drop
@@ -293,13 +315,29 @@ impl Runner for PyRunner {
             .map(|b| (b.reference, b.targets.clone()))
             .collect();
         self.run("transfers", spec, job.params.samples, |item| {
-            let (p, m): (PyReadonlyArray3<'_, f64>, PyReadonlyArray2<'_, bool>) = item.extract()?;
-            let (p, m) = (p.as_array(), m.as_array());
+            let (p, m, info): (
+                PyReadonlyArray3<'_, f64>,
+                PyReadonlyArray2<'_, bool>,
+                PyReadonlyArray2<'_, f64>,
+            ) = item.extract()?;
+            let (p, m, info) = (p.as_array(), m.as_array(), info.as_array());
+            if info.nrows() != p.shape()[0] || info.ncols() != 4 {
+                return Err(PyValueError::new_err(format!(
+                    "transfer info must be ({}, 4), got {:?}",
+                    p.shape()[0],
+                    info.shape()
+                )));
+            }
             Ok(p.outer_iter()
                 .zip(m.outer_iter())
-                .map(|(pts, mm)| {
-                    let pts: Vec<Point> = pts.outer_iter().map(|r| [r[0], r[1]]).collect();
-                    (pts, mm.to_vec())
+                .zip(info.outer_iter())
+                .map(|((pts, mm), inf)| Transferred {
+                    points: pts.outer_iter().map(|r| [r[0], r[1]]).collect(),
+                    matched: mm.to_vec(),
+                    fallback: inf[0] != 0.0,
+                    cost: inf[1],
+                    rotation: inf[2],
+                    reflected: inf[3] != 0.0,
                 })
                 .collect())
         })
@@ -308,18 +346,12 @@ impl Runner for PyRunner {
 
 /// `match_block`'s result: costs and pair counts, (rows, cols).
 type BlockCosts<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>);
-/// `transfer_block`'s result: landmarks (T, L, 2) and whether each was matched (T, L).
-type BlockTransfers<'py> = (Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<bool>>);
-
-/// The raw result handed to the Python `Landmarks` dataclass.
-type Raw<'py> = (
+/// `transfer_block`'s result: landmarks (T, L, 2), whether each was matched (T, L), and per
+/// target `(fallback, mean cost, rotation, reflected)` as floats (T, 4).
+type BlockTransfers<'py> = (
     Bound<'py, PyArray3<f64>>,
     Bound<'py, PyArray2<bool>>,
-    usize,
-    Vec<usize>,
-    Vec<usize>,
     Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<i64>>,
 );
 
 fn points_array<'py>(
@@ -340,7 +372,8 @@ fn bool_array<'py>(py: Python<'py>, rows: &[Vec<bool>], l: usize) -> Bound<'py, 
         .into_pyarray(py)
 }
 
-fn to_arrays<'py>(py: Python<'py>, lm: &Landmarks) -> Raw<'py> {
+/// The result handed to the Python `Landmarks` dataclass, as a dict of named arrays.
+fn to_dict<'py>(py: Python<'py>, lm: &Landmarks) -> PyResult<Bound<'py, PyDict>> {
     let s = lm.points.len();
     let l = lm.reference_samples.len();
     let c = lm.cost_rows.len();
@@ -348,15 +381,19 @@ fn to_arrays<'py>(py: Python<'py>, lm: &Landmarks) -> Raw<'py> {
         Array2::from_shape_vec((c, s), lm.costs.clone()).unwrap_or_else(|_| Array2::zeros((0, 0)));
     let counts: Vec<i64> = lm.pair_counts.iter().map(|&c| c as i64).collect();
     let counts = Array2::from_shape_vec((c, s), counts).unwrap_or_else(|_| Array2::zeros((0, 0)));
-    (
-        points_array(py, &lm.points, l),
-        bool_array(py, &lm.matched, l),
-        lm.reference,
-        lm.reference_samples.clone(),
-        lm.cost_rows.clone(),
-        costs.into_pyarray(py),
-        counts.into_pyarray(py),
-    )
+    let d = PyDict::new(py);
+    d.set_item("points", points_array(py, &lm.points, l))?;
+    d.set_item("matched", bool_array(py, &lm.matched, l))?;
+    d.set_item("reference", lm.reference)?;
+    d.set_item("reference_samples", lm.reference_samples.clone())?;
+    d.set_item("cost_rows", lm.cost_rows.clone())?;
+    d.set_item("costs", costs.into_pyarray(py))?;
+    d.set_item("pair_counts", counts.into_pyarray(py))?;
+    d.set_item("fallback", lm.fallback.clone().into_pyarray(py))?;
+    d.set_item("transfer_costs", lm.transfer_costs.clone().into_pyarray(py))?;
+    d.set_item("rotations", lm.rotations.clone().into_pyarray(py))?;
+    d.set_item("reflected", lm.reflected.clone().into_pyarray(py))?;
+    Ok(d)
 }
 
 /// Runs `work` on a worker thread while this thread, holding the GIL only briefly, calls
@@ -409,7 +446,7 @@ pub fn landmark_shapes<'py>(
     config: &PyConfig,
     runner: Option<Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
-) -> PyResult<Raw<'py>> {
+) -> PyResult<Bound<'py, PyDict>> {
     let params = config.params.clone();
     // The core takes a slice of Shape; cloning one shares its geometry (an Arc), no copy.
     let owned: Arc<Vec<Shape>> = Arc::new(shapes.iter().map(|s| Shape::clone(&s.inner)).collect());
@@ -434,7 +471,7 @@ pub fn landmark_shapes<'py>(
     };
     let kept = py_runner.and_then(|r| r.error.lock().ok().and_then(|mut e| e.take()));
     match result {
-        Ok(lm) => Ok(to_arrays(py, &lm)),
+        Ok(lm) => to_dict(py, &lm),
         Err(Error::Runner(_)) if kept.is_some() => {
             Err(kept.unwrap_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("runner failed")))
         }
@@ -508,7 +545,25 @@ pub fn transfer_block<'py>(
     let res = py
         .detach(|| pooled(|| core::transfer_block(r, &t, &params, None)))?
         .map_err(to_pyerr)?;
-    let l = res.first().map_or(0, |x| x.0.len());
-    let (pts, matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) = res.into_iter().unzip();
-    Ok((points_array(py, &pts, l), bool_array(py, &matched, l)))
+    let l = res.first().map_or(0, |x| x.points.len());
+    let info: Vec<f64> = res
+        .iter()
+        .flat_map(|t| {
+            [
+                f64::from(u8::from(t.fallback)),
+                t.cost,
+                t.rotation,
+                f64::from(u8::from(t.reflected)),
+            ]
+        })
+        .collect();
+    let info = Array2::from_shape_vec((res.len(), 4), info)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let (pts, matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) =
+        res.into_iter().map(|t| (t.points, t.matched)).unzip();
+    Ok((
+        points_array(py, &pts, l),
+        bool_array(py, &matched, l),
+        info.into_pyarray(py),
+    ))
 }

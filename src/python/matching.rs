@@ -9,20 +9,19 @@ use pyo3::prelude::*;
 
 use crate::assign::lapjv;
 use crate::descriptor::{chi2, shape_contexts, ShapeContextParams, ShapeContexts};
-use crate::matching::{match_inputs, Correspondence, MatchInput, MatchParams, Method};
+use crate::matching::{
+    match_shapes as core_match, Correspondence, MatchInput, MatchParams, Method, Pose,
+    DEFAULT_REGULARIZATION,
+};
 use crate::python::errors::to_pyerr;
 use crate::python::shape::{count, points_from_array, points_to_array, PyShape};
-use crate::shape::Shape;
 
 pub(crate) fn parse_method(method: &str) -> PyResult<Method> {
-    match method {
-        "medial" => Ok(Method::Medial),
-        "shape_context" => Ok(Method::ShapeContext),
-        "arclength" => Ok(Method::ArcLength),
-        other => Err(PyValueError::new_err(format!(
-            "method must be 'medial', 'shape_context' or 'arclength', got {other:?}"
-        ))),
-    }
+    method.parse().map_err(to_pyerr)
+}
+
+pub(crate) fn parse_pose(pose: &str) -> PyResult<Pose> {
+    pose.parse().map_err(to_pyerr)
 }
 
 pub(crate) fn sc_params(
@@ -38,24 +37,6 @@ pub(crate) fn sc_params(
         .r_inner(r_inner)
         .r_outer(r_outer)
         .rotation_invariant(rotation_invariant)
-}
-
-/// The samples a method puts in correspondence: γ-samples for `medial`, `count` evenly spaced
-/// samples for the baselines.
-pub(crate) fn method_samples(
-    shape: &Shape,
-    method: Method,
-    gamma: f64,
-    count: Option<usize>,
-) -> crate::Result<Vec<usize>> {
-    match (method, count) {
-        (Method::Medial, None) => shape.gamma_samples(gamma),
-        (_, Some(n)) => shape.even_samples(n),
-        (_, None) => {
-            let n = shape.gamma_samples(gamma)?.len();
-            shape.even_samples(n)
-        }
-    }
 }
 
 fn matrix<'py>(
@@ -103,6 +84,12 @@ struct Recipe {
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
+    pose: String,
+    reflection: bool,
+    density: i64,
+    regularization: f64,
+    refine: bool,
+    pose_candidates: i64,
 }
 
 impl PyCorrespondence {
@@ -129,14 +116,21 @@ impl PyCorrespondence {
         Ok((partial, (a.share(), b.share())))
     }
 
-    /// The method: 'medial', 'shape_context' or 'arclength'.
+    /// The method: 'medial', 'xie_heng', 'shape_context' or 'arclength'.
     #[getter]
     fn method(&self) -> &'static str {
-        match self.m.method {
-            Method::Medial => "medial",
-            Method::ShapeContext => "shape_context",
-            Method::ArcLength => "arclength",
-        }
+        self.m.method.as_str()
+    }
+    /// Rotation (radians, counter-clockwise in x, y) applied to `b` (after mirroring it when
+    /// `reflected`) to bring it into `a`'s frame; 0.0 with `pose="fixed"`.
+    #[getter]
+    fn rotation(&self) -> f64 {
+        self.m.rotation
+    }
+    /// True when the mirror image of `b` matched (only with `reflection=True`).
+    #[getter]
+    fn reflected(&self) -> bool {
+        self.m.reflected
     }
     /// Positions on `a` of the corresponding pairs, (k, 2), in curve order of `a`.
     #[getter]
@@ -149,16 +143,23 @@ impl PyCorrespondence {
             .collect();
         points_to_array(py, &p)
     }
-    /// Positions on `b` of the corresponding pairs, (k, 2).
+    /// Positions on `b` of the corresponding pairs, (k, 2): at `positions_b` (between `b`'s
+    /// samples where the refinement of `method="medial"` put them there).
     #[getter]
     fn points_b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let p: Vec<[f64; 2]> = self
             .m
-            .pairs
+            .positions_b
             .iter()
-            .map(|q| Self::pos(&self.b, q[1]))
+            .map(|&t| crate::matching::refine::point_at(&self.b.contour, t))
             .collect();
         points_to_array(py, &p)
+    }
+    /// Continuous contour parameters on `b` of the pairs' partners, (k,) float64: `k + f` is `f`
+    /// of the way from contour point `k` to `k + 1`.
+    #[getter]
+    fn positions_b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.m.positions_b.clone().into_pyarray(py)
     }
     /// Contour indices on `a` of the pairs, (k,) int64.
     #[getter]
@@ -326,7 +327,9 @@ impl PyCorrespondence {
 /// Matches two shapes (see `medialmark.match`).
 #[pyfunction]
 #[pyo3(signature = (a, b, *, gamma = 1.0 / 3.0, method = "medial", samples = None, dummy_cost = 0.25,
-    radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0, rotation_invariant = false))]
+    radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0, rotation_invariant = false,
+    pose = "auto", reflection = false, density = 4, regularization = DEFAULT_REGULARIZATION, refine = true,
+    pose_candidates = 4))]
 #[allow(clippy::too_many_arguments)]
 pub fn match_shapes(
     py: Python<'_>,
@@ -341,6 +344,12 @@ pub fn match_shapes(
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
+    pose: &str,
+    reflection: bool,
+    density: i64,
+    regularization: f64,
+    refine: bool,
+    pose_candidates: i64,
 ) -> PyResult<PyCorrespondence> {
     let recipe = Recipe {
         gamma,
@@ -352,18 +361,16 @@ pub fn match_shapes(
         r_inner,
         r_outer,
         rotation_invariant,
+        pose: pose.to_owned(),
+        reflection,
+        density,
+        regularization,
+        refine,
+        pose_candidates,
     };
     let method = parse_method(method)?;
     let samples = samples.map(|v| count("samples", v)).transpose()?;
-    if let Some(n) = samples {
-        let most = a.inner.contour().len().min(b.inner.contour().len());
-        if !(3..=most).contains(&n) {
-            return Err(PyValueError::new_err(format!(
-                "invalid parameter `samples`: need at least 3 samples and at most {most} (the dense \
-                 contour points), got {n}"
-            )));
-        }
-    }
+    let density = count("density", density)?;
     let sc = sc_params(
         count("radial_bins", radial_bins)?,
         count("angular_bins", angular_bins)?,
@@ -373,24 +380,16 @@ pub fn match_shapes(
     );
     let params = MatchParams::default()
         .method(method)
-        .shape_context(sc.clone())
-        .dummy_cost(dummy_cost);
+        .shape_context(sc)
+        .dummy_cost(dummy_cost)
+        .pose(parse_pose(pose)?)
+        .reflection(reflection)
+        .regularization(regularization)
+        .refine(refine)
+        .pose_candidates(count("pose_candidates", pose_candidates)?);
     let (sa, sb) = (Arc::clone(&a.inner), Arc::clone(&b.inner));
     let (ia, ib, m) = py
-        .detach(|| -> crate::Result<_> {
-            let na = method_samples(&sa, method, gamma, samples)?;
-            // The baselines use the same count on both shapes (a's, unless given).
-            let count_b = if method == Method::Medial {
-                None
-            } else {
-                Some(na.len())
-            };
-            let nb = method_samples(&sb, method, gamma, count_b)?;
-            let ia = sa.match_input(na, &sc)?;
-            let ib = sb.match_input(nb, &sc)?;
-            let m = match_inputs(&ia, &ib, &params)?;
-            Ok((ia, ib, m))
-        })
+        .detach(|| core_match(&sa, &sb, gamma, samples, density, &params))
         .map_err(to_pyerr)?;
     Ok(PyCorrespondence {
         a: Arc::new(ia),

@@ -1,0 +1,239 @@
+//! Pose: the rotation (and, if asked, reflection) that brings shape `b` into the frame of shape
+//! `a` before their shape contexts are compared ([`Pose::Auto`](super::Pose)).
+//!
+//! Shape contexts with absolute angles discriminate well (the top of a shape is not its bottom)
+//! but only between shapes in the same pose; tangent-relative angles are invariant but lose that
+//! discrimination (measured: 5-armed stars skip an arm in 14 of 20 groupwise results with them).
+//! So the pose is estimated first and the absolute-angle match runs in the aligned frame:
+//!
+//! 1. **Candidates.** Both contours are taken at [`REFERENCE_POINTS`](super::REFERENCE_POINTS)
+//!    points of even arc length, centred, as complex numbers. For every cyclic shift `s` the best
+//!    similarity fit of `b` (shifted by `s`) onto `a` has rotation `arg c_s` and quality
+//!    `|c_s| / (‖a‖ ‖b‖)` with `c_s = Σ_k a_k · conj(b_{k+s})` (complex Procrustes). The local
+//!    maxima of the quality over `s` are the candidate poses, best first, at most
+//!    `candidates` of them at least [`MIN_SEPARATION`] radians apart. With `reflection`, the
+//!    mirrored `b` is scanned the same way.
+//! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
+//!    recomputed, and the full match run; the candidate of least mean χ² per pair wins. The
+//!    shift scan alone is not trusted: it compares even arc-length parametrisations, which a
+//!    non-uniform stretch of the outline (a longer finger) misaligns.
+//! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
+//!    matched sample positions) is tried once more; it is kept when it lowers the mean cost.
+//!
+//! Every step depends only on relative positions, so the result is the same for any rotation,
+//! scale, translation or start point of either input (up to rounding).
+//!
+//! # Runtime
+//! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
+//! computation and one match per candidate and the refinement.
+
+use super::{reference_points_n, MatchInput};
+use crate::error::Result;
+use crate::geometry::Point;
+
+/// Candidate poses closer than this (radians, 20°) to a better one are not tried.
+pub const MIN_SEPARATION: f64 = 20.0 * std::f64::consts::PI / 180.0;
+
+/// A pose of `b` relative to `a`: mirror `b` (x → −x) if `reflected`, then rotate it by
+/// `rotation` radians (counter-clockwise in x, y) about the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PoseCandidate {
+    pub rotation: f64,
+    pub reflected: bool,
+    /// Similarity-fit quality in [0, 1] of the best cyclic shift at this pose.
+    pub score: f64,
+}
+
+/// The contour mirrored (x → −x) and traversed backwards from the same start point, so that it
+/// stays positively oriented: point `i` is the mirror of point `(n − i) mod n`.
+pub(crate) fn mirrored(contour: &[Point]) -> Vec<Point> {
+    let n = contour.len();
+    (0..n)
+        .map(|i| {
+            let p = contour[(n - i) % n];
+            [-p[0], p[1]]
+        })
+        .collect()
+}
+
+fn centred(points: &[Point]) -> Vec<Point> {
+    let n = points.len().max(1) as f64;
+    let mx = points.iter().map(|p| p[0]).sum::<f64>() / n;
+    let my = points.iter().map(|p| p[1]).sum::<f64>() / n;
+    points.iter().map(|p| [p[0] - mx, p[1] - my]).collect()
+}
+
+/// The candidate poses of `b` relative to `a`, best first (see the module docs).
+pub(crate) fn candidates(
+    a: &MatchInput,
+    b: &MatchInput,
+    reflection: bool,
+    count: usize,
+) -> Vec<PoseCandidate> {
+    let r = super::REFERENCE_POINTS
+        .min(a.contour.len())
+        .min(b.contour.len());
+    let za = centred(&reference_points_n(&a.contour, r));
+    let na: f64 = za.iter().map(|p| p[0] * p[0] + p[1] * p[1]).sum();
+    let mut found: Vec<PoseCandidate> = Vec::new();
+    for reflected in [false, true] {
+        if reflected && !reflection {
+            continue;
+        }
+        let zb = if reflected {
+            centred(&reference_points_n(&mirrored(&b.contour), r))
+        } else {
+            centred(&reference_points_n(&b.contour, r))
+        };
+        let nb: f64 = zb.iter().map(|p| p[0] * p[0] + p[1] * p[1]).sum();
+        let norm = (na * nb).sqrt();
+        if !(norm > 0.0) {
+            continue;
+        }
+        let mut score = vec![0.0; r];
+        let mut angle = vec![0.0; r];
+        for s in 0..r {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (k, p) in za.iter().enumerate() {
+                let q = zb[(k + s) % r];
+                // p · conj(q)
+                re += p[0] * q[0] + p[1] * q[1];
+                im += p[1] * q[0] - p[0] * q[1];
+            }
+            score[s] = re.hypot(im) / norm;
+            angle[s] = im.atan2(re);
+        }
+        for s in 0..r {
+            let (prev, next) = (score[(s + r - 1) % r], score[(s + 1) % r]);
+            if score[s] >= prev && score[s] > next {
+                found.push(PoseCandidate {
+                    rotation: angle[s],
+                    reflected,
+                    score: score[s],
+                });
+            }
+        }
+    }
+    found.sort_by(|x, y| {
+        y.score
+            .total_cmp(&x.score)
+            .then(x.reflected.cmp(&y.reflected))
+            .then(x.rotation.total_cmp(&y.rotation))
+    });
+    let mut out: Vec<PoseCandidate> = Vec::new();
+    for c in found {
+        if out.len() >= count {
+            break;
+        }
+        let near = out.iter().any(|o| {
+            o.reflected == c.reflected && angle_between(o.rotation, c.rotation) < MIN_SEPARATION
+        });
+        if !near {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Absolute difference of two angles, in [0, π].
+pub(crate) fn angle_between(x: f64, y: f64) -> f64 {
+    let d = (x - y).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d)
+}
+
+/// `b` in the pose `(rotation, reflected)`, with its descriptors recomputed there, and for each
+/// sample position of the result the sample position of `b` it came from.
+pub(crate) fn transformed(
+    b: &MatchInput,
+    rotation: f64,
+    reflected: bool,
+) -> Result<(MatchInput, Vec<usize>)> {
+    let n = b.contour.len();
+    let (c, s) = (rotation.cos(), rotation.sin());
+    let rot = |p: Point| [c * p[0] - s * p[1], s * p[0] + c * p[1]];
+    let mirror = |p: Point| if reflected { [-p[0], p[1]] } else { p };
+    let (contour, samples, map, tangents) = if reflected {
+        let contour: Vec<Point> = mirrored(&b.contour).into_iter().map(rot).collect();
+        let mut idx: Vec<(usize, usize)> = b
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(k, &i)| ((n - i) % n, k))
+            .collect();
+        idx.sort_unstable();
+        let samples = idx.iter().map(|x| x.0).collect();
+        let map = idx.iter().map(|x| x.1).collect();
+        let tangents = b
+            .tangents
+            .iter()
+            .map(|t| [(n - t[1]) % n, (n - t[0]) % n])
+            .collect();
+        (contour, samples, map, tangents)
+    } else {
+        let contour: Vec<Point> = b.contour.iter().map(|&p| rot(p)).collect();
+        (
+            contour,
+            b.samples.clone(),
+            (0..b.samples.len()).collect(),
+            b.tangents.clone(),
+        )
+    };
+    let endings = b.endings.iter().map(|&p| rot(mirror(p))).collect();
+    let input = MatchInput::new(contour, samples, endings, tangents, &b.shape_context)?;
+    Ok((input, map))
+}
+
+/// The rotation (radians) that best superimposes the points `q` onto `p` (centred, least
+/// squares, equal weights), or `None` when it is undetermined.
+pub(crate) fn procrustes_rotation(p: &[Point], q: &[Point]) -> Option<f64> {
+    if p.len() != q.len() || p.len() < 2 {
+        return None;
+    }
+    let (p, q) = (centred(p), centred(q));
+    let (mut re, mut im) = (0.0, 0.0);
+    for (x, y) in p.iter().zip(&q) {
+        re += x[0] * y[0] + x[1] * y[1];
+        im += x[1] * y[0] - x[0] * y[1];
+    }
+    (re.hypot(im) > 0.0).then(|| im.atan2(re))
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirrored_contour_stays_positive_and_starts_at_the_same_point() {
+        let c: Vec<Point> = (0..40)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / 40.0;
+                [3.0 * t.cos() + 0.5 * (2.0 * t).cos(), t.sin()]
+            })
+            .collect();
+        let m = mirrored(&c);
+        assert!(crate::geometry::signed_area(&m) > 0.0);
+        assert_eq!(m[0], [-c[0][0], c[0][1]]);
+        assert_eq!(mirrored(&m), c);
+    }
+
+    #[test]
+    fn procrustes_rotation_recovers_a_rotation() {
+        let p: Vec<Point> = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.5, 3.0]];
+        for deg in [-170.0f64, -45.0, 0.0, 30.0, 179.0] {
+            let t = deg.to_radians();
+            let q: Vec<Point> = p
+                .iter()
+                .map(|v| {
+                    [
+                        t.cos() * v[0] - t.sin() * v[1] + 5.0,
+                        t.sin() * v[0] + t.cos() * v[1] - 2.0,
+                    ]
+                })
+                .collect();
+            // Rotating q by the answer gives p's orientation back: answer = -t.
+            let r = procrustes_rotation(&p, &q).unwrap();
+            assert!(angle_between(r, -t) < 1e-12, "{deg}: {r}");
+        }
+    }
+}

@@ -1,0 +1,287 @@
+//! Elastic refinement of a correspondence ([`Method::Medial`](super::Method), the last stage):
+//! the partners on `b` are moved off the sample grid to where the outline's geometry says they
+//! belong.
+//!
+//! The medial stages fix the structure (which part goes where) but place a partner only as well
+//! as a 60-bin shape context tells neighbouring contour points apart, which on smooth stretches
+//! is poorly (measured on warped MPEG-7 / Kimia-99 shapes: 1.4 % of √area mean error, against
+//! 0.8 % for elastic registration). This stage registers the two outlines elastically *inside a
+//! band around the medial correspondence*:
+//!
+//! 1. Both contours are taken at [`REFINE_POINTS`] points of even arc length, lengths scaled to
+//!    1, `b` in `a`'s frame (the match's pose, corrected by the rotation that superimposes the
+//!    matched pairs).
+//! 2. A path through the grid `(i on a, j on b)` with steps `(di, dj)` in 1..=3 costs, per step,
+//!    the square-root-velocity distance of the two chords `A`, `B` it joins,
+//!    `|A| + |B| − 2 A·B / √(|A| |B|)` — zero exactly when the chords are equal, so stretching and
+//!    turning are both paid for (Srivastava et al.'s elastic metric on polygons). A dynamic
+//!    programme finds the cheapest closed path within `±`[`REFINE_BAND`] of the medial map.
+//! 3. The cycle is closed at the medial map's partner of `a`'s grid point 0; a second pass
+//!    starts half-way round at the first pass's partner there, so no point keeps the error of
+//!    the arbitrary first start.
+//!
+//! The partner of each pair is then `a`'s sample carried along the refined path (a continuous
+//! contour parameter of `b`, [`Correspondence::positions_b`](super::Correspondence)).
+//!
+//! # Runtime
+//! O(R · band · 9) per pass for R = [`REFINE_POINTS`] (two passes), plus O(R) resampling.
+
+use super::{pose, Correspondence, MatchInput};
+use crate::geometry::Point;
+
+/// Points per contour in the refinement grid.
+pub const REFINE_POINTS: usize = 256;
+/// Half-width of the band around the medial map, as a fraction of the perimeter.
+pub const REFINE_BAND: f64 = 0.05;
+
+const STEPS: [(usize, usize); 7] = [(1, 1), (1, 2), (2, 1), (1, 3), (3, 1), (2, 3), (3, 2)];
+
+/// `count` points of even arc length along a uniformly spaced dense closed contour, starting at
+/// contour parameter 0, scaled to total length 1 (centroid unchanged).
+fn grid(contour: &[Point], count: usize) -> Vec<Point> {
+    let n = contour.len();
+    let per = crate::geometry::perimeter(contour).max(f64::MIN_POSITIVE);
+    (0..count)
+        .map(|k| {
+            let t = k as f64 * n as f64 / count as f64;
+            let p = point_at(contour, t);
+            [p[0] / per, p[1] / per]
+        })
+        .collect()
+}
+
+/// The point of a closed polyline at continuous contour parameter `t`: `k + f` is `f` of the
+/// way from point `k` to `k + 1` (cyclic).
+pub fn point_at(contour: &[Point], t: f64) -> Point {
+    let n = contour.len();
+    let t = t.rem_euclid(n as f64);
+    let i = (t.floor() as usize).min(n - 1);
+    let f = t - i as f64;
+    let (p, q) = (contour[i], contour[(i + 1) % n]);
+    [p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])]
+}
+
+/// Piecewise-linear map through knots `(x, y)` (x increasing within one period `px` from the
+/// first knot, y increasing within one period `py`), extended periodically: `f(q + px) =
+/// f(q) + py`.
+fn knot_map(xs: &[f64], ys: &[f64], px: f64, py: f64, q: f64) -> f64 {
+    let k = xs.len();
+    let x0 = xs[0];
+    let turns = ((q - x0) / px).floor();
+    let u = q - turns * px;
+    turns * py + knot_map_once(xs, ys, px, py, u, k)
+}
+
+fn knot_map_once(xs: &[f64], ys: &[f64], px: f64, py: f64, u: f64, k: usize) -> f64 {
+    let pos = xs.partition_point(|&x| x <= u);
+    let (xa, ya, xb, yb) = if pos == 0 {
+        (xs[k - 1] - px, ys[k - 1] - py, xs[0], ys[0])
+    } else if pos == k {
+        (xs[k - 1], ys[k - 1], xs[0] + px, ys[0] + py)
+    } else {
+        (xs[pos - 1], ys[pos - 1], xs[pos], ys[pos])
+    };
+    if xb - xa <= 0.0 {
+        return ya;
+    }
+    ya + (u - xa) / (xb - xa) * (yb - ya)
+}
+
+fn chord_cost(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
+    let (ax, ay) = (a1[0] - a0[0], a1[1] - a0[1]);
+    let (bx, by) = (b1[0] - b0[0], b1[1] - b0[1]);
+    let la = (ax * ax + ay * ay).sqrt();
+    let lb = (bx * bx + by * by).sqrt();
+    let d = (la * lb).sqrt();
+    let cross = if d > 0.0 { (ax * bx + ay * by) / d } else { 0.0 };
+    la + lb - 2.0 * cross
+}
+
+/// One pass: the cheapest path from `(0, start)` to `(r, start + r)` (b unrolled) within
+/// `center(i) ± band` (unrolled b grid units). Returns the path's nodes `(i, j)`, j unrolled.
+fn pass(
+    ga: &[Point],
+    gb: &[Point],
+    start: usize,
+    center: &[f64],
+    band: usize,
+) -> Option<Vec<(usize, usize)>> {
+    let r = ga.len();
+    let lo: Vec<usize> = (0..=r)
+        .map(|i| {
+            let c = center[i].round() as i64 - band as i64;
+            c.max((start + i / 3) as i64) as usize
+        })
+        .collect();
+    let hi: Vec<usize> = (0..=r)
+        .map(|i| {
+            let c = center[i].round() as i64 + band as i64;
+            (c.max(0) as usize).min(start + 3 * i)
+        })
+        .collect();
+    if lo[0] > start || hi[0] < start || lo[r] > start + r || hi[r] < start + r {
+        return None;
+    }
+    let mut off = Vec::with_capacity(r + 2);
+    let mut size = 0;
+    for i in 0..=r {
+        off.push(size);
+        size += hi[i].saturating_sub(lo[i]) + 1;
+    }
+    let mut d = vec![f64::INFINITY; size];
+    let mut from = vec![u8::MAX; size];
+    let idx = |i: usize, j: usize| -> Option<usize> {
+        (j >= lo[i] && j <= hi[i]).then(|| off[i] + j - lo[i])
+    };
+    if let Some(k) = idx(0, start) {
+        d[k] = 0.0;
+    }
+    let at = |g: &[Point], j: usize| g[j % g.len()];
+    for i in 1..=r {
+        for j in lo[i]..=hi[i] {
+            let mut best = f64::INFINITY;
+            let mut how = u8::MAX;
+            for (s, &(di, dj)) in STEPS.iter().enumerate() {
+                if di > i || dj > j {
+                    continue;
+                }
+                let Some(p) = idx(i - di, j - dj) else {
+                    continue;
+                };
+                let prev = d[p];
+                if !prev.is_finite() {
+                    continue;
+                }
+                let c = prev + chord_cost(at(ga, i - di), at(ga, i), at(gb, j - dj), at(gb, j));
+                if c < best {
+                    best = c;
+                    how = s as u8;
+                }
+            }
+            let k = off[i] + j - lo[i];
+            d[k] = best;
+            from[k] = how;
+        }
+    }
+    let end = idx(r, start + r)?;
+    if !d[end].is_finite() {
+        return None;
+    }
+    let mut path = vec![(r, start + r)];
+    let (mut i, mut j) = (r, start + r);
+    while i > 0 {
+        let k = idx(i, j)?;
+        let (di, dj) = *STEPS.get(from[k] as usize)?;
+        i -= di;
+        j -= dj;
+        path.push((i, j));
+    }
+    path.reverse();
+    Some(path)
+}
+
+/// The refined partner positions (continuous contour parameters of `bt`, the second input in
+/// the pose of the match) of the pairs of `m`, or `None` when the refinement cannot run (the
+/// band holds no closed path, or too few pairs).
+pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Option<Vec<f64>> {
+    if m.pairs.len() < 3 {
+        return None;
+    }
+    let (na, nb) = (a.contour.len(), bt.contour.len());
+    let r = REFINE_POINTS.min(na).min(nb);
+    let ga = grid(&a.contour, r);
+    let mut gb = grid(&bt.contour, r);
+    // Correct the pose by the rotation that superimposes the matched pairs.
+    let pa: Vec<Point> = m.pairs.iter().map(|&[i, _]| a.contour[a.samples[i]]).collect();
+    let pb: Vec<Point> = m.pairs.iter().map(|&[_, j]| bt.contour[bt.samples[j]]).collect();
+    if let Some(delta) = pose::procrustes_rotation(&pa, &pb) {
+        let (c, s) = (delta.cos(), delta.sin());
+        for p in &mut gb {
+            *p = [c * p[0] - s * p[1], s * p[0] + c * p[1]];
+        }
+    }
+    // The medial map in grid units: knots (a grid position, b grid position unrolled).
+    let scale_a = r as f64 / na as f64;
+    let scale_b = r as f64 / nb as f64;
+    let xs: Vec<f64> = m
+        .pairs
+        .iter()
+        .map(|&[i, _]| a.samples[i] as f64 * scale_a)
+        .collect();
+    let mut ys: Vec<f64> = Vec::with_capacity(xs.len());
+    for &[_, j] in &m.pairs {
+        let y = bt.samples[j] as f64 * scale_b;
+        let y = match ys.last() {
+            Some(&prev) => prev + (y - prev).rem_euclid(r as f64),
+            None => y,
+        };
+        ys.push(y);
+    }
+    let total = ys[ys.len() - 1] - ys[0];
+    if total >= r as f64 {
+        return None; // the medial map goes round more than once: not a reparametrisation
+    }
+    let band = ((REFINE_BAND * r as f64).round() as usize).max(2);
+    let rf = r as f64;
+    let map0 = |q: f64| knot_map(&xs, &ys, rf, rf, q);
+    // Pass 1, closed at a's grid point 0.
+    let c0 = map0(0.0);
+    let start1 = c0.round().rem_euclid(rf) as usize;
+    let center1: Vec<f64> = (0..=r)
+        .map(|i| start1 as f64 + (map0(i as f64) - c0))
+        .collect();
+    let path1 = pass(&ga, &gb, start1, &center1, band)?;
+    let (xs1, ys1): (Vec<f64>, Vec<f64>) = path1[..path1.len() - 1]
+        .iter()
+        .map(|&(i, j)| (i as f64, j as f64))
+        .unzip();
+    let map1 = |q: f64| knot_map(&xs1, &ys1, rf, rf, q);
+    // Pass 2, closed half-way round, at pass 1's partner there.
+    let h = r / 2;
+    let ga2: Vec<Point> = (0..r).map(|k| ga[(k + h) % r]).collect();
+    let c1 = map1(h as f64);
+    let start2 = c1.round().rem_euclid(rf) as usize;
+    let center2: Vec<f64> = (0..=r)
+        .map(|i| start2 as f64 + (map1((i + h) as f64) - c1))
+        .collect();
+    let path2 = pass(&ga2, &gb, start2, &center2, band)?;
+    let (xs2, ys2): (Vec<f64>, Vec<f64>) = path2[..path2.len() - 1]
+        .iter()
+        .map(|&(i, j)| ((i + h) as f64, j as f64))
+        .unzip();
+    Some(
+        m.pairs
+            .iter()
+            .map(|&[i, _]| {
+                let u = a.samples[i] as f64 * scale_a;
+                let v = knot_map(&xs2, &ys2, rf, rf, u);
+                (v / scale_b).rem_euclid(nb as f64)
+            })
+            .collect(),
+    )
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn knot_map_interpolates_and_wraps() {
+        let xs = [1.0, 5.0];
+        let ys = [2.0, 4.0];
+        assert!((knot_map(&xs, &ys, 10.0, 10.0, 3.0) - 3.0).abs() < 1e-12);
+        // From 5 -> 4 to 11 -> 12 (the first knot one period on).
+        assert!((knot_map(&xs, &ys, 10.0, 10.0, 8.0) - 8.0).abs() < 1e-12);
+        assert!((knot_map(&xs, &ys, 10.0, 10.0, 0.0) - 2.0 / 3.0).abs() < 1e-12);
+        assert!((knot_map(&xs, &ys, 10.0, 10.0, 13.0) - 13.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn equal_chords_cost_nothing_and_stretching_costs() {
+        let z = chord_cost([0.0, 0.0], [1.0, 0.0], [3.0, 3.0], [4.0, 3.0]);
+        assert!(z.abs() < 1e-15);
+        assert!(chord_cost([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [2.0, 0.0]) > 0.1);
+        assert!(chord_cost([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 1.0]) > 1.0);
+    }
+}
