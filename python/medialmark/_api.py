@@ -699,6 +699,15 @@ def landmark(
     ------
     MedialmarkError
         When fewer than two inputs are usable (or any is unusable with ``strict=True``).
+    ValueError
+        On bad parameters, ``gamma`` together with ``n_landmarks``, or an ``n_landmarks`` that
+        no gamma in (0, 1) reaches.
+
+    Warns
+    -----
+    UserWarning
+        Once, listing them, when inputs are left out (they are also in ``Landmarks.failed``);
+        once when a folder's files that are not outlines are skipped.
     """
     if unmatched not in ("interpolate", "drop"):
         raise ValueError(f"unmatched must be 'interpolate' or 'drop', got {unmatched!r}")
