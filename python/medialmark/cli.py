@@ -60,7 +60,17 @@ class CliError(Exception):
 # --------------------------------------------------------------------------------------------
 
 
+#: Python words in library messages, and what the command line calls them.
+_CLI_WORDS = (
+    ("(threshold= in Python, --threshold on the command line)", "(--threshold)"),
+    ("pass `threshold` or `label`", "give --threshold or --label"),
+    ("n_landmarks", "--landmarks"),
+)
+
+
 def _eprint(kind: str, message: str) -> None:
+    for python_words, cli_words in _CLI_WORDS:
+        message = message.replace(python_words, cli_words)
     print(f"medialmark: {kind}: {message}", file=sys.stderr)
 
 

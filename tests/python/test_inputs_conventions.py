@@ -351,6 +351,7 @@ def test_colour_image_cli_error_is_one_line(
     code, _, err = _cli(capsys, "match", str(p), str(p))
     assert code == cli.EXIT_ERROR
     assert err.startswith(f"medialmark: error: {p}: a colour image") and err.count("\n") == 1
+    assert "(--threshold)" in err and "threshold=" not in err  # command-line words
     assert _cli(capsys, "match", str(p), str(p), "--threshold", "50")[0] == 0
 
 
