@@ -63,7 +63,7 @@ Splits: MPEG-7 classes alternately in alphabetical order (lists below), Kimia-99
 (tune) and 2, 4, 6, 8, 9 (held out); pair i of a set draws its source shape, its warp and its noise
 from ``numpy.random.default_rng([seed, set, split, i, ...])``. Pair ids are
 ``set:split:i:file-stem``. Default run (both sets, held out, 60 pairs each, all default methods):
-a few minutes on 2 cores, most of it fdasrsf's DP.
+about 9 minutes on 2 shared cores (elastic 1.2 s a match, pair generation 70 s, medialmark 20-60 ms).
 """
 
 from __future__ import annotations
