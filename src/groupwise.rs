@@ -469,6 +469,8 @@ pub fn cost_block(
             .collect()
     };
     let (ri, ci) = (prep(rows)?, prep(cols)?);
+    // Only the costs are kept: the refinement moves partners, not the χ² of the pairs.
+    let cost_params = params.matching.clone().refine(false);
     let nc = cols.len();
     (0..rows.len() * nc)
         .into_par_iter()
@@ -480,7 +482,7 @@ pub fn cost_block(
             if progress.is_some_and(Progress::cancelled) {
                 return Err(Error::Cancelled);
             }
-            let m = match_inputs(&ri[a], &ci[b], &params.matching)
+            let m = match_inputs(&ri[a], &ci[b], &cost_params)
                 .map_err(|e| e.in_shape(cols[b].0, None))?;
             if let Some(p) = progress {
                 p.advance(1);
@@ -742,6 +744,11 @@ pub fn landmark_with(
         params: &params,
         progress,
     };
+    // The final transfers (S − 1 of them) are counted from the start, so that with the exact
+    // reference choice the total never changes during the run.
+    if let Some(p) = progress {
+        p.plan(s - 1);
+    }
     let mut table = CostTable::new(s);
     match params.reference.resolve(s) {
         Reference::Sampled {
@@ -779,9 +786,6 @@ pub fn landmark_with(
     let reference_samples = samples_for(&shapes[r], &params).map_err(|e| e.in_shape(r, None))?;
     let l = reference_samples.len();
     let targets: Vec<usize> = (0..s).filter(|&k| k != r).collect();
-    if let Some(p) = progress {
-        p.plan(targets.len());
-    }
     let tb = (params.block_size / params.density).max(1);
     let blocks: Vec<TransferBlock> = targets
         .chunks(tb)

@@ -11,13 +11,16 @@ import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Union
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
 import numpy.typing as npt
 
 from medialmark import _core
 from medialmark._core import Correspondence, MedialmarkError, Shape
+
+if TYPE_CHECKING:
+    from medialmark.quality import Quality
 
 __all__ = [
     "IMAGE_SUFFIXES",
@@ -504,6 +507,16 @@ class Landmarks:
     def n_landmarks(self) -> int:
         """Number of landmarks L per shape."""
         return int(self.points.shape[1])
+
+    @property
+    def quality(self) -> Quality:
+        """Per-shape quality flags: fallback, largest gap, order breaks, cost outliers.
+
+        See :func:`medialmark.quality.assess` for the measures and thresholds.
+        """
+        from medialmark.quality import assess_landmarks
+
+        return assess_landmarks(self)
 
     def __repr__(self) -> str:
         """Summarise in one line (the generated repr would print every array in full)."""

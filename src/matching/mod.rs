@@ -613,23 +613,35 @@ pub fn match_inputs(
             "the inputs were built with other shape context parameters than the match parameters",
         ));
     }
+    // With an estimated pose, `a`'s descriptors are taken in its own canonical frame (the
+    // direction from its centroid to its first contour point, the canonical start, along +x),
+    // so that rotating `a` does not move its histograms' bin boundaries either: the result is
+    // then invariant to the rotation of both inputs, not only to their relative rotation.
+    let (frame, a_frame) = match params.pose {
+        Pose::Auto => {
+            let phi = pose::canonical_angle(&a.contour);
+            (phi, Some(pose::transformed(a, -phi, false)?.0))
+        }
+        Pose::Fixed => (0.0, None),
+    };
+    let af = a_frame.as_ref().unwrap_or(a);
     let poses: Vec<(f64, bool)> = match params.pose {
         Pose::Fixed if params.reflection => vec![(0.0, false), (0.0, true)],
         Pose::Fixed => vec![(0.0, false)],
         Pose::Auto => pose::candidates(a, b, params.reflection, params.pose_candidates)
             .into_iter()
-            .map(|c| (c.rotation, c.reflected))
+            .map(|c| (c.rotation - frame, c.reflected))
             .collect(),
     };
-    let mut m = if poses.is_empty() || poses == [(0.0, false)] {
+    let mut m = if poses == [(0.0, false)] {
         match_in_frame(a, b, params)?
     } else {
-        best_pose(a, b, params, &poses)?
+        best_pose(af, b, params, &poses)?
     };
     if params.method == Method::Medial && params.refine && !m.fallback {
         let n = b.contour.len();
         let refined = if m.rotation == 0.0 && !m.reflected {
-            refine::refine(a, b, &m)
+            refine::refine(af, b, &m)
         } else {
             let (bt, map) = pose::transformed(b, m.rotation, m.reflected)?;
             let mut inverse = vec![0; map.len()];
@@ -638,7 +650,7 @@ pub fn match_inputs(
             }
             let mut local = m.clone();
             local.pairs.iter_mut().for_each(|p| p[1] = inverse[p[1]]);
-            refine::refine(a, &bt, &local).map(|v| {
+            refine::refine(af, &bt, &local).map(|v| {
                 if m.reflected {
                     v.into_iter()
                         .map(|t| (n as f64 - t).rem_euclid(n as f64))
@@ -652,6 +664,8 @@ pub fn match_inputs(
             m.positions_b = v;
         }
     }
+    // Report the rotation between the inputs as given.
+    m.rotation += frame;
     Ok(m)
 }
 
@@ -662,11 +676,18 @@ fn best_pose(
     params: &MatchParams,
     poses: &[(f64, bool)],
 ) -> Result<Correspondence> {
-    let mut best: Option<(f64, Correspondence)> = None;
-    let consider = |m: Correspondence, best: &mut Option<(f64, Correspondence)>| {
+    // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
+    // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
+    let mut best: Option<((f64, f64), Correspondence)> = None;
+    let consider = |(m, e): (Correspondence, Option<f64>),
+                    best: &mut Option<((f64, f64), Correspondence)>| {
         let mean = m.cost / m.pairs.len().max(1) as f64;
-        if best.as_ref().is_none_or(|(c, _)| mean < *c) {
-            *best = Some((mean, m));
+        let key = (e.unwrap_or(f64::INFINITY), mean);
+        let better = best
+            .as_ref()
+            .is_none_or(|(k, _)| key.0 < k.0 || (key.0 == k.0 && key.1 < k.1));
+        if better {
+            *best = Some((key, m));
         }
     };
     for &(rotation, reflected) in poses {
@@ -700,6 +721,9 @@ fn best_pose(
     best.map(|(_, m)| m)
         .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))
 }
+
+/// Grid points of the elastic energy that ranks pose candidates.
+const POSE_ENERGY_POINTS: usize = 256;
 
 /// Matches two [`Shape`](crate::Shape)s with `params`: the samples a method puts in
 /// correspondence are chosen, the inputs built and [`match_inputs`] run. Returns the two inputs
@@ -774,9 +798,10 @@ fn posed(
     params: &MatchParams,
     rotation: f64,
     reflected: bool,
-) -> Result<Correspondence> {
+) -> Result<(Correspondence, Option<f64>)> {
     let (bt, map) = pose::transformed(b, rotation, reflected)?;
     let mut m = match_in_frame(a, &bt, params)?;
+    let energy = refine::energy(a, &bt, &m, POSE_ENERGY_POINTS);
     m.rotation = rotation;
     m.reflected = reflected;
     if reflected {
@@ -795,7 +820,7 @@ fn posed(
             g.b = [map[g.b[0]], map[g.b[1]]];
         }
     }
-    Ok(m)
+    Ok((m, energy))
 }
 
 /// [`match_inputs`] for two inputs already in a common frame.

@@ -56,6 +56,18 @@ pub(crate) fn mirrored(contour: &[Point]) -> Vec<Point> {
         .collect()
 }
 
+/// The angle of the direction from the contour's vertex centroid to its first point (for a
+/// [`Shape`](crate::Shape)'s contour, the canonical start: the point farthest from the area
+/// centroid), radians. 0 when they coincide.
+pub(crate) fn canonical_angle(contour: &[Point]) -> f64 {
+    let n = contour.len().max(1) as f64;
+    let mx = contour.iter().map(|p| p[0]).sum::<f64>() / n;
+    let my = contour.iter().map(|p| p[1]).sum::<f64>() / n;
+    contour
+        .first()
+        .map_or(0.0, |p| (p[1] - my).atan2(p[0] - mx))
+}
+
 fn centred(points: &[Point]) -> Vec<Point> {
     let n = points.len().max(1) as f64;
     let mx = points.iter().map(|p| p[0]).sum::<f64>() / n;
@@ -103,6 +115,7 @@ pub(crate) fn candidates(
             score[s] = re.hypot(im) / norm;
             angle[s] = im.atan2(re);
         }
+        let before = found.len();
         for s in 0..r {
             let (prev, next) = (score[(s + r - 1) % r], score[(s + 1) % r]);
             if score[s] >= prev && score[s] > next {
@@ -112,6 +125,15 @@ pub(crate) fn candidates(
                     score: score[s],
                 });
             }
+        }
+        if found.len() == before {
+            // A flat scan (a circle): the first best shift.
+            let s = (0..r).fold(0, |b, s| if score[s] > score[b] { s } else { b });
+            found.push(PoseCandidate {
+                rotation: angle[s],
+                reflected,
+                score: score[s],
+            });
         }
     }
     found.sort_by(|x, y| {

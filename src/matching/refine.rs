@@ -29,10 +29,14 @@
 use super::{pose, Correspondence, MatchInput};
 use crate::geometry::Point;
 
-/// Points per contour in the refinement grid.
-pub const REFINE_POINTS: usize = 256;
-/// Half-width of the band around the medial map, as a fraction of the perimeter.
-pub const REFINE_BAND: f64 = 0.05;
+/// Points per contour in the refinement grid (at most the dense contour's). Chosen on the
+/// tuning split of `benches/correspondence_gt.py` (mean error in % of √area, clean / noisy):
+/// 128 points 1.26 / 1.43, 256: 0.70 / 0.86, 512: 0.41 / 0.54, 1024: 0.29 / 0.43 — the grid
+/// spacing is the error floor, so the whole dense contour is used.
+pub const REFINE_POINTS: usize = 1024;
+/// Half-width of the band around the medial map, as a fraction of the perimeter (3 % to 8 %
+/// measured the same to within 0.01 % of √area at 256 points).
+pub const REFINE_BAND: f64 = 0.04;
 
 const STEPS: [(usize, usize); 7] = [(1, 1), (1, 2), (2, 1), (1, 3), (3, 1), (2, 3), (3, 2)];
 
@@ -105,7 +109,7 @@ fn pass(
     start: usize,
     center: &[f64],
     band: usize,
-) -> Option<Vec<(usize, usize)>> {
+) -> Option<(f64, Vec<(usize, usize)>)> {
     let r = ga.len();
     let lo: Vec<usize> = (0..=r)
         .map(|i| {
@@ -177,51 +181,113 @@ fn pass(
         path.push((i, j));
     }
     path.reverse();
-    Some(path)
+    Some((d[end], path))
+}
+
+/// The grids and the medial map of a refinement at `points` grid points.
+struct Setup {
+    r: usize,
+    ga: Vec<Point>,
+    gb: Vec<Point>,
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    band: usize,
+    scale_a: f64,
+    scale_b: f64,
+}
+
+impl Setup {
+    fn new(a: &MatchInput, bt: &MatchInput, m: &Correspondence, points: usize) -> Option<Setup> {
+        if m.pairs.len() < 3 {
+            return None;
+        }
+        let (na, nb) = (a.contour.len(), bt.contour.len());
+        let r = points.min(na).min(nb);
+        let ga = grid(&a.contour, r);
+        let mut gb = grid(&bt.contour, r);
+        // Correct the pose by the rotation that superimposes the matched pairs.
+        let pa: Vec<Point> = m.pairs.iter().map(|&[i, _]| a.contour[a.samples[i]]).collect();
+        let pb: Vec<Point> = m
+            .pairs
+            .iter()
+            .map(|&[_, j]| bt.contour[bt.samples[j]])
+            .collect();
+        if let Some(delta) = pose::procrustes_rotation(&pa, &pb) {
+            let (c, s) = (delta.cos(), delta.sin());
+            for p in &mut gb {
+                *p = [c * p[0] - s * p[1], s * p[0] + c * p[1]];
+            }
+        }
+        // The medial map in grid units: knots (a grid position, b grid position unrolled).
+        let scale_a = r as f64 / na as f64;
+        let scale_b = r as f64 / nb as f64;
+        let xs: Vec<f64> = m
+            .pairs
+            .iter()
+            .map(|&[i, _]| a.samples[i] as f64 * scale_a)
+            .collect();
+        let mut ys: Vec<f64> = Vec::with_capacity(xs.len());
+        for &[_, j] in &m.pairs {
+            let y = bt.samples[j] as f64 * scale_b;
+            let y = match ys.last() {
+                Some(&prev) => prev + (y - prev).rem_euclid(r as f64),
+                None => y,
+            };
+            ys.push(y);
+        }
+        if ys[ys.len() - 1] - ys[0] >= r as f64 {
+            return None; // the medial map goes round more than once: not a reparametrisation
+        }
+        let band = ((REFINE_BAND * r as f64).round() as usize).max(2);
+        Some(Setup {
+            r,
+            ga,
+            gb,
+            xs,
+            ys,
+            band,
+            scale_a,
+            scale_b,
+        })
+    }
+}
+
+/// The elastic energy (the cheapest path's cost of one pass at `points` grid points, closed at
+/// `a`'s grid point 0) of the correspondence `m` between `a` and `bt` — how far the two outlines
+/// are apart once registered near `m` (0 for equal outlines). `None` as for [`refine`].
+pub(crate) fn energy(
+    a: &MatchInput,
+    bt: &MatchInput,
+    m: &Correspondence,
+    points: usize,
+) -> Option<f64> {
+    let st = Setup::new(a, bt, m, points)?;
+    let rf = st.r as f64;
+    let map0 = |q: f64| knot_map(&st.xs, &st.ys, rf, rf, q);
+    let c0 = map0(0.0);
+    let start = c0.round().rem_euclid(rf) as usize;
+    let center: Vec<f64> = (0..=st.r)
+        .map(|i| start as f64 + (map0(i as f64) - c0))
+        .collect();
+    pass(&st.ga, &st.gb, start, &center, st.band).map(|(c, _)| c)
 }
 
 /// The refined partner positions (continuous contour parameters of `bt`, the second input in
 /// the pose of the match) of the pairs of `m`, or `None` when the refinement cannot run (the
 /// band holds no closed path, or too few pairs).
 pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Option<Vec<f64>> {
-    if m.pairs.len() < 3 {
-        return None;
-    }
-    let (na, nb) = (a.contour.len(), bt.contour.len());
-    let r = REFINE_POINTS.min(na).min(nb);
-    let ga = grid(&a.contour, r);
-    let mut gb = grid(&bt.contour, r);
-    // Correct the pose by the rotation that superimposes the matched pairs.
-    let pa: Vec<Point> = m.pairs.iter().map(|&[i, _]| a.contour[a.samples[i]]).collect();
-    let pb: Vec<Point> = m.pairs.iter().map(|&[_, j]| bt.contour[bt.samples[j]]).collect();
-    if let Some(delta) = pose::procrustes_rotation(&pa, &pb) {
-        let (c, s) = (delta.cos(), delta.sin());
-        for p in &mut gb {
-            *p = [c * p[0] - s * p[1], s * p[0] + c * p[1]];
-        }
-    }
-    // The medial map in grid units: knots (a grid position, b grid position unrolled).
-    let scale_a = r as f64 / na as f64;
-    let scale_b = r as f64 / nb as f64;
-    let xs: Vec<f64> = m
-        .pairs
-        .iter()
-        .map(|&[i, _]| a.samples[i] as f64 * scale_a)
-        .collect();
-    let mut ys: Vec<f64> = Vec::with_capacity(xs.len());
-    for &[_, j] in &m.pairs {
-        let y = bt.samples[j] as f64 * scale_b;
-        let y = match ys.last() {
-            Some(&prev) => prev + (y - prev).rem_euclid(r as f64),
-            None => y,
-        };
-        ys.push(y);
-    }
-    let total = ys[ys.len() - 1] - ys[0];
-    if total >= r as f64 {
-        return None; // the medial map goes round more than once: not a reparametrisation
-    }
-    let band = ((REFINE_BAND * r as f64).round() as usize).max(2);
+    let setup = Setup::new(a, bt, m, REFINE_POINTS)?;
+    let Setup {
+        r,
+        ga,
+        gb,
+        xs,
+        ys,
+        band,
+        scale_a,
+        scale_b,
+    } = setup;
+    let nb = bt.contour.len();
     let rf = r as f64;
     let map0 = |q: f64| knot_map(&xs, &ys, rf, rf, q);
     // Pass 1, closed at a's grid point 0.
@@ -230,7 +296,7 @@ pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Opt
     let center1: Vec<f64> = (0..=r)
         .map(|i| start1 as f64 + (map0(i as f64) - c0))
         .collect();
-    let path1 = pass(&ga, &gb, start1, &center1, band)?;
+    let (_, path1) = pass(&ga, &gb, start1, &center1, band)?;
     let (xs1, ys1): (Vec<f64>, Vec<f64>) = path1[..path1.len() - 1]
         .iter()
         .map(|&(i, j)| (i as f64, j as f64))
@@ -244,7 +310,7 @@ pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Opt
     let center2: Vec<f64> = (0..=r)
         .map(|i| start2 as f64 + (map1((i + h) as f64) - c1))
         .collect();
-    let path2 = pass(&ga2, &gb, start2, &center2, band)?;
+    let (_, path2) = pass(&ga2, &gb, start2, &center2, band)?;
     let (xs2, ys2): (Vec<f64>, Vec<f64>) = path2[..path2.len() - 1]
         .iter()
         .map(|&(i, j)| ((i + h) as f64, j as f64))

@@ -1,0 +1,174 @@
+"""Correspondence in any pose (issue 11): the default is invariant to rotation over the full
+circle, scale, translation and start point; ``pose="fixed"`` keeps the old frame-bound match;
+``reflection=True`` matches mirror images; the paper's method stays as ``method="xie_heng"``;
+groupwise results do not depend on the shapes' poses; the quality flags catch the failures of a
+pose-bound match.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+hypothesis = pytest.importorskip("hypothesis")
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+import medialmark as mm  # noqa: E402
+
+from .conftest import data_root  # noqa: E402
+
+
+def _similarity(poly: np.ndarray, deg: float, scale: float, shift: tuple[float, float], roll: int):
+    t = np.radians(deg)
+    rot = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+    off = np.asarray(shift)
+    out = np.roll((poly @ rot.T) * scale + off, roll, axis=0)
+    return out, (lambda p: (np.asarray(p) @ rot.T) * scale + off)
+
+
+def _mask_outline(path: Path) -> np.ndarray:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return np.asarray(mm.Shape.from_mask(path).contour)
+
+
+def _shapes_used_by_the_tests() -> list[np.ndarray]:
+    """A synthetic hand, and where the shared data exist a Kimia-99 hand and two MPEG-7 shapes."""
+    out = [mm.synthetic.hands(1, seed=3)[0]]
+    root = data_root()
+    kimia = root / "kimia99_rotnorm" / "raw" / "trainimage7_1.png"
+    mpeg = [root / "mpeg7_ce1_partb" / "raw" / f for f in ("deer-1.gif", "bell-1.gif")]
+    out += [_mask_outline(p) for p in [kimia, *mpeg] if p.exists()]
+    return out
+
+
+SHAPES = _shapes_used_by_the_tests()
+
+
+@settings(max_examples=24, deadline=None, derandomize=True)
+@given(
+    k=st.integers(0, len(SHAPES) - 1),
+    deg=st.floats(0.0, 360.0),
+    scale=st.floats(0.5, 2.0),
+    dx=st.floats(-500.0, 500.0),
+    roll=st.integers(0, 1023),
+)
+def test_identity_under_any_similarity(k: int, deg: float, scale: float, dx: float, roll: int):
+    poly = SHAPES[k]
+    a = mm.Shape.from_points(poly)
+    moved, f = _similarity(poly, deg, scale, (dx, -0.5 * dx), roll)
+    b = mm.Shape.from_points(moved)
+    m = mm.match(a, b)
+    err = np.linalg.norm(np.asarray(m.points_b) - f(m.points_a), axis=1) / (np.sqrt(a.area) * scale)
+    assert err.mean() <= 0.005, f"mean {100 * err.mean():.2f} % of sqrt(area) at {deg:.0f} deg"
+    # The estimated rotation is the one applied (b is rotated back by -deg).
+    d = (m.rotation + np.radians(deg) + np.pi) % (2 * np.pi) - np.pi
+    assert abs(d) < np.radians(3.0)
+
+
+def test_eight_angles_and_scales_on_every_test_shape():
+    for poly in SHAPES:
+        a = mm.Shape.from_points(poly)
+        for deg in range(0, 360, 45):
+            for scale in (0.5, 2.0):
+                moved, f = _similarity(poly, deg + 7.0, scale, (40.0, 25.0), 311)
+                m = mm.match(a, mm.Shape.from_points(moved))
+                err = np.linalg.norm(np.asarray(m.points_b) - f(m.points_a), axis=1)
+                assert err.mean() / (np.sqrt(a.area) * scale) <= 0.005, (deg, scale)
+
+
+def test_fixed_pose_is_frame_bound_and_auto_is_not():
+    poly = SHAPES[0]
+    a = mm.Shape.from_points(poly)
+    moved, f = _similarity(poly, 150.0, 1.0, (0.0, 0.0), 0)
+    b = mm.Shape.from_points(moved)
+    fixed = mm.match(a, b, pose="fixed")
+    auto = mm.match(a, b)
+    assert fixed.rotation == 0.0
+    sq = np.sqrt(a.area)
+    e_fixed = np.linalg.norm(np.asarray(fixed.points_b) - f(fixed.points_a), axis=1).mean() / sq
+    e_auto = np.linalg.norm(np.asarray(auto.points_b) - f(auto.points_a), axis=1).mean() / sq
+    assert e_fixed > 0.1 > 0.005 > e_auto
+    # Upright, the fixed pose is as good as the estimated one.
+    up = mm.match(a, mm.Shape.from_points(np.roll(poly, 100, axis=0)), pose="fixed")
+    e_up = np.linalg.norm(np.asarray(up.points_b) - np.asarray(up.points_a), axis=1).mean() / sq
+    assert e_up <= 0.005
+    with pytest.raises(ValueError, match="pose"):
+        mm.match(a, b, pose="upright")
+
+
+def test_reflection_is_opt_in_and_matches_the_mirror_image():
+    poly = SHAPES[-1]  # asymmetric where the shared data exist (a bell is near-symmetric)
+    if len(SHAPES) > 1:
+        poly = SHAPES[1]  # a Kimia hand: left vs right
+    a = mm.Shape.from_points(poly)
+    mirrored = poly * np.array([-1.0, 1.0]) + np.array([400.0, 0.0])
+    b = mm.Shape.from_points(mirrored[::-1])
+    plain = mm.match(a, b)
+    refl = mm.match(a, b, reflection=True)
+    assert not plain.reflected and refl.reflected
+    assert refl.cost / len(refl) < plain.cost / len(plain)
+    want = np.asarray(refl.points_a) * np.array([-1.0, 1.0]) + np.array([400.0, 0.0])
+    err = np.linalg.norm(np.asarray(refl.points_b) - want, axis=1).mean() / np.sqrt(a.area)
+    assert err <= 0.005
+    # The pairs run backwards along b.
+    ib = np.asarray(refl.indices_b)
+    steps = np.mod(np.diff(ib), len(b.contour))
+    assert np.mean(steps > len(b.contour) / 2) > 0.9
+
+
+def test_paper_method_keeps_its_name_and_its_sample_grid():
+    a = mm.Shape.from_points(SHAPES[0])
+    b = mm.Shape.from_points(mm.synthetic.hands(2, seed=3)[1])
+    paper = mm.match(a, b, method="xie_heng", pose="fixed")
+    assert paper.method == "xie_heng"
+    # As published: partners are b's gamma-samples, no refinement.
+    assert set(np.asarray(paper.indices_b)) <= set(np.asarray(b.gamma_samples()))
+    assert np.array_equal(np.asarray(paper.positions_b), np.asarray(paper.indices_b))
+    default = mm.match(a, b)
+    assert default.method == "medial"
+    assert not np.array_equal(np.asarray(default.positions_b), np.round(default.positions_b))
+
+
+def _rotated_group(polys: list[np.ndarray], n_rot: int, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    out = []
+    for k, p in enumerate(polys):
+        deg = (180.0 if k < n_rot else 0.0) + rng.uniform(-20.0, 20.0)
+        c = p.mean(axis=0)
+        t = np.radians(deg)
+        rot = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+        out.append(((p - c) @ rot.T + c, rot, c))
+    return out
+
+
+def test_groupwise_landmarks_do_not_depend_on_the_poses():
+    polys = mm.synthetic.hands(10, seed=5)
+    moved = _rotated_group(polys, 4)
+    up = mm.landmark([mm.Shape.from_points(p) for p in polys])
+    rot = mm.landmark([mm.Shape.from_points(q) for q, _, _ in moved])
+    assert up.reference == rot.reference
+    assert up.points.shape == rot.points.shape
+    for k, (_, r, c) in enumerate(moved):
+        back = (rot.points[k] - c) @ r + c
+        sq = np.sqrt(mm.Shape.from_points(polys[k]).area)
+        assert np.linalg.norm(back - up.points[k], axis=1).mean() / sq < 1e-3, k
+    assert not rot.quality.flagged.any(), rot.quality.to_dict()
+
+
+def test_quality_flags_catch_a_pose_bound_group():
+    """The failure of issue 11: part of a class upside down, matched in a fixed frame."""
+    polys = mm.synthetic.hands(12, seed=5)
+    moved = _rotated_group(polys, 5)
+    lm = mm.landmark([mm.Shape.from_points(q) for q, _, _ in moved], pose="fixed")
+    flagged = set(np.flatnonzero(lm.quality.flagged))
+    rotated = set(range(5)) - {lm.reference}
+    upright = set(range(5, 12)) - {lm.reference}
+    if lm.reference < 5:  # the reference is upside down: the upright ones are the failures
+        rotated, upright = upright, rotated
+    assert rotated <= flagged, (sorted(flagged), lm.quality.to_dict())
+    assert len(flagged & upright) <= 1
