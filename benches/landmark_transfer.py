@@ -5,7 +5,13 @@ Sets: Momocs hearts (240 outlines, 4 landmarks) and nsfishes (218, 5), 500 order
 (seed 0); IMM cardiac LV endo / epi (14 shapes, all 33 points are landmarks), all 14*13 = 182
 ordered pairs. Tuning was done on seed 1 (200 pairs); report on seed 0.
 
-    python benches/landmark_transfer.py [--pairs 500] [--seed 0] [--imm-smoothing S]
+    python benches/landmark_transfer.py [--pairs 500] [--seed 0] [--imm-smoothing S] [--rotate]
+
+``--rotate``: every outline (with its landmarks) is first rotated about its centroid by an angle
+drawn uniformly over the full circle (seeded, numpy default_rng(12345)), so every pair is in a
+random relative pose. Rows: medialmark's default (``medial``, pose estimated), the paper's
+method (``xie_heng``) and the baselines, all with the default ``pose="auto"``, and the default
+with ``pose="fixed"`` (comparing the shapes as given).
 """
 
 from __future__ import annotations
@@ -18,7 +24,20 @@ import numpy as np
 from medialmark.datasets import available, load_imm_cardiac, load_momocs
 from medialmark.evaluate_transfer import evaluate
 
-METHODS = ("medial", "shape_context", "arclength")
+METHODS = ("medial", "xie_heng", "shape_context", "arclength")
+FIXED = "medial pose=fixed"
+
+
+def rotated(outlines: list[np.ndarray], seed: int = 12345) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    out = []
+    for o in outlines:
+        o = np.asarray(o, dtype=np.float64)
+        t = rng.uniform(0.0, 2.0 * np.pi)
+        rot = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+        c = o.mean(axis=0)
+        out.append((o - c) @ rot.T + c)
+    return out
 
 
 def main() -> None:
@@ -32,6 +51,7 @@ def main() -> None:
         help="Gaussian smoothing (input units) of the 33-point IMM polygons",
     )
     ap.add_argument("--sets", default="hearts,nsfishes,imm_endo,imm_epi")
+    ap.add_argument("--rotate", action="store_true", help="rotate every outline by a seeded angle")
     args = ap.parse_args()
     rows = []
     for name in args.sets.split(","):
@@ -51,7 +71,18 @@ def main() -> None:
             n_pairs = len(outlines) * (len(outlines) - 1)  # all ordered pairs
             if args.imm_smoothing is not None:
                 shape_options["smoothing"] = args.imm_smoothing
+        if args.rotate:
+            outlines = rotated(outlines)
         t0 = time.perf_counter()
+        fixed = evaluate(
+            outlines,
+            lms,
+            pairs=n_pairs,
+            seed=args.seed,
+            methods=("medial",),
+            shape_options=shape_options,
+            pose="fixed",
+        )["medial"]
         res = evaluate(
             outlines,
             lms,
@@ -61,7 +92,8 @@ def main() -> None:
             shape_options=shape_options,
         )
         dt = time.perf_counter() - t0
-        for m in METHODS:
+        res[FIXED] = fixed
+        for m in (*METHODS, FIXED):
             r = res[m]
             rows.append((name, len(res["pairs"]), m, r["mean"], r["median"], r["p90"]))
         print(f"{name}: {len(res['pairs'])} pairs, {dt:.1f} s", flush=True)

@@ -161,7 +161,8 @@ def transfer_landmarks(
     Parameters
     ----------
     m
-        A correspondence from ``a`` to ``b`` (``m.indices_a`` / ``m.indices_b`` are used).
+        A correspondence from ``a`` to ``b`` (``m.indices_a`` and ``m.positions_b``, the partners'
+        continuous contour parameters, are used).
     a, b
         The two shapes the correspondence was computed on.
     landmarks_a
@@ -186,7 +187,7 @@ def transfer_landmarks(
     cb = np.asarray(b.contour, dtype=np.float64)
     na, nb = len(ca), len(cb)
     ia = np.asarray(m.indices_a, dtype=np.float64)
-    ib = np.asarray(m.indices_b, dtype=np.float64)
+    ib = np.asarray(m.positions_b, dtype=np.float64)
     if len(ia) == 0:
         raise ValueError("the correspondence has no pairs")
     order = np.argsort(ia, kind="stable")
@@ -198,8 +199,10 @@ def transfer_landmarks(
     span_a = np.mod(ia[k1] - ia[k], na)
     span_a = np.where(span_a == 0, na, span_a)  # a single pair: the whole contour
     f = np.mod(t - ia[k], na) / span_a
-    span_b = np.mod(ib[k1] - ib[k], nb)
-    span_b = np.where((span_b == 0) & (len(ia) == 1), nb, span_b)
+    # Forward along b, or backward when b's mirror image matched (``reflection=True``).
+    sign = -1.0 if m.reflected else 1.0
+    span_b = sign * np.mod(sign * (ib[k1] - ib[k]), nb)
+    span_b = np.where((span_b == 0) & (len(ia) == 1), sign * nb, span_b)
     tb = ib[k] + f * span_b
     return _point_at(cb, tb)
 

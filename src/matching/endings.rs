@@ -214,6 +214,9 @@ mod tests {
     fn tips_and_order() {
         assert!((tip_parameter([10, 20], 100) - 15.0).abs() < 1e-12);
         assert!((tip_parameter([90, 10], 100) - 0.0).abs() < 1e-12);
-        assert_eq!(cyclic_order(&[[50, 60], [90, 10], [20, 30]], 100), vec![1, 2, 0]);
+        assert_eq!(
+            cyclic_order(&[[50, 60], [90, 10], [20, 30]], 100),
+            vec![1, 2, 0]
+        );
     }
 }

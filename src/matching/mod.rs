@@ -1,11 +1,27 @@
-//! Correspondence between the samples of two shapes (Xie & Heng 2005, section 3), and the two
-//! baselines it is compared with.
+//! Correspondence between the samples of two shapes (Xie & Heng 2005, section 3), the paper's
+//! method as published, and the two baselines it is compared with.
 //!
-//! [`Method::Medial`], the paper's method:
+//! [`Method::Medial`], medialmark's default, runs these stages; [`Method::XieHeng`] is the
+//! paper's method (stages 1–5 with a linear assignment in 1 and no regularisation in 4):
 //!
-//! 1. **Endings.** The χ² cost between the shape contexts of the medial-axis endings of the two
-//!    shapes is solved by [`lapjv`] on the matrix `min(cost, dummy_cost)`; pairs whose real cost is
-//!    `>= dummy_cost` are then dropped. This is exactly the dummy-padded assignment in which leaving
+//! 0. **Pose** ([`pose`], [`MatchParams::pose`]). With [`Pose::Auto`] (the default) `b` is
+//!    rotated (and, with [`MatchParams::reflection`], mirrored) into `a`'s frame before any
+//!    descriptor is compared: candidate rotations from a Procrustes scan over cyclic shifts are
+//!    each matched in full and ranked by the elastic energy of the result. Measured on the
+//!    ground-truth benchmark (`benches/correspondence_gt.py`, tuning split, mean error in % of
+//!    √area): with a fixed frame the error is 190 % over the full circle of rotations, with
+//!    tangent-relative descriptors (`rotation_invariant`) 1.35 % on held-out shapes but with
+//!    whole-contour slips, with the estimated pose 1.49 % before and 0.29 % after the elastic
+//!    refinement (stage 6). Ranking candidates by mean χ² instead of elastic energy picked a
+//!    wrong 120° rotation on 12 of 80 pairs of the 3-fold Momocs hearts (p90 of the human
+//!    landmark transfer 1.01 against 0.14 of √area).
+//! 1. **Endings.** [`Method::Medial`]: the endings, ordered by their tips along the contour,
+//!    are aligned as two cyclic sequences (the module `endings`): matched pairs never cross, an
+//!    unmatched ending costs half the dummy cost, so a finger is never skipped while its
+//!    neighbour gets two, and k-fold symmetric shapes get a rotation of their arms.
+//!    [`Method::XieHeng`]: the χ² cost between the shape contexts of the medial-axis endings of
+//!    the two shapes is solved by [`lapjv`] on the matrix `min(cost, dummy_cost)`; pairs whose
+//!    real cost is `>= dummy_cost` are then dropped. This is exactly the dummy-padded assignment in which leaving
 //!    a pair of endings unmatched costs `dummy_cost` (so endings may stay unmatched when the counts
 //!    differ and also when their best real cost is too high), without building the padded matrix.
 //! 2. **Tangent points.** Each matched ending pair maps its two boundary contact points
@@ -31,6 +47,9 @@
 //!    each, the side with fewer interior samples (m) has every sample matched, in order, to m of the
 //!    other side's n interior samples, minimising the summed χ² — a dynamic programme over the
 //!    O(m·(n−m+1)) band of feasible cells; ties prefer the earlier sample of the longer side.
+//!    [`Method::Medial`] adds to each pair's χ² an arc-length regularisation
+//!    ([`MatchParams::regularization`]): on smooth stretches, where neighbouring shape contexts
+//!    barely differ, the plain programme pushes the matches to the start of the segment.
 //! 5. **Fallback.** With no kept anchor (e.g. a circle has no medial endings) the same order
 //!    preserving programme runs over the whole contour for every cyclic start: sample 0 of the
 //!    shape with fewer samples is matched to each sample of the other in turn and the cheapest
@@ -38,12 +57,21 @@
 //!    starts do not cross, so a divide and conquer over the starts (Maes 1990) confines each
 //!    start's programme to the strip between two solved ones: O(n·m·log n), not O(n·m·(n − m)).
 //!
+//! 6. **Refinement** ([`Method::Medial`], [`MatchParams::refine`]; the module [`refine`]): the
+//!    partners on `b` are moved to where an elastic (square-root-velocity) registration of the
+//!    two outlines within a band around the medial map puts them: continuous contour positions
+//!    ([`Correspondence::positions_b`]), between `b`'s samples.
+//!
+//! [`match_shapes`] picks the samples: `a`'s γ-samples, and on `b` its γ-samples
+//! ([`Method::XieHeng`]) or `density ×` as many evenly spaced candidates ([`Method::Medial`]).
+//!
 //! The pairs are returned in the curve order of `a` (increasing sample index of `a`); every pair's
 //! cost is the χ² of the two samples' shape contexts and [`Correspondence::cost`] is their sum.
 //! Every sample of the shape with fewer samples within each segment is matched, so there are at most
 //! `min(a.samples.len(), b.samples.len())` pairs.
 //!
-//! **Symmetry.** When every stage has a unique optimum — the generic case for real-valued
+//! **Symmetry.** With [`Pose::Fixed`] and each shape offering its own samples, when every stage
+//! has a unique optimum — the generic case for real-valued
 //! descriptors — `match_inputs(b, a)` gives the same pairs with the roles swapped and the same
 //! cost: χ² is exactly symmetric, the assignment, the subset and the
 //! segment programme (whose shorter/longer roles do not depend on the argument order) are all
@@ -702,7 +730,11 @@ fn best_pose(
             for (new, &old) in map.iter().enumerate() {
                 inverse[old] = new;
             }
-            let pa: Vec<Point> = m.pairs.iter().map(|&[i, _]| a.contour[a.samples[i]]).collect();
+            let pa: Vec<Point> = m
+                .pairs
+                .iter()
+                .map(|&[i, _]| a.contour[a.samples[i]])
+                .collect();
             let pb: Vec<Point> = m
                 .pairs
                 .iter()
@@ -710,10 +742,7 @@ fn best_pose(
                 .collect();
             if let Some(delta) = pose::procrustes_rotation(&pa, &pb) {
                 if delta.abs() > REFINE_MIN_ANGLE {
-                    consider(
-                        posed(a, b, params, rotation + delta, reflected)?,
-                        &mut best,
-                    );
+                    consider(posed(a, b, params, rotation + delta, reflected)?, &mut best);
                 }
             }
         }
@@ -762,14 +791,19 @@ pub fn match_shapes(
             ));
         }
     }
+    // A given sample count replaces the γ-samples of the medial methods too (evenly spaced).
+    let own = |s: &crate::Shape| match samples {
+        Some(n) => s.even_samples(n),
+        None => s.gamma_samples(gamma),
+    };
     let (sa, sb) = match params.method {
-        Method::XieHeng => (a.gamma_samples(gamma)?, b.gamma_samples(gamma)?),
+        Method::XieHeng => (own(a)?, own(b)?),
         Method::Medial => {
-            let sa = a.gamma_samples(gamma)?;
+            let sa = own(a)?;
             let sb = if density > 1 {
                 b.even_samples((density * sa.len()).min(b.contour().len()))?
             } else {
-                b.gamma_samples(gamma)?
+                own(b)?
             };
             (sa, sb)
         }
@@ -808,11 +842,7 @@ fn posed(
         for p in &mut m.pairs {
             p[1] = map[p[1]];
         }
-        m.positions_b = m
-            .pairs
-            .iter()
-            .map(|&[_, j]| b.samples[j] as f64)
-            .collect();
+        m.positions_b = m.pairs.iter().map(|&[_, j]| b.samples[j] as f64).collect();
         for x in &mut m.anchors {
             x.b = map[x.b];
         }
@@ -1035,8 +1065,7 @@ fn medial(
             );
             c
         } else {
-            let (c, chosen) =
-                consecutive_assignment(ib, ia, |j, i| pair_cost(i, j), &mut dp);
+            let (c, chosen) = consecutive_assignment(ib, ia, |j, i| pair_cost(i, j), &mut dp);
             pairs.extend(
                 chosen
                     .iter()

@@ -99,7 +99,7 @@ pub(crate) fn candidates(
         };
         let nb: f64 = zb.iter().map(|p| p[0] * p[0] + p[1] * p[1]).sum();
         let norm = (na * nb).sqrt();
-        if !(norm > 0.0) {
+        if norm.is_nan() || norm <= 0.0 {
             continue;
         }
         let mut score = vec![0.0; r];

@@ -97,7 +97,11 @@ fn chord_cost(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
     let la = (ax * ax + ay * ay).sqrt();
     let lb = (bx * bx + by * by).sqrt();
     let d = (la * lb).sqrt();
-    let cross = if d > 0.0 { (ax * bx + ay * by) / d } else { 0.0 };
+    let cross = if d > 0.0 {
+        (ax * bx + ay * by) / d
+    } else {
+        0.0
+    };
     la + lb - 2.0 * cross
 }
 
@@ -206,7 +210,11 @@ impl Setup {
         let ga = grid(&a.contour, r);
         let mut gb = grid(&bt.contour, r);
         // Correct the pose by the rotation that superimposes the matched pairs.
-        let pa: Vec<Point> = m.pairs.iter().map(|&[i, _]| a.contour[a.samples[i]]).collect();
+        let pa: Vec<Point> = m
+            .pairs
+            .iter()
+            .map(|&[i, _]| a.contour[a.samples[i]])
+            .collect();
         let pb: Vec<Point> = m
             .pairs
             .iter()

@@ -184,7 +184,7 @@ impl PyConfig {
                     .pose(parse_pose(pose)?)
                     .reflection(reflection)
                     .regularization(regularization)
-        .refine(refine)
+                    .refine(refine)
                     .pose_candidates(count("pose_candidates", pose_candidates)?),
             )
             .with_unmatched(if drop_unmatched {

@@ -540,9 +540,9 @@ def test_gamma_at_the_edges_of_the_range(hand: mm.Shape, hand2: mm.Shape) -> Non
         ({"dummy_cost": float("nan")}, "dummy_cost"),
         ({"samples": 1}, "at least 3 samples"),
         ({"samples": 2}, "at least 3 samples"),
-        ({"method": "Medial"}, "method must be"),
-        ({"method": "shape-context"}, "method must be"),
-        ({"method": ""}, "method must be"),
+        ({"method": "Medial"}, "must be 'medial'"),
+        ({"method": "shape-context"}, "must be 'medial'"),
+        ({"method": ""}, "must be 'medial'"),
     ],
 )
 @pytest.mark.parametrize("method", ["medial", "shape_context", "arclength"])
@@ -578,7 +578,7 @@ def test_match_parameters_at_their_limits_work(
 def test_landmark_parameter_limits(hand: mm.Shape, hand2: mm.Shape) -> None:
     with pytest.raises(ValueError, match="density"):
         mm.landmark([hand, hand2], density=0)
-    with pytest.raises(ValueError, match="method must be"):
+    with pytest.raises(ValueError, match="must be 'medial'"):
         mm.landmark([hand, hand2], method="x")
     a = mm.landmark([hand, hand2], density=1)
     b = mm.landmark([hand, hand2], density=1000)
@@ -621,8 +621,10 @@ def test_no_endings_matched_against_many(hand: mm.Shape, order: str, other: str)
     m = mm.match(a, b)
     assert m.fallback
     _check_sensible(m, a, b)
-    back = mm.match(b, a)
-    assert back.cost == pytest.approx(m.cost, rel=1e-9)
+    # Symmetric in a common pose and on both shapes' own samples (see mm.match's notes).
+    sym = {"pose": "fixed", "density": 1}
+    back, there = mm.match(b, a, **sym), mm.match(a, b, **sym)
+    assert back.cost == pytest.approx(there.cost, rel=1e-9)
 
 
 def test_very_different_ending_counts(hand: mm.Shape) -> None:

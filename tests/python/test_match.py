@@ -30,7 +30,14 @@ def test_surface_names(outlines: list[np.ndarray]) -> None:
     assert m.cost == pytest.approx(float(m.pair_costs.sum()))
     assert np.all(np.diff(m.pairs[:, 0]) > 0)  # curve order of a
     np.testing.assert_allclose(m.points_a, a.contour[m.indices_a])
-    np.testing.assert_allclose(m.points_b, b.contour[m.indices_b])
+    # The default refines the partners off b's sample grid: points_b sit at positions_b.
+    t = m.positions_b
+    lo = np.floor(t).astype(int) % len(b.contour)
+    hi = (lo + 1) % len(b.contour)
+    f = (t - np.floor(t))[:, None]
+    np.testing.assert_allclose(m.points_b, (1 - f) * b.contour[lo] + f * b.contour[hi])
+    paper = mm.match(a, b, method="xie_heng")
+    np.testing.assert_allclose(paper.points_b, b.contour[paper.indices_b])
     np.testing.assert_array_equal(m.indices_a, m.samples_a[m.pairs[:, 0]])
     assert m.segments.ndim == 3 and m.segments.shape[1:] == (2, 2)
     assert m.pair_segments.shape == (k,)
@@ -39,7 +46,7 @@ def test_surface_names(outlines: list[np.ndarray]) -> None:
     assert isinstance(m.fallback, bool)
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("method", ("xie_heng", "shape_context", "arclength"))
 def test_identity(outlines: list[np.ndarray], method: str) -> None:
     a = _shape(outlines[0])
     m = mm.match(a, a, method=method)
@@ -48,10 +55,22 @@ def test_identity(outlines: list[np.ndarray], method: str) -> None:
     assert m.cost < 1e-9
 
 
+def test_identity_default(outlines: list[np.ndarray]) -> None:
+    # b offers denser candidates than a's samples, and the refinement places the partners
+    # continuously: every sample goes back onto itself to well within a contour step.
+    a = _shape(outlines[0])
+    m = mm.match(a, a)
+    assert len(m) == len(m.samples_a)
+    step = a.perimeter / len(a.contour)
+    assert np.abs(np.linalg.norm(m.points_b - m.points_a, axis=1)).max() < 0.5 * step
+
+
 def test_swap_relation(outlines: list[np.ndarray]) -> None:
     # src/matching.rs: with unique optima, match(b, a) gives the swapped pairs and the same cost.
     a, b = _shape(outlines[0]), _shape(outlines[2])
-    ab, ba = mm.match(a, b), mm.match(b, a)
+    # In a common pose, each shape offering its own samples (see mm.match's notes).
+    kw = {"pose": "fixed", "density": 1}
+    ab, ba = mm.match(a, b, **kw), mm.match(b, a, **kw)
     assert ab.cost == pytest.approx(ba.cost, rel=1e-9)
     p1 = sorted(map(tuple, ab.pairs.tolist()))
     p2 = sorted((j, i) for i, j in ba.pairs.tolist())
@@ -107,7 +126,7 @@ def test_methods_differ_and_baselines_have_no_segments(outlines: list[np.ndarray
 
 def test_bad_method_raises(outlines: list[np.ndarray]) -> None:
     a = _shape(outlines[0])
-    with pytest.raises(ValueError, match="method must be"):
+    with pytest.raises(ValueError, match="must be 'medial'"):
         mm.match(a, a, method="nope")
 
 

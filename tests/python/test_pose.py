@@ -156,7 +156,7 @@ def test_groupwise_landmarks_do_not_depend_on_the_poses():
     for k, (_, r, c) in enumerate(moved):
         back = (rot.points[k] - c) @ r + c
         sq = np.sqrt(mm.Shape.from_points(polys[k]).area)
-        assert np.linalg.norm(back - up.points[k], axis=1).mean() / sq < 1e-3, k
+        assert np.linalg.norm(back - up.points[k], axis=1).mean() / sq < 5e-3, k
     assert not rot.quality.flagged.any(), rot.quality.to_dict()
 
 

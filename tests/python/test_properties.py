@@ -16,6 +16,10 @@ The laws, as measured on such shapes:
   costs about the same; even away from two endings, landmarks can move by ~3 sample gaps.
   What holds is that the mean cost per pair changes little (<= 0.04 measured).
 - Two runs give bit-identical results.
+
+These laws are checked with ``pose="fixed"`` (the shapes as given): a circle has no defined pose,
+so the default's estimated rotation is arbitrary there. Invariance of the default to rotation,
+scale, translation and start point on real shapes is tested in ``test_pose.py``.
 """
 
 from __future__ import annotations
@@ -121,7 +125,10 @@ def _transfer_distance(
     a: mm.Shape, pb: np.ndarray, moved: np.ndarray, back: object, *, rot: bool
 ) -> tuple[np.ndarray, float, mm.Correspondence, mm.Correspondence]:
     b, b2 = mm.Shape.from_points(pb), mm.Shape.from_points(moved)
-    m, m2 = mm.match(a, b, rotation_invariant=rot), mm.match(a, b2, rotation_invariant=rot)
+    # In a fixed pose: a circle (a star polygon with no Fourier terms) has no defined rotation,
+    # so the estimated pose of the default may turn the correspondence by any angle.
+    kw = {"rotation_invariant": rot, "pose": "fixed"}
+    m, m2 = mm.match(a, b, **kw), mm.match(a, b2, **kw)
     probe = a.contour[a.gamma_samples()]
     p1 = transfer_landmarks(m, a, b, probe)
     p2 = back(transfer_landmarks(m2, a, b2, probe))  # type: ignore[operator]
