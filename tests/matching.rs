@@ -5,7 +5,7 @@
 
 use medialmark::assign::lapjv;
 use medialmark::descriptor::{chi2, shape_contexts, ShapeContextParams};
-use medialmark::matching::{match_inputs, MatchInput, MatchParams, Method};
+use medialmark::matching::{match_inputs, MatchInput, MatchParams, Method, Pose};
 use medialmark::Point;
 
 /// A rounded "plus" shape r(θ) = 1 + 0.35 cos 4θ + 0.1 cos(θ − 0.5), `n` points, counter-clockwise.
@@ -68,8 +68,10 @@ fn matching_is_symmetric_for_generic_shapes() {
         .map(|q| [1.3 * q[0], q[1]])
         .collect();
     let b = with_endings(stretched, 4, &p);
-    let ab = match_inputs(&a, &b, &MatchParams::default()).unwrap();
-    let ba = match_inputs(&b, &a, &MatchParams::default()).unwrap();
+    // Symmetric in a common pose (the estimated pose is taken in a's frame).
+    let fixed = MatchParams::default().pose(Pose::Fixed);
+    let ab = match_inputs(&a, &b, &fixed).unwrap();
+    let ba = match_inputs(&b, &a, &fixed).unwrap();
     assert!(!ab.fallback && !ba.fallback);
     assert!((ab.cost - ba.cost).abs() < 1e-9);
     let mut swapped: Vec<[usize; 2]> = ba.pairs.iter().map(|&[j, i]| [i, j]).collect();
