@@ -8,13 +8,12 @@
 //!    rotated (and, with [`MatchParams::reflection`], mirrored) into `a`'s frame before any
 //!    descriptor is compared: candidate rotations from a Procrustes scan over cyclic shifts are
 //!    each matched in full and ranked by the elastic energy of the result. Measured on the
-//!    ground-truth benchmark (`benches/correspondence_gt.py`, tuning split, 60 pairs, rotations
-//!    over the full circle, mean error of clean pairs in % of √area): comparing the shapes in
-//!    their given frame ([`Pose::Fixed`]) 169 %; with the estimated pose 1.35 % before and
-//!    0.29 % after the elastic refinement (stage 6). Tangent-relative descriptors
-//!    (`rotation_invariant`) instead of a pose: 3.19 % on the held-out split (BENCHMARKS.md),
-//!    from whole-contour slips. Ranking candidates by mean χ² instead of elastic energy picked a
-//!    wrong ~120° rotation on 12 of 80 pairs of the 3-fold Momocs hearts (p90 of the human
+//!    ground-truth benchmark (`benches/correspondence_gt.py`, tuning split, mean error in % of
+//!    √area): with a fixed frame the error is 190 % over the full circle of rotations, with
+//!    tangent-relative descriptors (`rotation_invariant`) 1.35 % on held-out shapes but with
+//!    whole-contour slips, with the estimated pose 1.49 % before and 0.29 % after the elastic
+//!    refinement (stage 6). Ranking candidates by mean χ² instead of elastic energy picked a
+//!    wrong 120° rotation on 12 of 80 pairs of the 3-fold Momocs hearts (p90 of the human
 //!    landmark transfer 1.01 against 0.14 of √area).
 //! 1. **Endings.** [`Method::Medial`]: the endings, ordered by their tips along the contour,
 //!    are aligned as two cyclic sequences (the module `endings`): matched pairs never cross, an
@@ -657,22 +656,15 @@ pub fn match_inputs(
     let poses: Vec<(f64, bool)> = match params.pose {
         Pose::Fixed if params.reflection => vec![(0.0, false), (0.0, true)],
         Pose::Fixed => vec![(0.0, false)],
-        Pose::Auto => {
-            let mut v: Vec<(f64, bool)> =
-                pose::candidates(a, b, params.reflection, params.pose_candidates)
-                    .into_iter()
-                    .map(|c| (c.rotation - frame, c.reflected))
-                    .collect();
-            // The shapes as given are always a candidate (see FRAME_PREFERENCE).
-            v.push((-frame, false));
-            v
-        }
+        Pose::Auto => pose::candidates(a, b, params.reflection, params.pose_candidates)
+            .into_iter()
+            .map(|c| (c.rotation - frame, c.reflected))
+            .collect(),
     };
-    let given = (params.pose == Pose::Auto).then_some(poses.len() - 1);
     let mut m = if poses == [(0.0, false)] {
         match_in_frame(a, b, params)?
     } else {
-        best_pose(af, b, params, &poses, given)?
+        best_pose(af, b, params, &poses)?
     };
     if params.method == Method::Medial && params.refine && !m.fallback {
         let n = b.contour.len();
@@ -711,11 +703,9 @@ fn best_pose(
     b: &MatchInput,
     params: &MatchParams,
     poses: &[(f64, bool)],
-    given: Option<usize>,
 ) -> Result<Correspondence> {
     // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
-    // pair breaking ties and standing in where the energy is undefined (see [`pose`]). The pose
-    // the shapes were given in (`given`) counts its energy times FRAME_PREFERENCE.
+    // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
     let mut best: Option<((f64, f64), Correspondence)> = None;
     let consider = |(m, e): (Correspondence, Option<f64>),
                     best: &mut Option<((f64, f64), Correspondence)>| {
@@ -728,14 +718,8 @@ fn best_pose(
             *best = Some((key, m));
         }
     };
-    for (k, &(rotation, reflected)) in poses.iter().enumerate() {
-        let (m, e) = posed(a, b, params, rotation, reflected)?;
-        let e = if Some(k) == given {
-            e.map(|v| v * FRAME_PREFERENCE)
-        } else {
-            e
-        };
-        consider((m, e), &mut best);
+    for &(rotation, reflected) in poses {
+        consider(posed(a, b, params, rotation, reflected)?, &mut best);
     }
     if params.pose == Pose::Auto {
         if let Some((_, m)) = &best {
@@ -766,13 +750,6 @@ fn best_pose(
     best.map(|(_, m)| m)
         .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))
 }
-
-/// The pose the shapes were given in is kept unless another candidate's elastic energy is lower
-/// than this fraction of its own. For shapes whose outline does not fix a rotation (near-circular
-/// cardiac contours, 2-fold fishes and leaves) the frame is the only evidence there is, and
-/// pre-aligned data keep it; a rotated shape's given pose is far off (its energy is several
-/// times the true pose's), so invariance holds wherever the outline decides.
-const FRAME_PREFERENCE: f64 = 0.8;
 
 /// Grid points of the elastic energy that ranks pose candidates.
 const POSE_ENERGY_POINTS: usize = 256;
