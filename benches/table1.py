@@ -1,13 +1,15 @@
 """Reproduce the Table 1 comparison (Xie & Heng 2005) on the shared data sets with one command.
 
     python benches/table1.py [--out DIR] [--n-samples N] [--slide procrustes|bending]
+                             [--pose auto|fixed]
 
 For each data set it runs ``medialmark evaluate --dataset <name>`` (the same code path as the CLI):
-models from medialmark's medial landmarks, from even arc-length samples at the same L, and from the
-human landmarks, with the shape options fixed in advance (1024 contour points, Gaussian smoothing
+models from medialmark's medial landmarks, from the paper's method as published (``xie_heng``, in
+the given pose), from even arc-length samples at the same L, and from the human landmarks, with the shape options fixed in advance (1024 contour points, Gaussian smoothing
 of one mean polygon edge -- the outlines are 33- and 80-point polygons; the rule is not tuned on the
 results). Writes ``DIR/<dataset>/table1.{md,json}``, figures, and ``DIR/table1.md`` (all tables).
-``--slide`` adds both automatic models after sliding their landmarks as semilandmarks.
+``--slide`` adds both automatic models after sliding their landmarks as semilandmarks; ``--pose
+fixed`` compares the medial and arc-length landmarks in the data's own (pre-aligned) pose.
 """
 
 from __future__ import annotations
@@ -30,6 +32,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-plot", action="store_true")
     p.add_argument("--smoothing", type=float, help="override the smoothing rule (sensitivity runs)")
     p.add_argument("--slide", choices=("procrustes", "bending"), help="add slid rows")
+    p.add_argument(
+        "--pose", choices=("auto", "fixed"), default="auto", help="pose of the automatic models"
+    )
     args = p.parse_args(argv)
     out = Path(args.out)
     tables = []
@@ -46,6 +51,7 @@ def main(argv: list[str] | None = None) -> int:
             cmd += ["--smoothing", str(args.smoothing)]
         if args.slide is not None:
             cmd += ["--slide", args.slide]
+        cmd += ["--pose", args.pose]
         t0 = time.monotonic()
         rc = cli.main(cmd)
         print(f"[{name}: exit {rc}, {time.monotonic() - t0:.1f} s]", file=sys.stderr)

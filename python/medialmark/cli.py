@@ -1,8 +1,10 @@
 """The ``medialmark`` command line.
 
 Commands: ``landmark`` (groupwise landmarks of many shapes), ``match`` (two shapes), ``model``
-(a point distribution model of landmark files), ``evaluate`` (the Table 1 comparison of medial,
-even-arc-length and human landmarks) and ``demo`` (the whole path on built-in synthetic shapes).
+(a point distribution model of landmark files), ``evaluate`` (the Table 1 comparison of medial
+landmarks, the paper's method, even arc length and human landmarks) and ``demo`` (the whole path
+on built-in synthetic shapes). ``--pose`` and ``--reflection`` (``landmark``, ``match``,
+``evaluate``) are :func:`medialmark.match`'s ``pose`` and ``reflection``.
 
 Exit status: 0 when everything worked, 1 on an error (nothing usable, bad arguments, unreadable
 landmark file, ...), 2 when some inputs failed but the rest were processed (``landmark``,
@@ -22,6 +24,7 @@ import concurrent.futures
 import csv
 import io
 import json
+import math
 import os
 import re
 import shutil
@@ -47,6 +50,11 @@ EXIT_OK = 0
 EXIT_ERROR = 1
 EXIT_PARTIAL = 2
 EXIT_INTERRUPTED = 130
+
+#: Correspondence methods of ``--method`` (see :func:`medialmark.match`).
+METHODS = ("medial", "xie_heng", "shape_context", "arclength")
+#: The methods whose landmarks are gamma-samples (``--landmarks N`` sets their gamma).
+GAMMA_METHODS = ("medial", "xie_heng")
 
 LANDMARK_FILES = ("landmarks.csv", "landmarks.npz", "landmarks.json", "landmarks.tps")
 
@@ -212,7 +220,7 @@ def _gamma_for_landmarks(
     n = args.landmarks
     if n < 3:
         raise CliError(f"--landmarks must be >= 3, got {n}")
-    if args.method != "medial":
+    if args.method not in GAMMA_METHODS:
         args.samples = n if args.samples is None else args.samples
         return shapes, names, failed
     try:
@@ -449,6 +457,8 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             strict=args.strict,
             reference=args.reference,
             candidates=args.candidates,
+            pose=args.pose,
+            reflection=args.reflection,
             executor=executor,
             progress=None,
         )
@@ -516,7 +526,13 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             r = lm.reference
             other = 1 if r == 0 else 0
             m = mm.match(
-                shapes[r], shapes[other], gamma=args.gamma, method=args.method, samples=args.samples
+                shapes[r],
+                shapes[other],
+                gamma=args.gamma,
+                method=args.method,
+                samples=args.samples,
+                pose=args.pose,
+                reflection=args.reflection,
             )
             if _figure(
                 plot,
@@ -545,6 +561,8 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 "gamma": args.gamma,
                 "landmarks": args.landmarks,
                 "method": args.method,
+                "pose": args.pose,
+                "reflection": args.reflection,
                 "slide": args.slide,
                 "samples": args.samples,
                 "unmatched": "drop" if args.drop_unmatched else "interpolate",
@@ -580,6 +598,12 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     return EXIT_PARTIAL if failed else EXIT_OK
 
 
+def _degrees(radians: float) -> float:
+    """Return ``radians`` in degrees, in (-180, 180] (``0.0``, never ``-0.0``)."""
+    deg = -((-math.degrees(radians) + 180.0) % 360.0 - 180.0)
+    return deg + 0.0
+
+
 def _cmd_match(args: argparse.Namespace) -> int:
     opts = _shape_options(args)
     shapes = []
@@ -589,9 +613,20 @@ def _cmd_match(args: argparse.Namespace) -> int:
         except (mm.MedialmarkError, OSError, ValueError) as exc:
             raise CliError(_named(p, _message(exc))) from exc
     a, b = shapes
-    m = mm.match(a, b, gamma=args.gamma, method=args.method, samples=args.samples)
+    m = mm.match(
+        a,
+        b,
+        gamma=args.gamma,
+        method=args.method,
+        samples=args.samples,
+        pose=args.pose,
+        reflection=args.reflection,
+    )
     pa, pb = np.asarray(m.points_a), np.asarray(m.points_b)
-    print(f"pairs: {len(pa)}  cost: {m.cost:.6g}")
+    print(
+        f"pairs: {len(pa)}  cost: {m.cost:.6g}  rotation: {_degrees(m.rotation):.1f} deg"
+        + ("  mirrored" if m.reflected else "")
+    )
     if args.out:
         rows: list[list[object]] = [["pair", "index_a", "index_b", "xa", "ya", "xb", "yb"]]
         ia, ib = np.asarray(m.indices_a), np.asarray(m.indices_b)
@@ -813,6 +848,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         names=names,
         dataset=dataset,
         slide=args.slide,
+        pose=args.pose,
+        reflection=args.reflection,
     )
     for src, msg in table.failed:
         _eprint("error", _named(src, msg))
@@ -949,6 +986,17 @@ def _add_shape_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_pose_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--pose",
+        choices=("auto", "fixed"),
+        default="auto",
+        help="auto: estimate each shape's rotation (results do not depend on the shapes' poses); "
+        "fixed: the shapes are pre-aligned, compare them as given (default: %(default)s)",
+    )
+    p.add_argument("--reflection", action="store_true", help="also match mirror images")
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="medialmark",
@@ -959,7 +1007,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"medialmark {mm.__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     gamma_help = "gamma of the gamma-samples (default: 1/3)"
-    methods = ("medial", "shape_context", "arclength")
+    method_help = (
+        "correspondence method: medial (default), xie_heng (the paper as published), "
+        "shape_context, arclength (baselines)"
+    )
 
     lp = sub.add_parser(
         "landmark",
@@ -983,7 +1034,8 @@ def _parser() -> argparse.ArgumentParser:
         "over the shapes is closest to N (L is the reference's count; exactly N for the "
         "baseline methods)",
     )
-    lp.add_argument("--method", choices=methods, default="medial", help="correspondence method")
+    lp.add_argument("--method", choices=METHODS, default="medial", help=method_help)
+    _add_pose_options(lp)
     lp.add_argument("--samples", type=int, help="samples per shape of the baseline methods")
     lp.add_argument(
         "--drop-unmatched",
@@ -1035,7 +1087,8 @@ def _parser() -> argparse.ArgumentParser:
     mp.add_argument("a", metavar="A")
     mp.add_argument("b", metavar="B")
     mp.add_argument("--gamma", type=float, default=1 / 3, help=gamma_help)
-    mp.add_argument("--method", choices=methods, default="medial", help="correspondence method")
+    mp.add_argument("--method", choices=METHODS, default="medial", help=method_help)
+    _add_pose_options(mp)
     mp.add_argument("--samples", type=int, help="samples per shape of the baseline methods")
     mp.add_argument("--out", metavar="FILE.csv", help="write the corresponding pairs as CSV")
     mp.add_argument("--plot", metavar="FILE", help="draw the match (PNG or SVG)")
@@ -1061,9 +1114,10 @@ def _parser() -> argparse.ArgumentParser:
 
     ep = sub.add_parser(
         "evaluate",
-        help="Table 1: medial vs even arc-length (vs human) landmark models",
-        description="Build shape models from medialmark's landmarks, from even arc-length samples "
-        "with the same L and (with --human or a --dataset that has them) from human landmarks; "
+        help="Table 1: medial vs the paper's method vs even arc-length (vs human) models",
+        description="Build shape models from medialmark's landmarks, from the paper's method as "
+        "published (xie_heng, in the given pose), from even arc-length samples with the same L "
+        "and (with --human or a --dataset that has them) from human landmarks; "
         "write table1.md, table1.json, measures.png and modes_*.png. Figures are in the "
         "Procrustes frame (unit centroid size); compare models of different L per landmark.",
     )
@@ -1085,6 +1139,7 @@ def _parser() -> argparse.ArgumentParser:
         choices=("procrustes", "bending"),
         help="also report both automatic models after sliding their landmarks as semilandmarks",
     )
+    _add_pose_options(ep)
     ep.add_argument("--no-plot", action="store_true", help="write no figures")
     ep.add_argument(
         "--report",

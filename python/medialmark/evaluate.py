@@ -4,10 +4,16 @@
 of one set of shapes from
 
 ``medial``
-    medialmark's groupwise landmarks (``landmark(..., method="medial")``), ``L`` landmarks;
+    medialmark's groupwise landmarks (``landmark(..., method="medial")``, the default pose
+    estimation unless ``pose="fixed"``), ``L`` landmarks;
+``xie_heng``
+    the paper's method as published (``landmark(..., method="xie_heng", pose="fixed")``: endings
+    by linear assignment, the plain segment programme on both shapes' gamma-samples, the shapes
+    compared as given); its ``L`` is its own reference's gamma-sample count;
 ``arclength``
     the baseline: every contour resampled at the same ``L`` evenly spaced points, the start of
-    each chosen by the best cyclic shift against the reference (``method="arclength"``);
+    each chosen by the best cyclic shift against the reference (``method="arclength"``, in the
+    same ``pose`` as the medial model);
 ``human``
     manual landmarks, when the data have them (any ``L``),
 
@@ -62,6 +68,7 @@ UNITS = (
 
 _METHOD_LABELS = {
     "medial": "medialmark (medial)",
+    "xie_heng": "Xie & Heng (paper)",
     "arclength": "even arc length",
     "medial_slid": "medialmark (medial), slid",
     "arclength_slid": "even arc length, slid",
@@ -76,9 +83,9 @@ class ModelResult:
     Attributes
     ----------
     method
-        ``"medial"``, ``"arclength"``, ``"human"``, or with ``compare_models(slide=...)``
-        ``"medial_slid"`` and ``"arclength_slid"`` (the same landmarks after
-        :func:`~medialmark.slide_semilandmarks`).
+        ``"medial"``, ``"xie_heng"``, ``"arclength"``, ``"human"``, or with
+        ``compare_models(slide=...)`` ``"medial_slid"`` and ``"arclength_slid"`` (the same
+        landmarks after :func:`~medialmark.slide_semilandmarks`).
     points
         (S, L, 2) landmarks the model was fitted to.
     model
@@ -183,13 +190,15 @@ class Table1:
     Attributes
     ----------
     results
-        ``{method: ModelResult}`` in the order medial, arclength, human.
+        ``{method: ModelResult}`` in the order medial, xie_heng, arclength, the slid rows,
+        human.
     sources
         Names of the shapes used (inputs that failed are left out).
     failed
         ``(source, message)`` of inputs left out.
     parameters
-        gamma, n_samples, seed, max_modes, shape options and the dataset name.
+        gamma, pose, reflection, n_samples, seed, max_modes, shape options and the dataset
+        name.
     units
         The frame of every number (:data:`UNITS`).
 
@@ -303,7 +312,7 @@ class Table1:
         matched = [
             f"{r.label} {100 * r.matched_fraction:.1f}%"
             for r in res
-            if r.method in ("medial", "arclength")
+            if r.method in ("medial", "xie_heng", "arclength")
         ]
         if matched:
             notes.append("- landmarks from a match (rest interpolated): " + ", ".join(matched))
@@ -410,8 +419,10 @@ def compare_models(
     dataset: str | None = None,
     slide: str | None = None,
     slide_options: dict[str, Any] | None = None,
+    pose: str = "auto",
+    reflection: bool = False,
 ) -> Table1:
-    """Compare models from medial landmarks, even arc-length samples and human landmarks.
+    """Compare models from medial landmarks, the paper's method, even spacing and human landmarks.
 
     Parameters
     ----------
@@ -421,7 +432,7 @@ def compare_models(
         (S, Lh, 2) manual landmarks in the order of the inputs, or None.
     gamma
         The gamma of the gamma-samples (sets ``L`` of the medial model; the arclength model gets
-        the same ``L``).
+        the same ``L``; the paper's model has its own reference's gamma-sample count).
     max_modes
         Largest ``M`` of the curves (capped by what each model has; None: all).
     n_samples
@@ -444,6 +455,13 @@ def compare_models(
     slide_options
         Further keyword arguments of :func:`~medialmark.slide_semilandmarks` (``min_spacing``,
         ``max_iter``, ``tol``).
+    pose
+        Pose handling of the medial and the arclength model (:func:`medialmark.landmark`):
+        ``"auto"`` (default) estimates each shape's rotation, ``"fixed"`` compares the shapes as
+        given (pre-aligned data). The paper's model is always made in the given pose (the method
+        as published has no pose step).
+    reflection
+        Let the medial and the arclength model match mirror images too.
 
     Returns
     -------
@@ -454,9 +472,12 @@ def compare_models(
     MedialmarkError
         When fewer than 3 inputs are usable.
     ValueError
-        When ``human_landmarks`` does not have one landmark set per input.
+        When ``human_landmarks`` does not have one landmark set per input, or ``pose`` is not
+        ``"auto"`` or ``"fixed"``.
 
     """
+    if pose not in ("auto", "fixed"):
+        raise ValueError(f"pose must be 'auto' or 'fixed', got {pose!r}")
     if slide is not None and slide not in CRITERIA:
         raise ValueError(f"slide must be None or one of {CRITERIA}, got {slide!r}")
     opts = dict(shape_options or {})
@@ -485,7 +506,14 @@ def compare_models(
         return mean, se
 
     results: dict[str, ModelResult] = {}
-    med = landmark(shapes, gamma=gamma, method="medial", progress=progress)
+    med = landmark(
+        shapes,
+        gamma=gamma,
+        method="medial",
+        pose=pose,
+        reflection=reflection,
+        progress=progress,
+    )
     n_lm = med.n_landmarks
     results["medial"] = _evaluate(
         "medial",
@@ -495,7 +523,27 @@ def compare_models(
         human_error=human_error(med.points, med.reference),
         **common,
     )
-    arc = landmark(shapes, gamma=gamma, method="arclength", samples=n_lm, progress=progress)
+    paper = landmark(shapes, gamma=gamma, method="xie_heng", pose="fixed", progress=progress)
+    results["xie_heng"] = _evaluate(
+        "xie_heng",
+        paper.points,
+        matched_fraction=float(np.mean(paper.matched)),
+        reference=paper.reference,
+        human_error=human_error(paper.points, paper.reference),
+        note=""
+        if paper.n_landmarks == n_lm
+        else f"L = {paper.n_landmarks} (its reference's gamma-samples), not the medial L = {n_lm}.",
+        **common,
+    )
+    arc = landmark(
+        shapes,
+        gamma=gamma,
+        method="arclength",
+        samples=n_lm,
+        pose=pose,
+        reflection=reflection,
+        progress=progress,
+    )
     results["arclength"] = _evaluate(
         "arclength",
         arc.points,
@@ -537,6 +585,8 @@ def compare_models(
     params: dict[str, Any] = {
         "dataset": dataset,
         "gamma": gamma,
+        "pose": pose,
+        "reflection": reflection,
         "max_modes": max_modes,
         "n_samples": n_samples,
         "seed": seed,

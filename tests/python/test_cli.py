@@ -236,13 +236,14 @@ def test_evaluate_with_human_landmarks(tmp_path: Path) -> None:
     )
     assert r.returncode == 0, r.stderr
     doc = json.loads((out / "table1.json").read_text())
-    assert set(doc["models"]) == {"medial", "arclength", "human"}
+    assert set(doc["models"]) == {"medial", "xie_heng", "arclength", "human"}
     assert doc["models"]["human"]["n_landmarks"] == 12
     assert doc["models"]["medial"]["n_landmarks"] == doc["models"]["arclength"]["n_landmarks"]
     assert "unit centroid size" in doc["units"]
     md = (out / "table1.md").read_text()
     assert "| human landmarks | 12 |" in md
-    for fig in ("measures.png", "modes_medial.png", "modes_arclength.png", "modes_human.png"):
+    figures = ("measures.png", "modes_medial.png", "modes_xie_heng.png", "modes_arclength.png")
+    for fig in (*figures, "modes_human.png"):
         assert (out / fig).stat().st_size > 0
     assert no_temp_files(out)
 
@@ -259,7 +260,7 @@ def test_demo(tmp_path: Path) -> None:
         assert pts.shape[0] == 6
         assert mm.ShapeModel.load(out / fam / "model.npz").n_landmarks == pts.shape[1]
         doc = json.loads((out / fam / "table1.json").read_text())
-        assert set(doc["models"]) == {"medial", "arclength"}
+        assert set(doc["models"]) == {"medial", "xie_heng", "arclength"}
         for fig in ("landmarks.png", "match.png", "measures.png", "modes_medial.png"):
             assert (out / fam / fig).stat().st_size > 0
         assert summary["families"][fam]["n_landmarks"] == pts.shape[1]

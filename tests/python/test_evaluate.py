@@ -31,11 +31,11 @@ def table(hands: list[np.ndarray]) -> Table1:
 
 
 def test_models_built_with_the_same_l(table: Table1) -> None:
-    assert list(table.results) == ["medial", "arclength", "human"]
-    med, arc, hum = (table.results[k] for k in ("medial", "arclength", "human"))
+    assert list(table.results) == ["medial", "xie_heng", "arclength", "human"]
+    med, paper, arc, hum = (table.results[k] for k in ("medial", "xie_heng", "arclength", "human"))
     assert med.n_landmarks == arc.n_landmarks == table.parameters["L"]
     assert hum.n_landmarks == 12
-    for r in (med, arc, hum):
+    for r in (med, paper, arc, hum):
         assert r.n_shapes == 7
         assert r.points.shape == (7, r.n_landmarks, 2)
         assert r.model.n_landmarks == r.n_landmarks
@@ -84,16 +84,19 @@ def test_serialisations(table: Table1) -> None:
     doc = json.loads(table.to_json())
     assert doc["units"] == UNITS
     assert doc["n_shapes"] == 7
-    assert set(doc["models"]) == {"medial", "arclength", "human"}
+    assert list(doc["models"]) == ["medial", "xie_heng", "arclength", "human"]
     assert doc["parameters"]["n_samples"] == 200
+    assert (doc["parameters"]["pose"], doc["parameters"]["reflection"]) == ("auto", False)
     md = table.to_markdown()
     assert "| medialmark (medial) |" in md
+    assert "| Xie & Heng (paper) |" in md
     assert "| even arc length |" in md
     assert "unit centroid size" in md
     assert "λ1/L" in md
     assert "G(3)" in md
     curves = table.curves()
-    assert len(curves) == 3
+    assert len(curves) == 4
+    assert any(k.startswith("Xie & Heng (paper) (L=") for k in curves)
     for c in curves.values():
         assert set(c) == {"compactness", "generalization", "specificity"}
         for values, se in c.values():

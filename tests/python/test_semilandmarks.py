@@ -170,7 +170,13 @@ def test_compare_models_adds_slid_rows_for_both_automatic_models() -> None:
     with pytest.raises(ValueError, match="slide"):
         compare_models(shapes, slide="nope")
     table = compare_models(shapes, slide="procrustes", n_samples=50, max_modes=3)
-    assert list(table.results) == ["medial", "arclength", "medial_slid", "arclength_slid"]
+    assert list(table.results) == [
+        "medial",
+        "xie_heng",
+        "arclength",
+        "medial_slid",
+        "arclength_slid",
+    ]
     for key in ("medial", "arclength"):
         slid = table.results[f"{key}_slid"]
         assert slid.n_landmarks == table.results[key].n_landmarks
