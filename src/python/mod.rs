@@ -17,7 +17,7 @@ mod _core {
     use super::*;
 
     #[pymodule_export]
-    use super::errors::{DegenerateShapeError, ImageReadError, MedialmarkError};
+    use super::errors::{InfeasibleError, MedialmarkError};
     #[pymodule_export]
     use super::groupwise::{
         landmark_shapes, match_block, transfer_block, PyBlockContext, PyConfig,
@@ -34,6 +34,8 @@ mod _core {
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        // InvalidInputError, DegenerateShapeError, ImageReadError: built at run time (two bases).
+        super::errors::add_dynamic(m)?;
         super::groupwise::init_fork_guard();
         Ok(())
     }

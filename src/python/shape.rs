@@ -8,13 +8,13 @@ use numpy::{
     AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayLike2,
     PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyUserWarning, PyValueError};
+use pyo3::exceptions::{PyTypeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
 use crate::mask::{MaskParams, Pixels};
 use crate::medial::MedialAxis;
-use crate::python::errors::to_pyerr;
+use crate::python::errors::{invalid_input, to_pyerr};
 use crate::shape::{Shape, ShapeParams};
 use crate::Point;
 
@@ -25,7 +25,7 @@ pub(crate) fn points_from_array(
 ) -> PyResult<Vec<Point>> {
     let view = points.as_array();
     if view.ncols() != 2 {
-        return Err(PyValueError::new_err(format!(
+        return Err(invalid_input(format!(
             "{what} must have shape (N, 2), got ({}, {})",
             view.nrows(),
             view.ncols()
@@ -38,13 +38,38 @@ pub(crate) fn points_from_array(
 /// for a negative Python int).
 pub(crate) fn count(name: &str, value: i64) -> PyResult<usize> {
     usize::try_from(value).map_err(|_| {
-        PyValueError::new_err(format!(
+        invalid_input(format!(
             "invalid parameter `{name}`: must be a non-negative integer, got {value}"
         ))
     })
 }
 
-/// Any array-like to an (N, 2) float64 point list, with a ValueError for the wrong shape.
+/// The dtype kind (`numpy.dtype.kind`) of an array.
+fn dtype_kind(arr: &Bound<'_, PyAny>) -> PyResult<char> {
+    let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
+    Ok(kind.chars().next().unwrap_or('?'))
+}
+
+/// Refuses an object array unless every element is a real number (`numbers.Real`): numpy would
+/// turn `"1"` into 1.0, `None` into NaN and drop the imaginary part of a complex.
+fn check_object_elements(py: Python<'_>, arr: &Bound<'_, PyAny>, what: &str) -> PyResult<()> {
+    let real = py.import("numbers")?.getattr("Real")?;
+    for (i, item) in arr.getattr("flat")?.try_iter()?.enumerate() {
+        let item = item?;
+        if !item.is_instance(&real)? {
+            return Err(PyTypeError::new_err(format!(
+                "{what} must hold real numbers, got an object array whose element {i} is {} ({})",
+                item.repr()?,
+                item.get_type().name()?
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Any array-like to an (N, 2) float64 point list. The dtype is checked before the conversion
+/// (`TypeError` for strings, complex numbers, bools, dates, non-numeric objects: numpy would
+/// convert most of them silently), then the shape (`ValueError` naming what was received).
 pub(crate) fn points_from_any(
     py: Python<'_>,
     obj: &Bound<'_, PyAny>,
@@ -53,12 +78,33 @@ pub(crate) fn points_from_any(
     let np = py.import("numpy")?;
     let arr = np.call_method1("asarray", (obj,))?;
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+    match dtype_kind(&arr)? {
+        'i' | 'u' | 'f' => {}
+        'O' => check_object_elements(py, &arr, what)?,
+        'b' => {
+            return Err(PyTypeError::new_err(format!(
+                "{what} must be (N, 2) coordinates, got a bool array of shape {shape:?}; \
+                 for a mask use Shape.from_mask"
+            )))
+        }
+        _ => {
+            return Err(PyTypeError::new_err(format!(
+                "{what} must hold real numbers (int or float), got an array of dtype {}",
+                arr.getattr("dtype")?.str()?
+            )))
+        }
+    }
     if shape.len() != 2 || shape[1] != 2 {
-        return Err(PyValueError::new_err(format!(
-            "{what} must have shape (N, 2), got an array of shape {shape:?}"
+        let hint = if shape.len() == 1 && shape[0] > 0 && shape[0] % 2 == 0 {
+            "; a flat list of x, y values? use .reshape(-1, 2)"
+        } else {
+            ""
+        };
+        return Err(invalid_input(format!(
+            "{what} must have shape (N, 2), got a {}-D array of shape {shape:?}{hint}",
+            shape.len()
         )));
     }
-    // numpy's own ValueError ("could not convert string to float: ...") for non-numbers.
     let arr = arr.call_method1("astype", ("float64",))?;
     let typed = arr.cast::<PyArray2<f64>>()?.readonly();
     Ok(typed
@@ -118,11 +164,11 @@ fn shape_from_array(
 ) -> PyResult<Shape> {
     let np = py.import("numpy")?;
     let arr = np.call_method1("asarray", (obj,))?;
-    let arr = arr.cast::<PyUntypedArray>().map_err(|_| {
-        PyValueError::new_err("mask must be a 2-D array, an image path or an os.PathLike")
-    })?;
+    let arr = arr
+        .cast::<PyUntypedArray>()
+        .map_err(|_| invalid_input("mask must be a 2-D array, an image path or an os.PathLike"))?;
     if arr.ndim() != 2 {
-        return Err(PyValueError::new_err(format!(
+        return Err(invalid_input(format!(
             "mask must be a 2-D array, got an array of shape {:?}",
             arr.shape()
         )));
@@ -156,16 +202,36 @@ fn shape_from_array(
     run!(i64, I64);
     run!(f32, F32);
     run!(f64, F64);
-    // Other integer widths: widen to int64, which holds every value exactly.
-    let kind: char = dtype.kind() as char;
-    if kind == 'i' || kind == 'u' {
-        let wide = arr.call_method1("astype", ("int64",))?;
-        return shape_from_array(py, &wide, params);
+    match dtype.kind() as char {
+        // Other integer widths: widen to int64, which holds every value exactly.
+        'i' | 'u' => {
+            let wide = arr.call_method1("astype", ("int64",))?;
+            shape_from_array(py, &wide, params)
+        }
+        // float16 (exact in float64) and longdouble.
+        'f' => {
+            let wide = arr.call_method1("astype", ("float64",))?;
+            shape_from_array(py, &wide, params)
+        }
+        // Python bools and numbers in an object array: let numpy infer their own dtype again.
+        'O' => {
+            check_object_elements(py, arr, "mask")?;
+            let inferred = np.call_method1("asarray", (arr.call_method0("tolist")?,))?;
+            if dtype_kind(&inferred)? == 'O' {
+                return Err(PyTypeError::new_err(
+                    "mask: an object array of numbers that numpy cannot store as bool, int64 \
+                     or float64 (integers beyond int64?)",
+                ));
+            }
+            shape_from_array(py, &inferred, params)
+        }
+        // Strings, complex numbers, dates, structured records: numpy would convert some of them
+        // silently (a complex loses its imaginary part).
+        _ => Err(PyTypeError::new_err(format!(
+            "mask must hold bool, integer or float values, got an array of dtype {}",
+            dtype.str()?
+        ))),
     }
-    Err(PyValueError::new_err(format!(
-        "mask dtype {} is not supported (use bool, an integer type, float32 or float64)",
-        dtype.str()?
-    )))
 }
 
 fn warn_dropped(py: Python<'_>, shape: &Shape, source: &str) -> PyResult<()> {

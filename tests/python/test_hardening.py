@@ -370,7 +370,7 @@ def test_outline_file_errors_name_the_file(tmp_path: Path, name: str, content: s
             mm.DegenerateShapeError,
             "self-intersecting",
         ),
-        (np.array([[0, 0], [1, 0], ["a", 1]], object), ValueError, "could not convert"),
+        (np.array([[0, 0], [1, 0], ["a", 1]], object), TypeError, "real numbers.*'a'"),
     ],
     ids=[
         "1e300",
