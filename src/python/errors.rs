@@ -143,8 +143,10 @@ pub fn invalid_input(message: impl Into<String>) -> PyErr {
 }
 
 /// `Degenerate` messages of the core that report a problem without a solution rather than a bad
-/// shape. The core has no variant for them (yet); `tests/python/test_errors_boundary.py` pins
-/// the mapping, and a reworded message falls back to `DegenerateShapeError`.
+/// shape (`matching::match_shapes` with no pose candidate, `groupwise::landmark` with
+/// `Unmatched::Drop`). The core has no variant for them (yet; an `Error::Infeasible` would make
+/// this list unnecessary); a reworded message falls back to `DegenerateShapeError`, which is
+/// still a `MedialmarkError`.
 const INFEASIBLE_DEGENERATE: [&str; 2] = [
     "no pose candidate could be matched",
     "reference samples are matched in every shape",
