@@ -29,6 +29,13 @@
 //!   own (sparse) γ-samples to choose from, every landmark would be snapped to the nearest of them
 //!   — a tangential jitter of up to half a sample spacing that the shape model would count as
 //!   shape variation. The pairwise costs that choose the reference use the γ-samples on both sides.
+//! - Pose consensus ([`GroupwiseParams::consensus`], with [`Pose::Auto`]): a near-circular or
+//!   2-fold outline does not fix its own rotation, so a shape of a pre-aligned group can be
+//!   matched turned. When the estimated rotations agree (mean resultant length ≥ 0.5, S ≥ 5),
+//!   every shape turned more than 60° from the group's mean rotation is matched again near it
+//!   ([`Pose::Near`]), and that match is kept when its elastic energy is at most 1.25 times the
+//!   free match's. It depends on rotations relative to the reference only, so results stay
+//!   invariant to the poses of the inputs wherever their outlines decide.
 //! - Where the work runs ([`Runner`]): the matches are cut into [`CostBlock`]s and
 //!   [`TransferBlock`]s of about [`GroupwiseParams::block_size`] matches. [`Local`] runs them here,
 //!   one block at a time, each on all of rayon's threads; the Python layer has a runner that sends
@@ -43,7 +50,7 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::geometry::Point;
-use crate::matching::{match_inputs, Correspondence, MatchInput, MatchParams, Method};
+use crate::matching::{match_inputs, Correspondence, MatchInput, MatchParams, Method, Pose};
 use crate::shape::Shape;
 
 /// What to do with a reference sample that has no partner on some shape.
@@ -125,6 +132,11 @@ pub struct GroupwiseParams {
     /// Blocks bound the memory of the descriptors in flight; the result does not depend on
     /// them. Default 4096.
     pub block_size: usize,
+    /// Pose consensus (see the module docs): in a group whose estimated rotations agree, a
+    /// shape turned far from the others is re-matched near the group's rotation and keeps that
+    /// match when its outline fits about as well there. Default `true`; only with
+    /// [`Pose::Auto`].
+    pub consensus: bool,
 }
 
 impl Default for GroupwiseParams {
@@ -137,6 +149,7 @@ impl Default for GroupwiseParams {
             density: 4,
             reference: Reference::Auto,
             block_size: 4096,
+            consensus: true,
         }
     }
 }
@@ -170,6 +183,11 @@ impl GroupwiseParams {
     /// Sets [`GroupwiseParams::reference`].
     pub fn with_reference(mut self, reference: Reference) -> Self {
         self.reference = reference;
+        self
+    }
+    /// Sets [`GroupwiseParams::consensus`].
+    pub fn with_consensus(mut self, consensus: bool) -> Self {
+        self.consensus = consensus;
         self
     }
     /// Sets [`GroupwiseParams::block_size`].
@@ -319,6 +337,8 @@ pub struct Transferred {
     pub rotation: f64,
     /// Whether the target's mirror image matched ([`Correspondence::reflected`]).
     pub reflected: bool,
+    /// The match's elastic energy ([`Correspondence::energy`]).
+    pub energy: Option<f64>,
 }
 
 /// What a [`Runner`] works on: the shapes, the parameters (with the baselines' sample count
@@ -537,6 +557,7 @@ pub fn transfer_block(
                 cost: m.cost / m.pairs.len().max(1) as f64,
                 rotation: m.rotation,
                 reflected: m.reflected,
+                energy: m.energy,
             })
         })
         .collect()
@@ -801,6 +822,7 @@ pub fn landmark_with(
     let mut transfer_costs = vec![0.0; s];
     let mut rotations = vec![0.0; s];
     let mut reflected = vec![false; s];
+    let mut energies: Vec<Option<f64>> = vec![None; s];
     let contour = shapes[r].contour();
     points[r] = reference_samples.iter().map(|&i| contour[i]).collect();
     matched[r] = vec![true; l];
@@ -832,6 +854,30 @@ pub fn landmark_with(
             transfer_costs[k] = t.cost;
             rotations[k] = t.rotation;
             reflected[k] = t.reflected;
+            energies[k] = t.energy;
+        }
+    }
+    if params.consensus && params.matching.pose == Pose::Auto && s >= CONSENSUS_MIN_SHAPES {
+        let near = consensus_outliers(&rotations, &reflected, r);
+        if let Some((mean, outliers)) = near {
+            let mut p = params.clone();
+            p.matching.pose = Pose::Near(mean);
+            let targets: Vec<(usize, &Shape)> = outliers.iter().map(|&k| (k, &shapes[k])).collect();
+            let redo = transfer_block((r, &shapes[r]), &targets, &p, None)?;
+            for (&k, t) in outliers.iter().zip(redo) {
+                let keep = match (t.energy, energies[k]) {
+                    (Some(e_near), Some(e_free)) => e_near <= CONSENSUS_TOLERANCE * e_free,
+                    _ => false,
+                };
+                if keep && t.points.len() == l {
+                    points[k] = t.points;
+                    matched[k] = t.matched;
+                    fallback[k] = t.fallback;
+                    transfer_costs[k] = t.cost;
+                    rotations[k] = t.rotation;
+                    reflected[k] = t.reflected;
+                }
+            }
         }
     }
     let mut reference_samples = reference_samples;
@@ -871,6 +917,48 @@ pub fn landmark_with(
 }
 
 /// Position on a dense, uniformly spaced closed contour at continuous index `t` (mod n).
+/// Fewest shapes for a pose consensus.
+const CONSENSUS_MIN_SHAPES: usize = 5;
+/// The rotations agree when their mean resultant length is at least this: with a share p of a
+/// pre-aligned group flipped by 180° it is 1 − 2p, so up to a quarter of the group.
+const CONSENSUS_CONCENTRATION: f64 = 0.5;
+/// A shape turned more than this (radians, 60°) from the group's mean rotation is re-matched.
+const CONSENSUS_OFFSET: f64 = std::f64::consts::PI / 3.0;
+/// The consensus match is kept when its elastic energy is at most this multiple of the free
+/// match's: the outline fits about as well in the group's pose, so the outline alone does not
+/// decide and the group does. Measured (groupwise human-landmark error, % of the perimeter):
+/// IMM endocardium 14.9 → 8.7, 40 Momocs fishes 5.2 → 4.2, hearts unchanged (0.79); looser
+/// rules (20°, 3×) reached 5.4 on IMM but turned a correctly matched, genuinely rotated hand
+/// (2 of the 11 Kimia-99 hands turned by 180°: 24.6 % of √area), this rule none. `pose="fixed"`
+/// stays far better on pre-aligned near-circular contours (IMM 1.5).
+const CONSENSUS_TOLERANCE: f64 = 1.25;
+
+/// The group's mean rotation and the shapes (not the reference, not mirrored) turned more than
+/// [`CONSENSUS_OFFSET`] from it, when the rotations agree ([`CONSENSUS_CONCENTRATION`]).
+fn consensus_outliers(
+    rotations: &[f64],
+    reflected: &[bool],
+    reference: usize,
+) -> Option<(f64, Vec<usize>)> {
+    let n = rotations.len().max(1) as f64;
+    let (c, s) = rotations
+        .iter()
+        .fold((0.0, 0.0), |(c, s), &t| (c + t.cos(), s + t.sin()));
+    let (c, s) = (c / n, s / n);
+    if c.hypot(s) < CONSENSUS_CONCENTRATION {
+        return None;
+    }
+    let mean = s.atan2(c);
+    let out: Vec<usize> = (0..rotations.len())
+        .filter(|&k| {
+            k != reference
+                && !reflected[k]
+                && crate::matching::pose::angle_between(rotations[k], mean) > CONSENSUS_OFFSET
+        })
+        .collect();
+    (!out.is_empty()).then_some((mean, out))
+}
+
 fn at(contour: &[Point], t: f64) -> Point {
     let n = contour.len();
     let t = t.rem_euclid(n as f64);
@@ -932,6 +1020,23 @@ fn transfer(a: &MatchInput, b: &MatchInput, m: &Correspondence) -> (Vec<Point>, 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn consensus_needs_agreeing_rotations_and_picks_the_turned_ones() {
+        let pi = std::f64::consts::PI;
+        // Pre-aligned, one flipped: the flipped one (not the reference) is the outlier.
+        let rot = [0.0, 0.05, -0.04, pi, 0.02, 0.01];
+        let (mean, out) = consensus_outliers(&rot, &[false; 6], 0).unwrap();
+        assert!(mean.abs() < 0.1);
+        assert_eq!(out, vec![3]);
+        // Mirrored shapes are left alone.
+        let mut refl = [false; 6];
+        refl[3] = true;
+        assert!(consensus_outliers(&rot, &refl, 0).is_none());
+        // Arbitrary poses do not agree.
+        let spread: Vec<f64> = (0..8).map(|k| k as f64 * pi / 4.0).collect();
+        assert!(consensus_outliers(&spread, &[false; 8], 0).is_none());
+    }
     use crate::shape::ShapeParams;
     use crate::synthetic;
 

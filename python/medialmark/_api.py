@@ -638,6 +638,7 @@ def landmark(
     regularization: float = 20.0,
     refine: bool = True,
     pose_candidates: int = 4,
+    consensus: bool = True,
     density: int = 4,
     reference: str = "auto",
     candidates: int = 16,
@@ -677,6 +678,12 @@ def landmark(
         Raise on the first unreadable or degenerate input instead of leaving it out.
     dummy_cost, rotation_invariant, pose, reflection, regularization, refine, pose_candidates
         As in :func:`match`. With ``pose="auto"`` every shape may be in any rotation.
+    consensus
+        ``pose="auto"``: when the shapes' estimated rotations agree (a pre-aligned group), a shape
+        turned more than 60 degrees from the others is re-matched near the group's rotation and
+        keeps that match when its outline fits about as well there (elastic energy at most 1.25
+        times the free match's): near-circular or 2-fold outlines do not fix their own rotation,
+        and the group does. Shapes in arbitrary poses do not agree, and nothing changes.
     density
         ``method="medial"``: candidate points per landmark offered on the other shapes when the
         reference's samples are carried to them (evenly spaced); the consecutive assignment picks
@@ -749,6 +756,7 @@ def landmark(
         regularization=regularization,
         refine=refine,
         pose_candidates=pose_candidates,
+        consensus=consensus,
         density=density,
         reference=reference,
         candidates=candidates,

@@ -19,6 +19,15 @@ change and flags the shapes where one of them is out of line:
     group, ``(c - median) / (1.4826 MAD)``; a shape is a cost outlier when that exceeds 3.5
     *and* its cost is more than 4 times the median (``cost_ratio``).
 
+``pose_offset``
+    How far (degrees) the rotation that brought the shape into the reference's frame
+    (``Landmarks.rotations``) is from the group's circular mean. In a group whose rotations
+    agree (pre-aligned data: concentration of the rotations at least 0.5), a shape turned by
+    more than 60 degrees against the rest was most likely matched the wrong way round -- a
+    near-circular or 2-fold outline does not fix its own rotation -- and ``pose="fixed"`` is
+    the remedy. In a group of shapes in arbitrary poses the rotations do not agree and nothing
+    is flagged.
+
 Everything here is plain numpy on the dense contours and the landmarks; nothing is rematched.
 
 >>> import numpy as np
@@ -82,9 +91,15 @@ class Quality:
         everywhere when no (or too few) costs were given.
     cost_ratio
         (S,) the transfer cost divided by the group's median (NaN where ``cost_score`` is).
+    pose_offset
+        (S,) degrees between the shape's rotation and the group's circular mean rotation (NaN
+        when no rotations were given).
+    pose_concentration
+        Length of the mean unit vector of the rotations, in [0, 1] (1: all equal; NaN without
+        rotations).
     flagged
         (S,) bool: any of the flags below fired.
-    flag_fallback, flag_gap, flag_order, flag_cost
+    flag_fallback, flag_gap, flag_order, flag_cost, flag_pose
         (S,) bool: which test fired.
     reference
         The reference shape's index, or None.
@@ -106,12 +121,20 @@ class Quality:
     flag_cost: npt.NDArray[np.bool_]
     reference: int | None
     thresholds: dict[str, float]
+    pose_offset: FloatArray | None = None
+    pose_concentration: float = float("nan")
+    flag_pose: npt.NDArray[np.bool_] | None = None
+
+    def _pose_flags(self) -> npt.NDArray[np.bool_]:
+        if self.flag_pose is None:
+            return np.zeros(len(self.max_gap), dtype=bool)
+        return self.flag_pose
 
     @property
     def flagged(self) -> npt.NDArray[np.bool_]:
         """(S,) bool: the shapes with at least one flag."""
         out = self.flag_fallback | self.flag_gap | self.flag_order | self.flag_cost
-        return np.asarray(out, dtype=bool)
+        return np.asarray(out | self._pose_flags(), dtype=bool)
 
     @property
     def n_shapes(self) -> int:
@@ -127,6 +150,7 @@ class Quality:
             + self.flag_gap.astype(int)
             + self.flag_order.astype(int)
             + self.flag_cost.astype(int)
+            + self._pose_flags().astype(int)
         )
         score = np.nan_to_num(self.cost_score, nan=-np.inf)
         order = sorted(idx.tolist(), key=lambda k: (-n_flags[k], -score[k], -self.max_gap[k], k))
@@ -151,6 +175,11 @@ class Quality:
         if self.flag_cost[k]:
             out.append(
                 f"cost outlier z={self.cost_score[k]:.1f} ({self.cost_ratio[k]:.1f}x median)"
+            )
+        if self._pose_flags()[k] and self.pose_offset is not None:
+            out.append(
+                f"turned {self.pose_offset[k]:.0f} deg against the group "
+                "(pre-aligned shapes? try pose='fixed')"
             )
         return out
 
@@ -178,6 +207,7 @@ class Quality:
                     "winding": int(self.winding[k]),
                     "cost_score": num(self.cost_score[k]),
                     "cost_ratio": num(self.cost_ratio[k]),
+                    "pose_offset": None if self.pose_offset is None else num(self.pose_offset[k]),
                 }
                 for k in range(self.n_shapes)
             ],
@@ -266,6 +296,9 @@ def assess(
     cost_floor: float = 0.05,
     min_cost_group: int = 5,
     flag_fallback: bool = True,
+    rotations: npt.ArrayLike | None = None,
+    pose_offset: float = 60.0,
+    pose_concentration: float = 0.5,
 ) -> Quality:
     """Measure and flag, per shape, the usual failures of a groupwise landmark result.
 
@@ -315,6 +348,15 @@ def assess(
     flag_fallback
         Flag shapes matched by the fallback (the fallback is a weaker match: it has no ending
         anchors, so protrusions can slide).
+    rotations
+        (S,) radians: the rotation that brought each shape into the reference's frame
+        (``Landmarks.rotations``). None: no pose flags.
+    pose_offset, pose_concentration
+        Flag a shape turned more than ``pose_offset`` degrees from the group's circular mean
+        rotation, when the rotations' concentration (mean resultant length) is at least
+        ``pose_concentration``. With a share p of a pre-aligned group flipped by 180 degrees
+        the concentration is 1 - 2p, so 0.5 flags up to a quarter of the group; shapes in
+        arbitrary poses have a concentration near 0.
 
     Returns
     -------
@@ -379,7 +421,23 @@ def assess(
         np.nan_to_num(cost_ratio, nan=-np.inf) > min_cost_ratio
     )
 
+    offsets: FloatArray | None = None
+    conc = float("nan")
+    flag_pose: npt.NDArray[np.bool_] | None = None
+    if rotations is not None:
+        rot = np.asarray(rotations, dtype=np.float64).reshape(-1)
+        if rot.shape != (s_count,):
+            raise ValueError(f"rotations: expected shape ({s_count},), got {rot.shape}")
+        z = np.exp(1j * rot)
+        mean = complex(np.mean(z))
+        conc = abs(mean)
+        offsets = np.degrees(np.abs(np.angle(z * np.conj(mean) / max(conc, 1e-300))))
+        flag_pose = np.asarray((offsets > pose_offset) & (conc >= pose_concentration), dtype=bool)
+
     return Quality(
+        pose_offset=offsets,
+        pose_concentration=conc,
+        flag_pose=flag_pose,
         fallback=fb,
         max_gap=max_gap,
         gap_ratio=ratio,
@@ -402,6 +460,8 @@ def assess(
             "cost_floor": cost_floor,
             "min_cost_group": min_cost_group,
             "flag_fallback": flag_fallback,
+            "pose_offset": pose_offset,
+            "pose_concentration": pose_concentration,
         },
     )
 
@@ -441,6 +501,7 @@ def assess_landmarks(
         lm.points if points is None else points,
         fallback=per_shape(lm, "fallback"),
         transfer_costs=per_shape(lm, "transfer_costs"),
+        rotations=per_shape(lm, "rotations"),
         reference=lm.reference,
         **thresholds,
     )

@@ -378,13 +378,18 @@ impl std::str::FromStr for Method {
 }
 
 /// How [`match_inputs`] treats the pose (rotation) of the second shape relative to the first.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Pose {
     /// Estimate the rotation (see [`pose`]) and match in the aligned frame: the result does not
     /// depend on the rotation of either input. The default.
     Auto,
     /// The shapes are already in a common pose: compare them as given (absolute angles).
     Fixed,
+    /// The rotation of `b` relative to `a` is known to be about this many radians
+    /// (counter-clockwise in x, y; [`Correspondence::rotation`]'s convention): `b` is matched
+    /// there, then the rotation is refined as with [`Pose::Auto`]. Groupwise landmarking uses it
+    /// for its pose consensus ([`crate::groupwise`]).
+    Near(f64),
 }
 
 impl Pose {
@@ -393,6 +398,7 @@ impl Pose {
         match self {
             Pose::Auto => "auto",
             Pose::Fixed => "fixed",
+            Pose::Near(_) => "near",
         }
     }
 }
@@ -580,6 +586,10 @@ pub struct Correspondence {
     /// The rotation (radians, counter-clockwise in x, y) applied to `b` — after mirroring it when
     /// [`reflected`](Self::reflected) — to bring it into `a`'s frame; 0 with [`Pose::Fixed`].
     pub rotation: f64,
+    /// The elastic energy ([`refine`]'s square-root-velocity distance at 256 points, near this
+    /// correspondence) that ranked the pose candidates; `None` with [`Pose::Fixed`] or where
+    /// it is undefined. Lower means the outlines agree better in this pose.
+    pub energy: Option<f64>,
     /// Per pair, the partner's position on `b` as a continuous contour parameter (contour index
     /// `k + f` is `f` of the way from point `k` to `k + 1`). The sample's own index for every
     /// method but [`Method::Medial`] with [`MatchParams::refine`], which moves it to where the
@@ -646,7 +656,7 @@ pub fn match_inputs(
     // so that rotating `a` does not move its histograms' bin boundaries either: the result is
     // then invariant to the rotation of both inputs, not only to their relative rotation.
     let (frame, a_frame) = match params.pose {
-        Pose::Auto => {
+        Pose::Auto | Pose::Near(_) => {
             let phi = pose::canonical_angle(&a.contour);
             (phi, Some(pose::transformed(a, -phi, false)?.0))
         }
@@ -656,6 +666,7 @@ pub fn match_inputs(
     let poses: Vec<(f64, bool)> = match params.pose {
         Pose::Fixed if params.reflection => vec![(0.0, false), (0.0, true)],
         Pose::Fixed => vec![(0.0, false)],
+        Pose::Near(r) => vec![(r - frame, false)],
         Pose::Auto => pose::candidates(a, b, params.reflection, params.pose_candidates)
             .into_iter()
             .map(|c| (c.rotation - frame, c.reflected))
@@ -721,7 +732,7 @@ fn best_pose(
     for &(rotation, reflected) in poses {
         consider(posed(a, b, params, rotation, reflected)?, &mut best);
     }
-    if params.pose == Pose::Auto {
+    if matches!(params.pose, Pose::Auto | Pose::Near(_)) {
         if let Some((_, m)) = &best {
             // Refinement: the rotation that superimposes the chosen pairs.
             let (rotation, reflected) = (m.rotation, m.reflected);
@@ -747,8 +758,11 @@ fn best_pose(
             }
         }
     }
-    best.map(|(_, m)| m)
-        .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))
+    best.map(|((e, _), mut m)| {
+        m.energy = e.is_finite().then_some(e);
+        m
+    })
+    .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))
 }
 
 /// Grid points of the elastic energy that ranks pose candidates.
@@ -867,6 +881,7 @@ fn match_in_frame(a: &MatchInput, b: &MatchInput, params: &MatchParams) -> Resul
         segments: Vec::new(),
         fallback: false,
         rotation: 0.0,
+        energy: None,
         positions_b: Vec::new(),
         reflected: false,
     };

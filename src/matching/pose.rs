@@ -158,7 +158,7 @@ pub(crate) fn candidates(
 }
 
 /// Absolute difference of two angles, in [0, π].
-pub(crate) fn angle_between(x: f64, y: f64) -> f64 {
+pub fn angle_between(x: f64, y: f64) -> f64 {
     let d = (x - y).rem_euclid(std::f64::consts::TAU);
     d.min(std::f64::consts::TAU - d)
 }

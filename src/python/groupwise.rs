@@ -82,6 +82,7 @@ struct ConfigArgs {
     regularization: f64,
     refine: bool,
     pose_candidates: i64,
+    consensus: bool,
     density: i64,
     reference: String,
     candidates: i64,
@@ -103,7 +104,8 @@ impl PyConfig {
     #[pyo3(signature = (*, gamma = 1.0 / 3.0, method = "medial", samples = None, drop_unmatched = false,
         dummy_cost = 0.25, radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0,
         rotation_invariant = false, pose = "auto", reflection = false,
-        regularization = DEFAULT_REGULARIZATION, refine = true, pose_candidates = 4, density = 4,
+        regularization = DEFAULT_REGULARIZATION, refine = true, pose_candidates = 4, consensus = true,
+        density = 4,
         reference = "auto", candidates = 16, rounds = 4, seed = 0, block_size = 4096))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -122,6 +124,7 @@ impl PyConfig {
         regularization: f64,
         refine: bool,
         pose_candidates: i64,
+        consensus: bool,
         density: i64,
         reference: &str,
         candidates: i64,
@@ -145,6 +148,7 @@ impl PyConfig {
             regularization,
             refine,
             pose_candidates,
+            consensus,
             density,
             reference: reference.to_owned(),
             candidates,
@@ -193,6 +197,7 @@ impl PyConfig {
                 Unmatched::Interpolate
             })
             .with_density(count("density", density)?)
+            .with_consensus(consensus)
             .with_reference(reference)
             .with_block_size(count("block_size", block_size)?);
         params.validate().map_err(to_pyerr)?;
@@ -321,9 +326,9 @@ impl Runner for PyRunner {
                 PyReadonlyArray2<'_, f64>,
             ) = item.extract()?;
             let (p, m, info) = (p.as_array(), m.as_array(), info.as_array());
-            if info.nrows() != p.shape()[0] || info.ncols() != 4 {
+            if info.nrows() != p.shape()[0] || info.ncols() != 5 {
                 return Err(PyValueError::new_err(format!(
-                    "transfer info must be ({}, 4), got {:?}",
+                    "transfer info must be ({}, 5), got {:?}",
                     p.shape()[0],
                     info.shape()
                 )));
@@ -338,6 +343,7 @@ impl Runner for PyRunner {
                     cost: inf[1],
                     rotation: inf[2],
                     reflected: inf[3] != 0.0,
+                    energy: inf[4].is_finite().then_some(inf[4]),
                 })
                 .collect())
         })
@@ -347,7 +353,7 @@ impl Runner for PyRunner {
 /// `match_block`'s result: costs and pair counts, (rows, cols).
 type BlockCosts<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>);
 /// `transfer_block`'s result: landmarks (T, L, 2), whether each was matched (T, L), and per
-/// target `(fallback, mean cost, rotation, reflected)` as floats (T, 4).
+/// target `(fallback, mean cost, rotation, reflected, elastic energy or NaN)` as floats (T, 5).
 type BlockTransfers<'py> = (
     Bound<'py, PyArray3<f64>>,
     Bound<'py, PyArray2<bool>>,
@@ -554,10 +560,11 @@ pub fn transfer_block<'py>(
                 t.cost,
                 t.rotation,
                 f64::from(u8::from(t.reflected)),
+                t.energy.unwrap_or(f64::NAN),
             ]
         })
         .collect();
-    let info = Array2::from_shape_vec((res.len(), 4), info)
+    let info = Array2::from_shape_vec((res.len(), 5), info)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let (pts, matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) =
         res.into_iter().map(|t| (t.points, t.matched)).unzip();

@@ -172,3 +172,35 @@ def test_quality_flags_catch_a_pose_bound_group():
         rotated, upright = upright, rotated
     assert rotated <= flagged, (sorted(flagged), lm.quality.to_dict())
     assert len(flagged & upright) <= 1
+
+
+def test_pose_consensus_keeps_genuinely_rotated_shapes():
+    """2 of 10 turned: the rotations agree (concentration 0.6), so the consensus runs; the two
+    asymmetric hands fit far better turned, keep their own pose, and nothing moves."""
+    polys = mm.synthetic.hands(10, seed=7)
+    moved = _rotated_group(polys, 2, seed=1)
+    up = mm.landmark([mm.Shape.from_points(p) for p in polys])
+    rot = mm.landmark([mm.Shape.from_points(q) for q, _, _ in moved])
+    assert up.reference == rot.reference
+    for k, (_, r, c) in enumerate(moved):
+        back = (rot.points[k] - c) @ r + c
+        sq = np.sqrt(mm.Shape.from_points(polys[k]).area)
+        assert np.linalg.norm(back - up.points[k], axis=1).mean() / sq < 5e-3, k
+    off = rot.quality.pose_offset
+    assert off is not None and np.all(off[2:] < 60.0) and np.all(off[:2] > 120.0)
+
+
+def test_quality_flags_a_shape_turned_against_an_agreeing_group():
+    from medialmark.quality import assess
+
+    t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    ellipse = np.c_[2 * np.cos(t), np.sin(t)]
+    u = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    pts = np.stack([np.c_[2 * np.cos(u), np.sin(u)]] * 6)
+    rotations = np.radians([0.0, 3.0, -4.0, 178.0, 2.0, 1.0])
+    q = assess([ellipse] * 6, pts, rotations=rotations, reference=0)
+    assert q.flagged.tolist() == [False, False, False, True, False, False]
+    assert "pose='fixed'" in q.reasons(3)[0]
+    # Arbitrary poses: no pose flags.
+    q = assess([ellipse] * 6, pts, rotations=np.radians([0, 60, 120, 180, 240, 300]), reference=0)
+    assert not q.flagged.any()
