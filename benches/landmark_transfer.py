@@ -20,9 +20,11 @@ import argparse
 import time
 
 import numpy as np
+from _peers import elastic_knots, even_arclength_knots, fraction_of_points, point_at_fraction
 
+import medialmark as mm
 from medialmark.datasets import available, load_imm_cardiac, load_momocs
-from medialmark.evaluate_transfer import evaluate
+from medialmark.evaluate_transfer import cyclic_map, evaluate, summarize
 
 METHODS = ("medial", "xie_heng", "shape_context", "arclength")
 FIXED = "medial pose=fixed"
@@ -40,6 +42,27 @@ def rotated(outlines: list[np.ndarray], seed: int = 12345) -> list[np.ndarray]:
     return out
 
 
+PEERS = {
+    "even arc length (similarity)": lambda ca, cb: even_arclength_knots(ca, cb, 1000),
+    "elastic n=200": lambda ca, cb: elastic_knots(ca, cb, t=200),
+    "elastic n=100": lambda ca, cb: elastic_knots(ca, cb, t=100),
+}
+
+
+def peer_errors(outlines, lms, pairs, shape_options, peer) -> dict:
+    """Transfer errors of a peer that maps perimeter fractions (benches/_peers.py)."""
+    shapes = [mm.Shape.from_points(np.asarray(o, np.float64), **shape_options) for o in outlines]
+    human = [np.asarray(o, np.float64)[np.asarray(li)] for o, li in zip(outlines, lms)]
+    errs = []
+    for i, j in pairs:
+        ca, cb = np.asarray(shapes[i].contour), np.asarray(shapes[j].contour)
+        ka, kb = peer(ca, cb)
+        f = cyclic_map(ka, kb, fraction_of_points(ca, human[i]))[0]
+        d = np.linalg.norm(point_at_fraction(cb, f) - human[j], axis=1)
+        errs.append(d / np.sqrt(shapes[j].area))
+    return summarize(np.stack(errs))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--pairs", type=int, default=500)
@@ -52,6 +75,11 @@ def main() -> None:
     )
     ap.add_argument("--sets", default="hearts,nsfishes,imm_endo,imm_epi")
     ap.add_argument("--rotate", action="store_true", help="rotate every outline by a seeded angle")
+    ap.add_argument(
+        "--peers",
+        default=",".join(PEERS),
+        help="peer rows (fdasrsf for the elastic ones: pip install '.[bench]'); '' for none",
+    )
     args = ap.parse_args()
     rows = []
     for name in args.sets.split(","):
@@ -93,7 +121,13 @@ def main() -> None:
         )
         dt = time.perf_counter() - t0
         res[FIXED] = fixed
-        for m in (*METHODS, FIXED):
+        peers = [p for p in args.peers.split(",") if p]
+        pair_list = res["pairs"]
+        for p in peers:
+            t1 = time.perf_counter()
+            res[p] = peer_errors(outlines, lms, pair_list, shape_options, PEERS[p])
+            print(f"  {p}: {(time.perf_counter() - t1) / len(pair_list) * 1000:.0f} ms/pair")
+        for m in (*METHODS, FIXED, *peers):
             r = res[m]
             rows.append((name, len(res["pairs"]), m, r["mean"], r["median"], r["p90"]))
         print(f"{name}: {len(res['pairs'])} pairs, {dt:.1f} s", flush=True)

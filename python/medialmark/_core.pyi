@@ -172,7 +172,7 @@ def match_shapes(
     pose: str = "auto",
     reflection: bool = False,
     density: int = 4,
-    regularization: float = 20.0,
+    regularization: float = ...,
     refine: bool = True,
     pose_candidates: int = 4,
 ) -> Correspondence: ...
@@ -194,7 +194,7 @@ class GroupwiseConfig:
         rotation_invariant: bool = False,
         pose: str = "auto",
         reflection: bool = False,
-        regularization: float = 20.0,
+        regularization: float = ...,
         refine: bool = True,
         pose_candidates: int = 4,
         consensus: bool = True,
