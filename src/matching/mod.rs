@@ -729,14 +729,32 @@ fn best_pose(
             *best = Some((key, m));
         }
     };
+    // Screening on a sparser `b`: when it offers several times as many candidates as `a` has
+    // samples (the dense candidates of [`Method::Medial`]), the pose is chosen on every k-th of
+    // them, and only the winner is matched on all.
+    let k = b.samples.len() / a.samples.len().max(1);
+    let sparse;
+    let screen = if k >= 2 && params.method == Method::Medial {
+        let samples: Vec<usize> = b.samples.iter().step_by(k).copied().collect();
+        sparse = MatchInput::new(
+            b.contour.clone(),
+            samples,
+            b.endings.clone(),
+            b.tangents.clone(),
+            &b.shape_context,
+        )?;
+        &sparse
+    } else {
+        b
+    };
     for &(rotation, reflected) in poses {
-        consider(posed(a, b, params, rotation, reflected)?, &mut best);
+        consider(posed(a, screen, params, rotation, reflected)?, &mut best);
     }
     if matches!(params.pose, Pose::Auto | Pose::Near(_)) {
         if let Some((_, m)) = &best {
             // Refinement: the rotation that superimposes the chosen pairs.
             let (rotation, reflected) = (m.rotation, m.reflected);
-            let (bt, map) = pose::transformed(b, rotation, reflected)?;
+            let (bt, map) = pose::transformed(screen, rotation, reflected)?;
             let mut inverse = vec![0; map.len()];
             for (new, &old) in map.iter().enumerate() {
                 inverse[old] = new;
@@ -753,10 +771,22 @@ fn best_pose(
                 .collect();
             if let Some(delta) = pose::procrustes_rotation(&pa, &pb) {
                 if delta.abs() > REFINE_MIN_ANGLE {
-                    consider(posed(a, b, params, rotation + delta, reflected)?, &mut best);
+                    consider(
+                        posed(a, screen, params, rotation + delta, reflected)?,
+                        &mut best,
+                    );
                 }
             }
         }
+    }
+    let (rotation, reflected) = best
+        .as_ref()
+        .map(|(_, m)| (m.rotation, m.reflected))
+        .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))?;
+    if !std::ptr::eq(screen, b) {
+        let (mut m, e) = posed(a, b, params, rotation, reflected)?;
+        m.energy = e;
+        return Ok(m);
     }
     best.map(|((e, _), mut m)| {
         m.energy = e.is_finite().then_some(e);

@@ -284,33 +284,67 @@ pub(crate) fn energy(
 /// the pose of the match) of the pairs of `m`, or `None` when the refinement cannot run (the
 /// band holds no closed path, or too few pairs).
 pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Option<Vec<f64>> {
-    let setup = Setup::new(a, bt, m, REFINE_POINTS)?;
-    let Setup {
-        r,
-        ga,
-        gb,
-        xs,
-        ys,
-        band,
-        scale_a,
-        scale_b,
-    } = setup;
+    // Coarse to fine: the band around the medial map at COARSE_POINTS, then a narrow band
+    // around the coarse path at the full resolution (the band's cost grows with its width times
+    // the grid: 1024 points in a ±4 % band are ~20 times the work of this).
+    let coarse = Setup::new(a, bt, m, COARSE_POINTS)?;
+    let rc = coarse.r as f64;
+    let (xs, ys) = (&coarse.xs, &coarse.ys);
+    let (cx, cy) = register(
+        &coarse.ga,
+        &coarse.gb,
+        |q| knot_map(xs, ys, rc, rc, q),
+        coarse.band,
+    )?;
+    let fine = Setup::new(a, bt, m, REFINE_POINTS)?;
+    let rf = fine.r as f64;
+    let up = rf / rc;
+    let (fx, fy) = register(
+        &fine.ga,
+        &fine.gb,
+        |q| up * knot_map(&cx, &cy, rc, rc, q / up),
+        FINE_BAND,
+    )?;
     let nb = bt.contour.len();
+    Some(
+        m.pairs
+            .iter()
+            .map(|&[i, _]| {
+                let u = a.samples[i] as f64 * fine.scale_a;
+                let v = knot_map(&fx, &fy, rf, rf, u);
+                (v / fine.scale_b).rem_euclid(nb as f64)
+            })
+            .collect(),
+    )
+}
+
+/// Grid of the coarse stage of [`refine`].
+const COARSE_POINTS: usize = 256;
+/// Half-width (grid points) of the fine stage's band around the coarse path.
+const FINE_BAND: usize = 12;
+
+/// Two passes of the banded registration of grids `ga`, `gb` around `map` (a's grid position →
+/// b's, unrolled, increasing by one period per period): the first closed at a's point 0, the
+/// second half-way round at the first's partner there. Returns the second path's knots.
+fn register(
+    ga: &[Point],
+    gb: &[Point],
+    map: impl Fn(f64) -> f64,
+    band: usize,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let r = ga.len();
     let rf = r as f64;
-    let map0 = |q: f64| knot_map(&xs, &ys, rf, rf, q);
-    // Pass 1, closed at a's grid point 0.
-    let c0 = map0(0.0);
+    let c0 = map(0.0);
     let start1 = c0.round().rem_euclid(rf) as usize;
     let center1: Vec<f64> = (0..=r)
-        .map(|i| start1 as f64 + (map0(i as f64) - c0))
+        .map(|i| start1 as f64 + (map(i as f64) - c0))
         .collect();
-    let (_, path1) = pass(&ga, &gb, start1, &center1, band)?;
+    let (_, path1) = pass(ga, gb, start1, &center1, band)?;
     let (xs1, ys1): (Vec<f64>, Vec<f64>) = path1[..path1.len() - 1]
         .iter()
         .map(|&(i, j)| (i as f64, j as f64))
         .unzip();
     let map1 = |q: f64| knot_map(&xs1, &ys1, rf, rf, q);
-    // Pass 2, closed half-way round, at pass 1's partner there.
     let h = r / 2;
     let ga2: Vec<Point> = (0..r).map(|k| ga[(k + h) % r]).collect();
     let c1 = map1(h as f64);
@@ -318,20 +352,12 @@ pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Opt
     let center2: Vec<f64> = (0..=r)
         .map(|i| start2 as f64 + (map1((i + h) as f64) - c1))
         .collect();
-    let (_, path2) = pass(&ga2, &gb, start2, &center2, band)?;
-    let (xs2, ys2): (Vec<f64>, Vec<f64>) = path2[..path2.len() - 1]
-        .iter()
-        .map(|&(i, j)| ((i + h) as f64, j as f64))
-        .unzip();
+    let (_, path2) = pass(&ga2, gb, start2, &center2, band)?;
     Some(
-        m.pairs
+        path2[..path2.len() - 1]
             .iter()
-            .map(|&[i, _]| {
-                let u = a.samples[i] as f64 * scale_a;
-                let v = knot_map(&xs2, &ys2, rf, rf, u);
-                (v / scale_b).rem_euclid(nb as f64)
-            })
-            .collect(),
+            .map(|&(i, j)| ((i + h) as f64, j as f64))
+            .unzip(),
     )
 }
 

@@ -148,14 +148,16 @@ def test_sampled_search_improves_on_its_seed_sample(
     exact = _criterion(serial)
     assert serial.reference == min(exact, key=lambda r: (exact[r], r))
     improved = 0
-    for seed in range(6):
+    # Two candidates a round: with three, every seed's first round already held the best shape
+    # of this set once the matching became pose invariant (the costs are more even).
+    for seed in range(10):
         one = mm.landmark(
-            shapes, progress=False, reference="sampled", candidates=3, rounds=1, seed=seed
+            shapes, progress=False, reference="sampled", candidates=2, rounds=1, seed=seed
         )
         more = mm.landmark(
-            shapes, progress=False, reference="sampled", candidates=3, rounds=4, seed=seed
+            shapes, progress=False, reference="sampled", candidates=2, rounds=4, seed=seed
         )
-        assert len(one.cost_rows) == 3
+        assert len(one.cost_rows) == 2
         assert set(one.cost_rows.tolist()) <= set(more.cost_rows.tolist())
         # Each pick is the best of the rows it computed, by the exact criterion.
         for lm in (one, more):
