@@ -29,6 +29,10 @@
 //!   own (sparse) γ-samples to choose from, every landmark would be snapped to the nearest of them
 //!   — a tangential jitter of up to half a sample spacing that the shape model would count as
 //!   shape variation. The pairwise costs that choose the reference use the γ-samples on both sides.
+//! - Poses: every match estimates the pose of its second shape ([`Pose::Auto`]). The S² (or
+//!   sampled) cost-table matches take it from the Procrustes scan alone (one candidate): they
+//!   only rank the shapes as references. The S − 1 final transfers run the full pose search
+//!   and the elastic refinement ([`crate::matching`]).
 //! - Pose consensus ([`GroupwiseParams::consensus`], with [`Pose::Auto`]): a near-circular or
 //!   2-fold outline does not fix its own rotation, so a shape of a pre-aligned group can be
 //!   matched turned. When the estimated rotations agree (mean resultant length ≥ 0.5, S ≥ 5),
@@ -490,7 +494,11 @@ pub fn cost_block(
     };
     let (ri, ci) = (prep(rows)?, prep(cols)?);
     // Only the costs are kept: the refinement moves partners, not the χ² of the pairs.
-    let cost_params = params.matching.clone().refine(false);
+    // The pose of a cost-table match comes from the Procrustes scan alone (one candidate, see
+    // MatchParams::pose_candidates): the costs only rank the shapes as references, and the
+    // full pose search would make the S² matches several times slower. The final transfers
+    // use the full search.
+    let cost_params = params.matching.clone().refine(false).pose_candidates(1);
     let nc = cols.len();
     (0..rows.len() * nc)
         .into_par_iter()

@@ -118,6 +118,11 @@ pub struct MatchInput {
     pub tangent_descriptors: ShapeContexts,
     /// The parameters the descriptors were computed with.
     pub shape_context: ShapeContextParams,
+    /// The distance unit of the descriptors: the mean pairwise distance of the reference points.
+    pub scale: f64,
+    /// This input in its canonical frame ([`Pose::Auto`]), computed on first use: groupwise
+    /// matching reuses one input for a whole row of matches.
+    canonical: std::sync::OnceLock<Box<MatchInput>>,
 }
 
 const _: () = {
@@ -160,6 +165,19 @@ impl MatchInput {
         tangents: Vec<[usize; 2]>,
         params: &ShapeContextParams,
     ) -> Result<MatchInput> {
+        MatchInput::build(contour, samples, endings, tangents, params, None)
+    }
+
+    /// [`MatchInput::new`] with the distance unit given (a rotated or mirrored copy of an input
+    /// has its input's unit), skipping its O(r²) computation.
+    pub(crate) fn build(
+        contour: Vec<Point>,
+        samples: Vec<usize>,
+        endings: Vec<Point>,
+        tangents: Vec<[usize; 2]>,
+        params: &ShapeContextParams,
+        scale: Option<f64>,
+    ) -> Result<MatchInput> {
         params.validate()?;
         validate_parts(&contour, &samples, &endings, &tangents)?;
         let n = contour.len();
@@ -169,7 +187,10 @@ impl MatchInput {
             .iter()
             .flat_map(|t| [contour[t[0]], contour[t[1]]])
             .collect();
-        let scale = mean_pairwise_distance(&reference)?;
+        let scale = match scale {
+            Some(v) => v,
+            None => mean_pairwise_distance(&reference)?,
+        };
         let (sa, ea, ta) = if params.rotation_invariant {
             let tangent_angle = |k: usize| {
                 let p = contour[(k + n - 1) % n];
@@ -210,6 +231,8 @@ impl MatchInput {
             samples,
             endings,
             tangents,
+            scale,
+            canonical: std::sync::OnceLock::new(),
             descriptors,
             ending_descriptors,
             tangent_descriptors,
@@ -435,7 +458,10 @@ pub struct MatchParams {
     /// Also try the mirror image of the second shape (left and right hands, leaves); default
     /// `false`. The mirrored pose is kept when it matches more cheaply.
     pub reflection: bool,
-    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [`pose`]).
+    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [`pose`]). With 1, the best
+    /// shift of the Procrustes scan gives the rotation, with no ranking by elastic energy and no
+    /// refinement: the fast estimate that groupwise landmarking uses for the cost table that
+    /// chooses the reference ([`crate::groupwise`]).
     pub pose_candidates: usize,
     /// Weight of the arc-length regularisation of [`Method::Medial`]'s segment programme
     /// (default [`DEFAULT_REGULARIZATION`]): a pair whose relative positions along its segment
@@ -655,14 +681,20 @@ pub fn match_inputs(
     // direction from its centroid to its first contour point, the canonical start, along +x),
     // so that rotating `a` does not move its histograms' bin boundaries either: the result is
     // then invariant to the rotation of both inputs, not only to their relative rotation.
-    let (frame, a_frame) = match params.pose {
+    let (frame, af) = match params.pose {
         Pose::Auto | Pose::Near(_) => {
             let phi = pose::canonical_angle(&a.contour);
-            (phi, Some(pose::transformed(a, -phi, false)?.0))
+            let canonical = match a.canonical.get() {
+                Some(c) => c,
+                None => {
+                    let c = Box::new(pose::transformed(a, -phi, false)?.0);
+                    a.canonical.get_or_init(|| c)
+                }
+            };
+            (phi, canonical.as_ref())
         }
-        Pose::Fixed => (0.0, None),
+        Pose::Fixed => (0.0, a),
     };
-    let af = a_frame.as_ref().unwrap_or(a);
     let poses: Vec<(f64, bool)> = match params.pose {
         Pose::Fixed if params.reflection => vec![(0.0, false), (0.0, true)],
         Pose::Fixed => vec![(0.0, false)],
@@ -736,12 +768,13 @@ fn best_pose(
     let sparse;
     let screen = if k >= 2 && params.method == Method::Medial {
         let samples: Vec<usize> = b.samples.iter().step_by(k).copied().collect();
-        sparse = MatchInput::new(
+        sparse = MatchInput::build(
             b.contour.clone(),
             samples,
             b.endings.clone(),
             b.tangents.clone(),
             &b.shape_context,
+            Some(b.scale),
         )?;
         &sparse
     } else {
@@ -750,7 +783,7 @@ fn best_pose(
     for &(rotation, reflected) in poses {
         consider(posed(a, screen, params, rotation, reflected)?, &mut best);
     }
-    if matches!(params.pose, Pose::Auto | Pose::Near(_)) {
+    if matches!(params.pose, Pose::Auto | Pose::Near(_)) && params.pose_candidates > 1 {
         if let Some((_, m)) = &best {
             // Refinement: the rotation that superimposes the chosen pairs.
             let (rotation, reflected) = (m.rotation, m.reflected);
@@ -879,7 +912,12 @@ fn posed(
 ) -> Result<(Correspondence, Option<f64>)> {
     let (bt, map) = pose::transformed(b, rotation, reflected)?;
     let mut m = match_in_frame(a, &bt, params)?;
-    let energy = refine::energy(a, &bt, &m, POSE_ENERGY_POINTS);
+    // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
+    let energy = if params.pose_candidates > 1 {
+        refine::energy(a, &bt, &m, POSE_ENERGY_POINTS)
+    } else {
+        None
+    };
     m.rotation = rotation;
     m.reflected = reflected;
     if reflected {

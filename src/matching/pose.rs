@@ -201,7 +201,14 @@ pub(crate) fn transformed(
         )
     };
     let endings = b.endings.iter().map(|&p| rot(mirror(p))).collect();
-    let input = MatchInput::new(contour, samples, endings, tangents, &b.shape_context)?;
+    let input = MatchInput::build(
+        contour,
+        samples,
+        endings,
+        tangents,
+        &b.shape_context,
+        Some(b.scale),
+    )?;
     Ok((input, map))
 }
 
