@@ -3,6 +3,9 @@ pipeline, and medialmark.match (medial), at ~100 and ~200 points per shape.
 
     python benches/compare_matching.py [--pairs 20]
 
+Also fdasrsf's elastic registration (benches/_peers.py, at n points, 5 pairs), the paper's
+method in a fixed pose, and medialmark's default at gamma = 1/3.
+
 Times are per pair (ms): the median over 7 calls after a warm-up, then the median over pairs. medialmark "shapes->corr": from two built Shapes to
 the Correspondence (descriptors included; its own gamma-sample count, shown in parentheses);
 "outlines->corr": Shape construction included; "shape_context n": mm's Belongie baseline on n
@@ -98,55 +101,51 @@ def main() -> None:
     sets = {"hands": hands(args.pairs + 1, seed=0)}
     if available("momocs_outlines"):
         sets["hearts"] = list(load_momocs("hearts")[0][: args.pairs + 1])
+    try:
+        from _peers import elastic_knots
+
+        elastic_knots(*(resample(np.asarray(o, float), 100) for o in sets["hands"][:2]), t=100)
+    except Exception as exc:  # pragma: no cover
+        print("fdasrsf unavailable:", exc)
+        elastic_knots = None
     print(
-        "| set | points | opencv ms | numpy/scipy ms | mm medial shapes->corr ms (γ-samples) "
-        "| mm medial outlines->corr ms | mm shape_context n ms | opencv/mm | numpy/mm "
-        "| opencv/mm_sc | numpy/mm_sc | mm medial ~n ms (γ, samples) | opencv/medial~n "
-        "| numpy/medial~n |"
+        "| set | n | OpenCV | numpy/scipy | fdasrsf elastic (n points) | mm default, ~n γ-samples "
+        "(γ → samples) | OpenCV / mm | numpy / mm | mm xie_heng, pose fixed, ~n | "
+        "mm default, γ = 1/3 (samples) | mm shape_context, n |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name, outs in sets.items():
         for n in (100, 200):
             pts = [resample(np.asarray(o, float), n) for o in outs]
             # medialmark: dense contour 1024, gamma chosen so the sample count is ~n.
             shapes = [mm.Shape.from_points(p) for p in pts]
-            t_cv, t_np, t_mm, t_mm_full, t_sc, ks = [], [], [], [], [], []
+            t = {k: [] for k in ("cv", "np", "el", "gn", "paper", "mm", "sc")}
+            ks, k_gn = [], []
             g_n = gamma_for(shapes[0], n)
-            t_gn, k_gn = [], []
             for i in range(args.pairs):
                 a, b = pts[i], pts[i + 1]
                 if sc is not None:
                     ca = a.reshape(-1, 1, 2).astype(np.float32)
                     cb = b.reshape(-1, 1, 2).astype(np.float32)
-                    t_cv.append(timed(lambda: sc.computeDistance(ca, cb), reps=1))
-                t_np.append(timed(lambda: belongie(a, b)))
+                    t["cv"].append(timed(lambda: sc.computeDistance(ca, cb), reps=1))
+                t["np"].append(timed(lambda: belongie(a, b)))
+                if elastic_knots is not None and i < 5:  # ~0.2-1 s a match: 5 pairs
+                    t["el"].append(timed(lambda: elastic_knots(a, b, t=n), reps=1))
                 sa, sb = shapes[i], shapes[i + 1]
-                t_mm.append(timed(lambda: mm.match(sa, sb, method="medial")))
-                t_sc.append(timed(lambda: mm.match(sa, sb, method="shape_context", samples=n)))
-                ks.append(len(sa.gamma_samples()))
-                t_gn.append(timed(lambda: mm.match(sa, sb, gamma=g_n)))
+                t["gn"].append(timed(lambda: mm.match(sa, sb, gamma=g_n)))
                 k_gn.append(len(sa.gamma_samples(g_n)))
-                t_mm_full.append(
-                    timed(lambda: mm.match(mm.Shape.from_points(a), mm.Shape.from_points(b)))
+                t["paper"].append(
+                    timed(lambda: mm.match(sa, sb, gamma=g_n, method="xie_heng", pose="fixed"))
                 )
-            med = {
-                k: float(np.median(v)) if v else float("nan")
-                for k, v in (
-                    ("cv", t_cv),
-                    ("np", t_np),
-                    ("mm", t_mm),
-                    ("full", t_mm_full),
-                    ("sc", t_sc),
-                )
-            }
+                t["mm"].append(timed(lambda: mm.match(sa, sb)))
+                ks.append(len(sa.gamma_samples()))
+                t["sc"].append(timed(lambda: mm.match(sa, sb, method="shape_context", samples=n)))
+            med = {k: float(np.median(v)) if v else float("nan") for k, v in t.items()}
             print(
-                f"| {name} | {n} | {med['cv']:.2f} | {med['np']:.2f} | {med['mm']:.3f} "
-                f"({int(np.median(ks))}) | {med['full']:.2f} | {med['sc']:.3f} | "
-                f"{med['cv'] / med['mm']:.1f} | {med['np'] / med['mm']:.1f} | "
-                f"{med['cv'] / med['sc']:.1f} | {med['np'] / med['sc']:.1f} | "
-                f"{float(np.median(t_gn)):.3f} ({g_n:.3f}, {int(np.median(k_gn))}) | "
-                f"{med['cv'] / float(np.median(t_gn)):.1f} | "
-                f"{med['np'] / float(np.median(t_gn)):.1f} |",
+                f"| {name} | {n} | {med['cv']:.2f} | {med['np']:.2f} | {med['el']:.0f} | "
+                f"{med['gn']:.2f} ({g_n:.3f} → {int(np.median(k_gn))}) | "
+                f"{med['cv'] / med['gn']:.1f}× | {med['np'] / med['gn']:.1f}× | "
+                f"{med['paper']:.3f} | {med['mm']:.2f} ({int(np.median(ks))}) | {med['sc']:.3f} |",
                 flush=True,
             )
 
