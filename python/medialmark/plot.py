@@ -302,7 +302,7 @@ def plot_landmarks(
     title: str | None = None,
     tile: bool = False,
     columns: int = 6,
-    cmap: str = "hsv",
+    cmap: str = "viridis",
 ) -> Figure:
     """Draw corresponding landmarks of several shapes, each landmark coloured by its index.
 
@@ -321,7 +321,8 @@ def plot_landmarks(
     columns
         Panels per row when tiling.
     cmap
-        A cyclic matplotlib colormap name, so that the first and last landmark look alike.
+        A matplotlib colormap name; the default is not cyclic, so that landmark 0 and the last
+        landmark (neighbours on the outline) are told apart, and a colour bar gives the index.
 
     Returns
     -------
@@ -359,6 +360,11 @@ def plot_landmarks(
         ax.plot(closed[:, 0], closed[:, 1], "-", color="0.8", lw=0.4, zorder=1)
     flat = pts.reshape(-1, 2)
     ax.scatter(flat[:, 0], flat[:, 1], c=np.tile(colours, (s_count, 1)), s=5, zorder=2)
+    norm = mpl.colors.Normalize(vmin=0, vmax=max(l_count - 1, 1))
+    bar = ax.figure.colorbar(
+        mpl.cm.ScalarMappable(norm=norm, cmap=mpl.colormaps[cmap]), ax=ax, shrink=0.7
+    )
+    bar.set_label("landmark index")
     _finish(ax, title if title is not None else f"{s_count} shapes, {l_count} landmarks")
     _save(ax.figure, save)  # type: ignore[arg-type]
     return ax.figure  # type: ignore[return-value]
