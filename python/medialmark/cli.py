@@ -759,7 +759,9 @@ def _write_table(stage: Path, table: Any, plot: Any) -> list[str]:
     _write_text(stage / "table1.md", table.to_markdown())
     _write_text(stage / "table1.json", table.to_json())
     if plot is not None:
-        if _figure(plot, "plot_measures", table.curves(), save=stage / "measures.png"):
+        if _figure(
+            plot, "plot_measures", table.curves(), save=stage / "measures.png", per_landmark=True
+        ):
             written.append("measures.png")
         for key, r in table.results.items():
             if r.model.n_modes >= 1 and _figure(
