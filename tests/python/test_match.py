@@ -46,7 +46,7 @@ def test_surface_names(outlines: list[np.ndarray]) -> None:
     assert isinstance(m.fallback, bool)
 
 
-@pytest.mark.parametrize("method", ("xie_heng", "shape_context", "arclength"))
+@pytest.mark.parametrize("method", ["xie_heng", "shape_context", "arclength"])
 def test_identity(outlines: list[np.ndarray], method: str) -> None:
     a = _shape(outlines[0])
     m = mm.match(a, a, method=method)
