@@ -358,9 +358,10 @@ def test_colour_image_cli_error_is_one_line(
 def test_image_info_of_the_shared_data_is_grey() -> None:
     from medialmark import _image, datasets
 
+    for name in ("mpeg7_ce1_partb", "kimia99_rotnorm"):
+        if not datasets.available(name):
+            pytest.skip(f"shared data set {name} not found (set MEDIALMARK_DATA)")
     files = [*datasets.mpeg7_paths()[::50], *datasets.kimia_paths()[::10]]
-    if not files:
-        pytest.skip("shared data not found")
     infos = [_image.image_info(f) for f in files]
     assert all(i is not None and not i.colour for i in infos), infos
 
