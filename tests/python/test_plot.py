@@ -115,3 +115,29 @@ def test_plot_measures(tmp_path: Path) -> None:
     for ax in fig.axes:
         assert len(ax.containers) == 2  # one errorbar container per method
     plt.close("all")
+
+
+def _caption(fig: object) -> str:
+    title = getattr(fig, "_suptitle", None)  # Figure.get_suptitle() needs matplotlib >= 3.8
+    assert title is not None
+    return str(title.get_text())
+
+
+def test_plot_gallery_has_legend_and_says_what_part_is_shown(tmp_path: Path) -> None:
+    shapes = [mm.as_shape(c) for c in hands(5, seed=2)]
+    fig = plot.plot_gallery(shapes, most=3, save=tmp_path / "g.png")
+    assert (tmp_path / "g.png").stat().st_size > 0
+    assert "3 of 5 shapes" in _caption(fig)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    for name in ("contour", "medial axis", "endings", "ending tangents", "γ-samples"):
+        assert any(name in label for label in labels), (name, labels)
+    drawn = [ax for ax in fig.axes if ax.get_visible() and ax.lines]
+    assert len(drawn) == 3
+    whole = plot.plot_gallery(shapes)
+    assert "all 5 shapes" in _caption(whole)
+
+
+def test_plot_shape_alone_has_a_legend() -> None:
+    ax = plot.plot_shape(mm.as_shape(hands(1, seed=3)[0]), exterior=True)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "exterior axis" in labels and "endings" in labels
