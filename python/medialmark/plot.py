@@ -175,7 +175,7 @@ def plot_shape(
         ax.legend(
             loc="upper center", bbox_to_anchor=(0.5, -0.02), fontsize=7, ncol=2, frameon=False
         )
-        ax.figure.tight_layout()
+        ax.figure.tight_layout()  # type: ignore[union-attr]
     _save(ax.figure, save)  # type: ignore[arg-type]
     return ax
 
