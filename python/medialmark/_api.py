@@ -244,8 +244,10 @@ def _gamma_for_count(shapes: list[Shape], n: int, label: str = "n_landmarks") ->
 
     The count falls as gamma grows, so a bisection on log(gamma) over (0.001, 0.999) finds it; the
     median is taken over at most 32 of the shapes, evenly spread (each count is a millisecond).
-    Ties go to the larger gamma (fewer, better separated samples). ``label`` names the
-    parameter in the error message (``--landmarks`` on the command line).
+    Ties go to the larger gamma (fewer, better separated samples). Below the sparsest count
+    (gamma 0.999) that gamma is returned (:func:`medialmark._count.fit_count` removes the
+    rest); above the densest a ``ValueError`` says so. ``label`` names the parameter in the
+    error message (``--landmarks`` on the command line).
     """
     pick = sorted({int(i) for i in np.linspace(0, len(shapes) - 1, min(len(shapes), 32))})
     subset = [shapes[i] for i in pick]
@@ -263,11 +265,13 @@ def _gamma_for_count(shapes: list[Shape], n: int, label: str = "n_landmarks") ->
 
     lo, hi = np.log(1e-3), np.log(0.999)
     c_lo, c_hi = count(float(np.exp(lo))), count(float(np.exp(hi)))
-    if not c_hi <= n <= c_lo:
+    if n > c_lo:
         raise ValueError(
             f"{label} {n} is out of reach: these shapes have a median of {c_hi:g} to "
             f"{c_lo:g} gamma-samples for gamma in (0.001, 0.999)"
         )
+    if n <= c_hi:  # fewer than the sparsest sampling: the count is then fitted by removal
+        return float(np.exp(hi))
     best = min((abs(c_hi - n), -hi, hi), (abs(c_lo - n), -lo, lo))
     for _ in range(40):
         mid = 0.5 * (lo + hi)
@@ -661,11 +665,14 @@ def landmark(
     gamma
         The gamma of the gamma-samples (default 1/3).
     n_landmarks
-        Instead of ``gamma``: about how many landmarks to make. ``method="medial"``: gamma is
-        chosen by bisection so that the median gamma-sample count over (up to 32 of) the shapes
-        is closest to ``n_landmarks``; L is the reference's count, so it is close to
-        ``n_landmarks`` but not always equal (the result's ``gamma`` says which was used).
-        The baselines take exactly ``n_landmarks`` samples (``samples``).
+        Instead of ``gamma``: exactly how many landmarks to make. With the medial methods gamma
+        is chosen by bisection so that the median gamma-sample count over (up to 32 of) the
+        shapes is closest to ``n_landmarks`` (the result's ``gamma`` says which); the reference
+        chosen then may have a few gamma-samples more or fewer, and the difference is made up
+        the same way on every shape: the reference landmarks carrying the least shape are
+        removed, or new ones are inserted where the reference's contour strays farthest from
+        the chord of a gap, at the same arc-length fraction on every shape (marked unmatched;
+        see ``medialmark._count``). The baselines take exactly ``n_landmarks`` samples.
     method
         ``"medial"``, ``"shape_context"`` or ``"arclength"`` (see :func:`match`).
     samples
@@ -792,11 +799,18 @@ def landmark(
         close = getattr(callback, "close", None)
         if close is not None:
             close()
+    points, matched = np.asarray(raw["points"]), np.asarray(raw["matched"])
+    if n_landmarks is not None and points.shape[1] != n_landmarks:
+        from ._count import fit_count
+
+        points, matched = fit_count(
+            points, matched, [s.contour for s in built], int(raw["reference"]), int(n_landmarks)
+        )
     return Landmarks(
-        points=np.asarray(raw["points"]),
+        points=points,
         reference=int(raw["reference"]),
         costs=np.asarray(raw["costs"]),
-        matched=np.asarray(raw["matched"]),
+        matched=matched,
         sources=sources,
         shapes=built,
         failed=failed,
