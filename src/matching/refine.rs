@@ -24,7 +24,11 @@
 //! contour parameter of `b`, [`Correspondence::positions_b`](super::Correspondence)).
 //!
 //! # Runtime
-//! O(R · band · 9) per pass for R = [`REFINE_POINTS`] (two passes), plus O(R) resampling.
+//! O(R · w · 7) per pass for R grid points and a band w wide: two passes at
+//! [`COARSE_POINTS`] in ±[`REFINE_BAND`] of the perimeter, two at [`REFINE_POINTS`] in
+//! ±[`FINE_BAND`] grid points, plus O(R) resampling. The chords are computed once per pass
+//! ([`Chords`]): 2.2× fewer instructions in the passes than chord by chord (callgrind on
+//! `cargo run --release --example match_time 1`), with the same paths bit for bit.
 
 use super::{pose, Correspondence, MatchInput};
 use crate::geometry::Point;
@@ -91,22 +95,58 @@ fn knot_map_once(xs: &[f64], ys: &[f64], px: f64, py: f64, u: f64, k: usize) -> 
     ya + (u - xa) / (xb - xa) * (yb - ya)
 }
 
-fn chord_cost(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
-    let (ax, ay) = (a1[0] - a0[0], a1[1] - a0[1]);
-    let (bx, by) = (b1[0] - b0[0], b1[1] - b0[1]);
-    let la = (ax * ax + ay * ay).sqrt();
-    let lb = (bx * bx + by * by).sqrt();
+/// The square-root-velocity distance of two chords `A`, `B` from their lengths and dot product:
+/// `|A| + |B| − 2 A·B / √(|A| |B|)` (0 when either is a point's chord).
+#[inline(always)]
+fn srv_cost(la: f64, lb: f64, dot: f64) -> f64 {
     let d = (la * lb).sqrt();
-    let cross = if d > 0.0 {
-        (ax * bx + ay * by) / d
-    } else {
-        0.0
-    };
+    let cross = if d > 0.0 { dot / d } else { 0.0 };
     la + lb - 2.0 * cross
+}
+
+/// The chords of a closed grid for the step lengths 1..=3: `v[d - 1][k]` runs from point `k` to
+/// point `k + d` (indices cyclic), `len[d - 1][k]` is its length; so that [`pass`] does not
+/// recompute them in every cell.
+struct Chords {
+    v: [Vec<Point>; 3],
+    len: [Vec<f64>; 3],
+}
+
+impl Chords {
+    /// The chords starting at points `0..count` of the closed grid `g` (indices taken cyclically,
+    /// so `count` may exceed the grid: b's columns are unrolled).
+    fn new(g: &[Point], count: usize) -> Chords {
+        let n = g.len();
+        let make = |d: usize| -> (Vec<Point>, Vec<f64>) {
+            let v: Vec<Point> = (0..count)
+                .map(|k| {
+                    let (p, q) = (g[k % n], g[(k + d) % n]);
+                    [q[0] - p[0], q[1] - p[1]]
+                })
+                .collect();
+            let len = v
+                .iter()
+                .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
+                .collect();
+            (v, len)
+        };
+        let (v1, l1) = make(1);
+        let (v2, l2) = make(2);
+        let (v3, l3) = make(3);
+        Chords {
+            v: [v1, v2, v3],
+            len: [l1, l2, l3],
+        }
+    }
 }
 
 /// One pass: the cheapest path from `(0, start)` to `(r, start + r)` (b unrolled) within
 /// `center(i) ± band` (unrolled b grid units). Returns the path's nodes `(i, j)`, j unrolled.
+///
+/// Each cell tries the [`STEPS`]; a step's cost is [`srv_cost`] of the two chords it joins,
+/// from the chords precomputed per grid ([`Chords`]). The loop runs step by step over a row
+/// (not cell by cell), which keeps the inner loop free of index wrapping and band lookups;
+/// the comparisons per cell happen in the same order, so the path is the same.
 fn pass(
     ga: &[Point],
     gb: &[Point],
@@ -144,32 +184,44 @@ fn pass(
     if let Some(k) = idx(0, start) {
         d[k] = 0.0;
     }
-    let at = |g: &[Point], j: usize| g[j % g.len()];
+    // b's chords unrolled over every column the band can reach, so no index wraps below.
+    let ca = Chords::new(ga, r);
+    let cb = Chords::new(gb, hi.iter().copied().max().unwrap_or(0) + 1);
+    let mut best: Vec<f64> = Vec::new();
+    let mut how: Vec<u8> = Vec::new();
     for i in 1..=r {
-        for j in lo[i]..=hi[i] {
-            let mut best = f64::INFINITY;
-            let mut how = u8::MAX;
-            for (s, &(di, dj)) in STEPS.iter().enumerate() {
-                if di > i || dj > j {
-                    continue;
-                }
-                let Some(p) = idx(i - di, j - dj) else {
-                    continue;
-                };
-                let prev = d[p];
-                if !prev.is_finite() {
-                    continue;
-                }
-                let c = prev + chord_cost(at(ga, i - di), at(ga, i), at(gb, j - dj), at(gb, j));
-                if c < best {
-                    best = c;
-                    how = s as u8;
+        let (jlo, jhi) = (lo[i], hi[i]);
+        best.clear();
+        best.resize(jhi + 1 - jlo, f64::INFINITY);
+        how.clear();
+        how.resize(jhi + 1 - jlo, u8::MAX);
+        // Steps in order, each over the row (a strict `<` keeps the first cheapest step).
+        for (s, &(di, dj)) in STEPS.iter().enumerate() {
+            if di > i {
+                continue;
+            }
+            let pi = i - di;
+            let (plo, phi) = (lo[pi], hi[pi]);
+            let prev = &d[off[pi]..off[pi] + (phi + 1 - plo)];
+            let (av, al) = (ca.v[di - 1][pi], ca.len[di - 1][pi]);
+            let (bv, bl) = (&cb.v[dj - 1], &cb.len[dj - 1]);
+            let from_j = jlo.max(plo + dj);
+            let to_j = jhi.min(phi + dj);
+            for j in from_j..=to_j {
+                let pj = j - dj;
+                let p = prev[pj - plo];
+                let b = bv[pj];
+                let c = p + srv_cost(al, bl[pj], av[0] * b[0] + av[1] * b[1]);
+                let k = j - jlo;
+                if c < best[k] {
+                    best[k] = c;
+                    how[k] = s as u8;
                 }
             }
-            let k = off[i] + j - lo[i];
-            d[k] = best;
-            from[k] = how;
         }
+        let row = off[i];
+        d[row..row + best.len()].copy_from_slice(&best);
+        from[row..row + how.len()].copy_from_slice(&how);
     }
     let end = idx(r, start + r)?;
     if !d[end].is_finite() {
@@ -365,6 +417,14 @@ fn register(
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
+
+    fn chord_cost(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
+        let (ax, ay) = (a1[0] - a0[0], a1[1] - a0[1]);
+        let (bx, by) = (b1[0] - b0[0], b1[1] - b0[1]);
+        let la = (ax * ax + ay * ay).sqrt();
+        let lb = (bx * bx + by * by).sqrt();
+        srv_cost(la, lb, ax * bx + ay * by)
+    }
 
     #[test]
     fn knot_map_interpolates_and_wraps() {
