@@ -24,7 +24,7 @@ import os
 import re
 import struct
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -34,9 +34,11 @@ __all__ = [
     "MOMOCS_SETS",
     "CardiacSet",
     "MomocsSet",
+    "NamedDataset",
     "available",
     "data_root",
     "kimia_paths",
+    "load_dataset",
     "load_imm_cardiac",
     "load_momocs",
     "mpeg7_paths",
@@ -82,6 +84,29 @@ class CardiacSet(NamedTuple):
 
     outlines: list[FloatArray]
     names: list[str]
+
+
+class NamedDataset(NamedTuple):
+    """A shared data set by its :func:`load_dataset` name, ready for :func:`~medialmark.landmark`.
+
+    Attributes
+    ----------
+    outlines : list of ndarray, each (N, 2)
+        The outlines, in the set's order.
+    names : list of str
+        Shape names.
+    human_landmarks : ndarray, shape (S, K, 2), or None
+        The human landmarks of every shape, when the set has them.
+    shape_options : dict
+        Default keyword arguments of :func:`~medialmark.as_shape` for these outlines
+        (``samples`` and ``smoothing``).
+
+    """
+
+    outlines: list[FloatArray]
+    names: list[str]
+    human_landmarks: FloatArray | None
+    shape_options: dict[str, Any]
 
 
 def _repo_root() -> Path | None:
@@ -383,3 +408,66 @@ def mpeg7_paths(cls: str | None = None) -> list[Path]:
         return stem, int(n) if n.isdigit() else -1
 
     return sorted(files, key=key)
+
+
+#: The names :func:`load_dataset` accepts for the IMM cardiac set (``:endo`` is the default).
+_IMM_NAMES = ("imm_cardiac_lv", "imm_cardiac_lv:endo", "imm_cardiac_lv:epi", "imm", "cardiac")
+
+
+def _mean_edge(outlines: list[FloatArray]) -> float:
+    """Mean polygon edge length over ``outlines``."""
+    return float(
+        np.mean([np.mean(np.linalg.norm(np.roll(o, -1, 0) - o, axis=1)) for o in outlines])
+    )
+
+
+def load_dataset(name: str) -> NamedDataset:
+    """Load a shared data set by the name ``medialmark evaluate --dataset`` takes.
+
+    Names: ``imm_cardiac_lv`` (or ``imm_cardiac_lv:endo``, ``imm_cardiac_lv:epi``, ``imm``,
+    ``cardiac``; the 33 contour points are the human landmarks) and ``momocs:<set>`` (one of
+    :data:`MOMOCS_SETS`, e.g. ``momocs:hearts``; human landmarks when the set has them). Case and
+    ``-``/``_`` do not matter.
+
+    The default shape options are fixed in advance, not tuned on the results: a dense contour of
+    1024 points and a Gaussian smoothing of one mean polygon edge.
+
+    Parameters
+    ----------
+    name : str
+        The data set's name.
+
+    Returns
+    -------
+    NamedDataset
+        Outlines, names, human landmarks (or None) and default shape options.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name.
+    FileNotFoundError
+        If the data are not available.
+
+    """
+    key = name.lower().replace("-", "_")
+    if key in _IMM_NAMES:
+        contour = key.split(":")[1] if ":" in key else "endo"
+        c = load_imm_cardiac(contour)
+        return NamedDataset(
+            c.outlines,
+            c.names,
+            np.stack(c.outlines),
+            {"samples": 1024, "smoothing": _mean_edge(c.outlines)},
+        )
+    if key.startswith("momocs"):
+        set_name = key.split(":", 1)[1] if ":" in key else key.partition("_")[2] or "hearts"
+        s = load_momocs(set_name)
+        human = np.stack([o[i] for o, i in zip(s.outlines, s.landmarks)]) if s.landmarks else None
+        return NamedDataset(
+            s.outlines, s.names, human, {"samples": 1024, "smoothing": _mean_edge(s.outlines)}
+        )
+    raise ValueError(
+        f"unknown dataset {name!r} "
+        "(use imm_cardiac_lv[:endo|:epi] or momocs:<set>, e.g. momocs:hearts)"
+    )

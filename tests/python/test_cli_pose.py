@@ -11,6 +11,7 @@ import pytest
 
 import medialmark as mm
 from medialmark import cli
+from medialmark.cli._match import _degrees
 
 
 def _rotated(points: np.ndarray, degrees: float) -> np.ndarray:
@@ -144,8 +145,8 @@ def test_evaluate_pose_fixed_has_the_paper_row(
 
 def test_degrees_in_half_open_interval() -> None:
     for rad, deg in ((0.0, 0.0), (np.pi, 180.0), (-np.pi, 180.0), (4 * np.pi / 3, -120.0)):
-        assert cli._degrees(rad) == pytest.approx(deg)
-    assert str(cli._degrees(-0.0)) == "0.0"
+        assert _degrees(rad) == pytest.approx(deg)
+    assert str(_degrees(-0.0)) == "0.0"
 
 
 def test_help_names_the_new_options(capsys: pytest.CaptureFixture[str]) -> None:

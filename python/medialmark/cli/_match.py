@@ -1,0 +1,72 @@
+"""``medialmark match``: the correspondence between two shapes."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import numpy as np
+
+import medialmark as mm
+from medialmark.cli._common import EXIT_OK, CliError, _message, _named, _shape_options
+from medialmark.cli._output import _csv_text, _figure, _plot_module, _write_text
+
+
+def _degrees(radians: float) -> float:
+    """Return ``radians`` in degrees, in (-180, 180] (``0.0``, never ``-0.0``)."""
+    deg = -((-math.degrees(radians) + 180.0) % 360.0 - 180.0)
+    return deg + 0.0
+
+
+def _cmd_match(args: argparse.Namespace) -> int:
+    opts = _shape_options(args)
+    shapes = []
+    for p in (args.a, args.b):
+        try:
+            shapes.append(mm.as_shape(p, **opts))
+        except (mm.MedialmarkError, OSError, ValueError) as exc:
+            raise CliError(_named(p, _message(exc))) from exc
+    a, b = shapes
+    m = mm.match(
+        a,
+        b,
+        gamma=args.gamma,
+        method=args.method,
+        samples=args.samples,
+        pose=args.pose,
+        reflection=args.reflection,
+    )
+    pa, pb = np.asarray(m.points_a), np.asarray(m.points_b)
+    print(
+        f"pairs: {len(pa)}  cost: {m.cost:.6g}  rotation: {_degrees(m.rotation):.1f} deg"
+        + ("  mirrored" if m.reflected else "")
+    )
+    if args.out:
+        rows: list[list[object]] = [["pair", "index_a", "index_b", "xa", "ya", "xb", "yb"]]
+        ia, ib = np.asarray(m.indices_a), np.asarray(m.indices_b)
+        for k in range(len(pa)):
+            rows.append(
+                [
+                    k,
+                    int(ia[k]),
+                    int(ib[k]),
+                    float(pa[k, 0]),
+                    float(pa[k, 1]),
+                    float(pb[k, 0]),
+                    float(pb[k, 1]),
+                ]
+            )
+        _write_text(Path(args.out), _csv_text(rows))
+    if args.plot:
+        plot = _plot_module()
+        _figure(
+            plot,
+            "plot_match",
+            m,
+            a,
+            b,
+            save=Path(args.plot),
+            title=f"{Path(args.a).name} -> {Path(args.b).name}",
+        )
+    return EXIT_OK
