@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from medialmark.evaluate_transfer import contour_parameter
+from medialmark.contour import contour_parameter
 
 FloatArray = npt.NDArray[np.float64]
 

@@ -23,7 +23,7 @@ the outline, alternately attached and detached) and 3-5 notches (discs of radius
 of the outline, never cutting the shape in two) to the same clean B.
 
 Truth: for a point p of A's contour (``mm.Shape.from_mask(A).contour``) the partner is the point
-of B's contour nearest to W(p) (``evaluate_transfer.contour_parameter``). 40 points at even arc
+of B's contour nearest to W(p) (``contour.contour_parameter``). 40 points at even arc
 length on A are carried to B by each method's correspondence (piecewise linear in perimeter
 fraction through its knots, ``evaluate_transfer.cyclic_map``); the error is the cyclic arc-length
 distance on B to the true partner, in % of sqrt(area(B)). Reported: mean, p90, gross rate (share

@@ -65,7 +65,8 @@ import numpy.typing as npt
 
 import medialmark as mm
 from medialmark import datasets
-from medialmark.evaluate_transfer import contour_parameter, sample_pairs, transfer_error
+from medialmark.contour import contour_parameter
+from medialmark.evaluate_transfer import sample_pairs, transfer_error
 from medialmark.model import ShapeModel, compactness, generalization, specificity
 
 FloatArray = npt.NDArray[np.float64]

@@ -56,7 +56,8 @@ import numpy.typing as npt
 
 import medialmark as mm
 from medialmark import cli, datasets
-from medialmark.evaluate_transfer import contour_parameter, cyclic_map, groupwise_transfer_error
+from medialmark.contour import contour_parameter
+from medialmark.evaluate_transfer import cyclic_map, groupwise_transfer_error
 from medialmark.model import ShapeModel, generalization, generalized_procrustes
 
 FloatArray = npt.NDArray[np.float64]

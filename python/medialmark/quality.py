@@ -49,7 +49,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from medialmark.evaluate_transfer import contour_parameter
+from medialmark.contour import contour_parameter
 
 if TYPE_CHECKING:
     from medialmark._api import Landmarks
@@ -228,7 +228,7 @@ def contour_fractions(contour: npt.ArrayLike, points: npt.ArrayLike) -> FloatArr
     -------
     (q,) arc length from the contour's first point to the projection of each point, along the
     contour's own direction, divided by the perimeter, in ``[0, 1)``. Unlike the vertex
-    parameter of :func:`~medialmark.evaluate_transfer.contour_parameter` this does not assume
+    parameter of :func:`~medialmark.contour.contour_parameter` this does not assume
     evenly spaced contour points.
     """
     c = np.asarray(contour, dtype=np.float64)

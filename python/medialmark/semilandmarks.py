@@ -63,7 +63,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._api import Landmarks
-from .evaluate_transfer import contour_parameter
+from .contour import contour_parameter
 from .model import generalized_procrustes
 
 __all__ = ["CRITERIA", "Sliding", "bending_energy_matrix", "slide_semilandmarks"]

@@ -142,7 +142,8 @@ def test_cyclic_map_identity_shift_and_folds() -> None:
 
 
 def test_groupwise_transfer_error_is_zero_through_the_human_points_and_sees_a_slip() -> None:
-    from medialmark.evaluate_transfer import contour_parameter, groupwise_transfer_error
+    from medialmark.contour import contour_parameter
+    from medialmark.evaluate_transfer import groupwise_transfer_error
 
     shapes = [mm.Shape.from_points(k) for k in mm.synthetic.kidneys(5, seed=2)]
     contours = [np.asarray(s.contour) for s in shapes]
@@ -182,7 +183,7 @@ def test_table_reports_the_human_landmark_error_of_the_automatic_models(table: T
 
 
 def test_contour_parameter_is_the_nearest_point_of_the_polyline() -> None:
-    from medialmark.evaluate_transfer import contour_parameter
+    from medialmark.contour import contour_parameter
 
     rng = np.random.default_rng(3)
     for shape in mm.synthetic.hands(3, seed=4):

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import medialmark as mm
+from medialmark.contour import contour_parameter
 from medialmark.evaluate import compare_models
-from medialmark.evaluate_transfer import contour_parameter
 from medialmark.semilandmarks import bending_energy_matrix
 
 from .test_cli import run, write_outlines
