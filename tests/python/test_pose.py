@@ -18,8 +18,7 @@ from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import medialmark as mm  # noqa: E402
-
-from .conftest import data_root  # noqa: E402
+from medialmark.datasets import data_root  # noqa: E402
 
 
 def _similarity(poly: np.ndarray, deg: float, scale: float, shift: tuple[float, float], roll: int):
