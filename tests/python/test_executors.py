@@ -1,7 +1,8 @@
-"""Issue 6: the sampled reference choice, pickling, and blocks of matches on executors.
+"""Pickling, and blocks of matches on executors (threads, processes, Dask, dead workers).
 
 The executor tests compare bit for bit with the serial run: every block is a pure function of
-its shapes, so any difference would be a bug, not noise.
+its shapes, so any difference would be a bug, not noise. The reference choice is in
+test_reference_choice.py.
 """
 
 from __future__ import annotations
@@ -18,30 +19,17 @@ import pytest
 
 import medialmark as mm
 
+from ._groups import assert_same, hands_and_kidneys
+
 
 @pytest.fixture(scope="module")
 def shapes() -> list[mm.Shape]:
-    polys = mm.synthetic.hands(7, seed=4) + mm.synthetic.kidneys(7, seed=4)
-    return [mm.Shape.from_points(p) for p in polys]
+    return hands_and_kidneys()
 
 
 @pytest.fixture(scope="module")
 def serial(shapes: list[mm.Shape]) -> mm.Landmarks:
     return mm.landmark(shapes, progress=False)
-
-
-def _same(a: mm.Landmarks, b: mm.Landmarks) -> None:
-    assert a.reference == b.reference
-    np.testing.assert_array_equal(a.cost_rows, b.cost_rows)
-    assert a.points.tobytes() == b.points.tobytes()
-    assert a.costs.tobytes() == b.costs.tobytes()
-    np.testing.assert_array_equal(a.matched, b.matched)
-
-
-def _criterion(lm: mm.Landmarks) -> dict[int, float]:
-    """The reference criterion of every computed row: summed mean cost per correspondence."""
-    mean = lm.costs / np.maximum(lm.pair_counts, 1)
-    return {int(r): float(mean[i].sum()) for i, r in enumerate(lm.cost_rows)}
 
 
 # --- pickling ---------------------------------------------------------------------------------
@@ -94,7 +82,7 @@ def test_results_pickle(shapes: list[mm.Shape], serial: mm.Landmarks) -> None:
     assert (d.method, d.cost) == (c.method, c.cost)
     np.testing.assert_array_equal(d.pairs, c.pairs)
     lm = pickle.loads(pickle.dumps(serial))
-    _same(lm, serial)
+    assert_same(lm, serial)
     model = mm.ShapeModel.fit(serial.points)
     m2 = pickle.loads(pickle.dumps(model))
     np.testing.assert_array_equal(m2.variances, model.variances)
@@ -108,106 +96,6 @@ def test_results_pickle(shapes: list[mm.Shape], serial: mm.Landmarks) -> None:
     assert again.to_markdown() == table.to_markdown()
 
 
-# --- the sampled reference choice -----------------------------------------------------------
-
-
-def test_auto_is_exact_for_small_sets(serial: mm.Landmarks) -> None:
-    s = serial.n_shapes
-    np.testing.assert_array_equal(serial.cost_rows, np.arange(s))
-    assert serial.costs.shape == (s, s)
-
-
-def test_sampled_with_every_candidate_is_exact(
-    shapes: list[mm.Shape], serial: mm.Landmarks
-) -> None:
-    lm = mm.landmark(shapes, progress=False, reference="sampled", candidates=len(shapes))
-    _same(lm, serial)
-
-
-def test_sampled_rows_are_exact_rows_and_its_pick_is_their_best(
-    shapes: list[mm.Shape], serial: mm.Landmarks
-) -> None:
-    lm = mm.landmark(shapes, progress=False, reference="sampled", candidates=3, rounds=3, seed=1)
-    s = len(shapes)
-    rows = lm.cost_rows
-    assert 3 <= len(rows) <= 9 and len(set(rows.tolist())) == len(rows)
-    assert lm.costs.shape == (len(rows), s)
-    # Each computed row is the exact row, bit for bit.
-    assert lm.costs.tobytes() == serial.costs[rows].tobytes()
-    assert lm.reference in rows
-    # The landmarks are those the chosen reference gives in the exact run's machinery.
-    forced = mm.landmark(
-        shapes, progress=False, reference="sampled", candidates=len(shapes), rounds=1
-    )
-    assert forced.reference == serial.reference
-
-
-def test_sampled_search_improves_on_its_seed_sample(
-    shapes: list[mm.Shape], serial: mm.Landmarks
-) -> None:
-    exact = _criterion(serial)
-    assert serial.reference == min(exact, key=lambda r: (exact[r], r))
-    improved = 0
-    # Two candidates a round: with three, every seed's first round already held the best shape
-    # of this set once the matching became pose invariant (the costs are more even).
-    for seed in range(10):
-        one = mm.landmark(
-            shapes, progress=False, reference="sampled", candidates=2, rounds=1, seed=seed
-        )
-        more = mm.landmark(
-            shapes, progress=False, reference="sampled", candidates=2, rounds=4, seed=seed
-        )
-        assert len(one.cost_rows) == 2
-        assert set(one.cost_rows.tolist()) <= set(more.cost_rows.tolist())
-        # Each pick is the best of the rows it computed, by the exact criterion.
-        for lm in (one, more):
-            crit = _criterion(lm)
-            assert lm.reference == min(crit, key=lambda r: (crit[r], r))
-            assert all(abs(crit[r] - exact[r]) <= 1e-12 * exact[r] for r in crit)
-        assert exact[more.reference] <= exact[one.reference]
-        improved += exact[more.reference] < exact[one.reference]
-    assert improved > 0  # the local search does something on this set
-
-
-def test_sampled_is_deterministic_by_seed(shapes: list[mm.Shape]) -> None:
-    a = mm.landmark(shapes, progress=False, reference="sampled", candidates=2, seed=7)
-    b = mm.landmark(shapes, progress=False, reference="sampled", candidates=2, seed=7)
-    _same(a, b)
-    seeds = {
-        tuple(
-            mm.landmark(
-                shapes, progress=False, reference="sampled", candidates=2, rounds=1, seed=k
-            ).cost_rows.tolist()
-        )
-        for k in range(6)
-    }
-    assert len(seeds) > 1  # the seed matters
-
-
-@pytest.mark.parametrize(
-    ("kwargs", "message"),
-    [
-        ({"reference": "nearest"}, "reference must be"),
-        ({"reference": "sampled", "candidates": 0}, "candidates"),
-        ({"reference": "sampled", "rounds": 0}, "rounds"),
-        ({"reference": "sampled", "candidates": -1}, "candidates"),
-        ({"block_size": 0}, "block_size"),
-    ],
-)
-def test_bad_reference_parameters(
-    shapes: list[mm.Shape], kwargs: dict[str, Any], message: str
-) -> None:
-    with pytest.raises(ValueError, match=message):
-        mm.landmark(shapes[:3], progress=False, **kwargs)
-
-
-def test_progress_counts_the_transfers_too(shapes: list[mm.Shape]) -> None:
-    seen: list[tuple[int, int]] = []
-    mm.landmark(shapes, progress=lambda d, t: seen.append((d, t)))
-    s = len(shapes)
-    assert seen[-1] == (s * (s - 1) + s - 1, s * (s - 1) + s - 1)
-
-
 # --- blocks and executors ---------------------------------------------------------------------
 
 
@@ -215,12 +103,12 @@ def test_progress_counts_the_transfers_too(shapes: list[mm.Shape]) -> None:
 def test_block_size_does_not_change_the_result(
     shapes: list[mm.Shape], serial: mm.Landmarks, block_size: int
 ) -> None:
-    _same(mm.landmark(shapes, progress=False, block_size=block_size), serial)
+    assert_same(mm.landmark(shapes, progress=False, block_size=block_size), serial)
 
 
 def test_thread_pool_executor(shapes: list[mm.Shape], serial: mm.Landmarks) -> None:
     with cf.ThreadPoolExecutor(3) as ex:
-        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=9), serial)
+        assert_same(mm.landmark(shapes, progress=False, executor=ex, block_size=9), serial)
 
 
 @pytest.mark.parametrize(("method", "workers"), [("fork", 1), ("fork", 3), ("spawn", 2)])
@@ -231,11 +119,11 @@ def test_process_pool_executor_is_bit_identical(
     # core builds a pool for the forked worker (a hang here would mean that guard is broken).
     ctx = multiprocessing.get_context(method)
     with cf.ProcessPoolExecutor(workers, mp_context=ctx) as ex:
-        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=20), serial)
+        assert_same(mm.landmark(shapes, progress=False, executor=ex, block_size=20), serial)
         sampled = mm.landmark(
             shapes, progress=False, reference="sampled", candidates=3, executor=ex, block_size=5
         )
-    _same(sampled, mm.landmark(shapes, progress=False, reference="sampled", candidates=3))
+    assert_same(sampled, mm.landmark(shapes, progress=False, reference="sampled", candidates=3))
 
 
 def _worker_threads() -> int:
@@ -256,7 +144,7 @@ def test_rayon_num_threads_in_the_worker_sets_its_pool(
     ctx = multiprocessing.get_context(method)
     with cf.ProcessPoolExecutor(1, mp_context=ctx, initializer=_one_rayon_thread) as ex:
         before = ex.submit(_worker_threads).result()
-        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=20), serial)
+        assert_same(mm.landmark(shapes, progress=False, executor=ex, block_size=20), serial)
         after = ex.submit(_worker_threads).result()
     assert after - before == 1
 
@@ -265,7 +153,7 @@ def test_baselines_on_an_executor(shapes: list[mm.Shape]) -> None:
     # The baselines' sample count is resolved once (the median) and sent with every block.
     local = mm.landmark(shapes, progress=False, method="arclength")
     with cf.ThreadPoolExecutor(2) as ex:
-        _same(mm.landmark(shapes, progress=False, method="arclength", executor=ex), local)
+        assert_same(mm.landmark(shapes, progress=False, method="arclength", executor=ex), local)
 
 
 def test_not_an_executor_is_a_type_error(shapes: list[mm.Shape]) -> None:
@@ -325,7 +213,7 @@ def test_dask_local_cluster_is_bit_identical(
 ) -> None:
     ex = dask_client.get_executor()
     for block_size in (10, 300):
-        _same(mm.landmark(shapes, progress=False, executor=ex, block_size=block_size), serial)
+        assert_same(mm.landmark(shapes, progress=False, executor=ex, block_size=block_size), serial)
 
 
 def test_dask_worker_killed_mid_run_loses_nothing(
@@ -336,7 +224,7 @@ def test_dask_worker_killed_mid_run_loses_nothing(
     killing = _KillAfter(dask_client.get_executor(), 4, lambda: pids[0])
     lm = mm.landmark(shapes, progress=False, executor=killing, block_size=10)
     assert killing.count > 4  # the kill happened with blocks still to submit
-    _same(lm, serial)
+    assert_same(lm, serial)
     dask_client.wait_for_workers(2, timeout=60)  # the nanny restarts it
 
 
