@@ -1,4 +1,4 @@
-"""Exception hierarchy and the numpy boundary (issue 12): Python ecosystem conventions.
+"""Exception hierarchy and the numpy boundary: Python ecosystem conventions.
 
 Invalid input is a ``ValueError`` (and a ``MedialmarkError``), a problem without a solution is an
 ``InfeasibleError``, and arrays of the wrong kind (strings, complex numbers, ...) are a

@@ -1,4 +1,4 @@
-"""Tests of issue 12: input handling, file formats, warnings and messages, reprs."""
+"""Input handling, file formats, warnings and messages, reprs: the conventions of the surface."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Correspondence in any pose (issue 11): the default is invariant to rotation over the full
+"""Correspondence in any pose: the default is invariant to rotation over the full
 circle, scale, translation and start point; ``pose="fixed"`` keeps the old frame-bound match;
 ``reflection=True`` matches mirror images; the paper's method stays as ``method="xie_heng"``;
 groupwise results do not depend on the shapes' poses; the quality flags catch the failures of a

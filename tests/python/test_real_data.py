@@ -1,4 +1,4 @@
-"""Every shared real silhouette goes through the whole shape core (issue 2, "real data")."""
+"""Every shared real silhouette goes through the whole shape core (the "real data" check)."""
 
 from __future__ import annotations
 

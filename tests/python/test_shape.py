@@ -1,4 +1,4 @@
-"""The shape core through the Python surface (issue 2): input rules, geometry, errors."""
+"""The shape core through the Python surface: input rules, geometry, errors."""
 
 from __future__ import annotations
 

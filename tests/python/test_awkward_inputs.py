@@ -1,4 +1,4 @@
-"""Issue 5, Python side: a catalogue of bad and awkward inputs, each with its expected outcome.
+"""A catalogue of bad and awkward inputs (Python side), each with its expected outcome.
 
 Cases already in test_shape.py / test_match.py / test_landmark.py are not repeated here (empty,
 full, (0, 0) and 3-D masks, one pixel and one horizontal line, one speck + one hole, a mask
