@@ -12,13 +12,7 @@ import pytest
 import medialmark as mm
 from medialmark import cli
 
-from .test_cli import write_outlines
-
-
-def _cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    code = cli.main(list(argv))
-    got = capsys.readouterr()
-    return code, got.out, got.err
+from .test_cli import run_main, write_outlines
 
 
 def _numeric_cells(path: Path) -> int:
@@ -52,8 +46,8 @@ def test_every_csv_writer_writes_plain_numbers(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert np.__version__.split(".")[0] >= "2", "the bug shows only under numpy 2"
-    assert _cli(capsys, "demo", "--count", "3", "--no-plot", "--n-samples", "20",
-                "--out", str(tmp_path / "demo"))[0] == 0  # fmt: skip
+    assert run_main(capsys, "demo", "--count", "3", "--no-plot", "--n-samples", "20",
+                    "--out", str(tmp_path / "demo"))[0] == 0  # fmt: skip
     demo = tmp_path / "demo"
     for f in ("hand_gamma_samples.csv", "kidney_gamma_samples.csv"):
         with (demo / f).open(newline="") as fh:
@@ -66,15 +60,15 @@ def test_every_csv_writer_writes_plain_numbers(
         assert _numeric_cells(demo / f) > 0
     src = tmp_path / "in"
     paths = write_outlines(src, 3)
-    assert _cli(capsys, "landmark", str(src), "--out", str(tmp_path / "lm"))[0] == 0
+    assert run_main(capsys, "landmark", str(src), "--out", str(tmp_path / "lm"))[0] == 0
     assert _numeric_cells(tmp_path / "lm" / "costs.csv") == 9
     assert _numeric_cells(tmp_path / "lm" / "landmarks.csv") > 0
     pairs = tmp_path / "pairs.csv"
-    assert _cli(capsys, "match", str(paths[0]), str(paths[1]), "--out", str(pairs))[0] == 0
+    assert run_main(capsys, "match", str(paths[0]), str(paths[1]), "--out", str(pairs))[0] == 0
     assert _numeric_cells(pairs) > 0
     out = tmp_path / "model"
-    code = _cli(capsys, "model", str(tmp_path / "lm" / "landmarks.csv"), "--no-plot",
-                "--n-samples", "20", "--out", str(out))[0]  # fmt: skip
+    code = run_main(capsys, "model", str(tmp_path / "lm" / "landmarks.csv"), "--no-plot",
+                    "--n-samples", "20", "--out", str(out))[0]  # fmt: skip
     assert code == 0
     assert _numeric_cells(out / "measures.csv") > 0
     # the library writer, fed numpy scalars' arrays
@@ -93,7 +87,7 @@ def test_match_missing_file_is_one_plain_line(
 ) -> None:
     other = write_outlines(tmp_path, 1)[0]
     missing = tmp_path / name
-    code, _, err = _cli(capsys, "match", str(missing), str(other))
+    code, _, err = run_main(capsys, "match", str(missing), str(other))
     assert code == cli.EXIT_ERROR
     assert err == f"medialmark: error: {missing}: no such file\n"
 
@@ -231,7 +225,7 @@ def test_match_warning_uses_the_cli_format(
     mask[40:50, 40:50] = 255
     png.fromarray(mask).save(tmp_path / "two.png")
     png.fromarray(mask[:, ::-1].copy()).save(tmp_path / "owt.png")
-    code, _, err = _cli(capsys, "match", str(tmp_path / "two.png"), str(tmp_path / "owt.png"))
+    code, _, err = run_main(capsys, "match", str(tmp_path / "two.png"), str(tmp_path / "owt.png"))
     assert code == 0
     lines = err.splitlines()
     assert lines, err
@@ -245,11 +239,11 @@ def test_model_unknown_suffix_says_format_option(
 ) -> None:
     p = tmp_path / "landmarks.dat"
     mm.write_landmarks(p, np.random.default_rng(0).normal(size=(4, 5, 2)), fmt="csv")
-    code, _, err = _cli(capsys, "model", str(p), "--out", str(tmp_path / "m"), "--no-plot")
+    code, _, err = run_main(capsys, "model", str(p), "--out", str(tmp_path / "m"), "--no-plot")
     assert code == cli.EXIT_ERROR
     assert "--format" in err and "fmt=" not in err
-    code, _, err = _cli(capsys, "model", str(p), "--format", "csv", "--no-plot",
-                        "--n-samples", "10", "--out", str(tmp_path / "m"))  # fmt: skip
+    code, _, err = run_main(capsys, "model", str(p), "--format", "csv", "--no-plot",
+                            "--n-samples", "10", "--out", str(tmp_path / "m"))  # fmt: skip
     assert code == 0, err
 
 
@@ -348,11 +342,11 @@ def test_colour_image_cli_error_is_one_line(
     image = pytest.importorskip("PIL.Image")
     p = tmp_path / "photo.png"
     image.fromarray(_colour_photo()).save(p)
-    code, _, err = _cli(capsys, "match", str(p), str(p))
+    code, _, err = run_main(capsys, "match", str(p), str(p))
     assert code == cli.EXIT_ERROR
     assert err.startswith(f"medialmark: error: {p}: a colour image") and err.count("\n") == 1
     assert "(--threshold)" in err and "threshold=" not in err  # command-line words
-    assert _cli(capsys, "match", str(p), str(p), "--threshold", "50")[0] == 0
+    assert run_main(capsys, "match", str(p), str(p), "--threshold", "50")[0] == 0
 
 
 def test_image_info_of_the_shared_data_is_grey() -> None:
@@ -456,7 +450,9 @@ def test_cli_folder_notes_skipped_files_once(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     _folder_with_notes(tmp_path / "in")
-    code, out, err = _cli(capsys, "landmark", str(tmp_path / "in"), "--out", str(tmp_path / "o"))
+    code, out, err = run_main(
+        capsys, "landmark", str(tmp_path / "in"), "--out", str(tmp_path / "o")
+    )
     assert code == cli.EXIT_OK, err
     assert err.count("\n") == 1 and err.startswith("medialmark: warning: skipped 2 files"), err
     assert "notes.txt" in err and "measurements.csv" in err
@@ -497,8 +493,8 @@ def test_n_landmarks_is_checked(hands: list[np.ndarray]) -> None:
 def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     write_outlines(tmp_path / "in", 4)
     out = tmp_path / "o"
-    code, _, err = _cli(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "70",
-                        "--out", str(out))  # fmt: skip
+    code, _, err = run_main(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "70",
+                            "--out", str(out))  # fmt: skip
     assert code == 0, err
     pts, _ = mm.read_landmarks(out / "landmarks.npz")
     assert abs(pts.shape[1] - 70) <= 7
@@ -507,6 +503,6 @@ def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]
                   "--out", str(out)])  # fmt: skip
     assert info.value.code == 2
     assert "not allowed with argument" in capsys.readouterr().err
-    code, _, err = _cli(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "4",
-                        "--out", str(out))  # fmt: skip
+    code, _, err = run_main(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "4",
+                            "--out", str(out))  # fmt: skip
     assert code == 1 and err.startswith("medialmark: error: --landmarks 4 is out of reach")
