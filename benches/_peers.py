@@ -8,6 +8,11 @@
 
 Both return knots ``(fractions on A, fractions on B)`` of perimeter, for
 ``medialmark.evaluate_transfer.cyclic_map``.
+
+- :func:`belongie`: the numpy/scipy shape-context pipeline a user would otherwise write (Belongie,
+  Malik & Puzicha 2002): log-polar histograms (:func:`belongie_histograms`), chi-squared costs
+  (:func:`chi2`) and ``scipy.optimize.linear_sum_assignment``; timed by compare_matching.py and,
+  from masks, compare_groupwise.py.
 """
 
 from __future__ import annotations
@@ -115,3 +120,44 @@ def elastic_knots(
     ka = np.arange(m) / m
     kb = fraction_of_points(cb, pts[:m])
     return ka, kb
+
+
+def belongie_histograms(
+    p: FloatArray, nr: int = 5, nt: int = 12, r_in: float = 0.125, r_out: float = 2.0
+) -> FloatArray:
+    """Log-polar shape-context histograms (n, nr * nt) of the points ``p`` (n, 2), normalised."""
+    d = p[None, :, :] - p[:, None, :]
+    r = np.hypot(d[..., 0], d[..., 1])
+    r = r / r[np.triu_indices(len(p), 1)].mean()
+    th = np.mod(np.arctan2(d[..., 1], d[..., 0]), 2 * np.pi)
+    edges = np.geomspace(r_in, r_out, nr)
+    rb = np.searchsorted(edges, r, side="right")  # 0..nr; nr = out of range
+    tb = np.minimum((th / (2 * np.pi) * nt).astype(int), nt - 1)
+    ok = (rb < nr) & ~np.eye(len(p), dtype=bool)
+    rows = np.repeat(np.arange(len(p)), len(p)).reshape(len(p), len(p))
+    h = np.zeros((len(p), nr * nt))
+    np.add.at(h, (rows[ok], (rb * nt + tb)[ok]), 1.0)
+    return np.asarray(h / np.maximum(h.sum(axis=1, keepdims=True), 1e-12))
+
+
+def chi2(ha: FloatArray, hb: FloatArray) -> FloatArray:
+    """Chi-squared cost matrix between two sets of histograms."""
+    num = (ha[:, None, :] - hb[None, :, :]) ** 2
+    den = ha[:, None, :] + hb[None, :, :]
+    return np.asarray(
+        0.5 * np.sum(np.where(den > 0, num / np.where(den > 0, den, 1.0), 0.0), axis=2)
+    )
+
+
+def belongie_assignment(ha: FloatArray, hb: FloatArray) -> float:
+    """Optimal one-to-one matching cost between two sets of histograms."""
+    from scipy.optimize import linear_sum_assignment  # bench-only peer
+
+    c = chi2(ha, hb)
+    r, k = linear_sum_assignment(c)
+    return float(c[r, k].sum())
+
+
+def belongie(a: FloatArray, b: FloatArray) -> float:
+    """Shape-context matching cost of the point sets ``a`` and ``b``."""
+    return belongie_assignment(belongie_histograms(a), belongie_histograms(b))

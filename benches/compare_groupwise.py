@@ -21,30 +21,18 @@ import sys
 import time
 
 import numpy as np
-
-
-def masks(count: int, size: int = 256) -> list[np.ndarray]:
-    import medialmark as mm
-
-    out = []
-    for hand in mm.synthetic.hands(count, seed=7):
-        lo, hi = hand.min(axis=0), hand.max(axis=0)
-        scale = 0.9 * size / float(np.max(hi - lo))
-        pts = (hand - (lo + hi) / 2) * scale + size / 2
-        out.append(mm.synthetic.rasterize(pts, size, size))
-    return out
+from _peers import belongie_assignment, belongie_histograms
+from _support import hand_masks, peak_rss_mib
 
 
 def child(count: int, reference: str) -> None:
-    import resource
-
     import medialmark as mm
 
-    ms = masks(count)
+    ms = hand_masks(count)
     t0 = time.perf_counter()
     lm = mm.landmark(ms, progress=False, reference=reference)
     dt = time.perf_counter() - t0
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    peak = peak_rss_mib()
     # Matches done: every computed cost row against the other shapes, then the transfers.
     matches = (len(lm.cost_rows) + 1) * (count - 1)
     out = {"seconds": dt, "peak_mib": peak, "L": lm.n_landmarks, "matches": matches}
@@ -52,8 +40,7 @@ def child(count: int, reference: str) -> None:
 
 
 def belongie(ms: list[np.ndarray], n: int = 100) -> float:
-    from scipy.optimize import linear_sum_assignment
-    from scipy.spatial.distance import cdist
+    """Seconds of the numpy/scipy pipeline: contours, n samples, histograms, every ordered pair."""
     from skimage.measure import find_contours
 
     t0 = time.perf_counter()
@@ -64,26 +51,11 @@ def belongie(ms: list[np.ndarray], n: int = 100) -> float:
         s = np.concatenate([[0], np.cumsum(seg)[:-1]])
         t = np.linspace(0, s[-1] + seg[-1], n, endpoint=False)
         pts = np.stack([np.interp(t, s, c[:, 1]), np.interp(t, s, c[:, 0])], axis=1)
-        d = cdist(pts, pts)
-        r = d / d.mean()
-        ang = np.arctan2(pts[None, :, 1] - pts[:, None, 1], pts[None, :, 0] - pts[:, None, 0])
-        edges = np.logspace(np.log10(0.125), np.log10(2.0), 6)
-        rb = np.digitize(r, edges) - 1
-        ab = ((ang + np.pi) / (2 * np.pi) * 12).astype(int) % 12
-        ok = (rb >= 0) & (rb < 5) & ~np.eye(n, dtype=bool)
-        h = np.zeros((n, 60))
-        rows = np.repeat(np.arange(n)[:, None], n, axis=1)
-        np.add.at(h, (rows[ok], (rb * 12 + ab)[ok]), 1.0)
-        h /= np.maximum(h.sum(axis=1, keepdims=True), 1)
-        hists.append(h)
+        hists.append(belongie_histograms(pts))
     for i, hi in enumerate(hists):
         for j, hj in enumerate(hists):
-            if i == j:
-                continue
-            num = (hi[:, None, :] - hj[None, :, :]) ** 2
-            den = hi[:, None, :] + hj[None, :, :]
-            cost = 0.5 * np.where(den > 0, num / np.where(den > 0, den, 1), 0).sum(axis=2)
-            linear_sum_assignment(cost)
+            if i != j:
+                belongie_assignment(hi, hj)
     return time.perf_counter() - t0
 
 
@@ -111,7 +83,7 @@ def main() -> None:
         pairs = r["matches"]
         peer = ""
         if s <= 40:
-            t_peer = belongie(masks(s))
+            t_peer = belongie(hand_masks(s))
             peer = f"{t_peer:>14.2f} {t_peer / r['seconds']:>6.1f}x"
         print(
             f"{s:>5} {pairs:>8} {r['seconds']:>13.3f} {r['seconds'] / pairs * 1e3:>9.3f}"

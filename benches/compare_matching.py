@@ -17,10 +17,10 @@ two Shapes, sampling and descriptors included (a non-default gamma is not cached
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
+from _peers import belongie
+from _support import median_ms
 
 import medialmark as mm
 from medialmark.datasets import available, load_momocs
@@ -33,46 +33,6 @@ def resample(poly: np.ndarray, n: int) -> np.ndarray:
     s = np.concatenate([[0.0], np.cumsum(seg)])
     t = np.linspace(0.0, s[-1], n, endpoint=False)
     return np.stack([np.interp(t, s, closed[:, 0]), np.interp(t, s, closed[:, 1])], axis=1)
-
-
-def belongie_histograms(
-    p: np.ndarray, nr: int = 5, nt: int = 12, r_in: float = 0.125, r_out: float = 2.0
-) -> np.ndarray:
-    d = p[None, :, :] - p[:, None, :]
-    r = np.hypot(d[..., 0], d[..., 1])
-    r = r / r[np.triu_indices(len(p), 1)].mean()
-    th = np.mod(np.arctan2(d[..., 1], d[..., 0]), 2 * np.pi)
-    edges = np.geomspace(r_in, r_out, nr)
-    rb = np.searchsorted(edges, r, side="right")  # 0..nr; nr = out of range
-    tb = np.minimum((th / (2 * np.pi) * nt).astype(int), nt - 1)
-    ok = (rb < nr) & ~np.eye(len(p), dtype=bool)
-    rows = np.repeat(np.arange(len(p)), len(p)).reshape(len(p), len(p))
-    h = np.zeros((len(p), nr * nt))
-    np.add.at(h, (rows[ok], (rb * nt + tb)[ok]), 1.0)
-    return h / np.maximum(h.sum(axis=1, keepdims=True), 1e-12)
-
-
-def chi2(ha: np.ndarray, hb: np.ndarray) -> np.ndarray:
-    num = (ha[:, None, :] - hb[None, :, :]) ** 2
-    den = ha[:, None, :] + hb[None, :, :]
-    return 0.5 * np.sum(np.where(den > 0, num / np.where(den > 0, den, 1.0), 0.0), axis=2)
-
-
-def belongie(a: np.ndarray, b: np.ndarray) -> float:
-    c = chi2(belongie_histograms(a), belongie_histograms(b))
-    r, k = linear_sum_assignment(c)
-    return float(c[r, k].sum())
-
-
-def timed(f, reps: int = 7) -> float:
-    """Median ms of ``reps`` calls after one warm-up call."""
-    f()
-    times = []
-    for _ in range(reps):
-        t = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times)) * 1e3
 
 
 def gamma_for(shape: mm.Shape, n: int) -> float:
@@ -127,19 +87,21 @@ def main() -> None:
                 if sc is not None:
                     ca = a.reshape(-1, 1, 2).astype(np.float32)
                     cb = b.reshape(-1, 1, 2).astype(np.float32)
-                    t["cv"].append(timed(lambda: sc.computeDistance(ca, cb), reps=1))
-                t["np"].append(timed(lambda: belongie(a, b)))
+                    t["cv"].append(median_ms(lambda: sc.computeDistance(ca, cb), reps=1))
+                t["np"].append(median_ms(lambda: belongie(a, b)))
                 if elastic_knots is not None and i < 5:  # ~0.2-1 s a match: 5 pairs
-                    t["el"].append(timed(lambda: elastic_knots(a, b, t=n), reps=1))
+                    t["el"].append(median_ms(lambda: elastic_knots(a, b, t=n), reps=1))
                 sa, sb = shapes[i], shapes[i + 1]
-                t["gn"].append(timed(lambda: mm.match(sa, sb, gamma=g_n)))
+                t["gn"].append(median_ms(lambda: mm.match(sa, sb, gamma=g_n)))
                 k_gn.append(len(sa.gamma_samples(g_n)))
                 t["paper"].append(
-                    timed(lambda: mm.match(sa, sb, gamma=g_n, method="xie_heng", pose="fixed"))
+                    median_ms(lambda: mm.match(sa, sb, gamma=g_n, method="xie_heng", pose="fixed"))
                 )
-                t["mm"].append(timed(lambda: mm.match(sa, sb)))
+                t["mm"].append(median_ms(lambda: mm.match(sa, sb)))
                 ks.append(len(sa.gamma_samples()))
-                t["sc"].append(timed(lambda: mm.match(sa, sb, method="shape_context", samples=n)))
+                t["sc"].append(
+                    median_ms(lambda: mm.match(sa, sb, method="shape_context", samples=n))
+                )
             med = {k: float(np.median(v)) if v else float("nan") for k, v in t.items()}
             print(
                 f"| {name} | {n} | {med['cv']:.2f} | {med['np']:.2f} | {med['el']:.0f} | "

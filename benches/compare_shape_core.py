@@ -14,38 +14,10 @@ Each timing is the median of repeated runs after one warm-up. Ratios are peer / 
 
 from __future__ import annotations
 
-import statistics
-import time
-from collections.abc import Callable
-
 import numpy as np
+from _support import hand_masks, median_seconds
 
 import medialmark as mm
-
-
-def timeit(fn: Callable[[], object], repeat: int = 7, min_time: float = 0.2) -> float:
-    """Median seconds per call."""
-    fn()
-    times = []
-    for _ in range(repeat):
-        n = 0
-        t0 = time.perf_counter()
-        while True:
-            fn()
-            n += 1
-            dt = time.perf_counter() - t0
-            if dt >= min_time / repeat or n >= 1000:
-                break
-        times.append(dt / n)
-    return statistics.median(times)
-
-
-def hand_mask(size: int) -> np.ndarray:
-    hand = mm.synthetic.hands(1, seed=0)[0]
-    lo, hi = hand.min(axis=0), hand.max(axis=0)
-    scale = 0.9 * size / float(np.max(hi - lo))
-    pts = (hand - (lo + hi) / 2) * scale + size / 2
-    return mm.synthetic.rasterize(pts, size, size)
 
 
 def scipy_voronoi_medial(points: np.ndarray) -> object:
@@ -82,7 +54,7 @@ def main() -> None:
     print("== mask -> medial axis + LFS + gamma-samples (synthetic hand)")
     print(f"{'size':>6} {'medialmark ms':>14} {'skimage ms':>11} {'ratio':>7}")
     for size in (256, 512, 1024):
-        mask = hand_mask(size)
+        mask = hand_masks(1, size, seed=0)[0]
 
         def ours(mask: np.ndarray = mask) -> object:
             s = mm.Shape.from_mask(mask)
@@ -91,7 +63,7 @@ def main() -> None:
         def theirs(mask: np.ndarray = mask) -> object:
             return medial_axis(mask, return_distance=True)
 
-        t_ours, t_sk = timeit(ours), timeit(theirs, repeat=5)
+        t_ours, t_sk = median_seconds(ours), median_seconds(theirs, repeat=5)
         print(f"{size:>6} {t_ours * 1e3:>14.3f} {t_sk * 1e3:>11.2f} {t_sk / t_ours:>6.1f}x")
 
     print("\n== boundary points -> medial axis")
@@ -105,9 +77,9 @@ def main() -> None:
         def ours_pts(pts: np.ndarray = pts, n: int = n) -> object:
             return mm.Shape.from_points(pts, samples=n)
 
-        t_ours = timeit(ours_pts)
-        t_sp = timeit(lambda pts=pts: scipy_voronoi_medial(pts), repeat=5)
-        t_tr = timeit(lambda pts=pts: triangle_cdt(pts), repeat=5)
+        t_ours = median_seconds(ours_pts)
+        t_sp = median_seconds(lambda pts=pts: scipy_voronoi_medial(pts), repeat=5)
+        t_tr = median_seconds(lambda pts=pts: triangle_cdt(pts), repeat=5)
         print(
             f"{n:>7} {t_ours * 1e3:>14.3f} {t_sp * 1e3:>17.2f} {t_sp / t_ours:>6.1f}x"
             f" {t_tr * 1e3:>16.2f} {t_tr / t_ours:>6.2f}x"

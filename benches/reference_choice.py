@@ -18,7 +18,7 @@ Sets
     Kimia-99 class 7 (11 hands).
 ``aug:<class>``
     200 augmented copies of one MPEG-7 class (default ``camel``): variants 1..10 of each of its
-    20 masks, made by ``benches/scale.py``'s :func:`augment` exactly as that benchmark makes them
+    20 masks, made by ``benches/_augment.py``'s :func:`augment` exactly as ``scale.py`` makes them
     (same seeds), kept in memory.
 
 Reported
@@ -47,21 +47,20 @@ Reported
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import inspect
 import json
 import math
-import sys
 import time
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import ModuleType, SimpleNamespace
+from types import SimpleNamespace
 from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
+from _augment import augmented_copy, source_paths
 
 import medialmark as mm
 from medialmark import datasets
@@ -85,18 +84,6 @@ MPEG7_CLASSES = (
 )
 
 
-def _scale_module() -> ModuleType:
-    """``benches/scale.py`` (not a package), for its augmentation."""
-    path = Path(__file__).resolve().with_name("scale.py")
-    spec = importlib.util.spec_from_file_location("medialmark_bench_scale", path)
-    if spec is None or spec.loader is None:
-        raise ImportError(f"cannot load {path}")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
 @dataclass
 class ShapeSet:
     """One test set: inputs for ``mm.landmark`` and, for hearts, human landmarks."""
@@ -107,40 +94,28 @@ class ShapeSet:
     human: list[FloatArray] | None = None
 
 
-def _mean_edge(outlines: Sequence[FloatArray]) -> float:
-    # The smoothing rule of ``medialmark evaluate --dataset`` (cli._dataset): one mean polygon edge.
-    return float(
-        np.mean([np.mean(np.linalg.norm(np.roll(o, -1, 0) - o, axis=1)) for o in outlines])
-    )
-
-
 def load_sets(names: Sequence[str], classes: Sequence[str], aug_class: str) -> list[ShapeSet]:
     out: list[ShapeSet] = []
     for name in names:
         if name == "hearts":
-            s = datasets.load_momocs("hearts")
-            if s.landmarks is None:
+            # The outlines, human landmarks and shape options of ``evaluate --dataset``.
+            d = datasets.load_dataset("momocs:hearts")
+            if d.human_landmarks is None:
                 raise ValueError("hearts: no landmarks")
             out.append(
-                ShapeSet(
-                    "hearts",
-                    list(s.outlines),
-                    {"samples": 1024, "smoothing": _mean_edge(s.outlines)},
-                    [o[i] for o, i in zip(s.outlines, s.landmarks)],
-                )
+                ShapeSet("hearts", list(d.outlines), d.shape_options, list(d.human_landmarks))
             )
         elif name == "mpeg7":
             out += [ShapeSet(f"mpeg7:{c}", list(datasets.mpeg7_paths(c))) for c in classes]
         elif name == "kimia_hands":
             out.append(ShapeSet("kimia_hands", list(datasets.kimia_paths(7))))
         elif name == "aug":
-            scale = _scale_module()
-            sources = scale.source_paths()
+            sources = source_paths()
             members = [i for i, p in enumerate(sources) if p.stem.rsplit("-", 1)[0] == aug_class]
             if not members:
                 raise ValueError(f"aug: no MPEG-7 class {aug_class!r}")
             masks = [
-                scale.augmented_copy(sources, (v - 1) * len(sources) + i, 0)[2]
+                augmented_copy(sources, (v - 1) * len(sources) + i, 0)[2]
                 for v in range(1, 11)
                 for i in members
             ]

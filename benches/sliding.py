@@ -22,7 +22,7 @@ import warnings
 import numpy as np
 
 import medialmark as mm
-from medialmark import cli, datasets
+from medialmark import datasets
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -33,7 +33,7 @@ def main(argv: list[str] | None = None) -> int:
     if not datasets.available("momocs_outlines"):
         print(f"skipping: momocs_outlines not found under {datasets.data_root()}", file=sys.stderr)
         return 0
-    outlines, _names, _human, opts = cli._dataset("momocs:hearts")
+    outlines, _names, _human, opts = datasets.load_dataset("momocs:hearts")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         lm = mm.landmark([mm.as_shape(o, **opts) for o in outlines])

@@ -8,7 +8,7 @@ samples on IMM cardiac (LV endocardium) and Momocs hearts? A landmark set is two
 *placement* (where the L points sit on the reference shape) and a *correspondence map* (where each
 reference point goes on every other shape). Both are varied independently here, on the shapes,
 shape options and reference of ``medialmark evaluate --dataset NAME`` (loaded by
-``medialmark.cli._dataset``, landmarked by ``mm.landmark`` with its defaults):
+``medialmark.datasets.load_dataset``, landmarked by ``mm.landmark`` with its defaults):
 
 placement (on the reference shape ``r`` of the medial landmarks)
     ``γ``: its gamma-samples (the medial landmarks' own placement); ``even``: L points at even arc
@@ -55,7 +55,7 @@ import numpy as np
 import numpy.typing as npt
 
 import medialmark as mm
-from medialmark import cli, datasets
+from medialmark import datasets
 from medialmark.contour import contour_parameter
 from medialmark.evaluate_transfer import cyclic_map, groupwise_transfer_error
 from medialmark.model import ShapeModel, generalization, generalized_procrustes
@@ -114,7 +114,7 @@ def load(name: str) -> tuple[list[FloatArray], FloatArray | None, dict[str, Any]
     if name.startswith("synthetic:"):
         family = getattr(mm.synthetic, name.split(":", 1)[1])
         return list(family(30, seed=0)), None, {}
-    outlines, _names, human, opts = cli._dataset(name)
+    outlines, _names, human, opts = datasets.load_dataset(name)
     return list(outlines), human, opts
 
 
