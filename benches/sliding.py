@@ -29,11 +29,13 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--repeats", default="10,40", help="copies of the hearts set for larger S")
     p.add_argument("--max-iter", type=int, default=100, help="iterations per run")
+    p.add_argument("--shapes", type=int, help="use the first N hearts only (default: all 240)")
     args = p.parse_args(argv)
     if not datasets.available("momocs_outlines"):
         print(f"skipping: momocs_outlines not found under {datasets.data_root()}", file=sys.stderr)
         return 0
     outlines, _names, _human, opts = datasets.load_dataset("momocs:hearts")
+    outlines = outlines[: args.shapes]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         lm = mm.landmark([mm.as_shape(o, **opts) for o in outlines])

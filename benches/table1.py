@@ -30,16 +30,24 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="table1-results", help="output folder")
     p.add_argument("--n-samples", type=int, default=1000, help="specificity samples per M")
     p.add_argument("--no-plot", action="store_true")
+    p.add_argument(
+        "--datasets",
+        default=",".join(name for name, _ in DATASETS),
+        help="comma-separated data sets to run (default: %(default)s)",
+    )
     p.add_argument("--smoothing", type=float, help="override the smoothing rule (sensitivity runs)")
     p.add_argument("--slide", choices=("procrustes", "bending"), help="add slid rows")
     p.add_argument(
         "--pose", choices=("auto", "fixed"), default="auto", help="pose of the automatic models"
     )
     args = p.parse_args(argv)
+    chosen = args.datasets.split(",")
     out = Path(args.out)
     tables = []
     status = 0
     for name, folder in DATASETS:
+        if name not in chosen:
+            continue
         if not datasets.available(folder):
             print(f"skipping {name}: data set {folder} not found", file=sys.stderr)
             continue

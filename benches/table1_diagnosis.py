@@ -520,11 +520,19 @@ def main(argv: list[str] | None = None) -> int:
         choices=("auto", "exact", "sampled"),
         help="mm.landmark reference choice (default: mm.landmark's own default)",
     )
+    p.add_argument(
+        "--datasets",
+        default=",".join(name for name, _, _ in DATASETS),
+        help="comma-separated data sets to diagnose (default: %(default)s)",
+    )
     args = p.parse_args(argv)
+    chosen = args.datasets.split(",")
     lm_kwargs: dict[str, Any] = {} if args.reference is None else {"reference": args.reference}
     t_start = time.monotonic()
     todo = []
     for name, folder, label in DATASETS:
+        if name not in chosen:
+            continue
         if datasets.available(folder):
             todo.append((name, label))
         else:

@@ -113,6 +113,9 @@ def _load_shapes(
 
     The paths are read on one thread per core (the Rust core releases the GIL); the warnings of
     the batch are recorded together and printed afterwards in input order (each names its file).
+    Each input is built by the library's ``_build_one``. The batch is not
+    ``_api._build_shapes``: that one silences the warnings and keeps only ``str(exc)`` of a
+    failure, where the command line prints the warnings and words OS errors itself (``_message``).
     """
 
     def build(p: Path) -> mm.Shape | BaseException:
