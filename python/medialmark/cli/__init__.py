@@ -36,6 +36,9 @@ from medialmark.cli._common import (
     _message,
     _show_warning,
 )
+from medialmark.cli._common import GAMMA_METHODS as GAMMA_METHODS  # cli.py's, kept importable
+from medialmark.cli._common import METHODS as METHODS
+from medialmark.cli._output import LANDMARK_FILES as LANDMARK_FILES
 from medialmark.cli._parser import _parser
 
 __all__ = ["EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_OK", "EXIT_PARTIAL", "main"]

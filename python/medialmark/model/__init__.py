@@ -38,6 +38,7 @@ from __future__ import annotations
 
 from medialmark.model.measures import compactness, generalization, specificity
 from medialmark.model.pca import ShapeModel
+from medialmark.model.procrustes import FloatArray as FloatArray  # model.py's type alias
 from medialmark.model.procrustes import (
     SimilarityTransforms,
     align_similarity,
