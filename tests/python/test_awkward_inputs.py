@@ -29,10 +29,7 @@ import medialmark as mm
 PIL = pytest.importorskip("PIL")
 from PIL import Image  # noqa: E402
 
-
-def circle(r: float, n: int = 400, center: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
-    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    return np.stack([center[0] + r * np.cos(t), center[1] + r * np.sin(t)], axis=1)
+from .test_shape import circle  # noqa: E402
 
 
 def star(n: int = 800, k: int = 7, r0: float = 50.0, r1: float = 20.0) -> np.ndarray:

@@ -22,7 +22,10 @@ from medialmark.cli._match import _degrees
 FORMATS = ("landmarks.csv", "landmarks.npz", "landmarks.json", "landmarks.tps", "pts")
 
 
-def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+def run(
+    *args: str, cwd: Path | None = None, timeout: float = 300
+) -> subprocess.CompletedProcess[str]:
+    """``python -m medialmark *args`` in a subprocess (Agg backend), its output captured."""
     env = {**os.environ, "MPLBACKEND": "Agg"}
     return subprocess.run(
         [sys.executable, "-m", "medialmark", *args],
@@ -30,7 +33,7 @@ def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]
         text=True,
         env=env,
         cwd=cwd,
-        timeout=300,
+        timeout=timeout,
     )
 
 

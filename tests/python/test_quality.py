@@ -5,9 +5,6 @@ from __future__ import annotations
 
 import inspect
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +12,8 @@ import pytest
 
 import medialmark as mm
 from medialmark.quality import Quality, assess, contour_fractions
+
+from .test_cli import run as run_cli
 
 L = 60
 
@@ -288,17 +287,6 @@ def test_plot_label_step() -> None:
 # --------------------------------------------------------------------------------------------
 # the command line
 # --------------------------------------------------------------------------------------------
-
-
-def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    return subprocess.run(
-        [sys.executable, "-m", "medialmark", *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=300,
-    )
 
 
 def test_cli_warns_about_flagged_shapes_and_writes_quality(tmp_path: Path) -> None:

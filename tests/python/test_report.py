@@ -7,11 +7,9 @@ from __future__ import annotations
 import base64
 import io
 import json
-import os
 import re
 import shutil
 import subprocess
-import sys
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -19,6 +17,8 @@ import numpy as np
 import pytest
 
 import medialmark as mm
+
+from .test_cli import run
 
 pytest.importorskip("matplotlib")
 
@@ -160,14 +160,7 @@ def test_landmarks_report_and_evaluate_curves(tmp_path: Path) -> None:
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    return subprocess.run(
-        [sys.executable, "-m", "medialmark", *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=600,
-    )
+    return run(*args, timeout=600)  # a report takes longer than the other commands
 
 
 def write_hands(folder: Path, count: int) -> None:
