@@ -115,3 +115,21 @@ def test_mpeg7_paths() -> None:
     bone = ds.mpeg7_paths("Bone")
     assert [p.name for p in bone] == [f"Bone-{i}.gif" for i in range(1, 21)]
     assert ds.mpeg7_paths("no-such-class") == []
+
+
+def test_load_dataset_by_its_evaluate_name() -> None:
+    with pytest.raises(ValueError, match="unknown dataset 'nope'"):
+        ds.load_dataset("nope")
+    need("imm_cardiac_lv")
+    d = ds.load_dataset("IMM-cardiac-LV")
+    assert len(d.outlines) == len(d.names) == 14
+    assert d.human_landmarks is not None
+    np.testing.assert_array_equal(d.human_landmarks, np.stack(d.outlines))
+    edge = np.mean([np.mean(np.linalg.norm(np.roll(o, -1, 0) - o, axis=1)) for o in d.outlines])
+    assert d.shape_options == {"samples": 1024, "smoothing": float(edge)}
+    epi = ds.load_dataset("imm_cardiac_lv:epi")
+    assert not np.array_equal(epi.outlines[0], d.outlines[0])
+    need("momocs_outlines")
+    hearts = ds.load_dataset("momocs:hearts")
+    assert hearts.human_landmarks is not None and hearts.human_landmarks.shape == (240, 4, 2)
+    assert ds.load_dataset("momocs:molars").human_landmarks is None
