@@ -1,4 +1,4 @@
-"""Correspondence in any pose (issue 11): the default is invariant to rotation over the full
+"""Correspondence in any pose: the default is invariant to rotation over the full
 circle, scale, translation and start point; ``pose="fixed"`` keeps the old frame-bound match;
 ``reflection=True`` matches mirror images; the paper's method stays as ``method="xie_heng"``;
 groupwise results do not depend on the shapes' poses; the quality flags catch the failures of a
@@ -18,8 +18,7 @@ from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import medialmark as mm  # noqa: E402
-
-from .conftest import data_root  # noqa: E402
+from medialmark.datasets import data_root  # noqa: E402
 
 
 def _similarity(poly: np.ndarray, deg: float, scale: float, shift: tuple[float, float], roll: int):

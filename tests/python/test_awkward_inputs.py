@@ -1,4 +1,4 @@
-"""Issue 5, Python side: a catalogue of bad and awkward inputs, each with its expected outcome.
+"""A catalogue of bad and awkward inputs (Python side), each with its expected outcome.
 
 Cases already in test_shape.py / test_match.py / test_landmark.py are not repeated here (empty,
 full, (0, 0) and 3-D masks, one pixel and one horizontal line, one speck + one hole, a mask
@@ -29,10 +29,7 @@ import medialmark as mm
 PIL = pytest.importorskip("PIL")
 from PIL import Image  # noqa: E402
 
-
-def circle(r: float, n: int = 400, center: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
-    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    return np.stack([center[0] + r * np.cos(t), center[1] + r * np.sin(t)], axis=1)
+from .test_shape import circle  # noqa: E402
 
 
 def star(n: int = 800, k: int = 7, r0: float = 50.0, r1: float = 20.0) -> np.ndarray:
