@@ -9,7 +9,7 @@ import os
 import re
 import warnings
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Union
 
@@ -799,18 +799,11 @@ def landmark(
         close = getattr(callback, "close", None)
         if close is not None:
             close()
-    points, matched = np.asarray(raw["points"]), np.asarray(raw["matched"])
-    if n_landmarks is not None and points.shape[1] != n_landmarks:
-        from ._count import fit_count
-
-        points, matched = fit_count(
-            points, matched, [s.contour for s in built], int(raw["reference"]), int(n_landmarks)
-        )
-    return Landmarks(
-        points=points,
+    lm = Landmarks(
+        points=np.asarray(raw["points"]),
         reference=int(raw["reference"]),
         costs=np.asarray(raw["costs"]),
-        matched=matched,
+        matched=np.asarray(raw["matched"]),
         sources=sources,
         shapes=built,
         failed=failed,
@@ -823,6 +816,19 @@ def landmark(
         rotations=np.asarray(raw["rotations"], dtype=np.float64),
         reflected=np.asarray(raw["reflected"], dtype=bool),
     )
+    return lm if n_landmarks is None else fit_landmark_count(lm, int(n_landmarks))
+
+
+def fit_landmark_count(lm: Landmarks, n: int) -> Landmarks:
+    """``lm`` with exactly ``n`` landmarks per shape (see :mod:`medialmark._count`)."""
+    if lm.points.shape[1] == n:
+        return lm
+    from ._count import fit_count
+
+    points, matched = fit_count(
+        lm.points, lm.matched, [s.contour for s in lm.shapes], lm.reference, n
+    )
+    return replace(lm, points=points, matched=matched)
 
 
 class _Bar:

@@ -24,8 +24,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .evaluate_transfer import _point_at as _points_at
-from .evaluate_transfer import contour_parameter
+from .contour import contour_parameter, point_at
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -58,7 +57,7 @@ def fit_count(
             new = np.empty((len(pts), 2))
             for s, (c, t) in enumerate(zip(contours, params)):
                 t_s = t_new if s == reference else _at_fraction(c, t, gap, frac)
-                new[s] = _points_at(c, np.array([t_s]))[0]
+                new[s] = point_at(c, t_s)[0]
                 params[s] = np.insert(t, gap + 1, t_s)
             pts = np.insert(pts, gap + 1, new, axis=1)
             ok = np.insert(ok, gap + 1, False, axis=1)
@@ -117,7 +116,7 @@ def _span(contour: FloatArray, t: FloatArray, gap: int) -> tuple[float, float, f
 def _widest_gap(contour: FloatArray, t: FloatArray) -> tuple[int, float]:
     """Return the reference gap to fill and the contour parameter of its new landmark."""
     m = len(contour)
-    pts = _points_at(contour, t)
+    pts = point_at(contour, t)
     best: tuple[float, float, int, float] | None = None
     for g in range(len(t)):
         a, length, sign = _span(contour, t, g)

@@ -1,6 +1,7 @@
 """Geometry of closed outlines shared by modelling and evaluation.
 
-:func:`contour_parameter` places points on a closed polyline by a continuous parameter; sliding
+:func:`contour_parameter` places points on a closed polyline by a continuous parameter and
+:func:`point_at` is its inverse; sliding
 semilandmarks (:mod:`medialmark.semilandmarks`), the quality flags (:mod:`medialmark.quality`) and
 the landmark-transfer evaluation (:mod:`medialmark.evaluate_transfer`) all use it.
 """
@@ -10,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["contour_parameter"]
+__all__ = ["contour_parameter", "point_at"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -49,3 +50,18 @@ def contour_parameter(contour: npt.ArrayLike, points: npt.ArrayLike) -> FloatArr
     k = np.argmin(dist, axis=1)
     t = k + u[np.arange(len(p)), k]
     return np.asarray(np.mod(t, n), dtype=np.float64)
+
+
+def point_at(contour: npt.ArrayLike, t: npt.ArrayLike) -> FloatArray:
+    """Return the points of a closed polyline at continuous contour parameters ``t``.
+
+    The inverse of :func:`contour_parameter`: ``t = k + u`` is the point ``u`` of the way along
+    the edge from vertex ``k`` to vertex ``k + 1`` (cyclically; ``t`` is taken modulo N).
+    Returns (q, 2) for (q,) parameters.
+    """
+    c = np.asarray(contour, dtype=np.float64)
+    n = len(c)
+    tt = np.mod(np.atleast_1d(np.asarray(t, dtype=np.float64)), n)
+    k = np.floor(tt).astype(np.int64) % n
+    u = (tt - np.floor(tt))[:, None]
+    return np.asarray((1.0 - u) * c[k] + u * c[(k + 1) % n], dtype=np.float64)

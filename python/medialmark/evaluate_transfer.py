@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from medialmark._core import Correspondence, Shape
-from medialmark.contour import contour_parameter
+from medialmark.contour import contour_parameter, point_at
 
 __all__ = [
     "contour_parameter",  # re-exported; its home is medialmark.contour
@@ -32,14 +32,6 @@ __all__ = [
 ]
 
 FloatArray = npt.NDArray[np.float64]
-
-
-def _point_at(contour: FloatArray, t: FloatArray) -> FloatArray:
-    n = len(contour)
-    t = np.mod(t, n)
-    k = np.floor(t).astype(np.int64) % n
-    u = (t - np.floor(t))[:, None]
-    return (1.0 - u) * contour[k] + u * contour[(k + 1) % n]
 
 
 def cyclic_map(
@@ -169,7 +161,7 @@ def transfer_landmarks(
     span_b = sign * np.mod(sign * (ib[k1] - ib[k]), nb)
     span_b = np.where((span_b == 0) & (len(ia) == 1), sign * nb, span_b)
     tb = ib[k] + f * span_b
-    return _point_at(cb, tb)
+    return point_at(cb, tb)
 
 
 def transfer_error(

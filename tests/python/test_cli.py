@@ -375,19 +375,22 @@ def test_landmark_records_pose_and_method(
     assert (params["method"], params["pose"], params["reflection"]) == ("medial", "auto", True)
 
 
-def test_landmark_count_sets_gamma_for_xie_heng(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+@pytest.mark.parametrize("method", ["medial", "xie_heng"])
+def test_landmark_count_sets_gamma_and_gives_exactly_n(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], method: str
 ) -> None:
     inputs = [str(p) for p in write_outlines(tmp_path / "in", 3, seed=4)]
     out = tmp_path / "lm"
     code, _, err = run_main(
-        capsys, "landmark", *inputs, "--out", str(out), "--method", "xie_heng", "--landmarks", "60"
+        capsys, "landmark", *inputs, "--out", str(out), "--method", method, "--landmarks", "61"
     )
     assert code == cli.EXIT_OK, err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["parameters"]["samples"] is None  # a gamma, not a baseline sample count
     assert summary["parameters"]["gamma"] != pytest.approx(1 / 3)
-    assert 50 <= summary["n_landmarks"] <= 75
+    assert summary["n_landmarks"] == 61
+    points, _ = read_all_formats(out)
+    assert points.shape == (3, 61, 2)
 
 
 def test_evaluate_pose_fixed_has_the_paper_row(

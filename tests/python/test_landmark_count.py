@@ -7,7 +7,7 @@ import pytest
 
 import medialmark as mm
 from medialmark._count import fit_count
-from medialmark.evaluate_transfer import contour_parameter
+from medialmark.contour import contour_parameter, point_at
 from medialmark.synthetic import hands
 
 
@@ -25,10 +25,7 @@ def test_exact_count(group: list[np.ndarray], method: str, n: int) -> None:
     # Every landmark lies on its shape's contour.
     for s, sh in enumerate(lm.shapes):
         c = sh.contour
-        t = contour_parameter(c, lm.points[s])
-        k = np.floor(t).astype(int) % len(c)
-        u = (t - np.floor(t))[:, None]
-        on = (1 - u) * c[k] + u * c[(k + 1) % len(c)]
+        on = point_at(c, contour_parameter(c, lm.points[s]))
         assert np.abs(on - lm.points[s]).max() < 1e-6
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import medialmark as mm
-from medialmark.contour import contour_parameter
+from medialmark.contour import contour_parameter, point_at
 from medialmark.evaluate import compare_models
 from medialmark.semilandmarks import bending_energy_matrix
 
@@ -18,13 +18,6 @@ from .test_cli import run, write_outlines
 # Most runs here stop at max_iter on purpose; the warning itself is tested in
 # test_inputs_conventions.py.
 pytestmark = pytest.mark.filterwarnings("ignore:slide_semilandmarks:UserWarning")
-
-
-def _point_at(contour: np.ndarray, t: np.ndarray) -> np.ndarray:
-    n = len(contour)
-    k = np.floor(t).astype(int) % n
-    f = (t - np.floor(t))[:, None]
-    return (1 - f) * contour[k] + f * contour[(k + 1) % n]
 
 
 def _similar_copies(count: int, n_landmarks: int, jitter: float, seed: int):
@@ -41,7 +34,7 @@ def _similar_copies(count: int, n_landmarks: int, jitter: float, seed: int):
         c = rng.uniform(0.5, 2.0) * base @ rot.T + rng.uniform(-50, 50, 2)
         t = np.mod(even + rng.uniform(-jitter, jitter, n_landmarks) * spacing, n)
         contours.append(c)
-        points.append(_point_at(c, t))
+        points.append(point_at(c, t))
         params.append(t)
     return np.stack(points), contours, np.stack(params), n
 
@@ -56,7 +49,7 @@ def _spread(params: np.ndarray, n: int) -> float:
 
 def _distance_to_polyline(contour: np.ndarray, p: np.ndarray) -> np.ndarray:
     t = contour_parameter(contour, p)
-    return np.linalg.norm(_point_at(contour, t) - p, axis=1)
+    return np.linalg.norm(point_at(contour, t) - p, axis=1)
 
 
 @pytest.mark.parametrize("criterion", ["procrustes", "bending"])

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 import medialmark as mm
+from medialmark._api import fit_landmark_count
 from medialmark.cli._common import (
     EXIT_OK,
     EXIT_PARTIAL,
@@ -100,6 +101,8 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             executor=executor,
             progress=None,
         )
+        if args.landmarks is not None:
+            lm = fit_landmark_count(lm, args.landmarks)
     finally:
         if client is not None:
             client.close()
