@@ -335,10 +335,60 @@ def plot_match(
         ax.plot(q[:, 0], q[:, 1], "s", ms=6, mfc="none", mec="k", mew=1.2, zorder=5)
     if title is None:
         title = f"{m.method}: {len(pa)} pairs, cost {m.cost:.2f}"
-        title += " (fallback)" if m.fallback else ""
+        title += " (fallback: no ending pair, the whole contour matched)" if m.fallback else ""
     _finish(ax, title)
+    ax.legend(
+        handles=_match_legend(bool(len(segs)), bool(len(anchors))),
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.01),
+        ncol=2,
+        fontsize=7,
+        frameon=False,
+    )
     _save(ax.figure, save)  # type: ignore[arg-type]
     return ax.figure  # type: ignore[return-value]
+
+
+def _match_legend(segments: bool, anchors: bool) -> list[Any]:
+    """Legend entries of :func:`plot_match`: what each mark means."""
+    from matplotlib.lines import Line2D
+
+    items = [
+        Line2D(
+            [],
+            [],
+            color="0.6",
+            lw=0.8,
+            marker=".",
+            mfc="0.25",
+            mec="0.25",
+            label="matched pair (left shape -> right shape)",
+        ),
+        Line2D([], [], ls="none", marker="o", ms=4, color="tab:red", label="medial-axis ending"),
+    ]
+    if anchors:
+        items.append(
+            Line2D(
+                [],
+                [],
+                ls="none",
+                marker="s",
+                ms=6,
+                mfc="none",
+                mec="k",
+                label="anchor: matched ending tangent",
+            )
+        )
+    items.append(
+        Line2D(
+            [],
+            [],
+            color="tab:blue",
+            lw=2.0,
+            label="corresponding segments (one colour per pair)" if segments else "contour",
+        )
+    )
+    return items
 
 
 def plot_landmarks(
@@ -654,11 +704,11 @@ def plot_all_landmarks(
     n_flagged = int(np.sum(quality.flagged)) if quality is not None else 0
     pages = -(-s_count // per_page)
     cols = max(1, min(columns, per_page, s_count))
-    rows = -(-min(per_page, s_count) // cols)
     written = []
     for page in range(pages):
         first = page * per_page
         last = min(first + per_page, s_count)
+        rows = -(-(last - first) // cols)  # a short last page gets only the rows it fills
         fig, axes = plt.subplots(
             rows, cols, figsize=(3.3 * cols + 0.9, 3.5 * rows + 0.6), squeeze=False
         )
@@ -694,10 +744,11 @@ def plot_all_landmarks(
         if quality is not None:
             title += f"; {n_flagged} flagged (red)"
         if step > 1:
-            title += f"; every {step}th numbered"
+            title += f"; landmarks 0, {step}, {2 * step}, … numbered"
         fig.suptitle(title, fontsize=11)
-        fig.tight_layout(rect=(0.0, 0.0, 1.0 - 0.7 / (3.3 * cols + 0.9), 0.97))
-        bar_ax = fig.add_axes((1.0 - 0.55 / (3.3 * cols + 0.9), 0.15, 0.012, 0.7))
+        width = 3.3 * cols + 0.9
+        fig.tight_layout(rect=(0.0, 0.0, 1.0 - 1.2 / width, 0.97))
+        bar_ax = fig.add_axes((1.0 - 1.0 / width, 0.15, 0.012, 0.7))
         bar = fig.colorbar(mpl.cm.ScalarMappable(norm=norm, cmap=colour_map), cax=bar_ax)
         bar.set_label("landmark index")
         path = _page_path(out_path_pattern, page + 1)

@@ -1,11 +1,11 @@
 //! The synthetic shape families and the rasteriser, for `medialmark.synthetic`.
 
 use numpy::ndarray::Array2;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray2, PyArrayLike2};
+use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 
 use crate::python::errors::to_pyerr;
-use crate::python::shape::{points_from_array, points_to_array};
+use crate::python::shape::{points_from_any, points_to_array};
 use crate::synthetic;
 
 /// `count` synthetic hands, deterministic in `seed`.
@@ -30,11 +30,11 @@ pub fn synthetic_kidneys(py: Python<'_>, count: usize, seed: u64) -> Vec<Bound<'
 #[pyfunction]
 pub fn rasterize<'py>(
     py: Python<'py>,
-    polygon: PyArrayLike2<'py, f64, AllowTypeChange>,
+    polygon: &Bound<'py, PyAny>,
     width: usize,
     height: usize,
 ) -> PyResult<Bound<'py, PyArray2<bool>>> {
-    let pts = points_from_array(&polygon, "polygon")?;
+    let pts = points_from_any(py, polygon, "polygon")?;
     let mask = py
         .detach(|| synthetic::rasterize(&pts, width, height))
         .map_err(to_pyerr)?;

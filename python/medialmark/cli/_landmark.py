@@ -154,13 +154,9 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 reference=lm.reference,
             )
             written += [p.name for p in pages]
-            shown = list(range(min(len(shapes), 16)))
             _close(
                 plot.plot_gallery(
-                    [shapes[i] for i in shown],
-                    titles=[short[i] for i in shown],
-                    gamma=args.gamma,
-                    save=stage / "shapes.png",
+                    shapes, titles=short, gamma=args.gamma, most=16, save=stage / "shapes.png"
                 )
             )
             written.append("shapes.png")
