@@ -37,7 +37,9 @@ truth (a near-symmetric source: rotating devices, stars; the truth is then ambig
 Methods (``--methods``, comma-separated labels):
 
 ``medialmark`` / ``medialmark pose=fixed`` / ``xie_heng``
-    ``mm.match(a, b, **kw)`` with ``{}``, ``{"pose": "fixed"}``, ``{"method": "xie_heng"}``; the
+    ``mm.match(a, b, **kw)`` with ``{}``, ``{"pose": "fixed"}``, ``{"method": "xie_heng"}``
+    (any ``medialmark key=value ...`` label passes those keywords, e.g. ``medialmark
+    pose_candidates=6``); the
     knots are ``points_a`` / ``points_b``. ``medialmark rotation_invariant`` (shape-context angles
     from the local tangent, ``{"rotation_invariant": True}``) is a reference row. A keyword the installed build rejects (TypeError or
     ValueError on a probe pair) gives the row "skipped: not available". Timed from the two masks
@@ -580,6 +582,29 @@ def elastic_method(t: int = 200, seeds: int = 2, full: bool = False) -> Method:
     return run
 
 
+def _keyword_value(text: str) -> Any:
+    """A ``key=value`` value of a method label: bool, int, float or string."""
+    if text in ("True", "False"):
+        return text == "True"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def method_row(label: str, elastic_seeds: int) -> tuple[str, Any] | None:
+    """The row of a method label: a named one, or ``medialmark k=v k=v`` (any match keywords)."""
+    named = method_table(elastic_seeds)
+    if label in named:
+        return named[label]
+    words = label.split()
+    if words and words[0] == "medialmark" and len(words) > 1 and all("=" in w for w in words[1:]):
+        return ("mm", {k: _keyword_value(v) for k, v in (w.split("=", 1) for w in words[1:])})
+    return None
+
+
 def method_table(elastic_seeds: int) -> dict[str, tuple[str, Any]]:
     """label -> (kind, payload): medialmark rows carry their match keywords."""
     return {
@@ -718,11 +743,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     ap.add_argument("--worst", type=int, default=5, help="list the worst pairs of each method")
     args = ap.parse_args(argv)
 
-    table = method_table(args.elastic_seeds)
     labels = [s.strip() for s in args.methods.split(",") if s.strip()]
-    unknown = [x for x in labels if x not in table]
+    rows = {x: method_row(x, args.elastic_seeds) for x in labels}
+    unknown = [x for x, row in rows.items() if row is None]
     if unknown:
-        ap.error(f"unknown methods {unknown}; known: {', '.join(table)}")
+        known = ", ".join(method_table(args.elastic_seeds))
+        ap.error(f"unknown methods {unknown}; known: {known}, or 'medialmark key=value ...'")
+    table = {x: row for x, row in rows.items() if row is not None}
     sets = SETS if args.set == "both" else (args.set,)
     sets = tuple(s for s in sets if _available(s))
     if not sets:

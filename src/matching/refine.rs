@@ -191,6 +191,9 @@ fn pass(
     let mut how: Vec<u8> = Vec::new();
     for i in 1..=r {
         let (jlo, jhi) = (lo[i], hi[i]);
+        if jhi < jlo {
+            continue; // the band holds no cell in this row: it stays unreachable
+        }
         best.clear();
         best.resize(jhi + 1 - jlo, f64::INFINITY);
         how.clear();
@@ -202,6 +205,9 @@ fn pass(
             }
             let pi = i - di;
             let (plo, phi) = (lo[pi], hi[pi]);
+            if phi < plo {
+                continue;
+            }
             let prev = &d[off[pi]..off[pi] + (phi + 1 - plo)];
             let (av, al) = (ca.v[di - 1][pi], ca.len[di - 1][pi]);
             let (bv, bl) = (&cb.v[dj - 1], &cb.len[dj - 1]);
@@ -443,5 +449,148 @@ mod tests {
         assert!(z.abs() < 1e-15);
         assert!(chord_cost([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [2.0, 0.0]) > 0.1);
         assert!(chord_cost([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 1.0]) > 1.0);
+    }
+
+    /// The cell-by-cell dynamic programme [`pass`] replaced (its first version), as an oracle.
+    fn pass_reference(
+        ga: &[Point],
+        gb: &[Point],
+        start: usize,
+        center: &[f64],
+        band: usize,
+    ) -> Option<(f64, Vec<(usize, usize)>)> {
+        let r = ga.len();
+        let lo: Vec<usize> = (0..=r)
+            .map(|i| {
+                let c = center[i].round() as i64 - band as i64;
+                c.max((start + i / 3) as i64) as usize
+            })
+            .collect();
+        let hi: Vec<usize> = (0..=r)
+            .map(|i| {
+                let c = center[i].round() as i64 + band as i64;
+                (c.max(0) as usize).min(start + 3 * i)
+            })
+            .collect();
+        if lo[0] > start || hi[0] < start || lo[r] > start + r || hi[r] < start + r {
+            return None;
+        }
+        let mut off = Vec::with_capacity(r + 2);
+        let mut size = 0;
+        for i in 0..=r {
+            off.push(size);
+            size += hi[i].saturating_sub(lo[i]) + 1;
+        }
+        let mut d = vec![f64::INFINITY; size];
+        let mut from = vec![u8::MAX; size];
+        let idx = |i: usize, j: usize| -> Option<usize> {
+            (j >= lo[i] && j <= hi[i]).then(|| off[i] + j - lo[i])
+        };
+        if let Some(k) = idx(0, start) {
+            d[k] = 0.0;
+        }
+        let at = |g: &[Point], j: usize| g[j % g.len()];
+        for i in 1..=r {
+            for j in lo[i]..=hi[i] {
+                let mut best = f64::INFINITY;
+                let mut how = u8::MAX;
+                for (s, &(di, dj)) in STEPS.iter().enumerate() {
+                    if di > i || dj > j {
+                        continue;
+                    }
+                    let Some(p) = idx(i - di, j - dj) else {
+                        continue;
+                    };
+                    let prev = d[p];
+                    if !prev.is_finite() {
+                        continue;
+                    }
+                    let c = prev + chord_cost(at(ga, i - di), at(ga, i), at(gb, j - dj), at(gb, j));
+                    if c < best {
+                        best = c;
+                        how = s as u8;
+                    }
+                }
+                let k = off[i] + j - lo[i];
+                d[k] = best;
+                from[k] = how;
+            }
+        }
+        let end = idx(r, start + r)?;
+        if !d[end].is_finite() {
+            return None;
+        }
+        let mut path = vec![(r, start + r)];
+        let (mut i, mut j) = (r, start + r);
+        while i > 0 {
+            let k = idx(i, j)?;
+            let (di, dj) = *STEPS.get(from[k] as usize)?;
+            i -= di;
+            j -= dj;
+            path.push((i, j));
+        }
+        path.reverse();
+        Some((d[end], path))
+    }
+
+    fn wobbly(n: usize, phase: f64, amp: f64) -> Vec<Point> {
+        (0..n)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / n as f64;
+                let r = 1.0 + amp * (3.0 * t + phase).sin();
+                [r * t.cos() / 7.0, r * t.sin() / 7.0]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn pass_matches_the_cell_by_cell_programme_bit_for_bit() {
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..40 {
+            let r = 24 + case % 7;
+            let ga = wobbly(r, next(), 0.3 * next());
+            let gb = wobbly(r, 6.0 * next(), 0.3 * next());
+            let start = (next() * r as f64) as usize % r;
+            let band = 2 + case % 4;
+            // A map that wanders off the diagonal, so some rows' bands are empty.
+            let push = 8.0 * next();
+            let center: Vec<f64> = (0..=r)
+                .map(|i| {
+                    let x = i as f64 / r as f64;
+                    start as f64 + i as f64 + push * (std::f64::consts::PI * x).sin()
+                })
+                .collect();
+            let got = pass(&ga, &gb, start, &center, band);
+            let want = pass_reference(&ga, &gb, start, &center, band);
+            match (got, want) {
+                (None, None) => {}
+                (Some((c1, p1)), Some((c2, p2))) => {
+                    assert_eq!(c1.to_bits(), c2.to_bits(), "case {case}");
+                    assert_eq!(p1, p2, "case {case}");
+                }
+                (g, w) => panic!(
+                    "case {case}: {:?} against {:?}",
+                    g.map(|x| x.0),
+                    w.map(|x| x.0)
+                ),
+            }
+        }
+    }
+
+    #[test]
+    fn pass_survives_a_row_with_an_empty_band() {
+        let r = 12;
+        let (ga, gb) = (wobbly(r, 0.0, 0.2), wobbly(r, 1.0, 0.2));
+        let mut center: Vec<f64> = (0..=r).map(|i| i as f64).collect();
+        center[1] = 8.0; // lo[1] = 6 > hi[1] = 3
+        let got = pass(&ga, &gb, 0, &center, 2);
+        let want = pass_reference(&ga, &gb, 0, &center, 2);
+        assert_eq!(got.map(|x| x.0.to_bits()), want.map(|x| x.0.to_bits()));
     }
 }
