@@ -334,8 +334,8 @@ impl SegmentBvh {
 mod tests {
     use super::*;
     use crate::geometry::point_segment_dist;
-    use crate::medial::tests::{circle, ellipse, splitmix, star};
     use crate::medial::{medial_axis, MedialParams};
+    use crate::testutil::{circle, ellipse, splitmix, star};
 
     fn brute(p: Point, sk: &Skeleton) -> f64 {
         let mut segs = Vec::new();
@@ -384,7 +384,7 @@ mod tests {
     fn grid_matches_brute_force() {
         for (k, c) in [
             star(50.0, 0.35, 400),
-            crate::medial::tests::noisy_circle(30.0, 0.05, 300, 3),
+            crate::testutil::noisy_circle(30.0, 0.05, 300, 3),
         ]
         .iter()
         .enumerate()

@@ -19,6 +19,8 @@ mod python;
 pub mod sampling;
 pub mod shape;
 pub mod synthetic;
+#[cfg(test)]
+pub(crate) mod testutil;
 
 pub use error::{Error, Result};
 pub use geometry::Point;

@@ -689,8 +689,8 @@ fn gamma_sample_reference(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<
 mod tests {
     use super::*;
     use crate::lfs::local_feature_size;
-    use crate::medial::tests::{circle, ellipse, hand, splitmix, star};
     use crate::medial::{medial_axis, MedialParams};
+    use crate::testutil::{circle, ellipse, hand, splitmix, star};
 
     fn lfs_of(c: &[Point]) -> Vec<f64> {
         let sk = medial_axis(c, &MedialParams::default()).unwrap();
@@ -759,7 +759,7 @@ mod tests {
         let mut st = 42u64;
         for trial in 0..40 {
             let n = 12 + trial % 5;
-            let c = crate::medial::tests::noisy_circle(10.0, 0.1, n, trial as u64 + 1);
+            let c = crate::testutil::noisy_circle(10.0, 0.1, n, trial as u64 + 1);
             let lfs: Vec<f64> = (0..n).map(|_| 3.0 + 25.0 * splitmix(&mut st)).collect();
             let g = 0.2 + 0.6 * splitmix(&mut st);
             let s = gamma_sample(&c, &lfs, g).unwrap();
@@ -818,7 +818,7 @@ mod tests {
         }
         for t in 0..60u64 {
             let n = 20 + (splitmix(&mut st) * 400.0) as usize;
-            let c = crate::medial::tests::noisy_circle(30.0, 0.15, n, t + 1);
+            let c = crate::testutil::noisy_circle(30.0, 0.15, n, t + 1);
             // rough, non-smooth LFS values make arcs of very different lengths
             let lfs: Vec<f64> = (0..n).map(|_| 1.0 + 40.0 * splitmix(&mut st)).collect();
             shapes.push((c, lfs));
@@ -855,7 +855,7 @@ mod tests {
 
     #[test]
     fn even_and_curvature_samples() {
-        let c = crate::medial::tests::rectangle(300.0, 150.0, 0.0, 1800);
+        let c = crate::testutil::rectangle(300.0, 150.0, 0.0, 1800);
         let e = even_sample(&c, 9).unwrap();
         assert_eq!(e.len(), 9);
         assert_eq!(e[0], 0);
