@@ -14,31 +14,8 @@
 //!
 //! A traced mask boundary is a staircase: its vertices are within half a pixel of the true curve,
 //! but its direction jumps by 45° at every step, which the medial axis turns into spurious
-//! branches. [`DEFAULT_MASK_SMOOTHING`] = 1.5 px was chosen by measurement, printed by
-//! `cargo test --release --test contour measure_mask_smoothing -- --ignored --nocapture`:
-//! discs and 2:1 ellipses (major semi-axis R = 20, 50, 100, 200 px, 4 random sub-pixel centres
-//! each) rasterised by pixel-centre inclusion, traced, resampled at ~1 px spacing with sigma `s`
-//! and compared with the true curve (worst over the 32 shapes; deviation = distance to the true
-//! curve; curvature from turning angles):
-//!
-//! | sigma (px) | max dev (px) | RMS dev (px) | RMS curvature error (1/px) | same, R = 20 disc, × R |
-//! |-----------:|-------------:|-------------:|---------------------------:|-----------------------:|
-//! | 0          | 0.496        | 0.252        | 0.408                      | 8.17                   |
-//! | 0.5        | 0.489        | 0.225        | 0.259                      | 5.03                   |
-//! | 1.0        | 0.489        | 0.191        | 0.117                      | 2.20                   |
-//! | 1.25       | 0.488        | 0.184        | 0.081                      | 1.49                   |
-//! | **1.5**    | 0.489        | **0.182**    | 0.058                      | 1.03                   |
-//! | 1.75       | 0.496        | 0.188        | 0.043                      | 0.73                   |
-//! | 2.0        | 0.557        | 0.204        | 0.033                      | 0.53                   |
-//! | 3.0        | 0.909        | 0.357        | 0.015                      | 0.19                   |
-//!
-//! The distance to the true curve is smallest at 1.5 px (larger sigma shrinks the tight ends of
-//! the small ellipses), where the curvature noise is 7× below the raw staircase. On real shapes
-//! (all of Kimia-99 and every 7th MPEG-7 shape, 299) the largest distance of the smoothed contour
-//! from the raw traced one is (median / 90th percentile / max over shapes) 0.37 / 0.43 / 0.46 px
-//! at sigma 1.0, 0.61 / 0.68 / 0.71 px at 1.5, 0.82 / 0.93 / 0.99 px at 2.0 and
-//! 1.22 / 1.33 / 1.42 px at 3.0: at 1.5 no point of any real shape moves by more than 0.71 px, so
-//! thin parts (legs, antennae, the fingers of the 128-px Kimia hands) keep their tips.
+//! branches. [`DEFAULT_MASK_SMOOTHING`] = 1.5 px was chosen by measurement: see
+//! `docs/contour-measurements.md`.
 
 use crate::error::{Error, Result};
 use crate::geometry::{area_centroid, dist, perimeter, signed_area, Point};
