@@ -17,6 +17,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use medialmark::contour::{self, ContourParams};
 use medialmark::descriptor::{shape_contexts, ShapeContextParams};
 use medialmark::matching::{match_inputs, MatchInput, MatchParams};
+use medialmark::rng::SplitMix64;
 use medialmark::synthetic::{self, HandParams};
 use medialmark::{assign, lfs, mask, medial, sampling, Point, Shape, ShapeParams};
 
@@ -35,17 +36,8 @@ fn dense_hand(n: usize) -> Vec<Point> {
 
 /// A fixed-seed splitmix64 stream of uniform numbers in [0, 1).
 fn uniform_stream(seed: u64, len: usize) -> Vec<f64> {
-    let mut state = seed;
-    (0..len)
-        .map(|_| {
-            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            (z >> 11) as f64 / (1u64 << 53) as f64
-        })
-        .collect()
+    let mut rng = SplitMix64::new(seed);
+    (0..len).map(|_| rng.next_f64()).collect()
 }
 
 fn bench_contour(c: &mut Criterion) {

@@ -194,22 +194,7 @@ fn solve_wide(cost: &[f64], nr: usize, nc: usize) -> Result<Vec<usize>> {
 mod tests {
     use super::*;
 
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        }
-        fn below(&mut self, n: u64) -> u64 {
-            self.next() % n
-        }
-        fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::rng::SplitMix64;
 
     /// Minimum over all injective maps of the smaller side into the larger (None if all infinite).
     fn brute(cost: &[f64], rows: usize, cols: usize) -> Option<f64> {
@@ -291,12 +276,13 @@ mod tests {
 
     #[test]
     fn brute_force_random_real_costs() {
-        let mut rng = Rng(1);
+        let mut rng = SplitMix64::new(1);
         for rows in 1..=7 {
             for cols in 1..=7 {
                 for _ in 0..6 {
-                    let cost: Vec<f64> =
-                        (0..rows * cols).map(|_| rng.unit() * 10.0 - 3.0).collect();
+                    let cost: Vec<f64> = (0..rows * cols)
+                        .map(|_| rng.next_f64() * 10.0 - 3.0)
+                        .collect();
                     check(&cost, rows, cols);
                 }
             }
@@ -305,7 +291,7 @@ mod tests {
 
     #[test]
     fn brute_force_integer_ties_and_inf() {
-        let mut rng = Rng(42);
+        let mut rng = SplitMix64::new(42);
         for rows in 1..=7 {
             for cols in 1..=7 {
                 for trial in 0..8 {
@@ -335,7 +321,7 @@ mod tests {
         let a = lapjv(&[0.0; 12], 4, 3).unwrap();
         assert_eq!(a.pairs(), vec![[0, 0], [1, 1], [2, 2]]);
         assert_eq!(a.row_to_col[3], None);
-        let mut rng = Rng(9);
+        let mut rng = SplitMix64::new(9);
         let cost: Vec<f64> = (0..30).map(|_| rng.below(3) as f64).collect();
         assert_eq!(lapjv(&cost, 5, 6).unwrap(), lapjv(&cost, 5, 6).unwrap());
     }
@@ -375,9 +361,9 @@ mod tests {
 
     #[test]
     fn larger_random_is_consistent_with_transpose() {
-        let mut rng = Rng(5);
+        let mut rng = SplitMix64::new(5);
         let (r, c) = (40, 57);
-        let cost: Vec<f64> = (0..r * c).map(|_| rng.unit()).collect();
+        let cost: Vec<f64> = (0..r * c).map(|_| rng.next_f64()).collect();
         let mut t = vec![0.0; r * c];
         for i in 0..r {
             for j in 0..c {

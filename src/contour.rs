@@ -18,7 +18,9 @@
 //! `docs/contour-measurements.md`.
 
 use crate::error::{Error, Result};
-use crate::geometry::{area_centroid, dist, perimeter, signed_area, Point};
+use crate::geometry::{
+    area_centroid, bounding_box, dist, orient, perimeter, segments_intersect, signed_area, Point,
+};
 use crate::mask::Mask;
 
 /// Gaussian sigma, in pixels, recommended for contours traced from masks (see the
@@ -225,7 +227,7 @@ pub fn validate_polygon(points: &[Point]) -> Result<Vec<Point>> {
             )));
         }
     }
-    let (lo, hi) = bbox(points);
+    let (lo, hi) = bounding_box(points);
     let tol = 1e-12 * dist(lo, hi);
     let mut pts: Vec<Point> = Vec::with_capacity(points.len());
     let mut idx: Vec<usize> = Vec::with_capacity(points.len());
@@ -341,18 +343,6 @@ pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Contour> {
         perimeter: per,
         area,
     })
-}
-
-fn bbox(points: &[Point]) -> (Point, Point) {
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for p in points {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    (lo, hi)
 }
 
 /// Shoelace area relative to the first point (less cancellation far from the origin).
@@ -478,35 +468,6 @@ fn smooth(poly: &[Point], sigma: f64, samples: usize) -> Vec<Point> {
         .collect()
 }
 
-fn orient(a: Point, b: Point, c: Point) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-}
-
-/// `c` (collinear with a-b) lies within the segment's bounding box.
-fn on_segment(a: Point, b: Point, c: Point) -> bool {
-    c[0] >= a[0].min(b[0])
-        && c[0] <= a[0].max(b[0])
-        && c[1] >= a[1].min(b[1])
-        && c[1] <= a[1].max(b[1])
-}
-
-/// Closed segments p1-p2 and q1-q2 share a point.
-fn segments_intersect(p1: Point, p2: Point, q1: Point, q2: Point) -> bool {
-    let d1 = orient(q1, q2, p1);
-    let d2 = orient(q1, q2, p2);
-    let d3 = orient(p1, p2, q1);
-    let d4 = orient(p1, p2, q2);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
-        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
-    {
-        return true;
-    }
-    (d1 == 0.0 && on_segment(q1, q2, p1))
-        || (d2 == 0.0 && on_segment(q1, q2, p2))
-        || (d3 == 0.0 && on_segment(p1, p2, q1))
-        || (d4 == 0.0 && on_segment(p1, p2, q2))
-}
-
 /// Edges `i` and `j` (`i < j`) of the closed polygon intersect other than at their shared vertex.
 fn edges_conflict(pts: &[Point], i: usize, j: usize) -> bool {
     let n = pts.len();
@@ -532,7 +493,7 @@ pub(crate) fn find_self_intersection(pts: &[Point]) -> Option<(usize, usize)> {
     if n < 3 {
         return None;
     }
-    let (lo, hi) = bbox(pts);
+    let (lo, hi) = bounding_box(pts);
     let (wx, wy) = (hi[0] - lo[0], hi[1] - lo[1]);
     let cell = ((wx * wy / n as f64).sqrt()).max(wx.max(wy) / n as f64);
     if !(cell > 0.0 && cell.is_finite()) {
@@ -633,19 +594,7 @@ mod tests {
     use super::*;
     use crate::geometry::perimeter;
 
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        }
-        fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::rng::SplitMix64;
 
     fn mask_fn(w: usize, h: usize, f: impl Fn(f64, f64) -> bool) -> Mask {
         let data = (0..w * h)
@@ -691,7 +640,7 @@ mod tests {
         let full = Mask::new(4, 3, vec![true; 12]).unwrap();
         let b = trace_boundary(&full).unwrap();
         assert!((signed_area(&b) - 11.5).abs() < 1e-12);
-        let (lo, hi) = bbox(&b);
+        let (lo, hi) = bounding_box(&b);
         assert_eq!((lo, hi), ([-0.5, -0.5], [3.5, 2.5]));
         assert!(validate_polygon(&b).is_ok());
     }
@@ -798,15 +747,18 @@ mod tests {
         ));
     }
 
-    fn random_polygon(rng: &mut Rng, n: usize, star: bool) -> Vec<Point> {
+    fn random_polygon(rng: &mut SplitMix64, n: usize, star: bool) -> Vec<Point> {
         (0..n)
             .map(|i| {
                 if star {
-                    let t = (i as f64 + 0.8 * rng.unit()) / n as f64 * std::f64::consts::TAU;
-                    let r = 1.0 + 3.0 * rng.unit();
+                    let t = (i as f64 + 0.8 * rng.next_f64()) / n as f64 * std::f64::consts::TAU;
+                    let r = 1.0 + 3.0 * rng.next_f64();
                     [r * t.cos(), r * t.sin()]
                 } else {
-                    [(rng.unit() * 8.0).round(), (rng.unit() * 8.0).round()]
+                    [
+                        (rng.next_f64() * 8.0).round(),
+                        (rng.next_f64() * 8.0).round(),
+                    ]
                 }
             })
             .collect()
@@ -814,15 +766,15 @@ mod tests {
 
     #[test]
     fn intersection_grid_matches_brute_force() {
-        let mut rng = Rng(42);
+        let mut rng = SplitMix64::new(42);
         let mut hits = 0;
         for trial in 0..3000 {
-            let n = 3 + (rng.next() % 40) as usize;
+            let n = 3 + (rng.next_u64() % 40) as usize;
             let mut p = random_polygon(&mut rng, n, trial % 2 == 0);
             if trial % 4 == 0 {
                 // a few random perturbations of a simple star
-                let k = (rng.next() % n as u64) as usize;
-                p[k] = [rng.unit() * 6.0 - 3.0, rng.unit() * 6.0 - 3.0];
+                let k = (rng.next_u64() % n as u64) as usize;
+                p[k] = [rng.next_f64() * 6.0 - 3.0, rng.next_f64() * 6.0 - 3.0];
             }
             let g = find_self_intersection(&p);
             let b = brute_force(&p);

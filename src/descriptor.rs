@@ -440,18 +440,10 @@ pub fn chi2_matrix(a: &ShapeContexts, b: &ShapeContexts) -> Vec<f64> {
 mod tests {
     use super::*;
 
-    fn splitmix(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
     fn random_points(n: usize, seed: u64) -> Vec<Point> {
-        let mut s = seed;
+        let mut s = crate::rng::SplitMix64::new(seed);
         (0..n)
-            .map(|_| [splitmix(&mut s) * 10.0 - 3.0, splitmix(&mut s) * 7.0 + 1.0])
+            .map(|_| [s.next_f64() * 10.0 - 3.0, s.next_f64() * 7.0 + 1.0])
             .collect()
     }
 

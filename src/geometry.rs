@@ -83,8 +83,10 @@ pub fn cumulative_arclength(points: &[Point]) -> Vec<f64> {
     s
 }
 
-/// Distance from point `p` to the segment `a`–`b`.
-pub fn point_segment_dist(p: Point, a: Point, b: Point) -> f64 {
+/// Squared distance from point `p` to the segment `a`–`b`: the foot of the perpendicular
+/// (clamped to the segment; `a` itself for a zero-length segment), then [`dist2`] to it.
+#[inline]
+pub fn point_segment_dist2(p: Point, a: Point, b: Point) -> f64 {
     let ab = [b[0] - a[0], b[1] - a[1]];
     let ap = [p[0] - a[0], p[1] - a[1]];
     let l2 = ab[0] * ab[0] + ab[1] * ab[1];
@@ -93,7 +95,128 @@ pub fn point_segment_dist(p: Point, a: Point, b: Point) -> f64 {
     } else {
         0.0
     };
-    dist(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+    dist2(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+}
+
+/// Distance from point `p` to the segment `a`–`b`: the square root of [`point_segment_dist2`]
+/// (so `point_segment_dist(p, a, b) == point_segment_dist2(p, a, b).sqrt()` to the bit).
+#[inline]
+pub fn point_segment_dist(p: Point, a: Point, b: Point) -> f64 {
+    point_segment_dist2(p, a, b).sqrt()
+}
+
+/// Axis-aligned bounding box `(lo, hi)` of the points; `([inf, inf], [-inf, -inf])` when empty.
+pub fn bounding_box(points: &[Point]) -> (Point, Point) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Length of the diagonal of the bounding box (`hypot` of its sides); 0 for no points.
+pub fn bbox_diagonal(points: &[Point]) -> f64 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let (lo, hi) = bounding_box(points);
+    (hi[0] - lo[0]).hypot(hi[1] - lo[1])
+}
+
+/// Twice the signed area of the triangle `a, b, c`: positive when `c` is left of `a → b`.
+#[inline]
+pub fn orient(a: Point, b: Point, c: Point) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// `c` (collinear with `a`–`b`) lies within the segment's bounding box.
+#[inline]
+fn on_segment(a: Point, b: Point, c: Point) -> bool {
+    c[0] >= a[0].min(b[0])
+        && c[0] <= a[0].max(b[0])
+        && c[1] >= a[1].min(b[1])
+        && c[1] <= a[1].max(b[1])
+}
+
+/// The four orientations `[q1 q2 p1, q1 q2 p2, p1 p2 q1, p1 p2 q2]` of two segments.
+#[inline]
+fn orientations(p1: Point, p2: Point, q1: Point, q2: Point) -> [f64; 4] {
+    [
+        orient(q1, q2, p1),
+        orient(q1, q2, p2),
+        orient(p1, p2, q1),
+        orient(p1, p2, q2),
+    ]
+}
+
+/// Each segment has its ends strictly on both sides of the other's line.
+#[inline]
+fn straddle([d1, d2, d3, d4]: [f64; 4]) -> bool {
+    ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+}
+
+/// Does segment `p1`–`p2` properly cross segment `q1`–`q2` (each strictly straddles the other;
+/// touching and collinear overlap do not count)?
+#[inline]
+pub fn segments_cross(p1: Point, p2: Point, q1: Point, q2: Point) -> bool {
+    straddle(orientations(p1, p2, q1, q2))
+}
+
+/// Do the closed segments `p1`–`p2` and `q1`–`q2` share a point (a proper crossing, an end
+/// touching the other segment, or a collinear overlap)?
+#[inline]
+pub fn segments_intersect(p1: Point, p2: Point, q1: Point, q2: Point) -> bool {
+    let d = orientations(p1, p2, q1, q2);
+    if straddle(d) {
+        return true;
+    }
+    let [d1, d2, d3, d4] = d;
+    (d1 == 0.0 && on_segment(q1, q2, p1))
+        || (d2 == 0.0 && on_segment(q1, q2, p2))
+        || (d3 == 0.0 && on_segment(p1, p2, q1))
+        || (d4 == 0.0 && on_segment(p1, p2, q2))
+}
+
+/// Resamples a closed polygon to `n` points evenly spaced in arc length, starting at `poly[0]`:
+/// point `k` at arc length `total * k / n`, linearly interpolated on its edge. The polygon is
+/// returned unchanged when it has fewer than 2 points, `n` is 0 or its length is 0.
+///
+/// (`contour`'s resampling uses its own arithmetic, `k * (total / n)` with a clamped edge
+/// parameter, and stays there: the two differ in the last bits.)
+pub(crate) fn resample_closed(poly: &[Point], n: usize) -> Vec<Point> {
+    let m = poly.len();
+    if m < 2 || n == 0 {
+        return poly.to_vec();
+    }
+    let mut cum = Vec::with_capacity(m + 1);
+    let mut acc = 0.0;
+    cum.push(0.0);
+    for i in 0..m {
+        acc += dist(poly[i], poly[(i + 1) % m]);
+        cum.push(acc);
+    }
+    let total = acc;
+    if total <= 0.0 {
+        return poly.to_vec();
+    }
+    let mut out = Vec::with_capacity(n);
+    let mut seg = 0;
+    for k in 0..n {
+        let s = total * k as f64 / n as f64;
+        while seg + 1 < m && cum[seg + 1] <= s {
+            seg += 1;
+        }
+        let len = cum[seg + 1] - cum[seg];
+        let t = if len > 0.0 { (s - cum[seg]) / len } else { 0.0 };
+        let (a, b) = (poly[seg], poly[(seg + 1) % m]);
+        out.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+    }
+    out
 }
 
 #[cfg(test)]

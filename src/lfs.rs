@@ -15,7 +15,7 @@
 //! circle is its radius, the maximal inscribed radius.
 
 use crate::error::{Error, Result};
-use crate::geometry::{dist2, Point};
+use crate::geometry::{bounding_box, point_segment_dist2, Point};
 use crate::medial::{MedialAxis, Skeleton};
 
 /// The local feature size at each contour point: the distance to the nearest point of the
@@ -52,7 +52,7 @@ pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<
         return Err(Error::Degenerate("skeleton has no vertex".into()));
     }
     let mut out = Vec::with_capacity(contour.len());
-    let bvh = SegmentBvh::new(segs, bbox(contour));
+    let bvh = SegmentBvh::new(segs, bounding_box(contour));
     let mut prev: Option<usize> = None;
     for &p in contour {
         // Warm start: the previous point's nearest segment is usually (nearly) this one's, so
@@ -62,18 +62,6 @@ pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<
         prev = Some(k);
     }
     Ok(out)
-}
-
-fn bbox(points: &[Point]) -> (Point, Point) {
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for p in points {
-        for a in 0..2 {
-            lo[a] = lo[a].min(p[a]);
-            hi[a] = hi[a].max(p[a]);
-        }
-    }
-    (lo, hi)
 }
 
 /// Clips segment `a`-`b` to the box `[lo, hi]` (Liang-Barsky); `None` when it misses the box.
@@ -208,22 +196,6 @@ fn box_of(segs: &[[Point; 2]]) -> (Point, Point) {
     (lo, hi)
 }
 
-/// Squared distance from `p` to the segment `s`, computed exactly as
-/// [`point_segment_dist`](crate::geometry::point_segment_dist) computes it before its square root.
-#[inline]
-fn seg_dist2(p: Point, s: &[Point; 2]) -> f64 {
-    let (a, b) = (s[0], s[1]);
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let ap = [p[0] - a[0], p[1] - a[1]];
-    let l2 = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if l2 > 0.0 {
-        ((ap[0] * ab[0] + ap[1] * ab[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    dist2(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
-}
-
 /// Squared distance from `p` to the box `[lo, hi]` (0 inside).
 #[inline]
 fn box_dist2(p: Point, lo: Point, hi: Point) -> f64 {
@@ -279,7 +251,9 @@ impl SegmentBvh {
         // Squared distances throughout (sqrt is monotone and correctly rounded, so the final
         // root is exactly point_segment_dist of the winning segment).
         let (mut best2, mut arg) = match hint {
-            Some(k) if k < self.segs.len() => (seg_dist2(p, &self.segs[k]), k),
+            Some(k) if k < self.segs.len() => {
+                (point_segment_dist2(p, self.segs[k][0], self.segs[k][1]), k)
+            }
             _ => (f64::INFINITY, 0),
         };
         // Boxes are pruned against best^2 with a little slack, so that a rounding of the box
@@ -296,7 +270,7 @@ impl SegmentBvh {
             if node.count > 0 {
                 let s = node.start as usize;
                 for (i, seg) in self.segs[s..s + node.count as usize].iter().enumerate() {
-                    let d2 = seg_dist2(p, seg);
+                    let d2 = point_segment_dist2(p, seg[0], seg[1]);
                     if d2 < best2 {
                         best2 = d2;
                         arg = s + i;
@@ -335,7 +309,8 @@ mod tests {
     use super::*;
     use crate::geometry::point_segment_dist;
     use crate::medial::{medial_axis, MedialParams};
-    use crate::testutil::{circle, ellipse, splitmix, star};
+    use crate::rng::SplitMix64;
+    use crate::testutil::{circle, ellipse, star};
 
     fn brute(p: Point, sk: &Skeleton) -> f64 {
         let mut segs = Vec::new();
@@ -396,12 +371,9 @@ mod tests {
                 assert!((l - b).abs() <= 1e-9 * b.max(1.0), "shape {k}: {l} vs {b}");
             }
             // Also query points far outside the axis' grid.
-            let mut st = 11u64;
+            let mut st = SplitMix64::new(11);
             for _ in 0..200 {
-                let q = [
-                    600.0 * splitmix(&mut st) - 300.0,
-                    600.0 * splitmix(&mut st) - 300.0,
-                ];
+                let q = [600.0 * st.next_f64() - 300.0, 600.0 * st.next_f64() - 300.0];
                 let grid_d = {
                     let mut segs = Vec::new();
                     collect_segments(&sk.interior, "i", &mut segs).unwrap();
@@ -432,12 +404,18 @@ mod tests {
 
     #[test]
     fn squared_segment_distance_matches_geometry() {
-        let mut st = 5u64;
+        let mut st = SplitMix64::new(5);
         for _ in 0..1000 {
-            let mut r = || 20.0 * splitmix(&mut st) - 10.0;
+            let mut r = || 20.0 * st.next_f64() - 10.0;
             let (p, a, b) = ([r(), r()], [r(), r()], [r(), r()]);
-            assert_eq!(seg_dist2(p, &[a, b]).sqrt(), point_segment_dist(p, a, b));
-            assert_eq!(seg_dist2(p, &[a, a]).sqrt(), point_segment_dist(p, a, a));
+            assert_eq!(
+                point_segment_dist2(p, a, b).sqrt(),
+                point_segment_dist(p, a, b)
+            );
+            assert_eq!(
+                point_segment_dist2(p, a, a).sqrt(),
+                point_segment_dist(p, a, a)
+            );
         }
     }
 

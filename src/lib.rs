@@ -9,6 +9,7 @@ pub mod contour;
 pub mod descriptor;
 pub mod error;
 pub mod geometry;
+mod graph;
 pub mod groupwise;
 pub mod lfs;
 pub mod mask;
@@ -16,6 +17,7 @@ pub mod matching;
 pub mod medial;
 #[cfg(feature = "python")]
 mod python;
+pub mod rng;
 pub mod sampling;
 pub mod shape;
 pub mod synthetic;

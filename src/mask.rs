@@ -35,6 +35,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::graph::{find_u32, union_u32};
 
 /// A binary image: `true` is foreground (the object), `false` background.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -331,7 +332,9 @@ pub fn largest_component(mask: &Mask) -> Result<Component> {
     let fg = runs(&mask.data, w, h, true);
     let mut parent: Vec<u32> = (0..fg.len() as u32).collect();
     link_rows(&fg, &mut parent, 1);
-    let root_of: Vec<u32> = (0..fg.len() as u32).map(|i| find(&mut parent, i)).collect();
+    let root_of: Vec<u32> = (0..fg.len() as u32)
+        .map(|i| find_u32(&mut parent, i))
+        .collect();
     // Components in order of their first run (= first pixel in raster order).
     let mut comp_of_root = vec![u32::MAX; fg.len()];
     let mut sizes: Vec<usize> = Vec::new();
@@ -396,14 +399,14 @@ pub fn largest_component(mask: &Mask) -> Result<Component> {
     let mut outside = vec![false; bg.len()];
     for (i, r) in bg.iter().enumerate() {
         if r.y == 0 || r.y as usize == h - 1 || r.x0 == 0 || r.x1 as usize == w - 1 {
-            let root = find(&mut parent, i as u32) as usize;
+            let root = find_u32(&mut parent, i as u32) as usize;
             outside[root] = true;
         }
     }
     let mut data = vec![true; w * h];
     let mut holes_filled = 0;
     for (i, r) in bg.iter().enumerate() {
-        let root = find(&mut parent, i as u32) as usize;
+        let root = find_u32(&mut parent, i as u32) as usize;
         let row = r.y as usize * w;
         if outside[root] {
             data[row + r.x0 as usize..=row + r.x1 as usize].fill(false);
@@ -467,16 +470,6 @@ fn runs(data: &[bool], w: usize, h: usize, value: bool) -> Vec<Run> {
     out
 }
 
-/// Root of `i` (path halving).
-fn find(parent: &mut [u32], mut i: u32) -> u32 {
-    while parent[i as usize] != i {
-        let p = parent[i as usize];
-        parent[i as usize] = parent[p as usize];
-        i = p;
-    }
-    i
-}
-
 /// Unions every run with the runs of the previous row that overlap it, widened by `reach`
 /// pixels on each side (1: 8-connectivity, 0: 4-connectivity). Runs must be in raster order.
 fn link_rows(runs: &[Run], parent: &mut [u32], reach: u32) {
@@ -498,12 +491,8 @@ fn link_rows(runs: &[Run], parent: &mut [u32], reach: u32) {
                 }
                 let mut t = j;
                 while t < cur && runs[t].x0 <= x1 + reach {
-                    let (a, b) = (find(parent, i as u32), find(parent, t as u32));
-                    if a != b {
-                        // the smaller index becomes the root: deterministic
-                        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-                        parent[hi as usize] = lo;
-                    }
+                    // the smaller index becomes the root: deterministic
+                    union_u32(parent, i as u32, t as u32);
                     t += 1;
                 }
             }
@@ -1175,14 +1164,8 @@ mod tests {
 
     #[test]
     fn largest_component_matches_reference() {
-        let mut st = 0x1234_5678u64;
-        let mut next = || {
-            st = st.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = st;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        };
+        let mut rng = crate::rng::SplitMix64::new(0x1234_5678);
+        let mut next = || rng.next_u64();
         for trial in 0..300 {
             let w = 1 + (next() % 40) as usize;
             let h = 1 + (next() % 40) as usize;
@@ -1203,14 +1186,8 @@ mod tests {
 
     #[test]
     fn auto_rule_matches_reference() {
-        let mut st = 0x9876_5432u64;
-        let mut next = || {
-            st = st.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = st;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        };
+        let mut rng = crate::rng::SplitMix64::new(0x9876_5432);
+        let mut next = || rng.next_u64();
         fn same<T: Sample>(v: &[T]) -> bool {
             let (a, b) = (auto_rule(v), auto_rule_reference(v));
             match (a, b) {
@@ -1258,14 +1235,8 @@ mod tests {
     #[test]
     fn largest_component_matches_reference_on_blobs() {
         // wide masks of rectangles: long runs exercise the block scans of `runs`
-        let mut st = 0x5555_1234u64;
-        let mut next = || {
-            st = st.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = st;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        };
+        let mut rng = crate::rng::SplitMix64::new(0x5555_1234);
+        let mut next = || rng.next_u64();
         for trial in 0..60 {
             let w = 1 + (next() % 200) as usize;
             let h = 1 + (next() % 60) as usize;

@@ -690,7 +690,8 @@ mod tests {
     use super::*;
     use crate::lfs::local_feature_size;
     use crate::medial::{medial_axis, MedialParams};
-    use crate::testutil::{circle, ellipse, hand, splitmix, star};
+    use crate::rng::SplitMix64;
+    use crate::testutil::{circle, ellipse, hand, star};
 
     fn lfs_of(c: &[Point]) -> Vec<f64> {
         let sk = medial_axis(c, &MedialParams::default()).unwrap();
@@ -756,12 +757,12 @@ mod tests {
 
     #[test]
     fn gamma_sample_is_minimal_on_small_cases() {
-        let mut st = 42u64;
+        let mut st = SplitMix64::new(42);
         for trial in 0..40 {
             let n = 12 + trial % 5;
             let c = crate::testutil::noisy_circle(10.0, 0.1, n, trial as u64 + 1);
-            let lfs: Vec<f64> = (0..n).map(|_| 3.0 + 25.0 * splitmix(&mut st)).collect();
-            let g = 0.2 + 0.6 * splitmix(&mut st);
+            let lfs: Vec<f64> = (0..n).map(|_| 3.0 + 25.0 * st.next_f64()).collect();
+            let g = 0.2 + 0.6 * st.next_f64();
             let s = gamma_sample(&c, &lfs, g).unwrap();
             assert!(satisfies_gamma(&c, &lfs, &s, g));
             // Ball masks: the brute-force optimum of the actual condition.
@@ -805,7 +806,7 @@ mod tests {
 
     #[test]
     fn gamma_sample_matches_reference() {
-        let mut st = 7u64;
+        let mut st = SplitMix64::new(7);
         let mut shapes: Vec<(Vec<Point>, Vec<f64>)> = Vec::new();
         for c in [
             ellipse(200.0, 100.0, 900),
@@ -817,15 +818,15 @@ mod tests {
             shapes.push((c, l));
         }
         for t in 0..60u64 {
-            let n = 20 + (splitmix(&mut st) * 400.0) as usize;
+            let n = 20 + (st.next_f64() * 400.0) as usize;
             let c = crate::testutil::noisy_circle(30.0, 0.15, n, t + 1);
             // rough, non-smooth LFS values make arcs of very different lengths
-            let lfs: Vec<f64> = (0..n).map(|_| 1.0 + 40.0 * splitmix(&mut st)).collect();
+            let lfs: Vec<f64> = (0..n).map(|_| 1.0 + 40.0 * st.next_f64()).collect();
             shapes.push((c, lfs));
         }
         for (k, (c, lfs)) in shapes.iter().enumerate() {
             for _ in 0..4 {
-                let g = 0.05 + 0.9 * splitmix(&mut st);
+                let g = 0.05 + 0.9 * st.next_f64();
                 let new = gamma_sample(c, lfs, g);
                 let old = gamma_sample_reference(c, lfs, g);
                 match (new, old) {

@@ -24,46 +24,15 @@
 //! ```
 
 use crate::error::{Error, Result};
-use crate::geometry::{dist, signed_area, Point};
+use crate::geometry::{dist, resample_closed, signed_area, Point};
 use crate::mask::Mask;
+use crate::rng::SplitMix64;
 
 // ---------------------------------------------------------------------------------------------
 // Random numbers
 // ---------------------------------------------------------------------------------------------
 
-/// splitmix64 (Steele, Lea & Flood 2014): tiny, fast, and good enough for shape jitter.
-struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    fn new(seed: u64) -> Self {
-        SplitMix64 { state: seed }
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)` with 53 random bits.
-    fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-
-    /// `base` times a factor uniform in `[1 - rel, 1 + rel)`.
-    fn jitter(&mut self, base: f64, rel: f64) -> f64 {
-        base * self.uniform(1.0 - rel, 1.0 + rel)
-    }
-}
+// The seeded stream is `crate::rng::SplitMix64` (splitmix64).
 
 // ---------------------------------------------------------------------------------------------
 // Implicit-function helpers
@@ -220,38 +189,6 @@ fn trace_largest_loop(f: impl Fn(Point) -> f64, bbox: [f64; 4], cells: usize) ->
         best.reverse();
     }
     best
-}
-
-/// Resamples a closed polygon to `n` points evenly spaced in arc length, starting at `poly[0]`.
-fn resample_closed(poly: &[Point], n: usize) -> Vec<Point> {
-    let m = poly.len();
-    if m < 2 || n == 0 {
-        return poly.to_vec();
-    }
-    let mut cum = Vec::with_capacity(m + 1);
-    let mut acc = 0.0;
-    cum.push(0.0);
-    for i in 0..m {
-        acc += dist(poly[i], poly[(i + 1) % m]);
-        cum.push(acc);
-    }
-    let total = acc;
-    if total <= 0.0 {
-        return poly.to_vec();
-    }
-    let mut out = Vec::with_capacity(n);
-    let mut seg = 0;
-    for k in 0..n {
-        let s = total * k as f64 / n as f64;
-        while seg + 1 < m && cum[seg + 1] <= s {
-            seg += 1;
-        }
-        let len = cum[seg + 1] - cum[seg];
-        let t = if len > 0.0 { (s - cum[seg]) / len } else { 0.0 };
-        let (a, b) = (poly[seg], poly[(seg + 1) % m]);
-        out.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
-    }
-    out
 }
 
 /// Rotates `p` by `angle` about `c` and scales it by `s` about `c`.
@@ -1321,16 +1258,6 @@ mod tests {
                 .with_hilum_depth(5.0),
         );
         check_polygon(&k, "kidney with bad params");
-    }
-
-    #[test]
-    fn splitmix_reference_values() {
-        // First outputs for seed 1234567 from the reference implementation.
-        let mut r = SplitMix64::new(1234567);
-        assert_eq!(r.next_u64(), 6457827717110365317);
-        assert_eq!(r.next_u64(), 3203168211198807973);
-        let x = r.next_f64();
-        assert!((0.0..1.0).contains(&x));
     }
 
     /// Writes /tmp/synthetic_hands.png and /tmp/synthetic_kidneys.png for a visual check:

@@ -2,33 +2,10 @@
 //! noisy circle, hand), the test stream of uniform numbers, marching squares and the shared-data
 //! loaders. Compiled only under `cfg(test)`.
 
-use crate::geometry::{cumulative_arclength, dist, perimeter, signed_area, Point};
+use crate::geometry::{dist, perimeter, resample_closed, signed_area, Point};
+use crate::rng::SplitMix64;
 use std::collections::HashMap;
 use std::f64::consts::PI;
-
-/// Closed curve sampled uniformly in arc length from a dense parametric polyline.
-pub(crate) fn resample_uniform(dense: &[Point], n: usize) -> Vec<Point> {
-    let s = cumulative_arclength(dense);
-    let total = perimeter(dense);
-    let m = dense.len();
-    let mut out = Vec::with_capacity(n);
-    let mut j = 0;
-    for k in 0..n {
-        let t = total * k as f64 / n as f64;
-        while j + 1 < m && s[j + 1] <= t {
-            j += 1;
-        }
-        let (a, b) = (dense[j], dense[(j + 1) % m]);
-        let seg = if j + 1 < m {
-            s[j + 1] - s[j]
-        } else {
-            total - s[j]
-        };
-        let u = if seg > 0.0 { (t - s[j]) / seg } else { 0.0 };
-        out.push([a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])]);
-    }
-    out
-}
 
 pub(crate) fn circle(r: f64, n: usize) -> Vec<Point> {
     (0..n)
@@ -46,7 +23,7 @@ pub(crate) fn ellipse(a: f64, b: f64, n: usize) -> Vec<Point> {
             [a * t.cos(), b * t.sin()]
         })
         .collect();
-    resample_uniform(&dense, n)
+    resample_closed(&dense, n)
 }
 
 /// Axis-aligned rectangle [0,w]x[0,h] with corner radius rc (0 = sharp), n points.
@@ -77,7 +54,7 @@ pub(crate) fn rectangle(w: f64, h: f64, rc: f64, n: usize) -> Vec<Point> {
         }
     }
     dense.dedup_by(|a, b| dist(*a, *b) < 1e-12);
-    resample_uniform(&dense, n)
+    resample_closed(&dense, n)
 }
 
 /// Five-lobed star r(t) = r0 (1 + amp cos 5t), uniformly resampled.
@@ -89,24 +66,16 @@ pub(crate) fn star(r0: f64, amp: f64, n: usize) -> Vec<Point> {
             [r * t.cos(), r * t.sin()]
         })
         .collect();
-    resample_uniform(&dense, n)
-}
-
-pub(crate) fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    resample_closed(&dense, n)
 }
 
 /// Circle with radial noise of relative amplitude `amp`.
 pub(crate) fn noisy_circle(r: f64, amp: f64, n: usize, seed: u64) -> Vec<Point> {
-    let mut st = seed;
+    let mut st = SplitMix64::new(seed);
     (0..n)
         .map(|i| {
             let t = 2.0 * PI * i as f64 / n as f64;
-            let rr = r * (1.0 + amp * (2.0 * splitmix(&mut st) - 1.0));
+            let rr = r * (1.0 + amp * (2.0 * st.next_f64() - 1.0));
             [rr * t.cos(), rr * t.sin()]
         })
         .collect()
@@ -140,7 +109,7 @@ pub(crate) fn hand(n: usize) -> Vec<Point> {
         v
     };
     let poly = iso_contour(&f, [-160.0, -60.0], [160.0, 160.0], 0.25);
-    resample_uniform(&poly, n)
+    resample_closed(&poly, n)
 }
 
 /// Marching squares of the zero level set of `f` (positive inside) over a box, returning the
@@ -280,5 +249,5 @@ pub(crate) fn image_contour(path: &std::path::Path, smooth: f64, spacing: f64) -
             .collect();
     }
     let n = (perimeter(&poly) / spacing).round() as usize;
-    resample_uniform(&poly, n)
+    resample_closed(&poly, n)
 }

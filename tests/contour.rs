@@ -12,6 +12,7 @@ use medialmark::contour::{
 };
 use medialmark::geometry::{dist, point_segment_dist, signed_area, Point};
 use medialmark::mask::{binarize, largest_component, read_mask, Mask, MaskParams, Pixels};
+use medialmark::rng::SplitMix64;
 use medialmark::Error;
 
 fn data_root() -> PathBuf {
@@ -218,17 +219,6 @@ fn public_api_round_trip() {
 // ---------------------------------------------------------------------------------------------
 // Measurements (ignored; run with --release -- --ignored --nocapture)
 
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Ellipse with semi-axes a (x) and b (y) rasterised by pixel-centre inclusion.
 fn ellipse_mask(a: f64, b: f64, c: Point) -> Mask {
     let w = (c[0] + a + 4.0).ceil() as usize;
@@ -273,12 +263,12 @@ const SIGMAS: [f64; 9] = [0.0, 0.5, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0];
 fn measure_mask_smoothing() {
     println!("synthetic discs and 2:1 ellipses, R = 20, 50, 100, 200 px, 4 sub-pixel centres each");
     println!("sigma | max dev px (worst) | rms dev px (worst) | rms curvature err 1/px (worst) | same, R=20 disc, x R");
-    let mut rng = Rng(7);
+    let mut rng = SplitMix64::new(7);
     let mut shapes = Vec::new();
     for &r in &[20.0, 50.0, 100.0, 200.0] {
         for k in 0..8 {
             let (a, b) = if k % 2 == 0 { (r, r) } else { (r, r / 2.0) };
-            let c = [a + 3.0 + rng.unit(), b + 3.0 + rng.unit()];
+            let c = [a + 3.0 + rng.next_f64(), b + 3.0 + rng.next_f64()];
             shapes.push((a, b, c, trace_boundary(&ellipse_mask(a, b, c)).unwrap()));
         }
     }

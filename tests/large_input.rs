@@ -20,6 +20,7 @@ use std::time::Instant;
 
 use medialmark::geometry::Point;
 use medialmark::mask::{binarize, MaskParams, Pixels};
+use medialmark::rng::SplitMix64;
 use medialmark::{Shape, ShapeParams};
 
 static SERIAL: Mutex<()> = Mutex::new(());
@@ -93,14 +94,8 @@ fn disc_mask(size: usize) {
 /// the worst case of the self-intersection check; `1e-6` is below the spacing.
 fn noisy_circle(n: usize, noise: f64) {
     let label = format!("noisy circle, {n} points, noise {noise:e}");
-    let mut state = 0x5EED_u64;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = SplitMix64::new(0x5EED);
+    let mut next = move || rng.next_f64();
     let pts: Vec<Point> = (0..n)
         .map(|k| {
             let t = std::f64::consts::TAU * k as f64 / n as f64;

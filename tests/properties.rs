@@ -14,7 +14,7 @@ use std::f64::consts::TAU;
 
 use medialmark::assign::lapjv;
 use medialmark::descriptor::ShapeContextParams;
-use medialmark::geometry::{dist, Point};
+use medialmark::geometry::{bounding_box, dist, Point};
 use medialmark::groupwise::{self, GroupwiseParams, Landmarks};
 use medialmark::matching::{match_inputs, MatchParams, Method};
 use medialmark::medial::MedialParams;
@@ -169,14 +169,7 @@ fn smooth_points(&(kind, seed, a, ratio): &(u8, u64, f64, f64)) -> Vec<Point> {
 }
 
 fn bbox_diag(points: &[Point]) -> f64 {
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for p in points {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = bounding_box(points);
     dist(lo, hi)
 }
 

@@ -2,18 +2,11 @@
 //! edges, the largest component, and the scale-axis removal of insignificant leaf branches.
 
 use crate::geometry::dist;
+use crate::graph::{find, union, Csr};
 
 use super::topology::classify;
 use super::voronoi::RawSide;
 use super::{MedialAxis, Side};
-
-fn find(parent: &mut [usize], mut x: usize) -> usize {
-    while parent[x] != x {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    x
-}
 
 impl RawSide {
     /// Prune (keep edges for which `keep(generators)`), contract zero-length edges, select the
@@ -52,20 +45,14 @@ impl RawSide {
         for &k in &kept {
             let [a, b] = self.edges[k];
             if dist(self.pos[a], self.pos[b]) <= tol {
-                let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-                if ra != rb {
-                    parent[ra.max(rb)] = ra.min(rb);
-                }
+                union(&mut parent, a, b);
             }
         }
         // Components over all kept edges (on the contracted graph).
         let mut comp = parent.clone();
         for &k in &kept {
             let [a, b] = self.edges[k];
-            let (ra, rb) = (find(&mut comp, a), find(&mut comp, b));
-            if ra != rb {
-                comp[ra.max(rb)] = ra.min(rb);
-            }
+            union(&mut comp, a, b);
         }
         let mut weight = vec![0.0f64; nv];
         let mut used = vec![false; nv];
@@ -191,23 +178,9 @@ fn simplify(
 ) {
     loop {
         let nv = axis.vertices.len();
-        let mut start = vec![0usize; nv + 1];
-        for &[a, b] in &axis.edges {
-            start[a + 1] += 1;
-            start[b + 1] += 1;
-        }
-        for v in 0..nv {
-            start[v + 1] += start[v];
-        }
-        let mut fill = start.clone();
-        let mut adj = vec![0usize; start[nv]];
-        for &[a, b] in &axis.edges {
-            adj[fill[a]] = b;
-            fill[a] += 1;
-            adj[fill[b]] = a;
-            fill[b] += 1;
-        }
-        let deg = |v: usize| start[v + 1] - start[v];
+        let g = Csr::new(nv, &axis.edges);
+        let (start, deg) = (&g.start, |v: usize| g.degree(v));
+        let adj = |slot: usize| g.adj[slot].0;
         let open = |v: usize| !interior && hull[v] && deg(v) == 1;
         // (relative protrusion, path without its base, base or MAX when the path is collapsed)
         let mut best: Option<(f64, Vec<usize>, usize)> = None;
@@ -218,10 +191,10 @@ fn simplify(
             }
             path.clear();
             path.push(v0);
-            let (mut prev, mut cur) = (v0, adj[start[v0]]);
+            let (mut prev, mut cur) = (v0, adj(start[v0]));
             while deg(cur) == 2 && cur != v0 {
                 path.push(cur);
-                let (n0, n1) = (adj[start[cur]], adj[start[cur] + 1]);
+                let (n0, n1) = (adj(start[cur]), adj(start[cur] + 1));
                 let nx = if n0 == prev { n1 } else { n0 };
                 prev = cur;
                 cur = nx;

@@ -2,28 +2,15 @@
 //! branches.
 
 use super::MedialAxis;
+use crate::graph::Csr;
 
 /// Fills endings, tangents, open ends, junctions and branches from vertices and edges.
 pub(super) fn classify(axis: &mut MedialAxis, left: &[usize], hull: &[bool], interior: bool) {
     let nv = axis.vertices.len();
     // CSR adjacency: (neighbour, edge index).
-    let mut start = vec![0usize; nv + 1];
-    for &[a, b] in &axis.edges {
-        start[a + 1] += 1;
-        start[b + 1] += 1;
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut adj = vec![(0usize, 0usize); start[nv]];
-    for (k, &[a, b]) in axis.edges.iter().enumerate() {
-        adj[fill[a]] = (b, k);
-        fill[a] += 1;
-        adj[fill[b]] = (a, k);
-        fill[b] += 1;
-    }
-    let deg = |v: usize| start[v + 1] - start[v];
+    let g = Csr::new(nv, &axis.edges);
+    let (start, adj) = (&g.start, &g.adj);
+    let deg = |v: usize| g.degree(v);
     for v in 0..nv {
         match deg(v) {
             1 => {

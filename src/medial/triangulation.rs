@@ -1,7 +1,8 @@
 //! Constrained Delaunay triangulation of the contour and the inside/outside labelling of its faces.
 
 use crate::error::{Error, Result};
-use crate::geometry::{signed_area, Point};
+use crate::geometry::{bbox_diagonal, bounding_box, segments_cross, signed_area, Point};
+use crate::rng::splitmix64;
 use spade::handles::{FixedFaceHandle, FixedVertexHandle, PossiblyOuterTag};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
@@ -48,7 +49,7 @@ pub(crate) fn validate_contour(contour: &[Point]) -> Result<()> {
         )));
     }
     let a = signed_area(contour);
-    let scale = bbox_diag(contour);
+    let scale = bbox_diagonal(contour);
     if a.abs() <= 1e-12 * scale * scale || scale == 0.0 {
         return Err(Error::Degenerate("contour encloses no area".into()));
     }
@@ -60,35 +61,12 @@ pub(crate) fn validate_contour(contour: &[Point]) -> Result<()> {
     Ok(())
 }
 
-fn bbox_diag(points: &[Point]) -> f64 {
-    let (mut x0, mut y0, mut x1, mut y1) =
-        (f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY);
-    for p in points {
-        x0 = x0.min(p[0]);
-        y0 = y0.min(p[1]);
-        x1 = x1.max(p[0]);
-        y1 = y1.max(p[1]);
-    }
-    if points.is_empty() {
-        0.0
-    } else {
-        (x1 - x0).hypot(y1 - y0)
-    }
-}
-
 /// Insertion order for the triangulation: biased randomized insertion order (Amenta, Choi &
 /// Rote 2003). Point `i` goes to round `r` with probability `2^-(r+1)` (a fixed hash of `i`, so
 /// the order is deterministic), the last round holding half the points; within a round the
 /// points follow a Hilbert curve, so each is located in O(1) walking from its predecessor.
 fn brio_order(points: &[Point]) -> Vec<usize> {
-    let (mut x0, mut y0, mut x1, mut y1) =
-        (f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY);
-    for p in points {
-        x0 = x0.min(p[0]);
-        y0 = y0.min(p[1]);
-        x1 = x1.max(p[0]);
-        y1 = y1.max(p[1]);
-    }
+    let ([x0, y0], [x1, y1]) = bounding_box(points);
     let span = (x1 - x0).max(y1 - y0);
     let sc = if span > 0.0 { 65535.0 / span } else { 0.0 };
     let mut keys: Vec<(u32, u64, usize)> = points
@@ -103,13 +81,6 @@ fn brio_order(points: &[Point]) -> Vec<usize> {
         .collect();
     keys.sort_unstable();
     keys.into_iter().map(|k| k.2).collect()
-}
-
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 /// Position of cell `(x, y)` (16-bit coordinates) along the Hilbert curve of order 16.
@@ -130,19 +101,6 @@ fn hilbert_index(mut x: u32, mut y: u32) -> u64 {
         s >>= 1;
     }
     d
-}
-
-/// Does segment p1-p2 properly cross segment q1-q2 (sharing no endpoint)?
-fn segments_cross(p1: Point, p2: Point, q1: Point, q2: Point) -> bool {
-    let orient = |a: Point, b: Point, c: Point| {
-        (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-    };
-    let d1 = orient(q1, q2, p1);
-    let d2 = orient(q1, q2, p2);
-    let d3 = orient(p1, p2, q1);
-    let d4 = orient(p1, p2, q2);
-    ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
-        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
 }
 
 impl Triangulated {
@@ -272,7 +230,7 @@ impl Triangulated {
                 "contour is not a simple closed curve (inside and outside meet)".into(),
             ));
         }
-        let diag = bbox_diag(contour);
+        let diag = bbox_diagonal(contour);
         Ok(Triangulated {
             cdt,
             rep,
