@@ -90,51 +90,12 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
     let canon = canonical_point(contour);
     let offset = |q: usize| (q + n - canon) % n;
 
-    if (0..n).any(|q| len[q] == n) {
-        // One sample covers everything: the covering candidate nearest after the canonical point.
-        let best = (0..n)
-            .filter(|&q| len[q] == n)
-            .min_by_key(|&q| offset(q))
-            .unwrap_or(0);
+    if let Some(best) = single_cover(&len, offset) {
+        // One sample covers everything.
         return Ok(vec![best]);
     }
 
-    // Farthest reach table over unrolled positions 0..2n: reach[x] = (end, q) of the arc with the
-    // largest end among arcs (in any unrolled copy) that start at or before x.
-    let key = |q: usize| {
-        // tie-break between arcs with equal ends: longer first, then the more centred candidate
-        let centre_off = (2 * ((q + n - start[q]) % n)).abs_diff(len[q] - 1);
-        (
-            len[q],
-            std::cmp::Reverse(centre_off),
-            std::cmp::Reverse((q + n - start[q]) % n),
-        )
-    };
-    let mut at: Vec<Option<(isize, usize)>> = vec![None; 2 * n];
-    let better = |slot: &mut Option<(isize, usize)>, end: isize, q: usize| match slot {
-        Some((e, p)) if *e > end || (*e == end && key(*p) >= key(q)) => {}
-        _ => *slot = Some((end, q)),
-    };
-    for q in 0..n {
-        for copy in [-1isize, 0, 1] {
-            let st = start[q] as isize + copy * n as isize;
-            let end = st + len[q] as isize - 1;
-            if end < 0 || st >= 2 * n as isize {
-                continue;
-            }
-            let pos = st.max(0) as usize;
-            better(&mut at[pos], end, q);
-        }
-    }
-    let mut reach: Vec<(isize, usize)> = Vec::with_capacity(2 * n);
-    let mut cur: Option<(isize, usize)> = None;
-    for slot in at {
-        if let Some((e, q)) = slot {
-            better(&mut cur, e, q);
-        }
-        // every point is covered by its own arc, so cur is Some and reaches x
-        reach.push(cur.unwrap_or((isize::MIN, 0)));
-    }
+    let reach = reach_table(&start, &len);
 
     // Greedy cover from q0: positions x = last + 1 jump to reach[x].end + 1 until past the target
     // start[q0] + n - 1. Binary lifting over the jumps (with the maximum gap and the number of
@@ -523,6 +484,62 @@ pub fn satisfies_gamma(contour: &[Point], lfs: &[f64], samples: &[usize], gamma:
             dist(p, contour[q]) <= r * (1.0 + 1e-12)
         })
     })
+}
+
+/// The candidate whose arc covers the whole contour and comes first after the canonical point
+/// (`offset`), if any arc does. Shared by [`gamma_sample`] and its test oracle.
+fn single_cover(len: &[usize], offset: impl Fn(usize) -> usize) -> Option<usize> {
+    let n = len.len();
+    if (0..n).any(|q| len[q] == n) {
+        let best = (0..n)
+            .filter(|&q| len[q] == n)
+            .min_by_key(|&q| offset(q))
+            .unwrap_or(0);
+        return Some(best);
+    }
+    None
+}
+
+/// Farthest reach table over unrolled positions `0..2n` from the arcs (`start`, `len`) of the
+/// candidates: `reach[x] = (end, q)` of the arc with the largest end among arcs (in any unrolled
+/// copy) that start at or before `x`. Shared by [`gamma_sample`] and its test oracle.
+fn reach_table(start: &[usize], len: &[usize]) -> Vec<(isize, usize)> {
+    let n = start.len();
+    let key = |q: usize| {
+        // tie-break between arcs with equal ends: longer first, then the more centred candidate
+        let centre_off = (2 * ((q + n - start[q]) % n)).abs_diff(len[q] - 1);
+        (
+            len[q],
+            std::cmp::Reverse(centre_off),
+            std::cmp::Reverse((q + n - start[q]) % n),
+        )
+    };
+    let mut at: Vec<Option<(isize, usize)>> = vec![None; 2 * n];
+    let better = |slot: &mut Option<(isize, usize)>, end: isize, q: usize| match slot {
+        Some((e, p)) if *e > end || (*e == end && key(*p) >= key(q)) => {}
+        _ => *slot = Some((end, q)),
+    };
+    for q in 0..n {
+        for copy in [-1isize, 0, 1] {
+            let st = start[q] as isize + copy * n as isize;
+            let end = st + len[q] as isize - 1;
+            if end < 0 || st >= 2 * n as isize {
+                continue;
+            }
+            let pos = st.max(0) as usize;
+            better(&mut at[pos], end, q);
+        }
+    }
+    let mut reach: Vec<(isize, usize)> = Vec::with_capacity(2 * n);
+    let mut cur: Option<(isize, usize)> = None;
+    for slot in at {
+        if let Some((e, q)) = slot {
+            better(&mut cur, e, q);
+        }
+        // every point is covered by its own arc, so cur is Some and reaches x
+        reach.push(cur.unwrap_or((isize::MIN, 0)));
+    }
+    reach
 }
 
 /// Checks the arguments of [`gamma_sample`] (shared with its test oracle, which checks only the

@@ -1,10 +1,12 @@
 //! Test oracle of the sampling stage: the original O(n a + n k log k) γ-sampling, kept to check
-//! [`gamma_sample`](super::gamma_sample) against. It shares the argument checks with it.
+//! [`gamma_sample`](super::gamma_sample) against: it checks the arcs (found by a plain walk) and
+//! the greedy cover (every start tried, no binary lifting), and shares the rest with it: the
+//! argument checks, the single-sample case and the farthest-reach table.
 
 use crate::error::{Error, Result};
 use crate::geometry::{cumulative_arclength, dist2, perimeter, Point};
 
-use super::{canonical_point, check_gamma_input, max_gap};
+use super::{canonical_point, check_gamma_input, max_gap, reach_table, single_cover};
 
 /// The original O(n a + n k log k) implementation, kept to check [`gamma_sample`] against.
 pub(super) fn gamma_sample_reference(
@@ -35,51 +37,12 @@ pub(super) fn gamma_sample_reference(
     let canon = canonical_point(contour);
     let offset = |q: usize| (q + n - canon) % n;
 
-    if (0..n).any(|q| len[q] == n) {
-        // One sample covers everything: the covering candidate nearest after the canonical point.
-        let best = (0..n)
-            .filter(|&q| len[q] == n)
-            .min_by_key(|&q| offset(q))
-            .unwrap_or(0);
+    if let Some(best) = single_cover(&len, offset) {
+        // One sample covers everything.
         return Ok(vec![best]);
     }
 
-    // Farthest reach table over unrolled positions 0..2n: reach[x] = (end, q) of the arc with the
-    // largest end among arcs (in any unrolled copy) that start at or before x.
-    let key = |q: usize| {
-        // tie-break between arcs with equal ends: longer first, then the more centred candidate
-        let centre_off = (2 * ((q + n - start[q]) % n)).abs_diff(len[q] - 1);
-        (
-            len[q],
-            std::cmp::Reverse(centre_off),
-            std::cmp::Reverse((q + n - start[q]) % n),
-        )
-    };
-    let mut at: Vec<Option<(isize, usize)>> = vec![None; 2 * n];
-    let better = |slot: &mut Option<(isize, usize)>, end: isize, q: usize| match slot {
-        Some((e, p)) if *e > end || (*e == end && key(*p) >= key(q)) => {}
-        _ => *slot = Some((end, q)),
-    };
-    for q in 0..n {
-        for copy in [-1isize, 0, 1] {
-            let st = start[q] as isize + copy * n as isize;
-            let end = st + len[q] as isize - 1;
-            if end < 0 || st >= 2 * n as isize {
-                continue;
-            }
-            let pos = st.max(0) as usize;
-            better(&mut at[pos], end, q);
-        }
-    }
-    let mut reach: Vec<(isize, usize)> = Vec::with_capacity(2 * n);
-    let mut cur: Option<(isize, usize)> = None;
-    for slot in at {
-        if let Some((e, q)) = slot {
-            better(&mut cur, e, q);
-        }
-        // every point is covered by its own arc, so cur is Some and reaches x
-        reach.push(cur.unwrap_or((isize::MIN, 0)));
-    }
+    let reach = reach_table(&start, &len);
 
     let mut best: Option<(Vec<usize>, f64)> = None;
     let mut chosen = Vec::new();
