@@ -9,6 +9,7 @@ pub mod contour;
 pub mod descriptor;
 pub mod error;
 pub mod geometry;
+mod graph;
 pub mod groupwise;
 pub mod lfs;
 pub mod mask;
@@ -16,9 +17,12 @@ pub mod matching;
 pub mod medial;
 #[cfg(feature = "python")]
 mod python;
+pub mod rng;
 pub mod sampling;
 pub mod shape;
 pub mod synthetic;
+#[cfg(test)]
+pub(crate) mod testutil;
 
 pub use error::{Error, Result};
 pub use geometry::Point;

@@ -33,27 +33,8 @@ use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimete
 /// points whose chord is shorter than their arc, each greedy run is counted in O(log n) by
 /// binary lifting over a farthest-reach table, and only runs with a minimal count are walked.
 pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<usize>> {
-    if !(gamma > 0.0 && gamma < 1.0) {
-        return Err(Error::param(
-            "gamma",
-            format!("must be in (0, 1), got {gamma}"),
-        ));
-    }
-    validate(contour)?;
+    check_gamma_input(contour, lfs, gamma)?;
     let n = contour.len();
-    if lfs.len() != n {
-        return Err(Error::InvalidInput(format!(
-            "lfs has {} values for {} contour points",
-            lfs.len(),
-            n
-        )));
-    }
-    if let Some(i) = lfs.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
-        return Err(Error::InvalidInput(format!(
-            "lfs[{i}] = {} is not finite and positive",
-            lfs[i]
-        )));
-    }
     // Arcs: start (in 0..n) and length (number of points, <= n) for each candidate q, exactly
     // as a point-by-point walk from q would find them. The chord to a point is at most the arc
     // length to it, so every point within arc length gamma lfs[q] (less a margin far above
@@ -109,51 +90,12 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
     let canon = canonical_point(contour);
     let offset = |q: usize| (q + n - canon) % n;
 
-    if (0..n).any(|q| len[q] == n) {
-        // One sample covers everything: the covering candidate nearest after the canonical point.
-        let best = (0..n)
-            .filter(|&q| len[q] == n)
-            .min_by_key(|&q| offset(q))
-            .unwrap_or(0);
+    if let Some(best) = single_cover(&len, offset) {
+        // One sample covers everything.
         return Ok(vec![best]);
     }
 
-    // Farthest reach table over unrolled positions 0..2n: reach[x] = (end, q) of the arc with the
-    // largest end among arcs (in any unrolled copy) that start at or before x.
-    let key = |q: usize| {
-        // tie-break between arcs with equal ends: longer first, then the more centred candidate
-        let centre_off = (2 * ((q + n - start[q]) % n)).abs_diff(len[q] - 1);
-        (
-            len[q],
-            std::cmp::Reverse(centre_off),
-            std::cmp::Reverse((q + n - start[q]) % n),
-        )
-    };
-    let mut at: Vec<Option<(isize, usize)>> = vec![None; 2 * n];
-    let better = |slot: &mut Option<(isize, usize)>, end: isize, q: usize| match slot {
-        Some((e, p)) if *e > end || (*e == end && key(*p) >= key(q)) => {}
-        _ => *slot = Some((end, q)),
-    };
-    for q in 0..n {
-        for copy in [-1isize, 0, 1] {
-            let st = start[q] as isize + copy * n as isize;
-            let end = st + len[q] as isize - 1;
-            if end < 0 || st >= 2 * n as isize {
-                continue;
-            }
-            let pos = st.max(0) as usize;
-            better(&mut at[pos], end, q);
-        }
-    }
-    let mut reach: Vec<(isize, usize)> = Vec::with_capacity(2 * n);
-    let mut cur: Option<(isize, usize)> = None;
-    for slot in at {
-        if let Some((e, q)) = slot {
-            better(&mut cur, e, q);
-        }
-        // every point is covered by its own arc, so cur is Some and reaches x
-        reach.push(cur.unwrap_or((isize::MIN, 0)));
-    }
+    let reach = reach_table(&start, &len);
 
     // Greedy cover from q0: positions x = last + 1 jump to reach[x].end + 1 until past the target
     // start[q0] + n - 1. Binary lifting over the jumps (with the maximum gap and the number of
@@ -544,62 +486,25 @@ pub fn satisfies_gamma(contour: &[Point], lfs: &[f64], samples: &[usize], gamma:
     })
 }
 
-/// The original O(n a + n k log k) implementation, kept to check [`gamma_sample`] against.
-#[cfg(test)]
-fn gamma_sample_reference(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<usize>> {
-    if !(gamma > 0.0 && gamma < 1.0) {
-        return Err(Error::param(
-            "gamma",
-            format!("must be in (0, 1), got {gamma}"),
-        ));
-    }
-    validate(contour)?;
-    let n = contour.len();
-    if lfs.len() != n {
-        return Err(Error::InvalidInput(format!(
-            "lfs has {} values for {} contour points",
-            lfs.len(),
-            n
-        )));
-    }
-    if let Some(i) = lfs.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
-        return Err(Error::InvalidInput(format!(
-            "lfs[{i}] = {} is not finite and positive",
-            lfs[i]
-        )));
-    }
-    // Arcs: start (in 0..n) and length (number of points, <= n) for each candidate q.
-    let mut start = vec![0usize; n];
-    let mut len = vec![0usize; n];
-    for q in 0..n {
-        let r2 = (gamma * lfs[q]).powi(2);
-        let mut f = 0;
-        while f + 1 < n && dist2(contour[(q + f + 1) % n], contour[q]) <= r2 {
-            f += 1;
-        }
-        let mut b = 0;
-        while b + 1 + f < n && dist2(contour[(q + n - b - 1) % n], contour[q]) <= r2 {
-            b += 1;
-        }
-        start[q] = (q + n - b) % n;
-        len[q] = (f + b + 1).min(n);
-    }
-    let s = cumulative_arclength(contour);
-    let total = perimeter(contour);
-    let canon = canonical_point(contour);
-    let offset = |q: usize| (q + n - canon) % n;
-
+/// The candidate whose arc covers the whole contour and comes first after the canonical point
+/// (`offset`), if any arc does. Shared by [`gamma_sample`] and its test oracle.
+fn single_cover(len: &[usize], offset: impl Fn(usize) -> usize) -> Option<usize> {
+    let n = len.len();
     if (0..n).any(|q| len[q] == n) {
-        // One sample covers everything: the covering candidate nearest after the canonical point.
         let best = (0..n)
             .filter(|&q| len[q] == n)
             .min_by_key(|&q| offset(q))
             .unwrap_or(0);
-        return Ok(vec![best]);
+        return Some(best);
     }
+    None
+}
 
-    // Farthest reach table over unrolled positions 0..2n: reach[x] = (end, q) of the arc with the
-    // largest end among arcs (in any unrolled copy) that start at or before x.
+/// Farthest reach table over unrolled positions `0..2n` from the arcs (`start`, `len`) of the
+/// candidates: `reach[x] = (end, q)` of the arc with the largest end among arcs (in any unrolled
+/// copy) that start at or before `x`. Shared by [`gamma_sample`] and its test oracle.
+fn reach_table(start: &[usize], len: &[usize]) -> Vec<(isize, usize)> {
+    let n = start.len();
     let key = |q: usize| {
         // tie-break between arcs with equal ends: longer first, then the more centred candidate
         let centre_off = (2 * ((q + n - start[q]) % n)).abs_diff(len[q] - 1);
@@ -634,300 +539,37 @@ fn gamma_sample_reference(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<
         // every point is covered by its own arc, so cur is Some and reaches x
         reach.push(cur.unwrap_or((isize::MIN, 0)));
     }
+    reach
+}
 
-    let mut best: Option<(Vec<usize>, f64)> = None;
-    let mut chosen = Vec::new();
-    for q0 in 0..n {
-        chosen.clear();
-        chosen.push(q0);
-        let target = (start[q0] + n - 1) as isize;
-        let mut last = (start[q0] + len[q0] - 1) as isize;
-        let limit = best.as_ref().map_or(usize::MAX, |b| b.0.len());
-        let mut ok = true;
-        while last < target {
-            let x = (last + 1) as usize;
-            let (e, q) = reach[x];
-            if e <= last || chosen.len() >= limit {
-                ok = false;
-                break;
-            }
-            chosen.push(q);
-            last = e;
-        }
-        if !ok {
-            continue;
-        }
-        let mut cand = chosen.clone();
-        cand.sort_unstable();
-        cand.dedup();
-        let gap = max_gap(&cand, &s, total);
-        let replace = match &best {
-            None => true,
-            Some((b, bgap)) => {
-                if cand.len() != b.len() {
-                    cand.len() < b.len()
-                } else if (gap - bgap).abs() > 1e-9 * total {
-                    gap < *bgap
-                } else {
-                    let mut ko: Vec<usize> = cand.iter().map(|&q| offset(q)).collect();
-                    let mut kb: Vec<usize> = b.iter().map(|&q| offset(q)).collect();
-                    ko.sort_unstable();
-                    kb.sort_unstable();
-                    ko < kb
-                }
-            }
-        };
-        if replace {
-            best = Some((cand, gap));
-        }
+/// Checks the arguments of [`gamma_sample`] (shared with its test oracle, which checks only the
+/// sampling).
+fn check_gamma_input(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<()> {
+    if !(gamma > 0.0 && gamma < 1.0) {
+        return Err(Error::param(
+            "gamma",
+            format!("must be in (0, 1), got {gamma}"),
+        ));
     }
-    best.map(|b| b.0)
-        .ok_or_else(|| Error::Degenerate("no gamma-sample found".into()))
+    validate(contour)?;
+    let n = contour.len();
+    if lfs.len() != n {
+        return Err(Error::InvalidInput(format!(
+            "lfs has {} values for {} contour points",
+            lfs.len(),
+            n
+        )));
+    }
+    if let Some(i) = lfs.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
+        return Err(Error::InvalidInput(format!(
+            "lfs[{i}] = {} is not finite and positive",
+            lfs[i]
+        )));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::lfs::local_feature_size;
-    use crate::medial::tests::{circle, ellipse, hand, splitmix, star};
-    use crate::medial::{medial_axis, MedialParams};
-
-    fn lfs_of(c: &[Point]) -> Vec<f64> {
-        let sk = medial_axis(c, &MedialParams::default()).unwrap();
-        local_feature_size(c, &sk).unwrap()
-    }
-
-    #[test]
-    fn gamma_condition_holds_and_count_decreases() {
-        for c in [
-            ellipse(200.0, 100.0, 1500),
-            star(100.0, 0.3, 1500),
-            hand(1500),
-        ] {
-            let lfs = lfs_of(&c);
-            let mut prev = usize::MAX;
-            for g in [0.1, 0.2, 0.3, 0.5, 0.8] {
-                let s = gamma_sample(&c, &lfs, g).unwrap();
-                assert!(satisfies_gamma(&c, &lfs, &s, g));
-                assert!(s.windows(2).all(|w| w[0] < w[1]));
-                assert!(s.len() <= prev, "gamma {g}: {} > {prev}", s.len());
-                prev = s.len();
-            }
-        }
-    }
-
-    #[test]
-    fn gamma_sample_is_start_invariant() {
-        let c = hand(1200);
-        let lfs = lfs_of(&c);
-        let s0 = gamma_sample(&c, &lfs, 0.4).unwrap();
-        for shift in [1usize, 137, 600] {
-            let mut c2 = c.clone();
-            c2.rotate_left(shift);
-            let mut l2 = lfs.clone();
-            l2.rotate_left(shift);
-            let s2 = gamma_sample(&c2, &l2, 0.4).unwrap();
-            let mut back: Vec<usize> = s2.iter().map(|&q| (q + shift) % c.len()).collect();
-            back.sort_unstable();
-            assert_eq!(back, s0, "shift {shift}");
-        }
-    }
-
-    /// Minimum number of arcs (each a bitmask) covering all n points, by brute force.
-    fn brute_min(masks: &[u32], n: usize) -> usize {
-        let full = (1u32 << n) - 1;
-        let mut best = n;
-        for sub in 1u32..(1 << n) {
-            if sub.count_ones() as usize >= best {
-                continue;
-            }
-            let mut cov = 0;
-            for (q, m) in masks.iter().enumerate() {
-                if sub >> q & 1 == 1 {
-                    cov |= m;
-                }
-            }
-            if cov == full {
-                best = sub.count_ones() as usize;
-            }
-        }
-        best
-    }
-
-    #[test]
-    fn gamma_sample_is_minimal_on_small_cases() {
-        let mut st = 42u64;
-        for trial in 0..40 {
-            let n = 12 + trial % 5;
-            let c = crate::medial::tests::noisy_circle(10.0, 0.1, n, trial as u64 + 1);
-            let lfs: Vec<f64> = (0..n).map(|_| 3.0 + 25.0 * splitmix(&mut st)).collect();
-            let g = 0.2 + 0.6 * splitmix(&mut st);
-            let s = gamma_sample(&c, &lfs, g).unwrap();
-            assert!(satisfies_gamma(&c, &lfs, &s, g));
-            // Ball masks: the brute-force optimum of the actual condition.
-            let ball: Vec<u32> = (0..n)
-                .map(|q| {
-                    (0..n)
-                        .filter(|&p| dist(c[p], c[q]) <= g * lfs[q])
-                        .fold(0u32, |m, p| m | 1 << p)
-                })
-                .collect();
-            let opt_ball = brute_min(&ball, n);
-            // Arc masks (contiguous part around q): what the algorithm optimises.
-            let arc: Vec<u32> = (0..n)
-                .map(|q| {
-                    let mut m = 1u32 << q;
-                    for d in 1..n {
-                        let p = (q + d) % n;
-                        if dist(c[p], c[q]) > g * lfs[q] {
-                            break;
-                        }
-                        m |= 1 << p;
-                    }
-                    for d in 1..n {
-                        let p = (q + n - d) % n;
-                        if dist(c[p], c[q]) > g * lfs[q] {
-                            break;
-                        }
-                        m |= 1 << p;
-                    }
-                    m
-                })
-                .collect();
-            let opt_arc = brute_min(&arc, n);
-            assert_eq!(s.len(), opt_arc, "trial {trial}");
-            assert!(opt_ball <= opt_arc);
-            if ball == arc {
-                assert_eq!(s.len(), opt_ball, "trial {trial}");
-            }
-        }
-    }
-
-    #[test]
-    fn gamma_sample_matches_reference() {
-        let mut st = 7u64;
-        let mut shapes: Vec<(Vec<Point>, Vec<f64>)> = Vec::new();
-        for c in [
-            ellipse(200.0, 100.0, 900),
-            star(100.0, 0.3, 1100),
-            hand(1300),
-            circle(50.0, 700),
-        ] {
-            let l = lfs_of(&c);
-            shapes.push((c, l));
-        }
-        for t in 0..60u64 {
-            let n = 20 + (splitmix(&mut st) * 400.0) as usize;
-            let c = crate::medial::tests::noisy_circle(30.0, 0.15, n, t + 1);
-            // rough, non-smooth LFS values make arcs of very different lengths
-            let lfs: Vec<f64> = (0..n).map(|_| 1.0 + 40.0 * splitmix(&mut st)).collect();
-            shapes.push((c, lfs));
-        }
-        for (k, (c, lfs)) in shapes.iter().enumerate() {
-            for _ in 0..4 {
-                let g = 0.05 + 0.9 * splitmix(&mut st);
-                let new = gamma_sample(c, lfs, g);
-                let old = gamma_sample_reference(c, lfs, g);
-                match (new, old) {
-                    (Ok(a), Ok(b)) => assert_eq!(a, b, "shape {k}, gamma {g}"),
-                    (a, b) => assert_eq!(a.is_err(), b.is_err(), "shape {k}"),
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn circle_gamma_count_matches_geometry() {
-        // On a circle of radius R with LFS = R, a sample covers an arc of half-angle
-        // 2 asin(gamma / 2), so the minimum count is about pi / (2 asin(gamma / 2)).
-        let c = circle(100.0, 2000);
-        let lfs = vec![100.0; c.len()];
-        for g in [0.2, 0.5] {
-            let s = gamma_sample(&c, &lfs, g).unwrap();
-            let ideal = std::f64::consts::PI / (2.0 * (g / 2.0f64).asin());
-            assert!(
-                (s.len() as f64 - ideal.ceil()).abs() <= 1.0,
-                "{} vs {ideal}",
-                s.len()
-            );
-        }
-    }
-
-    #[test]
-    fn even_and_curvature_samples() {
-        let c = crate::medial::tests::rectangle(300.0, 150.0, 0.0, 1800);
-        let e = even_sample(&c, 9).unwrap();
-        assert_eq!(e.len(), 9);
-        assert_eq!(e[0], 0);
-        assert!(e.windows(2).all(|w| w[0] < w[1]));
-        for w in e.windows(2) {
-            assert!((w[1] - w[0]) as i64 - 200 <= 1);
-        }
-        assert_eq!(even_sample(&c, c.len()).unwrap().len(), c.len());
-        let k = curvature_sample(&c, 4).unwrap();
-        assert_eq!(k.len(), 4);
-        for &q in &k {
-            let p = c[q];
-            let d = [[0.0, 0.0], [300.0, 0.0], [300.0, 150.0], [0.0, 150.0]]
-                .iter()
-                .map(|&x| dist(p, x))
-                .fold(f64::INFINITY, f64::min);
-            assert!(d < 3.0, "{p:?}");
-        }
-        let circ = circle(50.0, 500);
-        let k = curvature_sample(&circ, 10).unwrap();
-        assert_eq!(k.len(), 10);
-        assert!(k.windows(2).all(|w| w[0] < w[1]));
-    }
-
-    #[test]
-    fn errors() {
-        let c = circle(10.0, 40);
-        let lfs = vec![10.0; 40];
-        for g in [0.0, 1.0, -0.5, f64::NAN] {
-            assert!(matches!(
-                gamma_sample(&c, &lfs, g),
-                Err(Error::InvalidParameter { name: "gamma", .. })
-            ));
-        }
-        assert!(matches!(
-            gamma_sample(&c, &lfs[..39], 0.5),
-            Err(Error::InvalidInput(_))
-        ));
-        let mut bad = lfs.clone();
-        bad[3] = 0.0;
-        assert!(matches!(
-            gamma_sample(&c, &bad, 0.5),
-            Err(Error::InvalidInput(_))
-        ));
-        bad[3] = f64::INFINITY;
-        assert!(matches!(
-            gamma_sample(&c, &bad, 0.5),
-            Err(Error::InvalidInput(_))
-        ));
-        assert!(even_sample(&c, 0).is_err());
-        assert!(even_sample(&c, 41).is_err());
-        assert!(curvature_sample(&c, 0).is_err());
-        assert!(!satisfies_gamma(&c, &lfs, &[40], 0.5));
-        assert!(!satisfies_gamma(&c, &lfs, &[], 0.5));
-    }
-
-    #[test]
-    fn timing_report() {
-        let c = hand(2000);
-        let lfs = lfs_of(&c);
-        let t0 = std::time::Instant::now();
-        let s = gamma_sample(&c, &lfs, 0.3).unwrap();
-        let dt = t0.elapsed().as_secs_f64();
-        let sk = medial_axis(&c, &MedialParams::default()).unwrap();
-        let t1 = std::time::Instant::now();
-        let _ = local_feature_size(&c, &sk).unwrap();
-        let dl = t1.elapsed().as_secs_f64();
-        eprintln!(
-            "hand 2000 points: gamma_sample(0.3) {:.3} ms -> {} samples; local_feature_size {:.3} ms",
-            dt * 1e3,
-            s.len(),
-            dl * 1e3
-        );
-    }
-}
+mod reference;
+#[cfg(test)]
+mod tests;
