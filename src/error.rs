@@ -47,6 +47,16 @@ pub enum Error {
         #[source]
         source: image::ImageError,
     },
+    /// An image file holds colour (pixels whose channels differ) with no transparent pixel, and no
+    /// threshold was given: a photograph, not a mask ([`read_mask`](crate::mask::read_mask)).
+    #[error(
+        "a colour image ({kind}): a mask must be grey or binary; make one first (threshold or \
+         segment the image), or give a threshold to read the image as grey levels"
+    )]
+    ColourImage {
+        /// The pixel type, for the message ("RGB", "RGBA, every pixel opaque", ...).
+        kind: &'static str,
+    },
     /// A file could not be opened.
     #[error("cannot open {path}: {source}")]
     Io {

@@ -89,12 +89,6 @@ def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
 #: Share of the foreground pixels in dropped components above which :func:`as_shape` warns.
 DROPPED_SHARE_WARNING = 0.2
 
-_COLOUR_HINT = (
-    "a mask must be grey or binary: make one first (threshold or segment the image), or give "
-    "a threshold (threshold= in Python, --threshold on the command line) to read the image "
-    "as grey levels"
-)
-
 
 def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None:
     """Warn when the kept component touches the image border or the dropped ones are large.
@@ -140,18 +134,16 @@ def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None
 
 
 def _mask_file(p: Path, kwargs: dict[str, Any]) -> Shape:
-    """:meth:`Shape.from_mask` of an image file, refusing colour images unless thresholded.
+    """:meth:`Shape.from_mask` of an image file, with the warnings of :func:`_check_kept`.
 
-    An image with transparency is not refused: the core reads its transparent pixels as the
-    background (a sprite), whatever the colours of the rest.
+    The core refuses a colour image (pixels whose channels differ) without a threshold, unless
+    it has transparent pixels (a sprite: they are the background).
     """
     from medialmark._image import image_info
 
     if not p.exists():
         raise FileNotFoundError(errno.ENOENT, "no such file", str(p))
     info = image_info(p)
-    if info is not None and info.colour and not info.alpha and kwargs.get("threshold") is None:
-        raise ValueError(f"{p}: a colour image ({info.format}, {info.kind}); {_COLOUR_HINT}")
     shape = Shape.from_mask(p, **kwargs)
     _check_kept(shape, str(p), None if info is None else (info.height, info.width))
     return shape
@@ -294,13 +286,12 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
     array of shape (N, 2) is an outline; any other 2-D array (or a bool/integer one) is a mask.
     Keyword arguments go to :meth:`Shape.from_mask` / :meth:`Shape.from_points`.
 
-    Masks are checked more than :meth:`Shape.from_mask` does: a colour image file (judged from
-    its header; a palette of grey levels is grey) is refused like an (H, W, 3) array unless a
-    ``threshold`` is given, which reads it as grey levels, or it has transparency (an alpha
-    channel or a transparent palette colour: its transparent pixels are the background, as
-    :meth:`Shape.from_mask` documents); and a ``UserWarning`` naming the
-    input says when the kept component touches the image border or when the smaller components
-    dropped held more than :data:`DROPPED_SHARE_WARNING` of the foreground.
+    A colour image file (a pixel whose channels differ; an RGB file of grey pixels is grey) is
+    refused like an (H, W, 3) array unless a ``threshold`` is given, which reads it as grey
+    levels, or it has transparent pixels (they are the background, as :meth:`Shape.from_mask`
+    documents). Masks are checked more than :meth:`Shape.from_mask` does: a ``UserWarning``
+    naming the input says when the kept component touches the image border or when the smaller
+    components dropped held more than :data:`DROPPED_SHARE_WARNING` of the foreground.
 
     Raises
     ------

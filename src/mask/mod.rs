@@ -24,11 +24,15 @@
 //! - Afterwards: no foreground pixel → [`Error::EmptyMask`]; no background pixel →
 //!   [`Error::FullMask`].
 //!
-//! For image files, colour (RGB, palette) is converted to luminance (Rec. 709 weights), 16-bit
-//! images stay 16-bit, 32-bit float images stay float. With an alpha channel, a **transparent
-//! pixel (alpha below half of its maximum) is background**, always (also with `invert`); the rule
-//! above is then applied to the luminance of the opaque pixels only, and if those all have the
-//! same luminance (a one-colour sprite on a transparent background) they are the foreground.
+//! For image files, 16-bit images stay 16-bit and 32-bit float images stay float. With an alpha
+//! channel, a **transparent pixel (alpha below half of its maximum) is background**, always (also
+//! with `invert`); the rule above is then applied to the luminance of the opaque pixels only, and
+//! if those all have the same luminance (a one-colour sprite on a transparent background) they
+//! are the foreground. **Colour** (an RGB or palette image with a pixel whose channels differ) is
+//! a photograph, not a mask: without a transparent pixel and without a `threshold` it is refused
+//! ([`Error::ColourImage`]) — the automatic rule would otherwise threshold its luminance into an
+//! arbitrary shape. With a `threshold` (or transparency) its luminance (Rec. 709 weights) is used.
+//! An RGB file whose pixels are all grey (a mask saved as RGB) is a grey image.
 //!
 //! Coordinates: `x` is the column, `y` the row; the data is row-major, `data[y * width + x]`.
 
@@ -219,11 +223,13 @@ pub fn binarize(
 }
 
 /// Reads an image file (PNG, GIF, BMP, TIFF, JPEG, PNM) and applies the foreground rule of the
-/// [module docs](self) (colour → luminance, 16-bit kept, transparent pixels are background).
+/// [module docs](self) (16-bit kept, transparent pixels are background, colour only with a
+/// threshold or transparency).
 ///
 /// # Errors
 /// [`Error::Io`] if the file cannot be read (missing, permissions); [`Error::Image`] if it is not
-/// a decodable image (unknown format, truncated, corrupt); otherwise as [`binarize`].
+/// a decodable image (unknown format, truncated, corrupt); [`Error::ColourImage`] for a colour
+/// image with no transparent pixel and no `threshold`; otherwise as [`binarize`].
 ///
 /// # Runtime
 /// Decoding plus O(n) (O(n log n) for Otsu on float images).
@@ -252,6 +258,14 @@ pub fn read_mask(path: &Path, params: &MaskParams) -> Result<Mask> {
     let img = reader.decode().map_err(img_err)?;
     let (w, h) = (img.width() as usize, img.height() as usize);
     check_size(w, h, w.saturating_mul(h))?;
+    // A colour photograph is refused unless asked for (a threshold) or a sprite (transparency).
+    let refuse = |kind: &'static str, colour: bool, transparent: bool| -> Result<()> {
+        if colour && !transparent && params.threshold.is_none() {
+            return Err(Error::ColourImage { kind });
+        }
+        Ok(())
+    };
+    let grey3 = |c: &[u8]| c[0] == c[1] && c[1] == c[2];
     let data = match img {
         D::ImageLuma8(b) => foreground(b.as_raw(), w, None, params)?,
         D::ImageLuma16(b) => foreground(b.as_raw(), w, None, params)?,
@@ -272,41 +286,53 @@ pub fn read_mask(path: &Path, params: &MaskParams) -> Result<Mask> {
             with_alpha(&l, w, a, params)?
         }
         D::ImageRgb8(b) => {
-            let l: Vec<u8> = b.as_raw().chunks_exact(3).map(luma8).collect();
+            let px = b.as_raw();
+            refuse("RGB", !px.chunks_exact(3).all(grey3), false)?;
+            let l: Vec<u8> = px.chunks_exact(3).map(luma8).collect();
             foreground(&l, w, None, params)?
         }
         D::ImageRgba8(b) => {
-            let (l, a): (Vec<u8>, Vec<bool>) = b
-                .as_raw()
-                .chunks_exact(4)
-                .map(|c| (luma8(c), c[3] < 128))
-                .unzip();
+            let px = b.as_raw();
+            let (l, a): (Vec<u8>, Vec<bool>) =
+                px.chunks_exact(4).map(|c| (luma8(c), c[3] < 128)).unzip();
+            let colour = !px.chunks_exact(4).all(|c| grey3(&c[..3]));
+            refuse("RGBA, every pixel opaque", colour, a.contains(&true))?;
             with_alpha(&l, w, a, params)?
         }
         D::ImageRgb16(b) => {
-            let l: Vec<u16> = b.as_raw().chunks_exact(3).map(luma16).collect();
+            let px = b.as_raw();
+            let colour = !px.chunks_exact(3).all(|c| c[0] == c[1] && c[1] == c[2]);
+            refuse("16-bit RGB", colour, false)?;
+            let l: Vec<u16> = px.chunks_exact(3).map(luma16).collect();
             foreground(&l, w, None, params)?
         }
         D::ImageRgba16(b) => {
-            let (l, a): (Vec<u16>, Vec<bool>) = b
-                .as_raw()
+            let px = b.as_raw();
+            let (l, a): (Vec<u16>, Vec<bool>) = px
                 .chunks_exact(4)
                 .map(|c| (luma16(c), c[3] < 32768))
                 .unzip();
+            let colour = !px.chunks_exact(4).all(|c| c[0] == c[1] && c[1] == c[2]);
+            refuse("16-bit RGBA, every pixel opaque", colour, a.contains(&true))?;
             with_alpha(&l, w, a, params)?
         }
         D::ImageRgb32F(b) => {
-            let l: Vec<f32> = b.as_raw().chunks_exact(3).map(lumaf).collect();
+            let px = b.as_raw();
+            let colour = !px.chunks_exact(3).all(|c| c[0] == c[1] && c[1] == c[2]);
+            refuse("float RGB", colour, false)?;
+            let l: Vec<f32> = px.chunks_exact(3).map(lumaf).collect();
             foreground(&l, w, None, params)?
         }
         other => {
             // Rgba32F and any future variant.
             let b = other.into_rgba32f();
-            let (l, a): (Vec<f32>, Vec<bool>) = b
-                .as_raw()
+            let px = b.as_raw();
+            let (l, a): (Vec<f32>, Vec<bool>) = px
                 .chunks_exact(4)
                 .map(|c| (lumaf(c), c[3].is_nan() || c[3] < 0.5))
                 .unzip();
+            let colour = !px.chunks_exact(4).all(|c| c[0] == c[1] && c[1] == c[2]);
+            refuse("float RGBA, every pixel opaque", colour, a.contains(&true))?;
             with_alpha(&l, w, a, params)?
         }
     };

@@ -34,7 +34,7 @@ class CliError(Exception):
 
 #: Python words in library messages, and what the command line calls them.
 _CLI_WORDS = (
-    ("(threshold= in Python, --threshold on the command line)", "(--threshold)"),
+    ("give a threshold to read", "give --threshold to read"),
     ("pass `threshold` or `label`", "give --threshold or --label"),
     ("n_landmarks", "--landmarks"),
 )
