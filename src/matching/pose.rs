@@ -27,8 +27,9 @@
 //! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
 //! computation and one match per candidate and the refinement.
 
-use super::{reference_points_n, MatchInput};
-use crate::error::Result;
+use super::dispatch::match_in_frame;
+use super::{reference_points_n, refine, Correspondence, MatchInput, MatchParams, Method, Pose};
+use crate::error::{Error, Result};
 use crate::geometry::Point;
 
 /// Candidate poses closer than this (radians, 20°) to a better one are not tried.
@@ -225,6 +226,144 @@ pub(crate) fn procrustes_rotation(p: &[Point], q: &[Point]) -> Option<f64> {
         im += x[1] * y[0] - x[0] * y[1];
     }
     (re.hypot(im) > 0.0).then(|| im.atan2(re))
+}
+
+/// The rotation that best superimposes the matched samples of `b` onto those of `a`
+/// ([`procrustes_rotation`] of the pairs' positions); `b_sample` maps a pair's second index to
+/// the sample position of `b` it stands for.
+pub(crate) fn pairs_rotation(
+    a: &MatchInput,
+    b: &MatchInput,
+    pairs: &[[usize; 2]],
+    b_sample: impl Fn(usize) -> usize,
+) -> Option<f64> {
+    let pa: Vec<Point> = pairs
+        .iter()
+        .map(|&[i, _]| a.contour[a.samples[i]])
+        .collect();
+    let pb: Vec<Point> = pairs
+        .iter()
+        .map(|&[_, j]| b.contour[b.samples[b_sample(j)]])
+        .collect();
+    procrustes_rotation(&pa, &pb)
+}
+
+/// The best of the candidate poses (see [`pose`]), with its refinement.
+pub(super) fn best_pose(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+    poses: &[(f64, bool)],
+) -> Result<Correspondence> {
+    // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
+    // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
+    let mut best: Option<((f64, f64), Correspondence)> = None;
+    let consider = |(m, e): (Correspondence, Option<f64>),
+                    best: &mut Option<((f64, f64), Correspondence)>| {
+        let mean = m.cost / m.pairs.len().max(1) as f64;
+        let key = (e.unwrap_or(f64::INFINITY), mean);
+        let better = best
+            .as_ref()
+            .is_none_or(|(k, _)| key.0 < k.0 || (key.0 == k.0 && key.1 < k.1));
+        if better {
+            *best = Some((key, m));
+        }
+    };
+    // Screening on a sparser `b`: when it offers several times as many candidates as `a` has
+    // samples (the dense candidates of [`Method::Medial`]), the pose is chosen on every k-th of
+    // them, and only the winner is matched on all.
+    let k = b.samples.len() / a.samples.len().max(1);
+    let sparse;
+    let screen = if k >= 2 && params.method == Method::Medial {
+        let samples: Vec<usize> = b.samples.iter().step_by(k).copied().collect();
+        sparse = MatchInput::build(
+            b.contour.clone(),
+            samples,
+            b.endings.clone(),
+            b.tangents.clone(),
+            &b.shape_context,
+            Some(b.scale),
+        )?;
+        &sparse
+    } else {
+        b
+    };
+    for &(rotation, reflected) in poses {
+        consider(posed(a, screen, params, rotation, reflected)?, &mut best);
+    }
+    if matches!(params.pose, Pose::Auto | Pose::Near(_)) && params.pose_candidates > 1 {
+        if let Some((_, m)) = &best {
+            // Refinement: the rotation that superimposes the chosen pairs.
+            let (rotation, reflected) = (m.rotation, m.reflected);
+            let (bt, map) = transformed(screen, rotation, reflected)?;
+            let mut inverse = vec![0; map.len()];
+            for (new, &old) in map.iter().enumerate() {
+                inverse[old] = new;
+            }
+            if let Some(delta) = pairs_rotation(a, &bt, &m.pairs, |j| inverse[j]) {
+                if delta.abs() > REFINE_MIN_ANGLE {
+                    consider(
+                        posed(a, screen, params, rotation + delta, reflected)?,
+                        &mut best,
+                    );
+                }
+            }
+        }
+    }
+    let (rotation, reflected) = best
+        .as_ref()
+        .map(|(_, m)| (m.rotation, m.reflected))
+        .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))?;
+    if !std::ptr::eq(screen, b) {
+        let (mut m, e) = posed(a, b, params, rotation, reflected)?;
+        m.energy = e;
+        return Ok(m);
+    }
+    best.map(|((e, _), mut m)| {
+        m.energy = e.is_finite().then_some(e);
+        m
+    })
+    .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))
+}
+
+/// Grid points of the elastic energy that ranks pose candidates.
+const POSE_ENERGY_POINTS: usize = 256;
+
+/// Refinement rotations smaller than this (radians, 1°) are not re-matched.
+const REFINE_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
+
+/// The match of `a` with `b` mirrored (if `reflected`) and rotated by `rotation`, with the pairs,
+/// anchors and segments expressed in `b`'s own sample positions.
+pub(super) fn posed(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+    rotation: f64,
+    reflected: bool,
+) -> Result<(Correspondence, Option<f64>)> {
+    let (bt, map) = transformed(b, rotation, reflected)?;
+    let mut m = match_in_frame(a, &bt, params)?;
+    // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
+    let energy = if params.pose_candidates > 1 {
+        refine::energy(a, &bt, &m, POSE_ENERGY_POINTS)
+    } else {
+        None
+    };
+    m.rotation = rotation;
+    m.reflected = reflected;
+    if reflected {
+        for p in &mut m.pairs {
+            p[1] = map[p[1]];
+        }
+        m.positions_b = m.pairs.iter().map(|&[_, j]| b.samples[j] as f64).collect();
+        for x in &mut m.anchors {
+            x.b = map[x.b];
+        }
+        for g in &mut m.segments {
+            g.b = [map[g.b[0]], map[g.b[1]]];
+        }
+    }
+    Ok((m, energy))
 }
 
 #[cfg(test)]

@@ -210,17 +210,7 @@ impl Setup {
         let ga = grid(&a.contour, r);
         let mut gb = grid(&bt.contour, r);
         // Correct the pose by the rotation that superimposes the matched pairs.
-        let pa: Vec<Point> = m
-            .pairs
-            .iter()
-            .map(|&[i, _]| a.contour[a.samples[i]])
-            .collect();
-        let pb: Vec<Point> = m
-            .pairs
-            .iter()
-            .map(|&[_, j]| bt.contour[bt.samples[j]])
-            .collect();
-        if let Some(delta) = pose::procrustes_rotation(&pa, &pb) {
+        if let Some(delta) = pose::pairs_rotation(a, bt, &m.pairs, |j| j) {
             let (c, s) = (delta.cos(), delta.sin());
             for p in &mut gb {
                 *p = [c * p[0] - s * p[1], s * p[0] + c * p[1]];

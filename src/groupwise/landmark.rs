@@ -1,0 +1,177 @@
+//! [`landmark`] and [`landmark_with`]: the stages of a run in order, and their result
+//! [`Landmarks`].
+
+use super::cost::{resolve, samples_for};
+use super::{consensus, reference, unmatched};
+use super::{GroupwiseParams, Job, Local, Progress, Runner, TransferBlock, Unmatched};
+use crate::error::{Error, Result};
+use crate::geometry::Point;
+use crate::shape::Shape;
+
+/// The result of [`landmark`].
+#[derive(Clone, Debug)]
+pub struct Landmarks {
+    /// `points[s][l]`: landmark `l` on shape `s`; every shape has the same count L.
+    pub points: Vec<Vec<Point>>,
+    /// `matched[s][l]`: whether landmark `l` on shape `s` came from a match (else interpolated).
+    pub matched: Vec<Vec<bool>>,
+    /// Index of the reference shape.
+    pub reference: usize,
+    /// The reference's contour indices that the landmarks are.
+    pub reference_samples: Vec<usize>,
+    /// The shapes whose cost rows were computed, increasing: all S for [`Reference::Exact`](super::Reference::Exact), the
+    /// candidates tried for [`Reference::Sampled`](super::Reference::Sampled).
+    pub cost_rows: Vec<usize>,
+    /// Row-major C × S total match costs, `costs[c * S + j]` = cost of
+    /// `match(cost_rows[c], j)`; 0 where `j == cost_rows[c]`.
+    pub costs: Vec<f64>,
+    /// Per shape: whether its transfer match used the whole-contour fallback (false on the
+    /// reference).
+    pub fallback: Vec<bool>,
+    /// Per shape: mean χ² per pair of the reference → shape match (0 on the reference).
+    pub transfer_costs: Vec<f64>,
+    /// Per shape: the rotation (radians) that brought it into the reference's frame.
+    pub rotations: Vec<f64>,
+    /// Per shape: whether its mirror image matched the reference.
+    pub reflected: Vec<bool>,
+    /// Row-major C × S number of corresponding pairs of each match.
+    pub pair_counts: Vec<usize>,
+}
+
+/// Groupwise landmarks of `shapes` (see the module docs), computed here on rayon's threads.
+///
+/// # Errors
+/// [`Error::InvalidInput`] for fewer than 2 shapes, [`Error::InvalidParameter`] for bad
+/// parameters, [`Error::InShape`] naming the shape whose samples or descriptors fail,
+/// [`Error::Cancelled`] when `progress` was cancelled.
+///
+/// # Runtime
+/// [`Reference::Exact`](super::Reference::Exact): S² − S matches (each O(n²) for n samples) and O(S²) memory for the
+/// costs; [`Reference::Sampled`](super::Reference::Sampled): at most `rounds · candidates · (S − 1)` matches and
+/// O(rounds · candidates · S) memory. Then S − 1 transfers. Descriptors are held for one block
+/// at a time (correspondences are not kept).
+pub fn landmark(
+    shapes: &[Shape],
+    params: &GroupwiseParams,
+    progress: Option<&Progress>,
+) -> Result<Landmarks> {
+    landmark_with(shapes, params, progress, &Local)
+}
+
+/// [`landmark`] with the blocks of matches computed by `runner`. The result is the same for
+/// every runner that computes the blocks correctly.
+///
+/// # Errors
+/// As [`landmark`], and the runner's errors.
+pub fn landmark_with(
+    shapes: &[Shape],
+    params: &GroupwiseParams,
+    progress: Option<&Progress>,
+    runner: &dyn Runner,
+) -> Result<Landmarks> {
+    let s = shapes.len();
+    if s < 2 {
+        return Err(Error::InvalidInput(format!(
+            "groupwise landmarking needs at least 2 shapes, got {s}"
+        )));
+    }
+    let params = resolve(shapes, params)?;
+    let job = Job {
+        shapes,
+        params: &params,
+        progress,
+    };
+    // The final transfers (S − 1 of them) are counted from the start, so that with the exact
+    // reference choice the total never changes during the run.
+    if let Some(p) = progress {
+        p.plan(s - 1);
+    }
+    let table = reference::cost_rows(s, &job, runner)?;
+    let reference = table
+        .best()
+        .map(|slot| table.rows[slot])
+        .ok_or_else(|| Error::Runner("no cost rows were computed".into()))?;
+    let (cost_rows, costs, pair_counts) = table.into_sorted();
+
+    // The final transfer, in blocks of targets.
+    let r = reference;
+    let reference_samples = samples_for(&shapes[r], &params).map_err(|e| e.in_shape(r, None))?;
+    let l = reference_samples.len();
+    let targets: Vec<usize> = (0..s).filter(|&k| k != r).collect();
+    let tb = (params.block_size / params.density).max(1);
+    let blocks: Vec<TransferBlock> = targets
+        .chunks(tb)
+        .map(|t| TransferBlock {
+            reference: r,
+            targets: t.to_vec(),
+        })
+        .collect();
+    let results = runner.transfers(&job, &blocks)?;
+    let mut points: Vec<Vec<Point>> = vec![Vec::new(); s];
+    let mut matched: Vec<Vec<bool>> = vec![Vec::new(); s];
+    let mut fallback = vec![false; s];
+    let mut transfer_costs = vec![0.0; s];
+    let mut rotations = vec![0.0; s];
+    let mut reflected = vec![false; s];
+    let mut energies: Vec<Option<f64>> = vec![None; s];
+    let contour = shapes[r].contour();
+    points[r] = reference_samples.iter().map(|&i| contour[i]).collect();
+    matched[r] = vec![true; l];
+    if results.len() != blocks.len() {
+        return Err(Error::Runner(format!(
+            "{} results for {} transfer blocks",
+            results.len(),
+            blocks.len()
+        )));
+    }
+    for (b, res) in blocks.iter().zip(results) {
+        if res.len() != b.targets.len() {
+            return Err(Error::Runner(format!(
+                "a transfer block of {} targets returned {} results",
+                b.targets.len(),
+                res.len()
+            )));
+        }
+        for (&k, t) in b.targets.iter().zip(res) {
+            if t.points.len() != l || t.matched.len() != l {
+                return Err(Error::Runner(format!(
+                    "shape {k}: {} landmarks returned, {l} expected",
+                    t.points.len()
+                )));
+            }
+            points[k] = t.points;
+            matched[k] = t.matched;
+            fallback[k] = t.fallback;
+            transfer_costs[k] = t.cost;
+            rotations[k] = t.rotation;
+            reflected[k] = t.reflected;
+            energies[k] = t.energy;
+        }
+    }
+    let near = consensus::rematch(shapes, r, &params, &rotations, &reflected, &energies, l)?;
+    for (k, t) in near {
+        points[k] = t.points;
+        matched[k] = t.matched;
+        fallback[k] = t.fallback;
+        transfer_costs[k] = t.cost;
+        rotations[k] = t.rotation;
+        reflected[k] = t.reflected;
+    }
+    let mut reference_samples = reference_samples;
+    if params.unmatched == Unmatched::Drop {
+        unmatched::keep_matched_everywhere(&mut points, &mut matched, &mut reference_samples)?;
+    }
+    Ok(Landmarks {
+        points,
+        matched,
+        reference,
+        reference_samples,
+        cost_rows,
+        costs,
+        pair_counts,
+        fallback,
+        transfer_costs,
+        rotations,
+        reflected,
+    })
+}

@@ -1,0 +1,72 @@
+//! The result of a match: [`Correspondence`], its [`Anchor`]s and [`Segment`]s.
+
+use super::Method;
+
+/// A pair of corresponding pieces of the two contours between two consecutive kept anchors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// Sample positions in `a` of the start and end anchor; the piece runs forward (cyclically)
+    /// from `a[0]` to `a[1]`, and is the whole contour when they are equal (one anchor).
+    pub a: [usize; 2],
+    /// The same in `b`.
+    pub b: [usize; 2],
+    /// The dynamic programme's objective over the interior pairs (anchors excluded): their summed
+    /// χ², plus the arc-length regularisation of [`Method::Medial`].
+    pub cost: f64,
+}
+
+/// A kept correspondence of a tangent point of a matched ending pair, snapped to samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Anchor {
+    /// Sample position in `a`.
+    pub a: usize,
+    /// Sample position in `b`.
+    pub b: usize,
+    /// The ending pair `(ending of a, ending of b)` it comes from.
+    pub ending: [usize; 2],
+    /// χ² between the two tangent-point descriptors.
+    pub cost: f64,
+}
+
+/// The result of [`match_inputs`](super::match_inputs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Correspondence {
+    /// The method that produced it.
+    pub method: Method,
+    /// `(i, j)`: sample `i` of `a` corresponds to sample `j` of `b`; increasing in `i`.
+    pub pairs: Vec<[usize; 2]>,
+    /// χ² between the shape contexts of the two samples of each pair.
+    pub pair_costs: Vec<f64>,
+    /// Sum of `pair_costs`.
+    pub cost: f64,
+    /// Row-major `a.endings.len() × b.endings.len()` χ² matrix of the ending descriptors
+    /// ([`Method::Medial`] only; empty otherwise).
+    pub ending_cost: Vec<f64>,
+    /// Ending pairs chosen by the assignment with cost below `dummy_cost`, before the order check.
+    pub ending_assignment: Vec<[usize; 2]>,
+    /// Ending pairs of which at least one anchor survived the order check.
+    pub ending_matches: Vec<[usize; 2]>,
+    /// The kept, order-consistent anchors, in increasing order of `a`.
+    pub anchors: Vec<Anchor>,
+    /// Corresponding segments between consecutive anchors ([`Method::Medial`]; one whole-contour
+    /// segment from the best start in the fallback; empty for the baselines).
+    pub segments: Vec<Segment>,
+    /// `true` when a medial method found no usable anchor and used the whole-contour fallback.
+    pub fallback: bool,
+    /// The rotation (radians, counter-clockwise in x, y) applied to `b` — after mirroring it when
+    /// [`reflected`](Self::reflected) — to bring it into `a`'s frame; 0 with [`Pose::Fixed`](super::Pose::Fixed).
+    pub rotation: f64,
+    /// The elastic energy ([`refine`](super::refine)'s square-root-velocity distance at 256 points, near this
+    /// correspondence) that ranked the pose candidates; `None` with [`Pose::Fixed`](super::Pose::Fixed) or where
+    /// it is undefined. Lower means the outlines agree better in this pose.
+    pub energy: Option<f64>,
+    /// Per pair, the partner's position on `b` as a continuous contour parameter (contour index
+    /// `k + f` is `f` of the way from point `k` to `k + 1`). The sample's own index for every
+    /// method but [`Method::Medial`] with [`MatchParams::refine`](super::MatchParams::refine), which moves it to where the
+    /// elastic refinement puts it ([`refine`](super::refine)).
+    pub positions_b: Vec<f64>,
+    /// `true` when the mirror image of `b` matched (only with [`MatchParams::reflection`](super::MatchParams::reflection)). The
+    /// pairs still index `b`'s own samples, but run backwards along `b`; [`Segment::b`] and
+    /// [`Anchor::b`] index them too.
+    pub reflected: bool,
+}

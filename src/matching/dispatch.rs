@@ -1,0 +1,230 @@
+//! [`match_inputs`]: validation, the pose frame and dispatch to the methods; [`match_shapes`],
+//! which chooses the samples of two shapes.
+
+use super::baselines::{arc_length, shape_context};
+use super::medial::medial;
+use super::{pose, refine, Correspondence, MatchInput, MatchParams, Method, Pose};
+use crate::descriptor::chi2;
+use crate::error::{Error, Result};
+
+/// Puts the samples of `a` and `b` in correspondence with `params.method` (see the module docs).
+///
+/// ```
+/// use medialmark::descriptor::ShapeContextParams;
+/// use medialmark::matching::{match_inputs, MatchInput, MatchParams};
+///
+/// // An ellipse, 200 contour points, counter-clockwise; the two ends of its major axis are the
+/// // medial-axis endings, touching the contour at one point each.
+/// let contour: Vec<[f64; 2]> = (0..200)
+///     .map(|k| {
+///         let t = std::f64::consts::TAU * k as f64 / 200.0;
+///         [30.0 * t.cos(), 10.0 * t.sin()]
+///     })
+///     .collect();
+/// let samples: Vec<usize> = (0..200).step_by(4).collect();
+/// let endings = vec![[30.0 - 10.0 / 3.0, 0.0], [-30.0 + 10.0 / 3.0, 0.0]];
+/// let tangents = vec![[0, 0], [100, 100]];
+/// let sc = ShapeContextParams::default();
+/// let a = MatchInput::new(contour.clone(), samples.clone(), endings.clone(), tangents.clone(), &sc)?;
+/// let m = match_inputs(&a, &a, &MatchParams::default())?;
+/// assert_eq!(m.pairs.len(), 50);
+/// assert!(m.pairs.iter().all(|&[i, j]| i == j));
+/// # Ok::<(), medialmark::Error>(())
+/// ```
+///
+/// # Errors
+/// [`Error::InvalidParameter`] from [`MatchParams::validate`], or (`shape_context`) when the
+/// inputs were not built with `params.shape_context`; [`Error::InvalidInput`] when an input is
+/// inconsistent ([`MatchInput::validate`]); [`Error::Assignment`] should the assignment fail (not
+/// expected: χ² costs are finite).
+///
+/// # Runtime
+/// Medial: O(e_a·e_b·bins) for the endings, O(k² log k) for k anchors and O(Σ m·(n−m+1)·bins) over
+/// the segments — near-linear in the sample count when the anchors are well spread; the fallback
+/// is O(n_a·n_b·(bins + log(max(n_a, n_b)))). ShapeContext: O(n_a·n_b·bins + n³) (assignment).
+/// ArcLength: O(n_a·n_b·bins).
+pub fn match_inputs(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+) -> Result<Correspondence> {
+    params.validate()?;
+    a.validate()?;
+    b.validate()?;
+    if a.shape_context != params.shape_context || b.shape_context != params.shape_context {
+        return Err(Error::param(
+            "shape_context",
+            "the inputs were built with other shape context parameters than the match parameters",
+        ));
+    }
+    // With an estimated pose, `a`'s descriptors are taken in its own canonical frame (the
+    // direction from its centroid to its first contour point, the canonical start, along +x),
+    // so that rotating `a` does not move its histograms' bin boundaries either: the result is
+    // then invariant to the rotation of both inputs, not only to their relative rotation.
+    let (frame, af) = match params.pose {
+        Pose::Auto | Pose::Near(_) => {
+            let phi = pose::canonical_angle(&a.contour);
+            let canonical = match a.canonical.get() {
+                Some(c) => c,
+                None => {
+                    let c = Box::new(pose::transformed(a, -phi, false)?.0);
+                    a.canonical.get_or_init(|| c)
+                }
+            };
+            (phi, canonical.as_ref())
+        }
+        Pose::Fixed => (0.0, a),
+    };
+    let poses: Vec<(f64, bool)> = match params.pose {
+        Pose::Fixed if params.reflection => vec![(0.0, false), (0.0, true)],
+        Pose::Fixed => vec![(0.0, false)],
+        Pose::Near(r) => vec![(r - frame, false)],
+        Pose::Auto => pose::candidates(a, b, params.reflection, params.pose_candidates)
+            .into_iter()
+            .map(|c| (c.rotation - frame, c.reflected))
+            .collect(),
+    };
+    let mut m = if poses == [(0.0, false)] {
+        match_in_frame(a, b, params)?
+    } else {
+        pose::best_pose(af, b, params, &poses)?
+    };
+    if params.method == Method::Medial && params.refine && !m.fallback {
+        let n = b.contour.len();
+        let refined = if m.rotation == 0.0 && !m.reflected {
+            refine::refine(af, b, &m)
+        } else {
+            let (bt, map) = pose::transformed(b, m.rotation, m.reflected)?;
+            let mut inverse = vec![0; map.len()];
+            for (new, &old) in map.iter().enumerate() {
+                inverse[old] = new;
+            }
+            let mut local = m.clone();
+            local.pairs.iter_mut().for_each(|p| p[1] = inverse[p[1]]);
+            refine::refine(af, &bt, &local).map(|v| {
+                if m.reflected {
+                    v.into_iter()
+                        .map(|t| (n as f64 - t).rem_euclid(n as f64))
+                        .collect()
+                } else {
+                    v
+                }
+            })
+        };
+        if let Some(v) = refined {
+            m.positions_b = v;
+        }
+    }
+    // Report the rotation between the inputs as given.
+    m.rotation += frame;
+    Ok(m)
+}
+
+/// Matches two [`Shape`](crate::Shape)s with `params`: the samples a method puts in
+/// correspondence are chosen, the inputs built and [`match_inputs`] run. Returns the two inputs
+/// (their samples index the pairs) and the correspondence.
+///
+/// - Medial methods: `a` offers its γ-samples (`gamma`). [`Method::XieHeng`] matches them with
+///   `b`'s γ-samples, as the paper does; [`Method::Medial`] offers on `b` `density ×` as many
+///   evenly spaced candidate points (at most the dense contour), so that a sample's partner may
+///   lie between `b`'s γ-samples (`density = 1`: `b`'s γ-samples).
+/// - Baselines: `samples` evenly spaced samples on both (default: as many as `a` has γ-samples).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] (`samples`) for a sample count below 3 or above the dense contour,
+/// (`density`) for 0; the errors of [`Shape::gamma_samples`](crate::Shape::gamma_samples),
+/// [`MatchInput::new`] and [`match_inputs`].
+pub fn match_shapes(
+    a: &crate::Shape,
+    b: &crate::Shape,
+    gamma: f64,
+    samples: Option<usize>,
+    density: usize,
+    params: &MatchParams,
+) -> Result<(MatchInput, MatchInput, Correspondence)> {
+    params.validate()?;
+    if density == 0 {
+        return Err(Error::param("density", "must be at least 1"));
+    }
+    let most = a.contour().len().min(b.contour().len());
+    if let Some(n) = samples {
+        if !(3..=most).contains(&n) {
+            return Err(Error::param(
+                "samples",
+                format!(
+                    "need at least 3 samples and at most {most} (the dense contour points), got {n}"
+                ),
+            ));
+        }
+    }
+    // A given sample count replaces the γ-samples of the medial methods too (evenly spaced).
+    let own = |s: &crate::Shape| match samples {
+        Some(n) => s.even_samples(n),
+        None => s.gamma_samples(gamma),
+    };
+    let (sa, sb) = match params.method {
+        Method::XieHeng => (own(a)?, own(b)?),
+        Method::Medial => {
+            let sa = own(a)?;
+            let sb = if density > 1 {
+                b.even_samples((density * sa.len()).min(b.contour().len()))?
+            } else {
+                own(b)?
+            };
+            (sa, sb)
+        }
+        Method::ShapeContext | Method::ArcLength => {
+            let n = match samples {
+                Some(n) => n,
+                None => a.gamma_samples(gamma)?.len().clamp(3, most),
+            };
+            (a.even_samples(n)?, b.even_samples(n)?)
+        }
+    };
+    let ia = a.match_input(sa, &params.shape_context)?;
+    let ib = b.match_input(sb, &params.shape_context)?;
+    let m = match_inputs(&ia, &ib, params)?;
+    Ok((ia, ib, m))
+}
+
+/// [`match_inputs`] for two inputs already in a common frame.
+pub(super) fn match_in_frame(
+    a: &MatchInput,
+    b: &MatchInput,
+    params: &MatchParams,
+) -> Result<Correspondence> {
+    let mut out = Correspondence {
+        method: params.method,
+        pairs: Vec::new(),
+        pair_costs: Vec::new(),
+        cost: 0.0,
+        ending_cost: Vec::new(),
+        ending_assignment: Vec::new(),
+        ending_matches: Vec::new(),
+        anchors: Vec::new(),
+        segments: Vec::new(),
+        fallback: false,
+        rotation: 0.0,
+        energy: None,
+        positions_b: Vec::new(),
+        reflected: false,
+    };
+    match params.method {
+        Method::Medial | Method::XieHeng => medial(a, b, params, &mut out)?,
+        Method::ShapeContext => shape_context(a, b, &mut out)?,
+        Method::ArcLength => arc_length(a, b, &mut out),
+    }
+    out.pairs.sort_unstable();
+    out.pair_costs = out
+        .pairs
+        .iter()
+        .map(|&[i, j]| chi2(a.descriptors.row(i), b.descriptors.row(j)))
+        .collect();
+    out.cost = out.pair_costs.iter().sum();
+    out.positions_b = out
+        .pairs
+        .iter()
+        .map(|&[_, j]| b.samples[j] as f64)
+        .collect();
+    Ok(out)
+}

@@ -1,0 +1,513 @@
+//! Unit tests of the matching stages (the dynamic programmes against brute force) and of whole
+//! matches on synthetic shapes built here.
+
+use super::consecutive::{consecutive_assignment, DpBuffers};
+use super::cyclic::cyclic_assignment;
+use super::subset::cyclic_consistent_subset;
+use super::*;
+use crate::descriptor::ShapeContextParams;
+use crate::error::Error;
+use crate::geometry::Point;
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// The cyclic programme by brute force over the starts (the implementation before the
+/// divide and conquer): the oracle of `cyclic_assignment`.
+fn cyclic_by_every_start(m: &[f64], ns: usize, nl: usize) -> (usize, f64, Vec<usize>) {
+    let mut dp = DpBuffers::default();
+    let mut best: Option<(f64, usize, f64, Vec<usize>)> = None;
+    for s in 0..nl {
+        let (c, chosen) = consecutive_assignment(
+            ns - 1,
+            nl - 1,
+            |i, j| m[(i + 1) * nl + (s + 1 + j) % nl],
+            &mut dp,
+        );
+        let total = m[s] + c;
+        if best.as_ref().is_none_or(|b| total < b.0) {
+            best = Some((total, s, c, chosen));
+        }
+    }
+    let (_, s, c, chosen) = best.unwrap();
+    (s, c, chosen)
+}
+
+#[test]
+fn cyclic_divide_and_conquer_equals_every_start() {
+    let mut rng = Rng(11);
+    let mut cases = 0;
+    for nl in 1usize..=40 {
+        for ns in [1, 2, 3, nl / 3, nl / 2, nl.saturating_sub(1), nl] {
+            if ns == 0 || ns > nl {
+                continue;
+            }
+            for trial in 0..6 {
+                let m: Vec<f64> = (0..ns * nl)
+                    .map(|_| {
+                        if trial % 2 == 0 {
+                            rng.unit()
+                        } else {
+                            rng.below(4) as f64 // many exact ties
+                        }
+                    })
+                    .collect();
+                let want = cyclic_by_every_start(&m, ns, nl);
+                let got = cyclic_assignment(&m, ns, nl).unwrap();
+                assert_eq!(got.0, want.0, "start, ns {ns} nl {nl} trial {trial}");
+                assert_eq!(got.2, want.2, "path, ns {ns} nl {nl} trial {trial}");
+                assert_eq!(got.1.to_bits(), want.1.to_bits());
+                cases += 1;
+            }
+        }
+    }
+    assert!(cases > 1000);
+    // Larger, chi-squared-like costs with structure (a smooth valley plus noise).
+    for (ns, nl) in [(87, 672), (200, 230), (150, 150)] {
+        let m: Vec<f64> = (0..ns * nl)
+            .map(|k| {
+                let (i, j) = (k / nl, k % nl);
+                let d = (i as f64 / ns as f64 - j as f64 / nl as f64 + 0.3).rem_euclid(1.0);
+                (d - 0.5).abs() + 0.2 * rng.unit()
+            })
+            .collect();
+        let want = cyclic_by_every_start(&m, ns, nl);
+        let got = cyclic_assignment(&m, ns, nl).unwrap();
+        assert_eq!((got.0, &got.2), (want.0, &want.2), "ns {ns} nl {nl}");
+    }
+}
+
+#[test]
+fn dp_matches_exhaustive_enumeration() {
+    fn combos(n: usize, m: usize, start: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if cur.len() == m {
+            out.push(cur.clone());
+            return;
+        }
+        for j in start..n {
+            cur.push(j);
+            combos(n, m, j + 1, cur, out);
+            cur.pop();
+        }
+    }
+    let mut rng = Rng(3);
+    let mut buf = DpBuffers::default();
+    for n in 0..=8 {
+        for m in 0..=n {
+            for trial in 0..5 {
+                let c: Vec<f64> = (0..m * n)
+                    .map(|_| {
+                        if trial % 2 == 0 {
+                            rng.unit()
+                        } else {
+                            rng.below(3) as f64
+                        }
+                    })
+                    .collect();
+                let (total, chosen) = consecutive_assignment(m, n, |i, j| c[i * n + j], &mut buf);
+                let mut all = Vec::new();
+                combos(n, m, 0, &mut Vec::new(), &mut all);
+                let best = all
+                    .iter()
+                    .map(|s| {
+                        s.iter()
+                            .enumerate()
+                            .map(|(i, &j)| c[i * n + j])
+                            .sum::<f64>()
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                let best = if m == 0 { 0.0 } else { best };
+                assert!(
+                    (total - best).abs() < 1e-12,
+                    "m={m} n={n}: {total} vs {best}"
+                );
+                assert_eq!(chosen.len(), m);
+                assert!(chosen.windows(2).all(|w| w[0] < w[1]));
+                assert!(chosen.iter().all(|&j| j < n));
+                let s: f64 = chosen.iter().enumerate().map(|(i, &j)| c[i * n + j]).sum();
+                assert!((s - total).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn cyclic_subset_matches_brute_force() {
+    let mut rng = Rng(17);
+    for trial in 0..300 {
+        let (na, nb) = (5 + rng.below(6), 5 + rng.below(6));
+        let k = 1 + rng.below(7);
+        let mut anchors: Vec<(usize, usize, f64)> = Vec::new();
+        while anchors.len() < k {
+            let p = (rng.below(na), rng.below(nb), rng.unit());
+            if !anchors.iter().any(|q| q.0 == p.0 && q.1 == p.1) {
+                anchors.push(p);
+            }
+        }
+        let consistent = |set: &[usize]| -> bool {
+            let mut s: Vec<usize> = set.to_vec();
+            s.sort_by_key(|&i| anchors[i].0);
+            if s.windows(2).any(|w| anchors[w[0]].0 == anchors[w[1]].0) {
+                return false;
+            }
+            if s.len() <= 1 {
+                return true;
+            }
+            // b positions must be a rotation of a strictly increasing sequence: at most one
+            // descent, cyclically.
+            let descents = (0..s.len())
+                .filter(|&t| anchors[s[(t + 1) % s.len()]].1 <= anchors[s[t]].1)
+                .count();
+            descents <= 1
+        };
+        let mut best = (0usize, f64::INFINITY);
+        for mask in 1u32..(1 << k) {
+            let set: Vec<usize> = (0..k).filter(|&i| mask >> i & 1 == 1).collect();
+            if consistent(&set) {
+                let c: f64 = set.iter().map(|&i| anchors[i].2).sum();
+                if set.len() > best.0 || (set.len() == best.0 && c < best.1) {
+                    best = (set.len(), c);
+                }
+            }
+        }
+        let got = cyclic_consistent_subset(&anchors, na, nb);
+        assert!(
+            consistent(&got),
+            "trial {trial}: inconsistent {got:?} of {anchors:?}"
+        );
+        let c: f64 = got.iter().map(|&i| anchors[i].2).sum();
+        assert_eq!(got.len(), best.0, "trial {trial}: {anchors:?}");
+        assert!((c - best.1).abs() < 1e-12, "trial {trial}");
+    }
+}
+
+// ---- synthetic shapes built here (no dependency on other modules) ----
+
+/// A closed curve r(θ) = 1 + amps[0]·cos(lobes·θ) + amps[1]·cos(θ − 1) (the second term makes
+/// the lobes distinguishable), resampled to `n` points at uniform arc length, counter-clockwise
+/// in (x, y) (positive signed area), starting at θ = 0.
+fn star(n: usize, lobes: f64, amps: [f64; 2], scale: f64, center: Point) -> Vec<Point> {
+    let m = 8 * n;
+    let dense: Vec<Point> = (0..m)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / m as f64;
+            let r = 1.0 + amps[0] * (lobes * t).cos() + amps[1] * (t - 1.0).cos();
+            [
+                center[0] + scale * r * t.cos(),
+                center[1] + scale * r * t.sin(),
+            ]
+        })
+        .collect();
+    resample(&dense, n)
+}
+
+fn resample(p: &[Point], n: usize) -> Vec<Point> {
+    let m = p.len();
+    let mut s = vec![0.0; m + 1];
+    for i in 0..m {
+        s[i + 1] = s[i] + crate::geometry::dist(p[i], p[(i + 1) % m]);
+    }
+    let total = s[m];
+    let mut out = Vec::with_capacity(n);
+    let mut seg = 0;
+    for k in 0..n {
+        let target = total * k as f64 / n as f64;
+        while s[seg + 1] < target {
+            seg += 1;
+        }
+        let f = (target - s[seg]) / (s[seg + 1] - s[seg]);
+        let (a, b) = (p[seg], p[(seg + 1) % m]);
+        out.push([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
+    }
+    out
+}
+
+/// Endings at local maxima of the distance to the centroid (lobe tips), placed at the centre
+/// of the osculating-ish disc: `depth` inward along the direction to the centroid; contact
+/// points `spread` indices either side of the tip.
+fn endings_of(contour: &[Point], spread: usize) -> (Vec<Point>, Vec<[usize; 2]>) {
+    let n = contour.len();
+    let c = crate::geometry::area_centroid(contour);
+    let r: Vec<f64> = contour
+        .iter()
+        .map(|p| crate::geometry::dist(*p, c))
+        .collect();
+    let w = 5;
+    let mut e = Vec::new();
+    let mut t = Vec::new();
+    for i in 0..n {
+        if (1..=w).all(|d| r[i] > r[(i + n - d) % n] && r[i] >= r[(i + d) % n]) {
+            let p = contour[i];
+            let f = 0.3;
+            e.push([p[0] + f * (c[0] - p[0]), p[1] + f * (c[1] - p[1])]);
+            t.push([(i + n - spread) % n, (i + spread) % n]);
+        }
+    }
+    (e, t)
+}
+
+fn input_from(
+    contour: Vec<Point>,
+    step: usize,
+    offset: usize,
+    p: &ShapeContextParams,
+) -> MatchInput {
+    let samples: Vec<usize> = (offset..contour.len()).step_by(step).collect();
+    let (e, t) = endings_of(&contour, 6);
+    MatchInput::new(contour, samples, e, t, p).unwrap()
+}
+
+fn restart(c: &[Point], r: usize) -> Vec<Point> {
+    (0..c.len()).map(|k| c[(k + r) % c.len()]).collect()
+}
+
+fn shape_a() -> Vec<Point> {
+    star(400, 5.0, [0.3, 0.15], 50.0, [100.0, 80.0])
+}
+
+#[test]
+fn identity_match_is_diagonal_with_zero_cost() {
+    let p = ShapeContextParams::default();
+    let a = input_from(shape_a(), 4, 0, &p);
+    assert!(a.endings.len() >= 4, "{} endings", a.endings.len());
+    for method in [Method::Medial, Method::ShapeContext, Method::ArcLength] {
+        let m = match_inputs(&a, &a, &MatchParams::default().method(method)).unwrap();
+        assert_eq!(m.pairs.len(), a.samples.len(), "{method:?}");
+        assert!(m.pairs.iter().all(|&[i, j]| i == j), "{method:?}");
+        assert!(m.cost.abs() < 1e-12, "{method:?}: {}", m.cost);
+        assert!(!m.fallback);
+    }
+    let m = match_inputs(&a, &a, &MatchParams::default()).unwrap();
+    assert_eq!(m.ending_matches.len(), a.endings.len());
+    assert!(m.ending_matches.iter().all(|&[i, j]| i == j));
+    assert_eq!(m.segments.len(), m.anchors.len());
+}
+
+/// Restarting the contour (other start index) and shifting the samples: matched positions
+/// must be the same points.
+#[test]
+fn invariant_to_start_point() {
+    let p = ShapeContextParams::default();
+    let ca = shape_a();
+    let a = input_from(ca.clone(), 4, 0, &p);
+    for r in [4usize, 100, 236] {
+        let b = input_from(restart(&ca, r), 4, 0, &p);
+        for method in [Method::Medial, Method::ArcLength, Method::ShapeContext] {
+            let m = match_inputs(&a, &b, &MatchParams::default().method(method)).unwrap();
+            assert_eq!(
+                m.pairs.len(),
+                100,
+                "{method:?} r={r} {:?} {:?}",
+                m.anchors,
+                m.segments
+            );
+            for &[i, j] in &m.pairs {
+                let pa = a.contour[a.samples[i]];
+                let pb = b.contour[b.samples[j]];
+                assert!(
+                    crate::geometry::dist(pa, pb) < 1e-9,
+                    "{method:?} r={r}: {i}->{j}"
+                );
+            }
+            // The 128 evenly spaced reference points of a restarted 400-point contour are
+            // a different (phase-shifted) subset, so the histograms differ slightly.
+            assert!(m.cost / 100.0 < 0.02, "{method:?} r={r}: cost {}", m.cost);
+        }
+    }
+}
+
+/// A deformed, scaled, translated, restarted version with another sample count.
+fn shape_b() -> Vec<Point> {
+    restart(&star(360, 5.0, [0.25, 0.2], 80.0, [-40.0, 10.0]), 77)
+}
+
+fn cyclically_monotone(pairs: &[[usize; 2]], nb: usize) -> bool {
+    let k = pairs.len();
+    let descents = (0..k)
+        .filter(|&t| {
+            let (x, y) = (pairs[t][1], pairs[(t + 1) % k][1]);
+            (y + nb - x) % nb == 0
+        })
+        .count();
+    let wraps = (0..k)
+        .filter(|&t| pairs[(t + 1) % k][1] < pairs[t][1])
+        .count();
+    descents == 0 && wraps <= 1
+}
+
+#[test]
+fn deformed_shape_matches_in_order_and_symmetrically() {
+    let p = ShapeContextParams::default();
+    let a = input_from(shape_a(), 4, 0, &p);
+    let b = input_from(shape_b(), 4, 1, &p);
+    assert_eq!(b.samples.len(), 90);
+    let ab = match_inputs(&a, &b, &MatchParams::default()).unwrap();
+    assert!(!ab.fallback);
+    assert_eq!(ab.pairs.len(), 90);
+    assert!(cyclically_monotone(&ab.pairs, b.samples.len()));
+    assert!(ab.anchors.len() >= 4, "{:?}", ab.anchors);
+    // Matched points point the same way from the centroids (same lobe): the shapes differ by
+    // scale and translation only up to the deformation.
+    let (ca, cb) = (
+        crate::geometry::area_centroid(&a.contour),
+        crate::geometry::area_centroid(&b.contour),
+    );
+    let mut worst: f64 = 0.0;
+    for &[i, j] in &ab.pairs {
+        let pa = a.contour[a.samples[i]];
+        let pb = b.contour[b.samples[j]];
+        let ta = (pa[1] - ca[1]).atan2(pa[0] - ca[0]);
+        let tb = (pb[1] - cb[1]).atan2(pb[0] - cb[0]);
+        let d = (ta - tb).rem_euclid(std::f64::consts::TAU);
+        worst = worst.max(d.min(std::f64::consts::TAU - d));
+    }
+    assert!(worst < 0.25, "worst angular offset {worst}");
+
+    // Symmetric in a common pose (the estimated pose is a's frame, so not bit-symmetric).
+    for method in [Method::Medial, Method::XieHeng] {
+        let fixed = MatchParams::default().pose(Pose::Fixed).method(method);
+        let ab = match_inputs(&a, &b, &fixed).unwrap();
+        let ba = match_inputs(&b, &a, &fixed).unwrap();
+        assert!(
+            (ab.cost - ba.cost).abs() < 1e-9,
+            "{method:?}: {} vs {}",
+            ab.cost,
+            ba.cost
+        );
+        let mut swapped: Vec<[usize; 2]> = ba.pairs.iter().map(|&[j, i]| [i, j]).collect();
+        swapped.sort_unstable();
+        assert_eq!(swapped, ab.pairs, "{method:?}");
+    }
+}
+
+#[test]
+fn rotation_invariant_option_handles_rotated_shapes() {
+    let p = ShapeContextParams::default().rotation_invariant(true);
+    let ca = shape_a();
+    let phi = 0.9_f64;
+    let (c, s) = (phi.cos(), phi.sin());
+    let rot: Vec<Point> = restart(&ca, 52)
+        .iter()
+        .map(|q| [c * q[0] - s * q[1] + 7.0, s * q[0] + c * q[1] - 3.0])
+        .collect();
+    let a = input_from(ca.clone(), 4, 0, &p);
+    let b = input_from(rot, 4, 0, &p);
+    let params = MatchParams::default().shape_context(p.clone());
+    let m = match_inputs(&a, &b, &params).unwrap();
+    assert!(!m.fallback);
+    for &[i, j] in &m.pairs {
+        // sample j of b is contour point (4j + 52) of a
+        let k = (b.samples[j] + 52) % ca.len();
+        assert_eq!(a.samples[i], k, "{i} -> {j}");
+    }
+    // Absolute angles (the default) would be fooled; the inputs must agree with the params.
+    assert!(matches!(
+        match_inputs(&a, &b, &MatchParams::default()),
+        Err(Error::InvalidParameter { .. })
+    ));
+}
+
+#[test]
+fn circle_falls_back_to_cyclic_dp() {
+    let p = ShapeContextParams::default();
+    let circle: Vec<Point> = (0..240)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 240.0;
+            [10.0 * t.cos(), 10.0 * t.sin()]
+        })
+        .collect();
+    let a = MatchInput::new(
+        circle.clone(),
+        (0..240).step_by(3).collect(),
+        vec![],
+        vec![],
+        &p,
+    )
+    .unwrap();
+    let b = MatchInput::new(
+        restart(&circle, 30),
+        (0..240).step_by(4).collect(),
+        vec![],
+        vec![],
+        &p,
+    )
+    .unwrap();
+    let m = match_inputs(&a, &b, &MatchParams::default()).unwrap();
+    assert!(m.fallback);
+    assert_eq!(m.pairs.len(), 60);
+    assert!(cyclically_monotone(&m.pairs, 60));
+    assert_eq!(m.segments.len(), 1);
+    let ba = match_inputs(&b, &a, &MatchParams::default()).unwrap();
+    assert!(ba.fallback);
+    assert_eq!(ba.pairs.len(), 60);
+}
+
+#[test]
+fn unmatched_endings_and_dummy_cost() {
+    let p = ShapeContextParams::default();
+    let a = input_from(shape_a(), 4, 0, &p);
+    let b = input_from(shape_b(), 4, 1, &p);
+    // dummy_cost 0: nothing matched → fallback.
+    let m = match_inputs(&a, &b, &MatchParams::default().dummy_cost(0.0)).unwrap();
+    assert!(m.ending_assignment.is_empty() && m.fallback);
+    assert_eq!(m.pairs.len(), 90);
+    // A surplus ending in a stays unmatched.
+    let mut a2 = a.clone();
+    let extra = MatchInput::new(
+        a.contour.clone(),
+        a.samples.clone(),
+        [a.endings.clone(), vec![[100.0, 80.0]]].concat(),
+        [a.tangents.clone(), vec![[10, 20]]].concat(),
+        &p,
+    )
+    .unwrap();
+    a2.clone_from(&extra);
+    let m = match_inputs(&a2, &b, &MatchParams::default().dummy_cost(f64::INFINITY)).unwrap();
+    assert_eq!(
+        m.ending_assignment.len(),
+        b.endings.len().min(a2.endings.len())
+    );
+    assert_eq!(m.ending_cost.len(), a2.endings.len() * b.endings.len());
+}
+
+#[test]
+fn invalid_inputs_are_rejected() {
+    let p = ShapeContextParams::default();
+    let c = shape_a();
+    assert!(MatchInput::new(c.clone(), vec![0, 1], vec![], vec![], &p).is_err());
+    assert!(MatchInput::new(c.clone(), vec![0, 5, 5, 9], vec![], vec![], &p).is_err());
+    assert!(MatchInput::new(c.clone(), vec![0, 5, 400], vec![], vec![], &p).is_err());
+    assert!(MatchInput::new(c.clone(), vec![0, 5, 9], vec![[0.0, 0.0]], vec![], &p).is_err());
+    assert!(MatchInput::new(
+        c.clone(),
+        vec![0, 5, 9],
+        vec![[0.0, 0.0]],
+        vec![[0, 400]],
+        &p
+    )
+    .is_err());
+    let rev: Vec<Point> = c.iter().rev().copied().collect();
+    assert!(MatchInput::new(rev, vec![0, 5, 9], vec![], vec![], &p).is_err());
+    let a = input_from(c, 4, 0, &p);
+    let mut bad = a.clone();
+    bad.samples.pop();
+    assert!(matches!(
+        match_inputs(&a, &bad, &MatchParams::default()),
+        Err(Error::InvalidInput(_))
+    ));
+    assert!(match_inputs(&a, &a, &MatchParams::default().dummy_cost(f64::NAN)).is_err());
+}
