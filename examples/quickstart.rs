@@ -1,8 +1,7 @@
 //! Quick start: landmark a synthetic hand, then match two hands.
 //!
 //! Run with `cargo run --example quickstart`.
-use medialmark::descriptor::ShapeContextParams;
-use medialmark::matching::{match_inputs, MatchParams};
+use medialmark::matching::{match_shapes, MatchParams, DEFAULT_DENSITY, DEFAULT_GAMMA};
 use medialmark::synthetic::{hand, hand_family, HandParams};
 use medialmark::{Shape, ShapeParams};
 
@@ -25,26 +24,30 @@ fn main() -> medialmark::Result<()> {
     }
 
     // γ-sampling: dense where the shape is thin or curved, sparse elsewhere.
-    let samples = shape.gamma_samples(1.0 / 3.0)?;
+    let samples = shape.gamma_samples(DEFAULT_GAMMA)?;
     println!("gamma-samples at gamma = 1/3: {}", samples.len());
     let mut lfs = shape.lfs().to_vec();
     lfs.sort_by(f64::total_cmp);
     println!("LFS min {:.2}, median {:.2}", lfs[0], lfs[lfs.len() / 2]);
 
-    // Correspondence between the γ-samples of two hands (Xie & Heng's medial method).
-    let sc = ShapeContextParams::default();
-    let inputs = hand_family(2, 0)
+    // Correspondence between two hands (medialmark's medial method): the first offers its
+    // γ-samples, the second `DEFAULT_DENSITY` times as many evenly spaced candidates.
+    let hands = hand_family(2, 0)
         .iter()
-        .map(|outline| {
-            let s = Shape::from_points(outline, &params)?;
-            s.match_input(s.gamma_samples(1.0 / 3.0)?, &sc)
-        })
+        .map(|outline| Shape::from_points(outline, &params))
         .collect::<medialmark::Result<Vec<_>>>()?;
-    let m = match_inputs(&inputs[0], &inputs[1], &MatchParams::default())?;
+    let (a, b, m) = match_shapes(
+        &hands[0],
+        &hands[1],
+        DEFAULT_GAMMA,
+        None,
+        DEFAULT_DENSITY,
+        &MatchParams::default(),
+    )?;
     println!(
-        "matched {} + {} samples: {} pairs, cost {:.3}",
-        inputs[0].samples.len(),
-        inputs[1].samples.len(),
+        "matched {} samples to {} candidates: {} pairs, cost {:.3}",
+        a.samples.len(),
+        b.samples.len(),
         m.pairs.len(),
         m.cost
     );

@@ -72,7 +72,7 @@ pub fn landmark_with(
     let s = shapes.len();
     if s < 2 {
         return Err(Error::InvalidInput(format!(
-            "groupwise landmarking needs at least 2 shapes, got {s}"
+            "groupwise landmarking needs at least 2 usable shapes, got {s}"
         )));
     }
     let params = resolve(shapes, params)?;

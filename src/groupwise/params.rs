@@ -2,7 +2,7 @@
 
 use super::{Reference, Unmatched};
 use crate::error::{Error, Result};
-use crate::matching::MatchParams;
+use crate::matching::{MatchParams, DEFAULT_DENSITY, DEFAULT_GAMMA};
 
 /// Parameters of [`landmark`](super::landmark).
 #[non_exhaustive]
@@ -35,11 +35,11 @@ pub struct GroupwiseParams {
 impl Default for GroupwiseParams {
     fn default() -> Self {
         GroupwiseParams {
-            gamma: 1.0 / 3.0,
+            gamma: DEFAULT_GAMMA,
             samples: None,
             matching: MatchParams::default(),
             unmatched: Unmatched::Interpolate,
-            density: 4,
+            density: DEFAULT_DENSITY,
             reference: Reference::Auto,
             block_size: 4096,
             consensus: true,

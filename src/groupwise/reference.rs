@@ -2,7 +2,7 @@
 
 use super::cost::CostTable;
 use super::{Job, Runner};
-use crate::error::Result;
+use crate::error::{Error, Result};
 
 /// How [`landmark`](super::landmark) chooses the reference shape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -49,6 +49,32 @@ impl Reference {
             Reference::Auto if s <= AUTO_EXACT_LIMIT => Reference::Exact,
             Reference::Auto => Reference::SAMPLED,
             other => other,
+        }
+    }
+
+    /// The name used on the Python side and the command line: `"exact"`, `"sampled"` or
+    /// `"auto"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Reference::Exact => "exact",
+            Reference::Sampled { .. } => "sampled",
+            Reference::Auto => "auto",
+        }
+    }
+}
+
+impl std::str::FromStr for Reference {
+    type Err = Error;
+    /// `"sampled"` gives [`Reference::SAMPLED`]; set its fields for another search.
+    fn from_str(s: &str) -> Result<Reference> {
+        match s {
+            "auto" => Ok(Reference::Auto),
+            "exact" => Ok(Reference::Exact),
+            "sampled" => Ok(Reference::SAMPLED),
+            other => Err(Error::param(
+                "reference",
+                format!("must be 'auto', 'exact' or 'sampled', got {other:?}"),
+            )),
         }
     }
 }

@@ -12,6 +12,30 @@ pub enum Unmatched {
     Drop,
 }
 
+impl Unmatched {
+    /// The name used on the Python side (`unmatched=`): `"interpolate"` or `"drop"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Unmatched::Interpolate => "interpolate",
+            Unmatched::Drop => "drop",
+        }
+    }
+}
+
+impl std::str::FromStr for Unmatched {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Unmatched> {
+        match s {
+            "interpolate" => Ok(Unmatched::Interpolate),
+            "drop" => Ok(Unmatched::Drop),
+            other => Err(Error::param(
+                "unmatched",
+                format!("must be 'interpolate' or 'drop', got {other:?}"),
+            )),
+        }
+    }
+}
+
 /// [`Unmatched::Drop`]: keeps only the landmarks matched in every shape, in `points`, `matched`
 /// and `reference_samples` alike.
 ///

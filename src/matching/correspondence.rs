@@ -70,3 +70,24 @@ pub struct Correspondence {
     /// [`Anchor::b`] index them too.
     pub reflected: bool,
 }
+
+impl Correspondence {
+    /// For each pair, the index into [`segments`](Self::segments) of the segment whose dynamic
+    /// programme placed it: the first segment whose piece of `a` (from its start anchor up to,
+    /// not including, its end anchor, cyclically; the whole contour for a single anchor) holds
+    /// the pair's sample of `a`. `None` for the baselines, which have no segments.
+    pub fn pair_segments(&self) -> Vec<Option<usize>> {
+        let segment_of = |i: usize| {
+            self.segments.iter().position(|s| {
+                let (lo, hi) = (s.a[0], s.a[1]);
+                if lo < hi {
+                    i >= lo && i < hi
+                } else {
+                    // wraps (or the whole contour when lo == hi)
+                    i >= lo || i < hi || lo == hi
+                }
+            })
+        };
+        self.pairs.iter().map(|q| segment_of(q[0])).collect()
+    }
+}

@@ -102,7 +102,9 @@ mod tests;
 pub use correspondence::{Anchor, Correspondence, Segment};
 pub use dispatch::{match_inputs, match_shapes};
 pub use input::{MatchInput, REFERENCE_POINTS};
-pub use params::{MatchParams, Method, Pose, DEFAULT_REGULARIZATION};
+pub use params::{
+    MatchParams, Method, Pose, DEFAULT_DENSITY, DEFAULT_GAMMA, DEFAULT_REGULARIZATION,
+};
 
 use input::reference_points_n;
 

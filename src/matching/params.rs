@@ -129,6 +129,15 @@ pub struct MatchParams {
 /// Default [`MatchParams::regularization`].
 pub const DEFAULT_REGULARIZATION: f64 = 20.0;
 
+/// Default γ of the γ-samples that are matched: the `gamma` of
+/// [`match_shapes`](super::match_shapes) and [`GroupwiseParams::gamma`](crate::groupwise::GroupwiseParams::gamma).
+pub const DEFAULT_GAMMA: f64 = 1.0 / 3.0;
+
+/// Default number of candidate points per sample offered on the second shape by
+/// [`Method::Medial`]: the `density` of [`match_shapes`](super::match_shapes) and
+/// [`GroupwiseParams::density`](crate::groupwise::GroupwiseParams::density).
+pub const DEFAULT_DENSITY: usize = 4;
+
 impl Default for MatchParams {
     fn default() -> Self {
         MatchParams {
