@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from medialmark import _core
-from medialmark._core import Correspondence, MedialmarkError, Shape
+from medialmark._core import DEFAULTS, Correspondence, MedialmarkError, Shape
 
 if TYPE_CHECKING:
     from medialmark.quality import Quality
@@ -343,21 +343,21 @@ def match(
     a: ShapeLike,
     b: ShapeLike,
     *,
-    gamma: float = 1 / 3,
-    method: str = "medial",
-    samples: int | None = None,
-    dummy_cost: float = 0.25,
-    rotation_invariant: bool = False,
-    pose: str = "auto",
-    reflection: bool = False,
-    density: int = 4,
-    regularization: float = 20.0,
-    refine: bool = True,
-    pose_candidates: int = 4,
-    radial_bins: int = 5,
-    angular_bins: int = 12,
-    r_inner: float = 0.125,
-    r_outer: float = 2.0,
+    gamma: float = DEFAULTS["gamma"],
+    method: str = DEFAULTS["method"],
+    samples: int | None = DEFAULTS["samples"],
+    dummy_cost: float = DEFAULTS["dummy_cost"],
+    rotation_invariant: bool = DEFAULTS["rotation_invariant"],
+    pose: str = DEFAULTS["pose"],
+    reflection: bool = DEFAULTS["reflection"],
+    density: int = DEFAULTS["density"],
+    regularization: float = DEFAULTS["regularization"],
+    refine: bool = DEFAULTS["refine"],
+    pose_candidates: int = DEFAULTS["pose_candidates"],
+    radial_bins: int = DEFAULTS["radial_bins"],
+    angular_bins: int = DEFAULTS["angular_bins"],
+    r_inner: float = DEFAULTS["r_inner"],
+    r_outer: float = DEFAULTS["r_outer"],
 ) -> Correspondence:
     """Put the samples of two shapes in correspondence.
 
@@ -627,23 +627,23 @@ def landmark(
     *,
     gamma: float | None = None,
     n_landmarks: int | None = None,
-    method: str = "medial",
-    samples: int | None = None,
-    unmatched: str = "interpolate",
+    method: str = DEFAULTS["method"],
+    samples: int | None = DEFAULTS["samples"],
+    unmatched: str = DEFAULTS["unmatched"],
     strict: bool = False,
-    dummy_cost: float = 0.25,
-    rotation_invariant: bool = False,
-    pose: str = "auto",
-    reflection: bool = False,
-    regularization: float = 20.0,
-    refine: bool = True,
-    pose_candidates: int = 4,
-    consensus: bool = True,
-    density: int = 4,
-    reference: str = "auto",
-    candidates: int = 16,
-    rounds: int = 4,
-    seed: int = 0,
+    dummy_cost: float = DEFAULTS["dummy_cost"],
+    rotation_invariant: bool = DEFAULTS["rotation_invariant"],
+    pose: str = DEFAULTS["pose"],
+    reflection: bool = DEFAULTS["reflection"],
+    regularization: float = DEFAULTS["regularization"],
+    refine: bool = DEFAULTS["refine"],
+    pose_candidates: int = DEFAULTS["pose_candidates"],
+    consensus: bool = DEFAULTS["consensus"],
+    density: int = DEFAULTS["density"],
+    reference: str = DEFAULTS["reference"],
+    candidates: int = DEFAULTS["candidates"],
+    rounds: int = DEFAULTS["rounds"],
+    seed: int = DEFAULTS["seed"],
     executor: concurrent.futures.Executor | None = None,
     block_size: int | None = None,
     progress: bool | Callable[[int, int], None] | None = None,
@@ -729,8 +729,6 @@ def landmark(
         Once, listing them, when inputs are left out (they are also in ``Landmarks.failed``);
         once when a folder's files that are not outlines are skipped.
     """
-    if unmatched not in ("interpolate", "drop"):
-        raise ValueError(f"unmatched must be 'interpolate' or 'drop', got {unmatched!r}")
     if n_landmarks is not None:
         if gamma is not None:
             raise ValueError("give gamma or n_landmarks, not both")
@@ -740,15 +738,15 @@ def landmark(
             raise ValueError(f"n_landmarks must be >= 3, got {n_landmarks}")
         if method != "medial" and samples is None:
             samples = int(n_landmarks)
-    gamma = 1 / 3 if gamma is None else gamma
+    gamma = DEFAULTS["gamma"] if gamma is None else gamma
     if block_size is None:
-        block_size = 4096 if executor is None else 256
+        block_size = DEFAULTS["block_size"] if executor is None else 256
     # Built first: every parameter is checked before any file is read.
     settings: dict[str, Any] = dict(
         gamma=gamma,
         method=method,
         samples=samples,
-        drop_unmatched=unmatched == "drop",
+        unmatched=unmatched,
         dummy_cost=dummy_cost,
         rotation_invariant=rotation_invariant,
         pose=pose,
@@ -772,14 +770,9 @@ def landmark(
         gamma = _gamma_for_count(built, int(n_landmarks))
         config = _core.GroupwiseConfig(**{**settings, "gamma": gamma})
         built, sources, failed = _recheck(built, sources, failed, gamma, strict)
-    if len(built) < 2:
-        detail = "; ".join(f"{n}: {m}" for n, m in failed[:3])
-        raise MedialmarkError(
-            f"groupwise landmarking needs at least 2 usable shapes, got {len(built)}"
-            + (f" ({detail})" if detail else "")
-        )
-    if failed:
-        warnings.warn(_failed_note(failed, len(built) + len(failed)), UserWarning, stacklevel=2)
+    # Fewer than 2 usable shapes are refused by the core, with the count; the inputs left out
+    # are named in that error, or in a warning once the run has succeeded.
+    note = _failed_note(failed, len(built) + len(failed)) if failed else None
     runner = None
     if executor is not None:
         from medialmark._executor import ExecutorRunner
@@ -788,26 +781,32 @@ def landmark(
     callback = _progress_callback(progress, len(built))
     try:
         raw = _core.landmark_shapes(built, config, runner=runner, progress=callback)
+    except MedialmarkError as exc:
+        if note is None:
+            raise
+        raise type(exc)(f"{exc} ({note})") from exc
     finally:
         close = getattr(callback, "close", None)
         if close is not None:
             close()
+    if note is not None:
+        warnings.warn(note, UserWarning, stacklevel=2)
     return Landmarks(
-        points=np.asarray(raw["points"]),
-        reference=int(raw["reference"]),
-        costs=np.asarray(raw["costs"]),
-        matched=np.asarray(raw["matched"]),
+        points=raw.points,
+        reference=raw.reference,
+        costs=raw.costs,
+        matched=raw.matched,
         sources=sources,
         shapes=built,
         failed=failed,
         method=method,
         gamma=gamma,
-        cost_rows=np.asarray(raw["cost_rows"], dtype=np.int64),
-        pair_counts=np.asarray(raw["pair_counts"], dtype=np.int64),
-        fallback=np.asarray(raw["fallback"], dtype=bool),
-        transfer_costs=np.asarray(raw["transfer_costs"], dtype=np.float64),
-        rotations=np.asarray(raw["rotations"], dtype=np.float64),
-        reflected=np.asarray(raw["reflected"], dtype=bool),
+        cost_rows=raw.cost_rows,
+        pair_counts=raw.pair_counts,
+        fallback=raw.fallback,
+        transfer_costs=raw.transfer_costs,
+        rotations=raw.rotations,
+        reflected=raw.reflected,
     )
 
 

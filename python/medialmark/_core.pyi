@@ -1,5 +1,5 @@
 # Hand-written stubs of the native module medialmark._core (checked by `python -m mypy.stubtest`).
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from os import PathLike
 from typing import Any, final
 
@@ -7,11 +7,16 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+#: The default of every keyword argument of `match_shapes` and `GroupwiseConfig`, from the Rust
+#: core's `Default` impls (read-only).
+DEFAULTS: Mapping[str, Any]
 __all__ = [
+    "DEFAULTS",
     "BlockContext",
     "Correspondence",
     "DegenerateShapeError",
     "GroupwiseConfig",
+    "GroupwiseResult",
     "ImageReadError",
     "InfeasibleError",
     "InvalidInputError",
@@ -161,20 +166,20 @@ def match_shapes(
     b: Shape,
     *,
     gamma: float = ...,
-    method: str = "medial",
+    method: str = ...,
     samples: int | None = None,
-    dummy_cost: float = 0.25,
-    radial_bins: int = 5,
-    angular_bins: int = 12,
-    r_inner: float = 0.125,
-    r_outer: float = 2.0,
-    rotation_invariant: bool = False,
-    pose: str = "auto",
-    reflection: bool = False,
-    density: int = 4,
+    dummy_cost: float = ...,
+    radial_bins: int = ...,
+    angular_bins: int = ...,
+    r_inner: float = ...,
+    r_outer: float = ...,
+    rotation_invariant: bool = ...,
+    pose: str = ...,
+    reflection: bool = ...,
+    density: int = ...,
     regularization: float = ...,
-    refine: bool = True,
-    pose_candidates: int = 4,
+    refine: bool = ...,
+    pose_candidates: int = ...,
 ) -> Correspondence: ...
 
 @final
@@ -183,29 +188,54 @@ class GroupwiseConfig:
         cls,
         *,
         gamma: float = ...,
-        method: str = "medial",
+        method: str = ...,
         samples: int | None = None,
-        drop_unmatched: bool = False,
-        dummy_cost: float = 0.25,
-        radial_bins: int = 5,
-        angular_bins: int = 12,
-        r_inner: float = 0.125,
-        r_outer: float = 2.0,
-        rotation_invariant: bool = False,
-        pose: str = "auto",
-        reflection: bool = False,
+        unmatched: str = ...,
+        dummy_cost: float = ...,
+        radial_bins: int = ...,
+        angular_bins: int = ...,
+        r_inner: float = ...,
+        r_outer: float = ...,
+        rotation_invariant: bool = ...,
+        pose: str = ...,
+        reflection: bool = ...,
         regularization: float = ...,
-        refine: bool = True,
-        pose_candidates: int = 4,
-        consensus: bool = True,
-        density: int = 4,
-        reference: str = "auto",
-        candidates: int = 16,
-        rounds: int = 4,
-        seed: int = 0,
-        block_size: int = 4096,
+        refine: bool = ...,
+        pose_candidates: int = ...,
+        consensus: bool = ...,
+        density: int = ...,
+        reference: str = ...,
+        candidates: int = ...,
+        rounds: int = ...,
+        seed: int = ...,
+        block_size: int = ...,
     ) -> GroupwiseConfig: ...
     def __reduce__(self) -> tuple[Any, tuple[()]]: ...
+
+@final
+class GroupwiseResult:
+    @property
+    def points(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def matched(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def reference(self) -> int: ...
+    @property
+    def reference_samples(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def cost_rows(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def costs(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def pair_counts(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def fallback(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def transfer_costs(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def rotations(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def reflected(self) -> npt.NDArray[np.bool_]: ...
 
 @final
 class BlockContext:
@@ -218,7 +248,7 @@ def landmark_shapes(
     *,
     runner: Callable[[str, list[Any], int | None, BlockContext], list[Any]] | None = None,
     progress: Callable[[int, int], Any] | None = None,
-) -> dict[str, Any]: ...
+) -> GroupwiseResult: ...
 def match_block(
     config: GroupwiseConfig,
     samples: int | None,
@@ -253,11 +283,11 @@ def shape_context(
     queries: npt.ArrayLike | None = None,
     query_angles: npt.ArrayLike | None = None,
     *,
-    radial_bins: int = 5,
-    angular_bins: int = 12,
-    r_inner: float = 0.125,
-    r_outer: float = 2.0,
-    rotation_invariant: bool = False,
+    radial_bins: int = ...,
+    angular_bins: int = ...,
+    r_inner: float = ...,
+    r_outer: float = ...,
+    rotation_invariant: bool = ...,
 ) -> npt.NDArray[np.float64]: ...
 def chi2_cost(a: npt.ArrayLike, b: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 def synthetic_hands(count: int, seed: int) -> list[npt.NDArray[np.float64]]: ...

@@ -7,18 +7,18 @@ use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray2, PyReadonlyArray3};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::groupwise::{
     self as core, landmark_with, CostBlock, GroupwiseParams, Job, Landmarks, Local, PairCost,
-    Progress, Reference, Runner, TransferBlock, Transferred, Unmatched,
+    Progress, Reference, Runner, TransferBlock, Transferred,
 };
-use crate::matching::{MatchParams, DEFAULT_REGULARIZATION};
+use crate::matching::MatchParams;
 use crate::python::errors::to_pyerr;
-use crate::python::matching::{parse_method, parse_pose, sc_params};
+use crate::python::matching::{int, parse, sc_params};
 use crate::python::shape::{count, PyShape};
 use crate::shape::Shape;
 use crate::{Error, Point};
@@ -70,7 +70,7 @@ struct ConfigArgs {
     gamma: f64,
     method: String,
     samples: Option<i64>,
-    drop_unmatched: bool,
+    unmatched: String,
     dummy_cost: f64,
     radial_bins: i64,
     angular_bins: i64,
@@ -91,6 +91,57 @@ struct ConfigArgs {
     block_size: i64,
 }
 
+/// The core's groupwise defaults, for the binding signatures and `DEFAULTS`.
+fn defaults() -> GroupwiseParams {
+    GroupwiseParams::default()
+}
+
+/// `(candidates, rounds, seed)` of the core's default sampled search ([`Reference::SAMPLED`]).
+fn sampled() -> (usize, usize, u64) {
+    match Reference::SAMPLED {
+        Reference::Sampled {
+            candidates,
+            rounds,
+            seed,
+        } => (candidates, rounds, seed),
+        _ => (1, 1, 0),
+    }
+}
+
+/// `medialmark._core.DEFAULTS`: the default of every keyword argument of `match_shapes` and
+/// `GroupwiseConfig` (and so of `medialmark.match` and `medialmark.landmark`), read from the
+/// core's `Default` impls, as a read-only mapping.
+pub(crate) fn defaults_mapping<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    let g = defaults();
+    let m = &g.matching;
+    let sc = &m.shape_context;
+    let (candidates, rounds, seed) = sampled();
+    let d = PyDict::new(py);
+    d.set_item("gamma", g.gamma)?;
+    d.set_item("method", m.method.as_str())?;
+    d.set_item("samples", g.samples)?;
+    d.set_item("unmatched", g.unmatched.as_str())?;
+    d.set_item("dummy_cost", m.dummy_cost)?;
+    d.set_item("radial_bins", sc.radial_bins)?;
+    d.set_item("angular_bins", sc.angular_bins)?;
+    d.set_item("r_inner", sc.r_inner)?;
+    d.set_item("r_outer", sc.r_outer)?;
+    d.set_item("rotation_invariant", sc.rotation_invariant)?;
+    d.set_item("pose", m.pose.as_str())?;
+    d.set_item("reflection", m.reflection)?;
+    d.set_item("density", g.density)?;
+    d.set_item("regularization", m.regularization)?;
+    d.set_item("refine", m.refine)?;
+    d.set_item("pose_candidates", m.pose_candidates)?;
+    d.set_item("consensus", g.consensus)?;
+    d.set_item("reference", g.reference.as_str())?;
+    d.set_item("candidates", candidates)?;
+    d.set_item("rounds", rounds)?;
+    d.set_item("seed", seed)?;
+    d.set_item("block_size", g.block_size)?;
+    py.import("types")?.getattr("MappingProxyType")?.call1((d,))
+}
+
 /// The parameters of a groupwise run, checked once (see `medialmark.landmark`).
 #[pyclass(name = "GroupwiseConfig", module = "medialmark._core", frozen)]
 pub struct PyConfig {
@@ -101,18 +152,26 @@ pub struct PyConfig {
 #[pymethods]
 impl PyConfig {
     #[new]
-    #[pyo3(signature = (*, gamma = 1.0 / 3.0, method = "medial", samples = None, drop_unmatched = false,
-        dummy_cost = 0.25, radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0,
-        rotation_invariant = false, pose = "auto", reflection = false,
-        regularization = DEFAULT_REGULARIZATION, refine = true, pose_candidates = 4, consensus = true,
-        density = 4,
-        reference = "auto", candidates = 16, rounds = 4, seed = 0, block_size = 4096))]
+    #[pyo3(signature = (*, gamma = defaults().gamma, method = defaults().matching.method.as_str(),
+        samples = None, unmatched = defaults().unmatched.as_str(),
+        dummy_cost = defaults().matching.dummy_cost,
+        radial_bins = int(defaults().matching.shape_context.radial_bins),
+        angular_bins = int(defaults().matching.shape_context.angular_bins),
+        r_inner = defaults().matching.shape_context.r_inner,
+        r_outer = defaults().matching.shape_context.r_outer,
+        rotation_invariant = defaults().matching.shape_context.rotation_invariant,
+        pose = defaults().matching.pose.as_str(), reflection = defaults().matching.reflection,
+        regularization = defaults().matching.regularization, refine = defaults().matching.refine,
+        pose_candidates = int(defaults().matching.pose_candidates),
+        consensus = defaults().consensus, density = int(defaults().density),
+        reference = defaults().reference.as_str(), candidates = int(sampled().0),
+        rounds = int(sampled().1), seed = sampled().2, block_size = int(defaults().block_size)))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         gamma: f64,
         method: &str,
         samples: Option<i64>,
-        drop_unmatched: bool,
+        unmatched: &str,
         dummy_cost: f64,
         radial_bins: i64,
         angular_bins: i64,
@@ -136,7 +195,7 @@ impl PyConfig {
             gamma,
             method: method.to_owned(),
             samples,
-            drop_unmatched,
+            unmatched: unmatched.to_owned(),
             dummy_cost,
             radial_bins,
             angular_bins,
@@ -163,39 +222,30 @@ impl PyConfig {
             r_outer,
             rotation_invariant,
         );
-        let reference = match reference {
-            "auto" => Reference::Auto,
-            "exact" => Reference::Exact,
-            "sampled" => Reference::Sampled {
+        // The flat keywords of the sampled search become the fields of its variant.
+        let reference = match parse(reference)? {
+            Reference::Sampled { .. } => Reference::Sampled {
                 candidates: count("candidates", candidates)?,
                 rounds: count("rounds", rounds)?,
                 seed,
             },
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "reference must be 'auto', 'exact' or 'sampled', got {other:?}"
-                )))
-            }
+            other => other,
         };
         let params = GroupwiseParams::default()
             .with_gamma(gamma)
             .with_samples(samples.map(|v| count("samples", v)).transpose()?)
             .with_matching(
                 MatchParams::default()
-                    .method(parse_method(method)?)
+                    .method(parse(method)?)
                     .shape_context(sc)
                     .dummy_cost(dummy_cost)
-                    .pose(parse_pose(pose)?)
+                    .pose(parse(pose)?)
                     .reflection(reflection)
                     .regularization(regularization)
                     .refine(refine)
                     .pose_candidates(count("pose_candidates", pose_candidates)?),
             )
-            .with_unmatched(if drop_unmatched {
-                Unmatched::Drop
-            } else {
-                Unmatched::Interpolate
-            })
+            .with_unmatched(parse(unmatched)?)
             .with_density(count("density", density)?)
             .with_consensus(consensus)
             .with_reference(reference)
@@ -378,28 +428,103 @@ fn bool_array<'py>(py: Python<'py>, rows: &[Vec<bool>], l: usize) -> Bound<'py, 
         .into_pyarray(py)
 }
 
-/// The result handed to the Python `Landmarks` dataclass, as a dict of named arrays.
-fn to_dict<'py>(py: Python<'py>, lm: &Landmarks) -> PyResult<Bound<'py, PyDict>> {
-    let s = lm.points.len();
-    let l = lm.reference_samples.len();
-    let c = lm.cost_rows.len();
-    let costs =
-        Array2::from_shape_vec((c, s), lm.costs.clone()).unwrap_or_else(|_| Array2::zeros((0, 0)));
-    let counts: Vec<i64> = lm.pair_counts.iter().map(|&c| c as i64).collect();
-    let counts = Array2::from_shape_vec((c, s), counts).unwrap_or_else(|_| Array2::zeros((0, 0)));
-    let d = PyDict::new(py);
-    d.set_item("points", points_array(py, &lm.points, l))?;
-    d.set_item("matched", bool_array(py, &lm.matched, l))?;
-    d.set_item("reference", lm.reference)?;
-    d.set_item("reference_samples", lm.reference_samples.clone())?;
-    d.set_item("cost_rows", lm.cost_rows.clone())?;
-    d.set_item("costs", costs.into_pyarray(py))?;
-    d.set_item("pair_counts", counts.into_pyarray(py))?;
-    d.set_item("fallback", lm.fallback.clone().into_pyarray(py))?;
-    d.set_item("transfer_costs", lm.transfer_costs.clone().into_pyarray(py))?;
-    d.set_item("rotations", lm.rotations.clone().into_pyarray(py))?;
-    d.set_item("reflected", lm.reflected.clone().into_pyarray(py))?;
-    Ok(d)
+/// The result of `landmark_shapes`, which `medialmark.landmark` wraps in its `Landmarks`: the
+/// core's `Landmarks`, its fields as numpy arrays.
+#[pyclass(name = "GroupwiseResult", module = "medialmark._core", frozen)]
+pub struct PyGroupwiseResult {
+    lm: Landmarks,
+}
+
+impl PyGroupwiseResult {
+    /// `(S, L, C)`: shapes, landmarks per shape, cost rows.
+    fn sizes(&self) -> (usize, usize, usize) {
+        let lm = &self.lm;
+        (
+            lm.points.len(),
+            lm.reference_samples.len(),
+            lm.cost_rows.len(),
+        )
+    }
+}
+
+fn indices<'py>(py: Python<'py>, v: &[usize]) -> Bound<'py, PyArray1<i64>> {
+    v.iter()
+        .map(|&i| i as i64)
+        .collect::<Vec<_>>()
+        .into_pyarray(py)
+}
+
+#[pymethods]
+impl PyGroupwiseResult {
+    /// Landmark positions, (S, L, 2).
+    #[getter]
+    fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray3<f64>> {
+        points_array(py, &self.lm.points, self.sizes().1)
+    }
+    /// Whether each landmark came from a match (else interpolated), (S, L) bool.
+    #[getter]
+    fn matched<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<bool>> {
+        bool_array(py, &self.lm.matched, self.sizes().1)
+    }
+    /// Index of the reference shape.
+    #[getter]
+    fn reference(&self) -> usize {
+        self.lm.reference
+    }
+    /// The reference's contour indices that the landmarks are, (L,) int64.
+    #[getter]
+    fn reference_samples<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        indices(py, &self.lm.reference_samples)
+    }
+    /// The shapes whose cost rows were computed, increasing, (C,) int64.
+    #[getter]
+    fn cost_rows<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        indices(py, &self.lm.cost_rows)
+    }
+    /// Total match costs, (C, S): `costs[c, j]` of `match(cost_rows[c], j)`.
+    #[getter]
+    fn costs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let (s, _, c) = self.sizes();
+        Array2::from_shape_vec((c, s), self.lm.costs.clone())
+            .unwrap_or_else(|_| Array2::zeros((0, 0)))
+            .into_pyarray(py)
+    }
+    /// Corresponding pairs of each of those matches, (C, S) int64.
+    #[getter]
+    fn pair_counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        let (s, _, c) = self.sizes();
+        let counts: Vec<i64> = self.lm.pair_counts.iter().map(|&c| c as i64).collect();
+        Array2::from_shape_vec((c, s), counts)
+            .unwrap_or_else(|_| Array2::zeros((0, 0)))
+            .into_pyarray(py)
+    }
+    /// Per shape: whether its transfer match used the whole-contour fallback, (S,) bool.
+    #[getter]
+    fn fallback<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.lm.fallback.clone().into_pyarray(py)
+    }
+    /// Per shape: mean χ² per pair of the reference → shape match, (S,).
+    #[getter]
+    fn transfer_costs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.lm.transfer_costs.clone().into_pyarray(py)
+    }
+    /// Per shape: the rotation (radians) that brought it into the reference's frame, (S,).
+    #[getter]
+    fn rotations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.lm.rotations.clone().into_pyarray(py)
+    }
+    /// Per shape: whether its mirror image matched, (S,) bool.
+    #[getter]
+    fn reflected<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.lm.reflected.clone().into_pyarray(py)
+    }
+    fn __repr__(&self) -> String {
+        let (s, l, c) = self.sizes();
+        format!(
+            "GroupwiseResult({s} shapes × {l} landmarks, reference {}, {c} cost rows)",
+            self.lm.reference
+        )
+    }
 }
 
 /// Runs `work` on a worker thread while this thread, holding the GIL only briefly, calls
@@ -452,7 +577,7 @@ pub fn landmark_shapes<'py>(
     config: &PyConfig,
     runner: Option<Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyGroupwiseResult> {
     let params = config.params.clone();
     // The core takes a slice of Shape; cloning one shares its geometry (an Arc), no copy.
     let owned: Arc<Vec<Shape>> = Arc::new(shapes.iter().map(|s| Shape::clone(&s.inner)).collect());
@@ -477,7 +602,7 @@ pub fn landmark_shapes<'py>(
     };
     let kept = py_runner.and_then(|r| r.error.lock().ok().and_then(|mut e| e.take()));
     match result {
-        Ok(lm) => to_dict(py, &lm),
+        Ok(lm) => Ok(PyGroupwiseResult { lm }),
         Err(Error::Runner(_)) if kept.is_some() => {
             Err(kept.unwrap_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("runner failed")))
         }

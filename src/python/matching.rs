@@ -10,18 +10,27 @@ use pyo3::prelude::*;
 use crate::assign::lapjv;
 use crate::descriptor::{chi2, shape_contexts, ShapeContextParams, ShapeContexts};
 use crate::matching::{
-    match_shapes as core_match, Correspondence, MatchInput, MatchParams, Method, Pose,
-    DEFAULT_REGULARIZATION,
+    match_shapes as core_match, Correspondence, MatchInput, MatchParams, DEFAULT_DENSITY,
+    DEFAULT_GAMMA,
 };
 use crate::python::errors::to_pyerr;
 use crate::python::shape::{count, points_from_array, points_to_array, PyShape};
+use crate::Error;
 
-pub(crate) fn parse_method(method: &str) -> PyResult<Method> {
-    method.parse().map_err(to_pyerr)
+/// One of the core's named choices (`Method`, `Pose`, `Reference`, `Unmatched`) from its name;
+/// the core's error (an `InvalidInputError` naming the parameter) otherwise.
+pub(crate) fn parse<T: std::str::FromStr<Err = Error>>(name: &str) -> PyResult<T> {
+    name.parse().map_err(to_pyerr)
 }
 
-pub(crate) fn parse_pose(pose: &str) -> PyResult<Pose> {
-    pose.parse().map_err(to_pyerr)
+/// The core's matching defaults, for the binding signatures and `DEFAULTS`.
+pub(crate) fn match_defaults() -> MatchParams {
+    MatchParams::default()
+}
+
+/// A count default as the Python integer it is shown as.
+pub(crate) fn int(v: usize) -> i64 {
+    i64::try_from(v).unwrap_or(i64::MAX)
 }
 
 pub(crate) fn sc_params(
@@ -281,26 +290,10 @@ impl PyCorrespondence {
     /// For each pair, the segment it belongs to (its DP path), (k,) int64; -1 for the baselines.
     #[getter]
     fn pair_segments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        let na = self.a.samples.len();
-        let seg_of = |i: usize| -> i64 {
-            for (k, s) in self.m.segments.iter().enumerate() {
-                let (lo, hi) = (s.a[0], s.a[1]);
-                let inside = if lo < hi {
-                    i >= lo && i < hi
-                } else {
-                    // wraps (or the whole contour when lo == hi)
-                    i >= lo || i < hi || lo == hi
-                };
-                if inside && i < na {
-                    return k as i64;
-                }
-            }
-            -1
-        };
         self.m
-            .pairs
-            .iter()
-            .map(|q| seg_of(q[0]))
+            .pair_segments()
+            .into_iter()
+            .map(|k| k.map_or(-1, |k| k as i64))
             .collect::<Vec<_>>()
             .into_pyarray(py)
     }
@@ -326,10 +319,15 @@ impl PyCorrespondence {
 
 /// Matches two shapes (see `medialmark.match`).
 #[pyfunction]
-#[pyo3(signature = (a, b, *, gamma = 1.0 / 3.0, method = "medial", samples = None, dummy_cost = 0.25,
-    radial_bins = 5, angular_bins = 12, r_inner = 0.125, r_outer = 2.0, rotation_invariant = false,
-    pose = "auto", reflection = false, density = 4, regularization = DEFAULT_REGULARIZATION, refine = true,
-    pose_candidates = 4))]
+#[pyo3(signature = (a, b, *, gamma = DEFAULT_GAMMA, method = match_defaults().method.as_str(),
+    samples = None, dummy_cost = match_defaults().dummy_cost,
+    radial_bins = int(match_defaults().shape_context.radial_bins),
+    angular_bins = int(match_defaults().shape_context.angular_bins),
+    r_inner = match_defaults().shape_context.r_inner, r_outer = match_defaults().shape_context.r_outer,
+    rotation_invariant = match_defaults().shape_context.rotation_invariant,
+    pose = match_defaults().pose.as_str(), reflection = match_defaults().reflection,
+    density = int(DEFAULT_DENSITY), regularization = match_defaults().regularization,
+    refine = match_defaults().refine, pose_candidates = int(match_defaults().pose_candidates)))]
 #[allow(clippy::too_many_arguments)]
 pub fn match_shapes(
     py: Python<'_>,
@@ -368,7 +366,7 @@ pub fn match_shapes(
         refine,
         pose_candidates,
     };
-    let method = parse_method(method)?;
+    let method = parse(method)?;
     let samples = samples.map(|v| count("samples", v)).transpose()?;
     let density = count("density", density)?;
     let sc = sc_params(
@@ -382,7 +380,7 @@ pub fn match_shapes(
         .method(method)
         .shape_context(sc)
         .dummy_cost(dummy_cost)
-        .pose(parse_pose(pose)?)
+        .pose(parse(pose)?)
         .reflection(reflection)
         .regularization(regularization)
         .refine(refine)
@@ -420,8 +418,11 @@ pub fn linear_assignment<'py>(
 
 /// Shape contexts of `queries` relative to `points`, (q, radial_bins * angular_bins).
 #[pyfunction]
-#[pyo3(signature = (points, queries = None, query_angles = None, *, radial_bins = 5, angular_bins = 12,
-    r_inner = 0.125, r_outer = 2.0, rotation_invariant = false))]
+#[pyo3(signature = (points, queries = None, query_angles = None, *,
+    radial_bins = int(match_defaults().shape_context.radial_bins),
+    angular_bins = int(match_defaults().shape_context.angular_bins),
+    r_inner = match_defaults().shape_context.r_inner, r_outer = match_defaults().shape_context.r_outer,
+    rotation_invariant = match_defaults().shape_context.rotation_invariant))]
 #[allow(clippy::too_many_arguments)]
 pub fn shape_context<'py>(
     py: Python<'py>,

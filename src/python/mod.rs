@@ -20,7 +20,7 @@ mod _core {
     use super::errors::{InfeasibleError, MedialmarkError};
     #[pymodule_export]
     use super::groupwise::{
-        landmark_shapes, match_block, transfer_block, PyBlockContext, PyConfig,
+        landmark_shapes, match_block, transfer_block, PyBlockContext, PyConfig, PyGroupwiseResult,
     };
     #[pymodule_export]
     use super::matching::{
@@ -34,6 +34,7 @@ mod _core {
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        m.add("DEFAULTS", super::groupwise::defaults_mapping(m.py())?)?;
         // InvalidInputError, DegenerateShapeError, ImageReadError: built at run time (two bases).
         super::errors::add_dynamic(m)?;
         super::groupwise::init_fork_guard();
