@@ -73,7 +73,7 @@ impl std::str::FromStr for Reference {
             "sampled" => Ok(Reference::SAMPLED),
             other => Err(Error::param(
                 "reference",
-                format!("must be 'auto', 'exact' or 'sampled', got {other:?}"),
+                format!("the reference must be 'auto', 'exact' or 'sampled', got {other:?}"),
             )),
         }
     }

@@ -6,6 +6,7 @@
 mod errors;
 mod groupwise;
 mod matching;
+mod runner;
 mod shape;
 mod synthetic;
 
@@ -20,12 +21,14 @@ mod _core {
     use super::errors::{InfeasibleError, MedialmarkError};
     #[pymodule_export]
     use super::groupwise::{
-        landmark_shapes, match_block, transfer_block, PyBlockContext, PyConfig, PyGroupwiseResult,
+        landmark_shapes, match_block, transfer_block, PyConfig, PyGroupwiseResult,
     };
     #[pymodule_export]
     use super::matching::{
         chi2_cost, linear_assignment, match_shapes, shape_context, PyCorrespondence,
     };
+    #[pymodule_export]
+    use super::runner::PyBlockContext;
     #[pymodule_export]
     use super::shape::{_shape_from_state, PyMedialAxis, PyShape};
     #[pymodule_export]
@@ -37,7 +40,7 @@ mod _core {
         m.add("DEFAULTS", super::groupwise::defaults_mapping(m.py())?)?;
         // InvalidInputError, DegenerateShapeError, ImageReadError: built at run time (two bases).
         super::errors::add_dynamic(m)?;
-        super::groupwise::init_fork_guard();
+        super::runner::init_fork_guard();
         Ok(())
     }
 }
