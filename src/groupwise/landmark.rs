@@ -19,8 +19,9 @@ pub struct Landmarks {
     pub reference: usize,
     /// The reference's contour indices that the landmarks are.
     pub reference_samples: Vec<usize>,
-    /// The shapes whose cost rows were computed, increasing: all S for [`Reference::Exact`](super::Reference::Exact), the
-    /// candidates tried for [`Reference::Sampled`](super::Reference::Sampled).
+    /// The shapes whose cost rows were computed, increasing: all S for
+    /// [`Reference::Exact`](super::Reference::Exact), the candidates tried for
+    /// [`Reference::Sampled`](super::Reference::Sampled).
     pub cost_rows: Vec<usize>,
     /// Row-major C × S total match costs, `costs[c * S + j]` = cost of
     /// `match(cost_rows[c], j)`; 0 where `j == cost_rows[c]`.
@@ -46,8 +47,9 @@ pub struct Landmarks {
 /// [`Error::Cancelled`] when `progress` was cancelled.
 ///
 /// # Runtime
-/// [`Reference::Exact`](super::Reference::Exact): S² − S matches (each O(n²) for n samples) and O(S²) memory for the
-/// costs; [`Reference::Sampled`](super::Reference::Sampled): at most `rounds · candidates · (S − 1)` matches and
+/// [`Reference::Exact`](super::Reference::Exact): S² − S matches (each O(n²) for n samples) and
+/// O(S²) memory for the costs; [`Reference::Sampled`](super::Reference::Sampled): at most
+/// `rounds · candidates · (S − 1)` matches and
 /// O(rounds · candidates · S) memory. Then S − 1 transfers. Descriptors are held for one block
 /// at a time (correspondences are not kept).
 pub fn landmark(

@@ -29,16 +29,20 @@
 //!   own (sparse) γ-samples to choose from, every landmark would be snapped to the nearest of them
 //!   — a tangential jitter of up to half a sample spacing that the shape model would count as
 //!   shape variation. The pairwise costs that choose the reference use the γ-samples on both sides.
-//! - Poses: every match estimates the pose of its second shape ([`Pose::Auto`](crate::matching::Pose::Auto)). The S² (or
-//!   sampled) cost-table matches take it from the Procrustes scan alone (one candidate): they
+//! - Poses: every match estimates the pose of its second shape
+//!   ([`Pose::Auto`](crate::matching::Pose::Auto)). The S² (or sampled) cost-table matches take it
+//!   from the Procrustes scan alone (one candidate): they
 //!   only rank the shapes as references. The S − 1 final transfers run the full pose search
 //!   and the elastic refinement ([`crate::matching`]).
-//! - Pose consensus ([`GroupwiseParams::consensus`], with [`Pose::Auto`](crate::matching::Pose::Auto)): a near-circular or
-//!   2-fold outline does not fix its own rotation, so a shape of a pre-aligned group can be
+//! - Pose consensus
+//!   ([`GroupwiseParams::consensus`], with [`Pose::Auto`](crate::matching::Pose::Auto)): a
+//!   near-circular or 2-fold outline does not fix its own rotation, so a shape of a pre-aligned
+//!   group can be
 //!   matched turned. When the estimated rotations agree (mean resultant length ≥ 0.5, S ≥ 5),
 //!   every shape turned more than 60° from the group's mean rotation is matched again near it
-//!   ([`Pose::Near`](crate::matching::Pose::Near)), and that match is kept when its elastic energy is at most 1.25 times the
-//!   free match's. It depends on rotations relative to the reference only, so results stay
+//!   ([`Pose::Near`](crate::matching::Pose::Near)), and that match is kept when its elastic energy
+//!   is at most 1.25 times the free match's. It depends on rotations relative to the reference
+//!   only, so results stay
 //!   invariant to the poses of the inputs wherever their outlines decide.
 //! - Where the work runs ([`Runner`]): the matches are cut into [`CostBlock`]s and
 //!   [`TransferBlock`]s of about [`GroupwiseParams::block_size`] matches. [`Local`] runs them here,

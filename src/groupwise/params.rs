@@ -17,12 +17,14 @@ pub struct GroupwiseParams {
     /// Handling of reference samples without a partner.
     pub unmatched: Unmatched,
     /// Candidate points per landmark offered on the other shapes in the final transfer
-    /// ([`Method::Medial`](crate::matching::Method::Medial) only; see the module docs). 1 uses their own γ-samples. Default 4.
+    /// ([`Method::Medial`](crate::matching::Method::Medial) only; see the module docs). 1 uses
+    /// their own γ-samples. Default 4.
     pub density: usize,
     /// How the reference is chosen; default [`Reference::Auto`].
     pub reference: Reference,
-    /// Matches per block handed to the [`Runner`](super::Runner) (a transfer counts as `density` matches).
-    /// Blocks bound the memory of the descriptors in flight; the result does not depend on
+    /// Matches per block handed to the [`Runner`](super::Runner)
+    /// (a transfer counts as `density` matches). Blocks bound the memory of the descriptors in
+    /// flight; the result does not depend on
     /// them. Default 4096.
     pub block_size: usize,
     /// Pose consensus (see the module docs): in a group whose estimated rotations agree, a

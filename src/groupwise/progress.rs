@@ -2,8 +2,8 @@
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// Progress of a running [`landmark`](super::landmark) call, shared with another thread: matches done, and a flag
-/// that cancels the run.
+/// Progress of a running [`landmark`](super::landmark) call, shared with another thread: matches
+/// done, and a flag that cancels the run.
 #[derive(Debug, Default)]
 pub struct Progress {
     done: AtomicUsize,
@@ -17,8 +17,8 @@ impl Progress {
         Progress::default()
     }
     /// `(matches done, matches planned so far)`. The total is 0 until the run has started and
-    /// grows when a [`Reference::Sampled`](super::Reference::Sampled) search adds a round; each final transfer counts as
-    /// one match.
+    /// grows when a [`Reference::Sampled`](super::Reference::Sampled) search adds a round; each
+    /// final transfer counts as one match.
     pub fn get(&self) -> (usize, usize) {
         (
             self.done.load(Ordering::Relaxed),
@@ -29,7 +29,8 @@ impl Progress {
     pub fn advance(&self, n: usize) {
         self.done.fetch_add(n, Ordering::Relaxed);
     }
-    /// Asks the run to stop; [`landmark`](super::landmark) then returns [`Error::Cancelled`](crate::Error::Cancelled).
+    /// Asks the run to stop; [`landmark`](super::landmark) then returns
+    /// [`Error::Cancelled`](crate::Error::Cancelled).
     pub fn cancel(&self) {
         self.cancel.store(true, Ordering::Relaxed);
     }

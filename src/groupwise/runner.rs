@@ -37,16 +37,19 @@ pub struct Transferred {
     pub points: Vec<Point>,
     /// Whether each came from a match (else it was interpolated).
     pub matched: Vec<bool>,
-    /// Whether the match used the whole-contour fallback ([`Correspondence::fallback`](crate::matching::Correspondence::fallback)).
+    /// Whether the match used the whole-contour fallback
+    /// ([`Correspondence::fallback`](crate::matching::Correspondence::fallback)).
     pub fallback: bool,
     /// Mean χ² per pair of the reference → target match.
     pub cost: f64,
     /// The rotation (radians) that brought the target into the reference's frame
     /// ([`Correspondence::rotation`](crate::matching::Correspondence::rotation)).
     pub rotation: f64,
-    /// Whether the target's mirror image matched ([`Correspondence::reflected`](crate::matching::Correspondence::reflected)).
+    /// Whether the target's mirror image matched
+    /// ([`Correspondence::reflected`](crate::matching::Correspondence::reflected)).
     pub reflected: bool,
-    /// The match's elastic energy ([`Correspondence::energy`](crate::matching::Correspondence::energy)).
+    /// The match's elastic energy
+    /// ([`Correspondence::energy`](crate::matching::Correspondence::energy)).
     pub energy: Option<f64>,
 }
 

@@ -10,8 +10,9 @@ use crate::matching::refine::point_at;
 use crate::matching::{match_inputs, Correspondence, MatchInput, Method};
 use crate::shape::Shape;
 
-/// The final transfers of one [`TransferBlock`](super::TransferBlock): the reference's samples carried to each target
-/// (see the module docs for the dense candidates), in the order of `targets`.
+/// The final transfers of one [`TransferBlock`](super::TransferBlock): the reference's samples
+/// carried to each target (see the module docs for the dense candidates), in the order of
+/// `targets`.
 ///
 /// # Errors
 /// As [`cost_block`](super::cost_block).

@@ -5,7 +5,8 @@
 /// long-side ones, `m` the row-major ns × nl cost matrix: short 0 goes to some long `s`, shorts
 /// `1..ns` to strictly increasing positions after it, at most one turn around the long side.
 /// Returns `(s, cost of shorts 1.., their positions j as offsets after s + 1)` for the first `s`
-/// of least total cost — what running [`consecutive_assignment`](super::consecutive::consecutive_assignment) from every start gives.
+/// of least total cost — what running
+/// [`consecutive_assignment`](super::consecutive::consecutive_assignment) from every start gives.
 ///
 /// Divide and conquer over the starts (Maes, "On a cyclic string-to-string correction problem",
 /// IPL 1990): the optimal paths of two starts s1 < s2 do not cross (two crossing monotone paths
@@ -77,8 +78,9 @@ struct BoundedDp {
 impl BoundedDp {
     /// The consecutive assignment of shorts `1..ns` for start `s` (short 0 at long `s`), each
     /// short `i` restricted to unrolled positions `bounds[i - 1]` (inclusive) as well as to
-    /// `(s, s + nl)`. Same recurrence and tie rule as [`consecutive_assignment`](super::consecutive::consecutive_assignment) (ties skip, so
-    /// matches go to earlier positions). Returns the cost and the positions.
+    /// `(s, s + nl)`. Same recurrence and tie rule as
+    /// [`consecutive_assignment`](super::consecutive::consecutive_assignment)
+    /// (ties skip, so matches go to earlier positions). Returns the cost and the positions.
     fn solve(
         &mut self,
         m: &[f64],

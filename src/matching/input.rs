@@ -7,7 +7,8 @@ use crate::error::{Error, Result};
 use crate::geometry::Point;
 
 /// Everything matching needs from one shape, computed once per shape (groupwise matching reuses
-/// it for all pairs). Build it with [`MatchInput::new`]; [`match_inputs`](super::match_inputs) re-checks consistency.
+/// it for all pairs). Build it with [`MatchInput::new`]; [`match_inputs`](super::match_inputs)
+/// re-checks consistency.
 #[derive(Clone, Debug)]
 pub struct MatchInput {
     /// Dense closed contour, positive orientation, uniform spacing.

@@ -20,8 +20,9 @@
 //!    unmatched ending costs half the dummy cost, so a finger is never skipped while its
 //!    neighbour gets two, and k-fold symmetric shapes get a rotation of their arms.
 //!    [`Method::XieHeng`]: the χ² cost between the shape contexts of the medial-axis endings of
-//!    the two shapes is solved by [`lapjv`](crate::assign::lapjv) on the matrix `min(cost, dummy_cost)`; pairs whose
-//!    real cost is `>= dummy_cost` are then dropped. This is exactly the dummy-padded assignment in which leaving
+//!    the two shapes is solved by [`lapjv`](crate::assign::lapjv) on the matrix
+//!    `min(cost, dummy_cost)`; pairs whose real cost is `>= dummy_cost` are then dropped. This is
+//!    exactly the dummy-padded assignment in which leaving
 //!    a pair of endings unmatched costs `dummy_cost` (so endings may stay unmatched when the counts
 //!    differ and also when their best real cost is too high), without building the padded matrix.
 //! 2. **Tangent points.** Each matched ending pair maps its two boundary contact points
@@ -78,8 +79,9 @@
 //! symmetric problems. With ties (e.g. equal integer costs) the tie rules may pick different
 //! optima in the two directions.
 //!
-//! Baselines: [`Method::ShapeContext`] (Belongie et al.) — one global [`lapjv`](crate::assign::lapjv) assignment on the
-//! sample χ² matrix, no order constraint; [`Method::ArcLength`] — the samples of the shape with
+//! Baselines: [`Method::ShapeContext`] (Belongie et al.) — one global
+//! [`lapjv`](crate::assign::lapjv) assignment on the sample χ² matrix, no order constraint;
+//! [`Method::ArcLength`] — the samples of the shape with
 //! fewer samples at their proportional arc-length position on the other (`j = ⌊i·n_long/n_short⌋`,
 //! plus a cyclic shift), with the shift of minimum summed χ².
 

@@ -53,18 +53,19 @@ impl std::str::FromStr for Method {
     }
 }
 
-/// How [`match_inputs`](super::match_inputs) treats the pose (rotation) of the second shape relative to the first.
+/// How [`match_inputs`](super::match_inputs) treats the pose (rotation) of the second shape
+/// relative to the first.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Pose {
-    /// Estimate the rotation (see [`pose`](super::pose)) and match in the aligned frame: the result does not
-    /// depend on the rotation of either input. The default.
+    /// Estimate the rotation (see [`pose`](super::pose)) and match in the aligned frame: the result
+    /// does not depend on the rotation of either input. The default.
     Auto,
     /// The shapes are already in a common pose: compare them as given (absolute angles).
     Fixed,
     /// The rotation of `b` relative to `a` is known to be about this many radians
-    /// (counter-clockwise in x, y; [`Correspondence::rotation`](super::Correspondence::rotation)'s convention): `b` is matched
-    /// there, then the rotation is refined as with [`Pose::Auto`]. Groupwise landmarking uses it
-    /// for its pose consensus ([`crate::groupwise`]).
+    /// (counter-clockwise in x, y; [`Correspondence::rotation`](super::Correspondence::rotation)'s
+    /// convention): `b` is matched there, then the rotation is refined as with [`Pose::Auto`].
+    /// Groupwise landmarking uses it for its pose consensus ([`crate::groupwise`]).
     Near(f64),
 }
 
@@ -100,7 +101,8 @@ pub struct MatchParams {
     /// The method (default [`Method::Medial`]).
     pub method: Method,
     /// The shape context parameters the inputs must have been built with (default
-    /// [`ShapeContextParams::default`]); [`match_inputs`](super::match_inputs) refuses inputs built otherwise.
+    /// [`ShapeContextParams::default`]); [`match_inputs`](super::match_inputs) refuses inputs
+    /// built otherwise.
     pub shape_context: ShapeContextParams,
     /// Cost of leaving a pair of endings unmatched (default 0.25, the dummy cost of Belongie et
     /// al.'s outlier handling; χ² of normalised histograms lies in [0, 1]). Ending pairs costing
@@ -111,8 +113,9 @@ pub struct MatchParams {
     /// Also try the mirror image of the second shape (left and right hands, leaves); default
     /// `false`. The mirrored pose is kept when it matches more cheaply.
     pub reflection: bool,
-    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [`pose`](super::pose)). With 1, the best
-    /// shift of the Procrustes scan gives the rotation, with no ranking by elastic energy and no
+    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [`pose`](super::pose)). With 1,
+    /// the best shift of the Procrustes scan gives the rotation, with no ranking by elastic energy
+    /// and no
     /// refinement: the fast estimate that groupwise landmarking uses for the cost table that
     /// chooses the reference ([`crate::groupwise`]).
     pub pose_candidates: usize,
@@ -130,7 +133,8 @@ pub struct MatchParams {
 pub const DEFAULT_REGULARIZATION: f64 = 20.0;
 
 /// Default γ of the γ-samples that are matched: the `gamma` of
-/// [`match_shapes`](super::match_shapes) and [`GroupwiseParams::gamma`](crate::groupwise::GroupwiseParams::gamma).
+/// [`match_shapes`](super::match_shapes) and
+/// [`GroupwiseParams::gamma`](crate::groupwise::GroupwiseParams::gamma).
 pub const DEFAULT_GAMMA: f64 = 1.0 / 3.0;
 
 /// Default number of candidate points per sample offered on the second shape by
