@@ -46,8 +46,8 @@ impl Assignment {
 /// how ties are broken.
 ///
 /// # Errors
-/// [`Error::InvalidInput`] when `cost.len() != rows * cols`; [`Error::Assignment`] when an entry is
-/// NaN or `-inf` (naming its row and column) or when no assignment avoiding every `+inf` entry
+/// [`Error::InvalidInput`] when `cost.len() != rows * cols` or an entry is NaN or `-inf` (naming
+/// its row and column); [`Error::Infeasible`] when no assignment avoiding every `+inf` entry
 /// exists. A matrix with no rows or no columns gives the empty assignment.
 ///
 /// # Runtime
@@ -65,7 +65,7 @@ pub fn lapjv(cost: &[f64], rows: usize, cols: usize) -> Result<Assignment> {
         .iter()
         .position(|c| c.is_nan() || *c == f64::NEG_INFINITY)
     {
-        return Err(Error::Assignment(format!(
+        return Err(Error::InvalidInput(format!(
             "cost at row {}, column {} is {}",
             k / cols,
             k % cols,
@@ -150,7 +150,7 @@ fn solve_wide(cost: &[f64], nr: usize, nc: usize) -> Result<Vec<usize>> {
             }
             min_val = lowest;
             if best == NONE || min_val == f64::INFINITY {
-                return Err(Error::Assignment(format!(
+                return Err(Error::Infeasible(format!(
                     "no feasible assignment: row {cur_row} cannot be assigned without a forbidden (+inf) entry"
                 )));
             }
@@ -269,7 +269,7 @@ mod tests {
                     want.is_none(),
                     "{rows}x{cols}: {e} but brute force found {want:?}"
                 );
-                assert!(matches!(e, Error::Assignment(_)));
+                assert!(matches!(e, Error::Infeasible(_)));
             }
         }
     }

@@ -66,9 +66,11 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
-    /// A cost matrix holds NaN, or has no finite assignment.
-    #[error("assignment: {0}")]
-    Assignment(String),
+    /// The input is valid but the problem has no solution: a cost matrix with no assignment that
+    /// avoids its `+inf` entries, a match with no pose candidate that can be matched, fewer than 3
+    /// reference samples matched in every shape with [`Unmatched::Drop`](crate::groupwise::Unmatched).
+    #[error("{0}")]
+    Infeasible(String),
     /// A long run was cancelled through its progress handle (for example by Ctrl-C in Python).
     #[error("cancelled")]
     Cancelled,

@@ -908,19 +908,19 @@ fn catalogue_of_bad_inputs() {
         f,
         "lapjv NaN",
         lapjv(&[1.0, f64::NAN, 3.0, 4.0], 2, 2),
-        Err(Error::Assignment(_))
+        Err(Error::InvalidInput(_))
     );
     expect!(
         f,
         "lapjv -inf",
         lapjv(&[1.0, f64::NEG_INFINITY, 3.0, 4.0], 2, 2),
-        Err(Error::Assignment(_))
+        Err(Error::InvalidInput(_))
     );
     expect!(
         f,
         "lapjv infeasible",
         lapjv(&[f64::INFINITY, f64::INFINITY, 3.0, 4.0], 2, 2),
-        Err(Error::Assignment(_))
+        Err(Error::Infeasible(_))
     );
     expect!(f, "lapjv 0x3", lapjv(&[], 0, 3), Ok(_));
     // Groupwise.

@@ -518,7 +518,7 @@ proptest! {
                     prop_assert_eq!(a.col_to_row[j], Some(i));
                 }
             }
-            (Err(Error::Assignment(_)), None) => {}
+            (Err(Error::Infeasible(_)), None) => {}
             (r, b) => prop_assert!(false, "lapjv {:?}, brute force {:?}", r, b),
         }
     }

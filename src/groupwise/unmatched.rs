@@ -40,7 +40,7 @@ impl std::str::FromStr for Unmatched {
 /// and `reference_samples` alike.
 ///
 /// # Errors
-/// [`Error::Degenerate`] when fewer than 3 remain.
+/// [`Error::Infeasible`] when fewer than 3 remain.
 pub(super) fn keep_matched_everywhere(
     points: &mut [Vec<Point>],
     matched: &mut [Vec<bool>],
@@ -60,10 +60,31 @@ pub(super) fn keep_matched_everywhere(
     let mut it = keep.iter();
     reference_samples.retain(|_| it.next().copied().unwrap_or(false));
     if reference_samples.len() < 3 {
-        return Err(Error::Degenerate(format!(
+        return Err(Error::Infeasible(format!(
             "only {} reference samples are matched in every shape; use interpolation",
             reference_samples.len()
         )));
     }
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drop_keeps_the_columns_matched_everywhere_or_says_it_is_infeasible() {
+        let row = |n: usize| (0..n).map(|i| [i as f64, 0.0]).collect::<Vec<Point>>();
+        let mut points = vec![row(5), row(5)];
+        let mut matched = vec![vec![true; 5], vec![true, false, true, true, false]];
+        let mut samples = vec![10, 20, 30, 40, 50];
+        keep_matched_everywhere(&mut points, &mut matched, &mut samples).unwrap();
+        assert_eq!(samples, vec![10, 30, 40]);
+        assert_eq!(points[1], vec![[0.0, 0.0], [2.0, 0.0], [3.0, 0.0]]);
+        matched[0][1] = false;
+        let err = keep_matched_everywhere(&mut points, &mut matched, &mut samples).unwrap_err();
+        assert!(matches!(err, Error::Infeasible(_)), "{err:?}");
+        assert!(err.to_string().contains("only 2 reference samples"));
+    }
 }

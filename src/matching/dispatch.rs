@@ -35,7 +35,7 @@ use crate::error::{Error, Result};
 /// # Errors
 /// [`Error::InvalidParameter`] from [`MatchParams::validate`], or (`shape_context`) when the
 /// inputs were not built with `params.shape_context`; [`Error::InvalidInput`] when an input is
-/// inconsistent ([`MatchInput::validate`]); [`Error::Assignment`] should the assignment fail (not
+/// inconsistent ([`MatchInput::validate`]); [`Error::Infeasible`] should the assignment fail (not
 /// expected: χ² costs are finite).
 ///
 /// # Runtime

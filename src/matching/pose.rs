@@ -14,11 +14,15 @@
 //!    `candidates` of them at least [`MIN_SEPARATION`] radians apart. With `reflection`, the
 //!    mirrored `b` is scanned the same way.
 //! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
-//!    recomputed, and the full match run; the candidate of least mean χ² per pair wins. The
-//!    shift scan alone is not trusted: it compares even arc-length parametrisations, which a
-//!    non-uniform stretch of the outline (a longer finger) misaligns.
+//!    recomputed, and the match run (on every k-th of `b`'s dense candidates when it offers
+//!    several times as many as `a` has samples); the candidate of least elastic energy
+//!    ([`refine::energy`] at 256 points) wins, the mean χ² per pair breaking ties and standing in
+//!    where the energy is undefined. The shift scan alone is not trusted: it compares even
+//!    arc-length parametrisations, which a non-uniform stretch of the outline (a longer finger)
+//!    misaligns.
 //! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
-//!    matched sample positions) is tried once more; it is kept when it lowers the mean cost.
+//!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
+//!    when it lowers the energy. Only the winner is then matched on all of `b`'s candidates.
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,
 //! scale, translation or start point of either input (up to rounding).
@@ -313,7 +317,7 @@ pub(super) fn best_pose(
     let (rotation, reflected) = best
         .as_ref()
         .map(|(_, m)| (m.rotation, m.reflected))
-        .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))?;
+        .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
     if !std::ptr::eq(screen, b) {
         let (mut m, e) = posed(a, b, params, rotation, reflected)?;
         m.energy = e;
@@ -323,7 +327,7 @@ pub(super) fn best_pose(
         m.energy = e.is_finite().then_some(e);
         m
     })
-    .ok_or_else(|| Error::Degenerate("no pose candidate could be matched".to_string()))
+    .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))
 }
 
 /// Grid points of the elastic energy that ranks pose candidates.

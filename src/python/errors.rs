@@ -11,9 +11,8 @@
 //!
 //! - `InvalidParameter`, `InvalidInput` -> `InvalidInputError`
 //! - `EmptyMask`, `FullMask`, `Degenerate`, `SelfIntersecting` -> `DegenerateShapeError`
-//! - `Image` -> `ImageReadError`
-//! - `Assignment` (no finite assignment), and the `Degenerate` cases that say a match or a group
-//!   has no solution -> `InfeasibleError`; an `Assignment` about a NaN or −inf cost is invalid input
+//! - `Image`, `ColourImage` -> `ImageReadError`
+//! - `Infeasible` -> `InfeasibleError`
 //! - `Io` -> `OSError` (`FileNotFoundError`, ... by errno), with the path
 //! - anything else (`Cancelled`, `Runner`) -> `MedialmarkError`
 //!
@@ -142,15 +141,23 @@ pub fn invalid_input(message: impl Into<String>) -> PyErr {
     Dynamic::InvalidInput.new_err(message.into())
 }
 
-/// `Degenerate` messages of the core that report a problem without a solution rather than a bad
-/// shape (`matching::match_shapes` with no pose candidate, `groupwise::landmark` with
-/// `Unmatched::Drop`). The core has no variant for them (yet; an `Error::Infeasible` would make
-/// this list unnecessary); a reworded message falls back to `DegenerateShapeError`, which is
-/// still a `MedialmarkError`.
-const INFEASIBLE_DEGENERATE: [&str; 2] = [
-    "no pose candidate could be matched",
-    "reference samples are matched in every shape",
-];
+/// Runs `f` with the GIL released (`py.detach`). A panic in it — a bug: the core reports bad
+/// input as an [`Error`], it does not panic — becomes a `MedialmarkError` that says so and asks
+/// for a report, instead of PyO3's `PanicException`, which derives from `BaseException` and so
+/// escapes `except Exception` (the panic message is still printed on stderr by Rust's hook).
+pub fn guarded<T: Send>(py: Python<'_>, f: impl FnOnce() -> T + Send) -> PyResult<T> {
+    py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)))
+        .map_err(|payload| {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_string());
+            MedialmarkError::new_err(format!(
+                "internal error (a bug in medialmark, please report it with the input): {what}"
+            ))
+        })
+}
 
 /// Converts a core error into the Python exception of its kind.
 pub fn to_pyerr(err: Error) -> PyErr {
@@ -159,18 +166,12 @@ pub fn to_pyerr(err: Error) -> PyErr {
         Error::InvalidParameter { .. } | Error::InvalidInput(_) => {
             Dynamic::InvalidInput.new_err(message)
         }
-        Error::Degenerate(m) if INFEASIBLE_DEGENERATE.iter().any(|s| m.contains(s)) => {
-            InfeasibleError::new_err(message)
-        }
+        Error::Infeasible(_) => InfeasibleError::new_err(message),
         Error::EmptyMask
         | Error::FullMask
         | Error::Degenerate(_)
         | Error::SelfIntersecting { .. } => Dynamic::DegenerateShape.new_err(message),
-        // `lapjv` reports a NaN or −inf entry as "cost at row i, column j is NaN": bad input,
-        // not an infeasible problem.
-        Error::Assignment(m) if m.starts_with("cost at ") => Dynamic::InvalidInput.new_err(message),
-        Error::Assignment(_) => InfeasibleError::new_err(message),
-        Error::Image { .. } => Dynamic::ImageRead.new_err(message),
+        Error::Image { .. } | Error::ColourImage { .. } => Dynamic::ImageRead.new_err(message),
         Error::Io { path, source } => {
             let errno = source.raw_os_error().unwrap_or(0);
             let path = path.display().to_string();

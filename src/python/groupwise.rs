@@ -16,7 +16,7 @@ use crate::groupwise::{
     self as core, landmark_with, GroupwiseParams, Landmarks, Local, Progress, Reference,
 };
 use crate::matching::MatchParams;
-use crate::python::errors::to_pyerr;
+use crate::python::errors::{guarded, to_pyerr};
 use crate::python::matching::{int, parse, sc_params};
 use crate::python::runner::{pooled, supervise, PyRunner};
 use crate::python::shape::{count, PyShape};
@@ -451,9 +451,8 @@ pub fn match_block<'py>(
     let params = config.resolved(samples)?;
     let r = indexed(&row_shapes, &rows, "row")?;
     let c = indexed(&col_shapes, &cols, "column")?;
-    let res = py
-        .detach(|| pooled(|| core::cost_block(&r, &c, &params, None)))?
-        .map_err(to_pyerr)?;
+    let res =
+        guarded(py, || pooled(|| core::cost_block(&r, &c, &params, None)))??.map_err(to_pyerr)?;
     let costs: Vec<f64> = res.iter().map(|x| x.0).collect();
     let counts: Vec<i64> = res.iter().map(|x| x.1 as i64).collect();
     let shape = (rows.len(), cols.len());
@@ -479,8 +478,7 @@ pub fn transfer_block<'py>(
     let params = config.resolved(samples)?;
     let t = indexed(&target_shapes, &targets, "target")?;
     let r = (reference, reference_shape.inner.as_ref());
-    let res = py
-        .detach(|| pooled(|| core::transfer_block(r, &t, &params, None)))?
+    let res = guarded(py, || pooled(|| core::transfer_block(r, &t, &params, None)))??
         .map_err(to_pyerr)?;
     let l = res.first().map_or(0, |x| x.points.len());
     let info: Vec<f64> = res

@@ -3,8 +3,7 @@
 use std::sync::Arc;
 
 use numpy::ndarray::Array2;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
-use pyo3::exceptions::PyValueError;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use crate::assign::lapjv;
@@ -13,8 +12,10 @@ use crate::matching::{
     match_shapes as core_match, Correspondence, MatchInput, MatchParams, DEFAULT_DENSITY,
     DEFAULT_GAMMA,
 };
-use crate::python::errors::to_pyerr;
-use crate::python::shape::{count, points_from_array, points_to_array, PyShape};
+use crate::python::errors::{guarded, invalid_input, to_pyerr};
+use crate::python::shape::{
+    count, matrix_from_any, points_from_any, points_to_array, vector_from_any, PyShape,
+};
 use crate::Error;
 
 /// One of the core's named choices (`Method`, `Pose`, `Reference`, `Unmatched`) from its name;
@@ -386,9 +387,10 @@ pub fn match_shapes(
         .refine(refine)
         .pose_candidates(count("pose_candidates", pose_candidates)?);
     let (sa, sb) = (Arc::clone(&a.inner), Arc::clone(&b.inner));
-    let (ia, ib, m) = py
-        .detach(|| core_match(&sa, &sb, gamma, samples, density, &params))
-        .map_err(to_pyerr)?;
+    let (ia, ib, m) = guarded(py, || {
+        core_match(&sa, &sb, gamma, samples, density, &params)
+    })?
+    .map_err(to_pyerr)?;
     Ok(PyCorrespondence {
         a: Arc::new(ia),
         b: Arc::new(ib),
@@ -404,12 +406,10 @@ type AssignmentArrays<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64
 #[pyfunction]
 pub fn linear_assignment<'py>(
     py: Python<'py>,
-    cost: PyArrayLike2<'py, f64, AllowTypeChange>,
+    cost: &Bound<'py, PyAny>,
 ) -> PyResult<AssignmentArrays<'py>> {
-    let view = cost.as_array();
-    let (r, c) = (view.nrows(), view.ncols());
-    let data: Vec<f64> = view.iter().copied().collect();
-    let a = py.detach(|| lapjv(&data, r, c)).map_err(to_pyerr)?;
+    let (r, c, data) = matrix_from_any(py, cost, "cost")?;
+    let a = guarded(py, || lapjv(&data, r, c))?.map_err(to_pyerr)?;
     let p = a.pairs();
     let rows: Vec<i64> = p.iter().map(|q| q[0] as i64).collect();
     let cols: Vec<i64> = p.iter().map(|q| q[1] as i64).collect();
@@ -426,21 +426,23 @@ pub fn linear_assignment<'py>(
 #[allow(clippy::too_many_arguments)]
 pub fn shape_context<'py>(
     py: Python<'py>,
-    points: PyArrayLike2<'py, f64, AllowTypeChange>,
-    queries: Option<PyArrayLike2<'py, f64, AllowTypeChange>>,
-    query_angles: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
+    points: &Bound<'py, PyAny>,
+    queries: Option<&Bound<'py, PyAny>>,
+    query_angles: Option<&Bound<'py, PyAny>>,
     radial_bins: i64,
     angular_bins: i64,
     r_inner: f64,
     r_outer: f64,
     rotation_invariant: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let pts = points_from_array(&points, "points")?;
-    let q = match &queries {
-        Some(q) => points_from_array(q, "queries")?,
+    let pts = points_from_any(py, points, "points")?;
+    let q = match queries {
+        Some(q) => points_from_any(py, q, "queries")?,
         None => pts.clone(),
     };
-    let angles: Option<Vec<f64>> = query_angles.map(|a| a.as_array().iter().copied().collect());
+    let angles = query_angles
+        .map(|a| vector_from_any(py, a, "query_angles"))
+        .transpose()?;
     let params = sc_params(
         count("radial_bins", radial_bins)?,
         count("angular_bins", angular_bins)?,
@@ -448,9 +450,8 @@ pub fn shape_context<'py>(
         r_outer,
         rotation_invariant,
     );
-    let sc = py
-        .detach(|| shape_contexts(&pts, &q, angles.as_deref(), &params))
-        .map_err(to_pyerr)?;
+    let sc =
+        guarded(py, || shape_contexts(&pts, &q, angles.as_deref(), &params))?.map_err(to_pyerr)?;
     Ok(contexts(py, &sc))
 }
 
@@ -458,22 +459,22 @@ pub fn shape_context<'py>(
 #[pyfunction]
 pub fn chi2_cost<'py>(
     py: Python<'py>,
-    a: PyArrayLike2<'py, f64, AllowTypeChange>,
-    b: PyArrayLike2<'py, f64, AllowTypeChange>,
+    a: &Bound<'py, PyAny>,
+    b: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let (va, vb) = (a.as_array(), b.as_array());
-    if va.ncols() != vb.ncols() {
-        return Err(PyValueError::new_err(format!(
-            "histograms must have the same number of bins, got {} and {}",
-            va.ncols(),
-            vb.ncols()
+    let (na, ka, da) = matrix_from_any(py, a, "a")?;
+    let (nb, kb, db) = matrix_from_any(py, b, "b")?;
+    if ka != kb {
+        return Err(invalid_input(format!(
+            "histograms must have the same number of bins, got {ka} and {kb}"
         )));
     }
-    let ra: Vec<Vec<f64>> = va.rows().into_iter().map(|r| r.to_vec()).collect();
-    let rb: Vec<Vec<f64>> = vb.rows().into_iter().map(|r| r.to_vec()).collect();
-    let m: Vec<f64> = ra
-        .iter()
-        .flat_map(|x| rb.iter().map(move |y| chi2(x, y)))
-        .collect();
-    Ok(matrix(py, &m, ra.len(), rb.len()))
+    let m: Vec<f64> = if ka == 0 {
+        vec![0.0; na * nb]
+    } else {
+        da.chunks_exact(ka)
+            .flat_map(|x| db.chunks_exact(kb).map(move |y| chi2(x, y)))
+            .collect()
+    };
+    Ok(matrix(py, &m, na, nb))
 }

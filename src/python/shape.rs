@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use numpy::ndarray::Array2;
 use numpy::{
-    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayLike2,
-    PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyTypeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
@@ -14,25 +14,9 @@ use pyo3::types::PyString;
 
 use crate::mask::{MaskParams, Pixels};
 use crate::medial::MedialAxis;
-use crate::python::errors::{invalid_input, to_pyerr};
+use crate::python::errors::{guarded, invalid_input, to_pyerr};
 use crate::shape::{Shape, ShapeParams};
 use crate::Point;
-
-/// Converts an (N, 2) array-like to points, with a clear error for the wrong shape.
-pub(crate) fn points_from_array(
-    points: &PyArrayLike2<'_, f64, AllowTypeChange>,
-    what: &str,
-) -> PyResult<Vec<Point>> {
-    let view = points.as_array();
-    if view.ncols() != 2 {
-        return Err(invalid_input(format!(
-            "{what} must have shape (N, 2), got ({}, {})",
-            view.nrows(),
-            view.ncols()
-        )));
-    }
-    Ok(view.rows().into_iter().map(|r| [r[0], r[1]]).collect())
-}
 
 /// A non-negative count argument, with a ValueError naming it (rather than PyO3's OverflowError
 /// for a negative Python int).
@@ -67,33 +51,87 @@ fn check_object_elements(py: Python<'_>, arr: &Bound<'_, PyAny>, what: &str) -> 
     Ok(())
 }
 
+/// Checks that `arr` (an ndarray) holds real numbers before anything is converted: `TypeError`
+/// for strings, complex numbers, dates, non-numeric objects (numpy would convert most of them
+/// silently, dropping an imaginary part) and for bools (`bool_hint` says what to use instead).
+fn check_real(py: Python<'_>, arr: &Bound<'_, PyAny>, what: &str, bool_hint: &str) -> PyResult<()> {
+    match dtype_kind(arr)? {
+        'i' | 'u' | 'f' => Ok(()),
+        'O' => check_object_elements(py, arr, what),
+        'b' => {
+            let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+            Err(PyTypeError::new_err(format!(
+                "{what} must hold real numbers, got a bool array of shape {shape:?}{bool_hint}"
+            )))
+        }
+        _ => Err(PyTypeError::new_err(format!(
+            "{what} must hold real numbers (int or float), got an array of dtype {}",
+            arr.getattr("dtype")?.str()?
+        ))),
+    }
+}
+
+/// Any array-like as a numpy array checked to hold real numbers ([`check_real`]), and its shape.
+fn real_array<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
+    what: &str,
+    bool_hint: &str,
+) -> PyResult<(Bound<'py, PyAny>, Vec<usize>)> {
+    let arr = py.import("numpy")?.call_method1("asarray", (obj,))?;
+    check_real(py, &arr, what, bool_hint)?;
+    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
+    Ok((arr, shape))
+}
+
+/// Any array-like to a row-major float64 matrix `(rows, cols, data)`: real numbers
+/// ([`check_real`], `TypeError`), two dimensions (`ValueError` naming what was received).
+pub(crate) fn matrix_from_any(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<(usize, usize, Vec<f64>)> {
+    let (arr, shape) = real_array(py, obj, what, "")?;
+    if shape.len() != 2 {
+        return Err(invalid_input(format!(
+            "{what} must be a matrix (2-D), got a {}-D array of shape {shape:?}",
+            shape.len()
+        )));
+    }
+    let arr = arr.call_method1("astype", ("float64",))?;
+    let typed = arr.cast::<PyArray2<f64>>()?.readonly();
+    let view = typed.as_array();
+    Ok((view.nrows(), view.ncols(), view.iter().copied().collect()))
+}
+
+/// Any array-like to a float64 vector: real numbers ([`check_real`], `TypeError`), one
+/// dimension (`ValueError` naming what was received).
+pub(crate) fn vector_from_any(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<Vec<f64>> {
+    let (arr, shape) = real_array(py, obj, what, "")?;
+    if shape.len() != 1 {
+        return Err(invalid_input(format!(
+            "{what} must be a vector (1-D), got a {}-D array of shape {shape:?}",
+            shape.len()
+        )));
+    }
+    let arr = arr.call_method1("astype", ("float64",))?;
+    let typed = arr.cast::<PyArray1<f64>>()?.readonly();
+    Ok(typed.as_array().iter().copied().collect())
+}
+
 /// Any array-like to an (N, 2) float64 point list. The dtype is checked before the conversion
-/// (`TypeError` for strings, complex numbers, bools, dates, non-numeric objects: numpy would
-/// convert most of them silently), then the shape (`ValueError` naming what was received).
+/// ([`check_real`]: `TypeError` for strings, complex numbers, bools, dates, non-numeric objects),
+/// then the shape (`ValueError` naming what was received).
 pub(crate) fn points_from_any(
     py: Python<'_>,
     obj: &Bound<'_, PyAny>,
     what: &str,
 ) -> PyResult<Vec<Point>> {
-    let np = py.import("numpy")?;
-    let arr = np.call_method1("asarray", (obj,))?;
-    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
-    match dtype_kind(&arr)? {
-        'i' | 'u' | 'f' => {}
-        'O' => check_object_elements(py, &arr, what)?,
-        'b' => {
-            return Err(PyTypeError::new_err(format!(
-                "{what} must be (N, 2) coordinates, got a bool array of shape {shape:?}; \
-                 for a mask use Shape.from_mask"
-            )))
-        }
-        _ => {
-            return Err(PyTypeError::new_err(format!(
-                "{what} must hold real numbers (int or float), got an array of dtype {}",
-                arr.getattr("dtype")?.str()?
-            )))
-        }
-    }
+    let (arr, shape) = real_array(py, obj, what, "; for a mask use Shape.from_mask")?;
     if shape.len() != 2 || shape[1] != 2 {
         let hint = if shape.len() == 1 && shape[0] > 0 && shape[0] % 2 == 0 {
             "; a flat list of x, y values? use .reshape(-1, 2)"
@@ -188,9 +226,10 @@ fn shape_from_array(
                         &copied
                     }
                 };
-                return py
-                    .detach(|| Shape::from_pixels(Pixels::$variant(data), w, h, params))
-                    .map_err(to_pyerr);
+                return guarded(py, || {
+                    Shape::from_pixels(Pixels::$variant(data), w, h, params)
+                })?
+                .map_err(to_pyerr);
             }
         };
     }
@@ -287,9 +326,7 @@ impl PyShape {
             prune,
             MaskParams::default(),
         );
-        let shape = py
-            .detach(|| Shape::from_points(&pts, &params))
-            .map_err(to_pyerr)?;
+        let shape = guarded(py, || Shape::from_points(&pts, &params))?.map_err(to_pyerr)?;
         Ok(PyShape {
             inner: Arc::new(shape),
             source: None,
@@ -323,9 +360,7 @@ impl PyShape {
             mask.is_instance_of::<PyString>() || mask.hasattr("__fspath__").unwrap_or(false);
         let (shape, source) = if is_path {
             let path: PathBuf = mask.extract()?;
-            let shape = py
-                .detach(|| Shape::open(&path, &params))
-                .map_err(to_pyerr)?;
+            let shape = guarded(py, || Shape::open(&path, &params))?.map_err(to_pyerr)?;
             (shape, Some(path.display().to_string()))
         } else {
             (shape_from_array(py, mask, &params)?, None)
@@ -398,9 +433,7 @@ impl PyShape {
         py: Python<'py>,
         gamma: f64,
     ) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        let s = py
-            .detach(|| self.inner.gamma_samples(gamma))
-            .map_err(to_pyerr)?;
+        let s = guarded(py, || self.inner.gamma_samples(gamma))?.map_err(to_pyerr)?;
         Ok(indices_to_array(py, &s))
     }
 
@@ -582,7 +615,7 @@ impl PyMedialAxis {
 #[allow(clippy::too_many_arguments)]
 pub fn _shape_from_state(
     py: Python<'_>,
-    contour: PyArrayLike2<'_, f64, AllowTypeChange>,
+    contour: &Bound<'_, PyAny>,
     perimeter: f64,
     area: f64,
     prune: f64,
@@ -591,11 +624,12 @@ pub fn _shape_from_state(
     holes_filled: usize,
     source: Option<String>,
 ) -> PyResult<PyShape> {
-    let pts = points_from_array(&contour, "contour")?;
+    let pts = points_from_any(py, contour, "contour")?;
     let medial = crate::medial::MedialParams { prune, protrusion };
-    let shape = py
-        .detach(|| Shape::from_contour(pts, perimeter, area, &medial, dropped, holes_filled))
-        .map_err(to_pyerr)?;
+    let shape = guarded(py, || {
+        Shape::from_contour(pts, perimeter, area, &medial, dropped, holes_filled)
+    })?
+    .map_err(to_pyerr)?;
     Ok(PyShape {
         inner: Arc::new(shape),
         source,

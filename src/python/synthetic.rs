@@ -4,7 +4,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 
-use crate::python::errors::to_pyerr;
+use crate::python::errors::{guarded, to_pyerr};
 use crate::python::shape::{points_from_any, points_to_array};
 use crate::synthetic;
 
@@ -35,9 +35,7 @@ pub fn rasterize<'py>(
     height: usize,
 ) -> PyResult<Bound<'py, PyArray2<bool>>> {
     let pts = points_from_any(py, polygon, "polygon")?;
-    let mask = py
-        .detach(|| synthetic::rasterize(&pts, width, height))
-        .map_err(to_pyerr)?;
+    let mask = guarded(py, || synthetic::rasterize(&pts, width, height))?.map_err(to_pyerr)?;
     let arr = Array2::from_shape_vec((height, width), mask.data().to_vec())
         .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
     Ok(arr.into_pyarray(py))

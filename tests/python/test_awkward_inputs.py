@@ -259,6 +259,12 @@ def test_colour_alpha_and_palette_files(tmp_path: Path, kind: str) -> None:
         im.save(p, transparency=0)
     else:
         im.save(p)
+    if kind in ("rgb", "palette-png", "palette-gif"):
+        # Colour with no transparent pixel is a photograph: refused unless thresholded.
+        with pytest.raises(mm.ImageReadError, match="a colour image"):
+            mm.Shape.from_mask(p)
+        assert mm.Shape.from_mask(p, threshold=10).area == pytest.approx(DISC_AREA, rel=0.03)
+        return
     assert mm.Shape.from_mask(p).area == pytest.approx(DISC_AREA, rel=0.03)
 
 

@@ -391,3 +391,71 @@ def test_good_masks_are_accepted_as_before(convert: Callable[[np.ndarray], objec
     ref = mm.Shape.from_mask(m)
     s = mm.Shape.from_mask(convert(m))
     assert s.area == pytest.approx(ref.area, rel=1e-9)
+
+
+# ------------------------------------------------------------------------------------------
+# The array arguments of the lower-level functions: the same boundary as points and masks
+# ------------------------------------------------------------------------------------------
+
+_TRIANGLE = [[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]]
+
+
+@pytest.mark.parametrize(
+    ("call", "what"),
+    [
+        (lambda x: _core.linear_assignment(x), "cost"),
+        (lambda x: _core.chi2_cost(x, np.ones((2, 2))), "a"),
+        (lambda x: _core.chi2_cost(np.ones((2, 2)), x), "b"),
+        (lambda x: _core.shape_context(x), "points"),
+        (lambda x: _core.shape_context(_TRIANGLE, x), "queries"),
+        (lambda x: mm.synthetic.rasterize(x, 8, 8), "polygon"),
+    ],
+    ids=[
+        "linear_assignment",
+        "chi2_cost a",
+        "chi2_cost b",
+        "shape_context",
+        "queries",
+        "rasterize",
+    ],
+)
+@pytest.mark.parametrize(
+    "bad",
+    [
+        np.array([["1", "2"], ["3", "4"]]),
+        np.array([[1, 2], [3, 4]], dtype=complex),
+        np.array([[True, False], [False, True]]),
+        np.array([[1, None], [3, 4]], dtype=object),
+    ],
+    ids=["str", "complex", "bool", "object None"],
+)
+def test_matrix_arguments_of_the_wrong_kind_are_a_type_error(
+    call: Callable[[object], object], what: str, bad: np.ndarray
+) -> None:
+    with pytest.raises(TypeError, match=rf"^{what} must hold real numbers"):
+        call(bad)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: _core.linear_assignment([1.0, 2.0]), r"cost must be a matrix \(2-D\), got a 1-D"),
+        (lambda: _core.chi2_cost(np.ones(3), np.ones((2, 3))), r"a must be a matrix \(2-D\)"),
+        (lambda: _core.shape_context(_TRIANGLE, None, [[0.1]]), r"query_angles must be a vector"),
+        (lambda: mm.synthetic.rasterize([0.0, 1.0, 2.0, 3.0], 8, 8), r"polygon must have shape"),
+    ],
+    ids=["linear_assignment", "chi2_cost", "shape_context angles", "rasterize"],
+)
+def test_arguments_of_the_wrong_dimension_are_a_value_error(
+    call: Callable[[], object], message: str
+) -> None:
+    with pytest.raises(mm.InvalidInputError, match=message) as info:
+        call()
+    assert isinstance(info.value, ValueError)
+
+
+def test_matrix_arguments_still_take_lists_and_ints() -> None:
+    rows, cols, total = _core.linear_assignment([[1, 2], [3, 0]])
+    assert list(rows) == [0, 1] and list(cols) == [0, 1] and total == 1.0
+    assert _core.chi2_cost([[1, 0]], np.array([[0.5, 0.5]], np.float32)).shape == (1, 1)
+    assert mm.synthetic.rasterize(np.array(_TRIANGLE) * 2, 8, 8).any()

@@ -11,6 +11,7 @@ import pytest
 
 import medialmark as mm
 from medialmark import cli
+from medialmark._api import fit_landmark_count
 
 from .test_cli import run_main, write_outlines
 
@@ -292,13 +293,40 @@ def test_colour_image_file_is_refused_like_the_array(
     image.fromarray(rgb).convert(mode).save(p)
     with pytest.raises(ValueError, match="colour image"):
         mm.as_shape(rgb)
-    with pytest.raises(ValueError, match=rf"^{p}: a colour image .*--threshold"):
+    with pytest.raises(ValueError, match=rf"^{p}: a colour image .*give a threshold"):
         mm.as_shape(p)
+    with pytest.raises(mm.ImageReadError, match="colour image"):
+        mm.Shape.from_mask(p)  # the rule is the core's, not only the high-level API's
     # an explicit threshold keeps the old reading: grey levels, thresholded
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a palette's quantised stripe may be a second component
         shape = mm.as_shape(p, threshold=50)
     assert shape.area == pytest.approx(40 * 40, rel=0.1)
+
+
+@pytest.mark.parametrize(("suffix", "mode"), [(".png", "RGBA"), (".tif", "RGBA")])
+def test_opaque_rgba_photo_is_refused(tmp_path: Path, suffix: str, mode: str) -> None:
+    """An alpha channel with every pixel opaque is no sprite: the colour photo is refused."""
+    image = pytest.importorskip("PIL.Image")
+    p = tmp_path / f"photo{suffix}"
+    image.fromarray(_colour_photo()).convert(mode).save(p)
+    with pytest.raises(
+        mm.ImageReadError, match=rf"^{p}: a colour image \(RGBA, every pixel opaque"
+    ):
+        mm.as_shape(p)
+    assert mm.as_shape(p, threshold=50).area == pytest.approx(40 * 40, rel=0.1)
+
+
+@pytest.mark.parametrize(("suffix", "mode"), [(".png", "RGB"), (".png", "RGBA"), (".bmp", "RGB"),
+                                              (".tif", "RGB"), (".ppm", "RGB")])  # fmt: skip
+def test_mask_saved_as_rgb_is_a_mask(tmp_path: Path, suffix: str, mode: str) -> None:
+    """Grey pixels in an RGB file (a mask saved by a tool that writes colour) are grey levels."""
+    image = pytest.importorskip("PIL.Image")
+    mask = np.zeros((60, 80), np.uint8)
+    mask[10:50, 20:60] = 255
+    p = tmp_path / f"mask{suffix}"
+    image.fromarray(mask).convert(mode).save(p)
+    assert mm.as_shape(p).area == pytest.approx(40 * 40, rel=0.1)
 
 
 @pytest.mark.parametrize(
@@ -345,7 +373,7 @@ def test_colour_image_cli_error_is_one_line(
     code, _, err = run_main(capsys, "match", str(p), str(p))
     assert code == cli.EXIT_ERROR
     assert err.startswith(f"medialmark: error: {p}: a colour image") and err.count("\n") == 1
-    assert "(--threshold)" in err and "threshold=" not in err  # command-line words
+    assert "give --threshold" in err  # command-line words
     assert run_main(capsys, "match", str(p), str(p), "--threshold", "50")[0] == 0
 
 
@@ -472,11 +500,12 @@ def test_landmark_warns_when_it_leaves_inputs_out(hands: list[np.ndarray]) -> No
 
 
 @pytest.mark.parametrize("n", [60, 120])
-def test_n_landmarks_gives_about_n(hands: list[np.ndarray], n: int) -> None:
+def test_n_landmarks_gives_exactly_n(hands: list[np.ndarray], n: int) -> None:
     lm = mm.landmark(hands, n_landmarks=n)
-    assert abs(lm.n_landmarks - n) <= 0.1 * n, (lm.n_landmarks, lm.gamma)
+    assert lm.n_landmarks == n, (lm.n_landmarks, lm.gamma)
     again = mm.landmark(hands, gamma=lm.gamma)
-    np.testing.assert_array_equal(again.points, lm.points)
+    assert abs(again.n_landmarks - n) <= 0.1 * n  # the gamma is the one closest to n
+    np.testing.assert_array_equal(fit_landmark_count(again, n).points, lm.points)
     arc = mm.landmark(hands, n_landmarks=n, method="arclength")
     assert arc.n_landmarks == n
 
@@ -486,8 +515,9 @@ def test_n_landmarks_is_checked(hands: list[np.ndarray]) -> None:
         mm.landmark(hands, gamma=0.3, n_landmarks=40)
     with pytest.raises(ValueError, match=">= 3"):
         mm.landmark(hands, n_landmarks=2)
-    with pytest.raises(ValueError, match=r"n_landmarks 5 is out of reach"):
-        mm.landmark(hands, n_landmarks=5)
+    with pytest.raises(ValueError, match=r"n_landmarks 100000 is out of reach"):
+        mm.landmark(hands, n_landmarks=100000)
+    assert mm.landmark(hands, n_landmarks=5).n_landmarks == 5  # below gamma's reach: removal
 
 
 def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -497,12 +527,12 @@ def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]
                             "--out", str(out))  # fmt: skip
     assert code == 0, err
     pts, _ = mm.read_landmarks(out / "landmarks.npz")
-    assert abs(pts.shape[1] - 70) <= 7
+    assert pts.shape[1] == 70
     with pytest.raises(SystemExit) as info:  # argparse's usage error
         cli.main(["landmark", str(tmp_path / "in"), "--landmarks", "70", "--gamma", "0.3",
                   "--out", str(out)])  # fmt: skip
     assert info.value.code == 2
     assert "not allowed with argument" in capsys.readouterr().err
-    code, _, err = run_main(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "4",
+    code, _, err = run_main(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "100000",
                             "--out", str(out))  # fmt: skip
-    assert code == 1 and err.startswith("medialmark: error: --landmarks 4 is out of reach")
+    assert code == 1 and err.startswith("medialmark: error: --landmarks 100000 is out of reach")
