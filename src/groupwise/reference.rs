@@ -82,20 +82,13 @@ impl std::str::FromStr for Reference {
 /// `k` distinct indices of `0..s` drawn with `seed` (a partial Fisher–Yates shuffle driven by
 /// splitmix64), increasing.
 pub(super) fn seeded_sample(s: usize, k: usize, seed: u64) -> Vec<usize> {
-    let mut state = seed;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    };
+    let mut rng = crate::rng::SplitMix64::new(seed);
     let mut idx: Vec<usize> = (0..s).collect();
     let k = k.min(s);
     for i in 0..k {
         // Multiply-shift maps the 64 random bits onto i..s without modulo bias worth noting.
         let span = (s - i) as u128;
-        let j = i + ((u128::from(next()) * span) >> 64) as usize;
+        let j = i + ((u128::from(rng.next_u64()) * span) >> 64) as usize;
         idx.swap(i, j);
     }
     let mut out = idx[..k].to_vec();

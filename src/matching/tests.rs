@@ -8,23 +8,7 @@ use super::*;
 use crate::descriptor::ShapeContextParams;
 use crate::error::Error;
 use crate::geometry::Point;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+use crate::rng::SplitMix64;
 
 /// The cyclic programme by brute force over the starts (the implementation before the
 /// divide and conquer): the oracle of `cyclic_assignment`.
@@ -49,7 +33,7 @@ fn cyclic_by_every_start(m: &[f64], ns: usize, nl: usize) -> (usize, f64, Vec<us
 
 #[test]
 fn cyclic_divide_and_conquer_equals_every_start() {
-    let mut rng = Rng(11);
+    let mut rng = SplitMix64::new(11);
     let mut cases = 0;
     for nl in 1usize..=40 {
         for ns in [1, 2, 3, nl / 3, nl / 2, nl.saturating_sub(1), nl] {
@@ -60,7 +44,7 @@ fn cyclic_divide_and_conquer_equals_every_start() {
                 let m: Vec<f64> = (0..ns * nl)
                     .map(|_| {
                         if trial % 2 == 0 {
-                            rng.unit()
+                            rng.next_f64()
                         } else {
                             rng.below(4) as f64 // many exact ties
                         }
@@ -82,7 +66,7 @@ fn cyclic_divide_and_conquer_equals_every_start() {
             .map(|k| {
                 let (i, j) = (k / nl, k % nl);
                 let d = (i as f64 / ns as f64 - j as f64 / nl as f64 + 0.3).rem_euclid(1.0);
-                (d - 0.5).abs() + 0.2 * rng.unit()
+                (d - 0.5).abs() + 0.2 * rng.next_f64()
             })
             .collect();
         let want = cyclic_by_every_start(&m, ns, nl);
@@ -104,7 +88,7 @@ fn dp_matches_exhaustive_enumeration() {
             cur.pop();
         }
     }
-    let mut rng = Rng(3);
+    let mut rng = SplitMix64::new(3);
     let mut buf = DpBuffers::default();
     for n in 0..=8 {
         for m in 0..=n {
@@ -112,7 +96,7 @@ fn dp_matches_exhaustive_enumeration() {
                 let c: Vec<f64> = (0..m * n)
                     .map(|_| {
                         if trial % 2 == 0 {
-                            rng.unit()
+                            rng.next_f64()
                         } else {
                             rng.below(3) as f64
                         }
@@ -147,13 +131,17 @@ fn dp_matches_exhaustive_enumeration() {
 
 #[test]
 fn cyclic_subset_matches_brute_force() {
-    let mut rng = Rng(17);
+    let mut rng = SplitMix64::new(17);
     for trial in 0..300 {
-        let (na, nb) = (5 + rng.below(6), 5 + rng.below(6));
-        let k = 1 + rng.below(7);
+        let (na, nb) = (5 + (rng.below(6) as usize), 5 + (rng.below(6) as usize));
+        let k = 1 + (rng.below(7) as usize);
         let mut anchors: Vec<(usize, usize, f64)> = Vec::new();
         while anchors.len() < k {
-            let p = (rng.below(na), rng.below(nb), rng.unit());
+            let p = (
+                (rng.below(na as u64) as usize),
+                (rng.below(nb as u64) as usize),
+                rng.next_f64(),
+            );
             if !anchors.iter().any(|q| q.0 == p.0 && q.1 == p.1) {
                 anchors.push(p);
             }
