@@ -16,7 +16,7 @@
 //! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
 //!    recomputed, and the match run (on every k-th of `b`'s dense candidates when it offers
 //!    several times as many as `a` has samples); the candidate of least elastic energy
-//!    ([`refine::energy`] at 256 points) wins, the mean χ² per pair breaking ties and standing in
+//!    (`refine::energy` at 256 points) wins, the mean χ² per pair breaking ties and standing in
 //!    where the energy is undefined. The shift scan alone is not trusted: it compares even
 //!    arc-length parametrisations, which a non-uniform stretch of the outline (a longer finger)
 //!    misaligns.

@@ -25,9 +25,9 @@
 //!
 //! # Runtime
 //! O(R · w · 7) per pass for R grid points and a band w wide: two passes at
-//! [`COARSE_POINTS`] in ±[`REFINE_BAND`] of the perimeter, two at [`REFINE_POINTS`] in
-//! ±[`FINE_BAND`] grid points, plus O(R) resampling. The chords are computed once per pass
-//! ([`Chords`]): 2.2× fewer instructions in the passes than chord by chord (callgrind on
+//! `COARSE_POINTS` in ±[`REFINE_BAND`] of the perimeter, two at [`REFINE_POINTS`] in
+//! ±`FINE_BAND` grid points, plus O(R) resampling. The chords are computed once per pass
+//! (`Chords`): 2.2× fewer instructions in the passes than chord by chord (callgrind on
 //! `cargo run --release --example match_time 1`), with the same paths bit for bit.
 
 use super::{pose, Correspondence, MatchInput};
