@@ -174,7 +174,7 @@ fn bench_match(c: &mut Criterion) {
     // The whole-contour fallback (no anchor: dummy cost 0 leaves every ending unmatched), short
     // side n against a long side 4n: the cyclic programme over every start.
     let mut group = c.benchmark_group("match_fallback");
-    let fallback = MatchParams::default().dummy_cost(0.0);
+    let fallback = MatchParams::default().with_dummy_cost(0.0);
     for n in [50, 100, 200] {
         let sa = Shape::from_points(&hands[0], &ShapeParams::default()).unwrap();
         let sb = Shape::from_points(&hands[1], &ShapeParams::default()).unwrap();

@@ -421,14 +421,14 @@ proptest! {
 fn sc_params() -> impl Strategy<Value = ShapeContextParams> {
     prop_oneof![
         4 => Just(ShapeContextParams::default()),
-        1 => Just(ShapeContextParams::default().rotation_invariant(true)),
+        1 => Just(ShapeContextParams::default().with_rotation_invariant(true)),
         2 => (0usize..16, 0usize..30, awkward_f64(), awkward_f64(), any::<bool>()).prop_map(
             |(r, a, ri, ro, inv)| ShapeContextParams::default()
-                .radial_bins(r)
-                .angular_bins(a)
-                .r_inner(ri)
-                .r_outer(ro)
-                .rotation_invariant(inv)
+                .with_radial_bins(r)
+                .with_angular_bins(a)
+                .with_r_inner(ri)
+                .with_r_outer(ro)
+                .with_rotation_invariant(inv)
         ),
     ]
 }
@@ -531,7 +531,7 @@ fn apply_tamper(a: &mut MatchInput, b: &MatchInput, t: &Tamper) {
         }
         Tamper::ReverseContour => a.contour.reverse(),
         Tamper::TruncateContour(k) => a.contour.truncate(*k),
-        Tamper::OtherParams => a.shape_context = a.shape_context.clone().radial_bins(3),
+        Tamper::OtherParams => a.shape_context = a.shape_context.clone().with_radial_bins(3),
     }
 }
 
@@ -553,7 +553,7 @@ proptest! {
             apply_tamper(&mut b, &a0, &tb);
             for method in [Method::Medial, Method::ShapeContext, Method::ArcLength] {
                 for d in [dummy, 0.25] {
-                    let p = MatchParams::default().method(method).shape_context(sc.clone()).dummy_cost(d);
+                    let p = MatchParams::default().with_method(method).with_shape_context(sc.clone()).with_dummy_cost(d);
                     let _ = match_inputs(&a, &b, &p);
                     let _ = match_inputs(&b, &a, &p);
                 }
@@ -804,13 +804,13 @@ fn catalogue_of_bad_inputs() {
     expect!(
         f,
         "radial_bins 0",
-        s.match_input(vec![1, 3, 9], &sc.clone().radial_bins(0)),
+        s.match_input(vec![1, 3, 9], &sc.clone().with_radial_bins(0)),
         Err(Error::InvalidParameter { .. })
     );
     expect!(
         f,
         "r_inner NaN",
-        s.match_input(vec![1, 3, 9], &sc.clone().r_inner(f64::NAN)),
+        s.match_input(vec![1, 3, 9], &sc.clone().with_r_inner(f64::NAN)),
         Err(Error::InvalidParameter { .. })
     );
     // Matching.
@@ -848,7 +848,7 @@ fn catalogue_of_bad_inputs() {
     expect!(
         f,
         "dummy NaN",
-        m(&a, MatchParams::default().dummy_cost(f64::NAN)),
+        m(&a, MatchParams::default().with_dummy_cost(f64::NAN)),
         Err(Error::InvalidParameter {
             name: "dummy_cost",
             ..
@@ -857,7 +857,7 @@ fn catalogue_of_bad_inputs() {
     expect!(
         f,
         "dummy -1",
-        m(&a, MatchParams::default().dummy_cost(-1.0)),
+        m(&a, MatchParams::default().with_dummy_cost(-1.0)),
         Err(Error::InvalidParameter {
             name: "dummy_cost",
             ..
@@ -866,7 +866,7 @@ fn catalogue_of_bad_inputs() {
     expect!(
         f,
         "dummy inf",
-        m(&a, MatchParams::default().dummy_cost(f64::INFINITY)),
+        m(&a, MatchParams::default().with_dummy_cost(f64::INFINITY)),
         Ok(_)
     );
     expect!(
@@ -874,7 +874,7 @@ fn catalogue_of_bad_inputs() {
         "other shape context",
         m(
             &a,
-            MatchParams::default().shape_context(sc.clone().radial_bins(3))
+            MatchParams::default().with_shape_context(sc.clone().with_radial_bins(3))
         ),
         Err(Error::InvalidParameter {
             name: "shape_context",

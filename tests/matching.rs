@@ -45,7 +45,7 @@ fn restarted_and_rescaled_shape_matches_the_same_points() {
     // point 4j + 60 of a.
     let b = with_endings(plus(320, 20.0, 60), 4, &p);
     for method in [Method::Medial, Method::ShapeContext, Method::ArcLength] {
-        let m = match_inputs(&a, &b, &MatchParams::default().method(method)).unwrap();
+        let m = match_inputs(&a, &b, &MatchParams::default().with_method(method)).unwrap();
         assert_eq!(m.pairs.len(), 80, "{method:?}");
         for &[i, j] in &m.pairs {
             assert_eq!(
@@ -69,7 +69,7 @@ fn matching_is_symmetric_for_generic_shapes() {
         .collect();
     let b = with_endings(stretched, 4, &p);
     // Symmetric in a common pose (the estimated pose is taken in a's frame).
-    let fixed = MatchParams::default().pose(Pose::Fixed);
+    let fixed = MatchParams::default().with_pose(Pose::Fixed);
     let ab = match_inputs(&a, &b, &fixed).unwrap();
     let ba = match_inputs(&b, &a, &fixed).unwrap();
     assert!(!ab.fallback && !ba.fallback);

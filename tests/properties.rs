@@ -193,7 +193,7 @@ fn exercise(shape: &Shape, other: &Shape, gamma: f64, n: usize) {
     }
     if inputs.len() == 2 {
         for method in [Method::Medial, Method::ShapeContext, Method::ArcLength] {
-            let p = MatchParams::default().method(method);
+            let p = MatchParams::default().with_method(method);
             let _ = match_inputs(&inputs[0], &inputs[1], &p);
             let _ = match_inputs(&inputs[1], &inputs[0], &p);
             let _ = match_inputs(&inputs[0], &inputs[0], &p);
@@ -269,7 +269,7 @@ proptest! {
             .collect();
         let method = [Method::Medial, Method::ShapeContext, Method::ArcLength][method as usize];
         let params = GroupwiseParams::default()
-            .with_matching(MatchParams::default().method(method))
+            .with_matching(MatchParams::default().with_method(method))
             .with_density(density);
         match groupwise::landmark(&shapes, &params, None) {
             Ok(l) => {
@@ -553,7 +553,7 @@ proptest! {
             .map(|s| Shape::from_points(&s.points(), &ShapeParams::default().with_samples(512)).unwrap())
             .collect();
         let method = [Method::Medial, Method::ShapeContext, Method::ArcLength][method as usize];
-        let params = GroupwiseParams::default().with_matching(MatchParams::default().method(method));
+        let params = GroupwiseParams::default().with_matching(MatchParams::default().with_method(method));
         let run = || groupwise::landmark(&shapes, &params, None).map(|l| bits(&l)).map_err(|e| e.to_string());
         let pool = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
         let r0 = run();

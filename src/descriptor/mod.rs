@@ -55,27 +55,27 @@ impl Default for ShapeContextParams {
 
 impl ShapeContextParams {
     /// Sets [`radial_bins`](Self::radial_bins).
-    pub fn radial_bins(mut self, v: usize) -> Self {
+    pub fn with_radial_bins(mut self, v: usize) -> Self {
         self.radial_bins = v;
         self
     }
     /// Sets [`angular_bins`](Self::angular_bins).
-    pub fn angular_bins(mut self, v: usize) -> Self {
+    pub fn with_angular_bins(mut self, v: usize) -> Self {
         self.angular_bins = v;
         self
     }
     /// Sets [`r_inner`](Self::r_inner).
-    pub fn r_inner(mut self, v: f64) -> Self {
+    pub fn with_r_inner(mut self, v: f64) -> Self {
         self.r_inner = v;
         self
     }
     /// Sets [`r_outer`](Self::r_outer).
-    pub fn r_outer(mut self, v: f64) -> Self {
+    pub fn with_r_outer(mut self, v: f64) -> Self {
         self.r_outer = v;
         self
     }
     /// Sets [`rotation_invariant`](Self::rotation_invariant).
-    pub fn rotation_invariant(mut self, v: bool) -> Self {
+    pub fn with_rotation_invariant(mut self, v: bool) -> Self {
         self.rotation_invariant = v;
         self
     }

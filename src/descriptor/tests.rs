@@ -68,11 +68,11 @@ fn matches_atan2_reference_and_sums_to_one() {
     for params in [
         ShapeContextParams::default(),
         ShapeContextParams::default()
-            .radial_bins(3)
-            .angular_bins(7)
-            .r_outer(1.0),
-        ShapeContextParams::default().radial_bins(1).angular_bins(1),
-        ShapeContextParams::default().angular_bins(2),
+            .with_radial_bins(3)
+            .with_angular_bins(7)
+            .with_r_outer(1.0),
+        ShapeContextParams::default().with_radial_bins(1).with_angular_bins(1),
+        ShapeContextParams::default().with_angular_bins(2),
     ] {
         let sc = shape_contexts(&pts, &pts, None, &params).unwrap();
         for (i, q) in pts.iter().enumerate() {
@@ -133,7 +133,7 @@ fn rotation_invariance_with_option() {
             })
             .collect()
     };
-    let p = ShapeContextParams::default().rotation_invariant(true);
+    let p = ShapeContextParams::default().with_rotation_invariant(true);
     let a = shape_contexts(&pts, &pts, Some(&angles(&pts)), &p).unwrap();
     let b = shape_contexts(&rot, &rot, Some(&angles(&rot)), &p).unwrap();
     for i in 0..pts.len() {
@@ -184,11 +184,11 @@ fn invalid_inputs() {
     ));
     assert!(shape_contexts(&[[0.0, f64::NAN], [1.0, 1.0]], &[], None, &p).is_err());
     for bad in [
-        p.clone().radial_bins(0),
-        p.clone().angular_bins(0),
-        p.clone().r_inner(0.0),
-        p.clone().r_outer(0.1),
-        p.clone().r_outer(f64::INFINITY),
+        p.clone().with_radial_bins(0),
+        p.clone().with_angular_bins(0),
+        p.clone().with_r_inner(0.0),
+        p.clone().with_r_outer(0.1),
+        p.clone().with_r_outer(f64::INFINITY),
     ] {
         assert!(matches!(
             bad.validate(),

@@ -102,7 +102,7 @@ fn progress_counts_every_match_and_cancel_stops() {
 fn baselines_use_one_count() {
     let shapes = hands(3);
     let params = GroupwiseParams::default()
-        .with_matching(MatchParams::default().method(Method::ArcLength))
+        .with_matching(MatchParams::default().with_method(Method::ArcLength))
         .with_samples(Some(40));
     let lm = landmark(&shapes, &params, None).unwrap();
     assert_eq!(lm.reference_samples.len(), 40);

@@ -159,42 +159,42 @@ impl Default for MatchParams {
 
 impl MatchParams {
     /// Sets [`method`](Self::method).
-    pub fn method(mut self, v: Method) -> Self {
+    pub fn with_method(mut self, v: Method) -> Self {
         self.method = v;
         self
     }
     /// Sets [`shape_context`](Self::shape_context).
-    pub fn shape_context(mut self, v: ShapeContextParams) -> Self {
+    pub fn with_shape_context(mut self, v: ShapeContextParams) -> Self {
         self.shape_context = v;
         self
     }
     /// Sets [`dummy_cost`](Self::dummy_cost).
-    pub fn dummy_cost(mut self, v: f64) -> Self {
+    pub fn with_dummy_cost(mut self, v: f64) -> Self {
         self.dummy_cost = v;
         self
     }
     /// Sets [`pose`](Self::pose).
-    pub fn pose(mut self, v: Pose) -> Self {
+    pub fn with_pose(mut self, v: Pose) -> Self {
         self.pose = v;
         self
     }
     /// Sets [`reflection`](Self::reflection).
-    pub fn reflection(mut self, v: bool) -> Self {
+    pub fn with_reflection(mut self, v: bool) -> Self {
         self.reflection = v;
         self
     }
     /// Sets [`pose_candidates`](Self::pose_candidates).
-    pub fn pose_candidates(mut self, v: usize) -> Self {
+    pub fn with_pose_candidates(mut self, v: usize) -> Self {
         self.pose_candidates = v;
         self
     }
     /// Sets [`refine`](Self::refine).
-    pub fn refine(mut self, v: bool) -> Self {
+    pub fn with_refine(mut self, v: bool) -> Self {
         self.refine = v;
         self
     }
     /// Sets [`regularization`](Self::regularization).
-    pub fn regularization(mut self, v: f64) -> Self {
+    pub fn with_regularization(mut self, v: f64) -> Self {
         self.regularization = v;
         self
     }

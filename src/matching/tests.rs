@@ -273,7 +273,7 @@ fn identity_match_is_diagonal_with_zero_cost() {
     let a = input_from(shape_a(), 4, 0, &p);
     assert!(a.endings.len() >= 4, "{} endings", a.endings.len());
     for method in [Method::Medial, Method::ShapeContext, Method::ArcLength] {
-        let m = match_inputs(&a, &a, &MatchParams::default().method(method)).unwrap();
+        let m = match_inputs(&a, &a, &MatchParams::default().with_method(method)).unwrap();
         assert_eq!(m.pairs.len(), a.samples.len(), "{method:?}");
         assert!(m.pairs.iter().all(|&[i, j]| i == j), "{method:?}");
         assert!(m.cost.abs() < 1e-12, "{method:?}: {}", m.cost);
@@ -295,7 +295,7 @@ fn invariant_to_start_point() {
     for r in [4usize, 100, 236] {
         let b = input_from(restart(&ca, r), 4, 0, &p);
         for method in [Method::Medial, Method::ArcLength, Method::ShapeContext] {
-            let m = match_inputs(&a, &b, &MatchParams::default().method(method)).unwrap();
+            let m = match_inputs(&a, &b, &MatchParams::default().with_method(method)).unwrap();
             assert_eq!(
                 m.pairs.len(),
                 100,
@@ -367,7 +367,7 @@ fn deformed_shape_matches_in_order_and_symmetrically() {
 
     // Symmetric in a common pose (the estimated pose is a's frame, so not bit-symmetric).
     for method in [Method::Medial, Method::XieHeng] {
-        let fixed = MatchParams::default().pose(Pose::Fixed).method(method);
+        let fixed = MatchParams::default().with_pose(Pose::Fixed).with_method(method);
         let ab = match_inputs(&a, &b, &fixed).unwrap();
         let ba = match_inputs(&b, &a, &fixed).unwrap();
         assert!(
@@ -384,7 +384,7 @@ fn deformed_shape_matches_in_order_and_symmetrically() {
 
 #[test]
 fn rotation_invariant_option_handles_rotated_shapes() {
-    let p = ShapeContextParams::default().rotation_invariant(true);
+    let p = ShapeContextParams::default().with_rotation_invariant(true);
     let ca = shape_a();
     let phi = 0.9_f64;
     let (c, s) = (phi.cos(), phi.sin());
@@ -394,7 +394,7 @@ fn rotation_invariant_option_handles_rotated_shapes() {
         .collect();
     let a = input_from(ca.clone(), 4, 0, &p);
     let b = input_from(rot, 4, 0, &p);
-    let params = MatchParams::default().shape_context(p.clone());
+    let params = MatchParams::default().with_shape_context(p.clone());
     let m = match_inputs(&a, &b, &params).unwrap();
     assert!(!m.fallback);
     for &[i, j] in &m.pairs {
@@ -450,7 +450,7 @@ fn unmatched_endings_and_dummy_cost() {
     let a = input_from(shape_a(), 4, 0, &p);
     let b = input_from(shape_b(), 4, 1, &p);
     // dummy_cost 0: nothing matched → fallback.
-    let m = match_inputs(&a, &b, &MatchParams::default().dummy_cost(0.0)).unwrap();
+    let m = match_inputs(&a, &b, &MatchParams::default().with_dummy_cost(0.0)).unwrap();
     assert!(m.ending_assignment.is_empty() && m.fallback);
     assert_eq!(m.pairs.len(), 90);
     // A surplus ending in a stays unmatched.
@@ -464,7 +464,7 @@ fn unmatched_endings_and_dummy_cost() {
     )
     .unwrap();
     a2.clone_from(&extra);
-    let m = match_inputs(&a2, &b, &MatchParams::default().dummy_cost(f64::INFINITY)).unwrap();
+    let m = match_inputs(&a2, &b, &MatchParams::default().with_dummy_cost(f64::INFINITY)).unwrap();
     assert_eq!(
         m.ending_assignment.len(),
         b.endings.len().min(a2.endings.len())
@@ -497,5 +497,5 @@ fn invalid_inputs_are_rejected() {
         match_inputs(&a, &bad, &MatchParams::default()),
         Err(Error::InvalidInput(_))
     ));
-    assert!(match_inputs(&a, &a, &MatchParams::default().dummy_cost(f64::NAN)).is_err());
+    assert!(match_inputs(&a, &a, &MatchParams::default().with_dummy_cost(f64::NAN)).is_err());
 }

@@ -195,14 +195,14 @@ impl PyConfig {
             .with_samples(samples.map(|v| count("samples", v)).transpose()?)
             .with_matching(
                 MatchParams::default()
-                    .method(parse(method)?)
-                    .shape_context(sc)
-                    .dummy_cost(dummy_cost)
-                    .pose(parse(pose)?)
-                    .reflection(reflection)
-                    .regularization(regularization)
-                    .refine(refine)
-                    .pose_candidates(count("pose_candidates", pose_candidates)?),
+                    .with_method(parse(method)?)
+                    .with_shape_context(sc)
+                    .with_dummy_cost(dummy_cost)
+                    .with_pose(parse(pose)?)
+                    .with_reflection(reflection)
+                    .with_regularization(regularization)
+                    .with_refine(refine)
+                    .with_pose_candidates(count("pose_candidates", pose_candidates)?),
             )
             .with_unmatched(parse(unmatched)?)
             .with_density(count("density", density)?)

@@ -42,11 +42,11 @@ pub(crate) fn sc_params(
     rotation_invariant: bool,
 ) -> ShapeContextParams {
     ShapeContextParams::default()
-        .radial_bins(radial_bins)
-        .angular_bins(angular_bins)
-        .r_inner(r_inner)
-        .r_outer(r_outer)
-        .rotation_invariant(rotation_invariant)
+        .with_radial_bins(radial_bins)
+        .with_angular_bins(angular_bins)
+        .with_r_inner(r_inner)
+        .with_r_outer(r_outer)
+        .with_rotation_invariant(rotation_invariant)
 }
 
 fn matrix<'py>(
@@ -378,14 +378,14 @@ pub fn match_shapes(
         rotation_invariant,
     );
     let params = MatchParams::default()
-        .method(method)
-        .shape_context(sc)
-        .dummy_cost(dummy_cost)
-        .pose(parse(pose)?)
-        .reflection(reflection)
-        .regularization(regularization)
-        .refine(refine)
-        .pose_candidates(count("pose_candidates", pose_candidates)?);
+        .with_method(method)
+        .with_shape_context(sc)
+        .with_dummy_cost(dummy_cost)
+        .with_pose(parse(pose)?)
+        .with_reflection(reflection)
+        .with_regularization(regularization)
+        .with_refine(refine)
+        .with_pose_candidates(count("pose_candidates", pose_candidates)?);
     let (sa, sb) = (Arc::clone(&a.inner), Arc::clone(&b.inner));
     let (ia, ib, m) = guarded(py, || {
         core_match(&sa, &sb, gamma, samples, density, &params)
