@@ -463,6 +463,11 @@ def plot_landmarks(
     )
     bar.set_label("landmark index")
     _finish(ax, title if title is not None else f"{s_count} shapes, {l_count} landmarks")
+    ax.set_xlabel(
+        f"all {s_count} shapes overlaid as given (input coordinates, y down);\n"
+        "dots: landmarks by index; grey: the polygon through each shape's landmarks",
+        fontsize=7,
+    )
     _save(ax.figure, save)  # type: ignore[arg-type]
     return ax.figure  # type: ignore[return-value]
 
