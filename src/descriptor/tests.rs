@@ -71,7 +71,9 @@ fn matches_atan2_reference_and_sums_to_one() {
             .with_radial_bins(3)
             .with_angular_bins(7)
             .with_r_outer(1.0),
-        ShapeContextParams::default().with_radial_bins(1).with_angular_bins(1),
+        ShapeContextParams::default()
+            .with_radial_bins(1)
+            .with_angular_bins(1),
         ShapeContextParams::default().with_angular_bins(2),
     ] {
         let sc = shape_contexts(&pts, &pts, None, &params).unwrap();

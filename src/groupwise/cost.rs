@@ -90,7 +90,11 @@ pub fn cost_block(
     // MatchParams::pose_candidates): the costs only rank the shapes as references, and the
     // full pose search would make the S² matches several times slower. The final transfers
     // use the full search.
-    let cost_params = params.matching.clone().with_refine(false).with_pose_candidates(1);
+    let cost_params = params
+        .matching
+        .clone()
+        .with_refine(false)
+        .with_pose_candidates(1);
     let nc = cols.len();
     (0..rows.len() * nc)
         .into_par_iter()

@@ -367,7 +367,9 @@ fn deformed_shape_matches_in_order_and_symmetrically() {
 
     // Symmetric in a common pose (the estimated pose is a's frame, so not bit-symmetric).
     for method in [Method::Medial, Method::XieHeng] {
-        let fixed = MatchParams::default().with_pose(Pose::Fixed).with_method(method);
+        let fixed = MatchParams::default()
+            .with_pose(Pose::Fixed)
+            .with_method(method);
         let ab = match_inputs(&a, &b, &fixed).unwrap();
         let ba = match_inputs(&b, &a, &fixed).unwrap();
         assert!(
@@ -464,7 +466,12 @@ fn unmatched_endings_and_dummy_cost() {
     )
     .unwrap();
     a2.clone_from(&extra);
-    let m = match_inputs(&a2, &b, &MatchParams::default().with_dummy_cost(f64::INFINITY)).unwrap();
+    let m = match_inputs(
+        &a2,
+        &b,
+        &MatchParams::default().with_dummy_cost(f64::INFINITY),
+    )
+    .unwrap();
     assert_eq!(
         m.ending_assignment.len(),
         b.endings.len().min(a2.endings.len())
