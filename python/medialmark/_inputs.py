@@ -1,0 +1,286 @@
+"""Inputs as people give them: files, folders and globs, masks and outline files, arrays.
+
+:func:`as_shape` turns any of them into a :class:`~medialmark.Shape` (with the warnings a user
+needs: a shape touching the image border, large dropped components), :func:`expand_inputs`
+expands folders and globs as the command line does, :func:`read_outline` reads a two-column
+outline file. :mod:`medialmark._api` re-exports them.
+"""
+
+from __future__ import annotations
+
+import errno
+import glob
+import os
+import re
+import warnings
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from medialmark._core import MedialmarkError, Shape
+
+__all__ = [
+    "DROPPED_SHARE_WARNING",
+    "IMAGE_SUFFIXES",
+    "OUTLINE_SUFFIXES",
+    "ShapeLike",
+    "as_shape",
+    "expand_inputs",
+    "read_outline",
+    "skipped_note",
+]
+
+ShapeLike = Union[Shape, str, "os.PathLike[str]", npt.ArrayLike]
+
+#: File suffixes read as masks (by the ``image`` crate).
+IMAGE_SUFFIXES = frozenset(
+    {".png", ".gif", ".bmp", ".tif", ".tiff", ".jpg", ".jpeg", ".pgm", ".pbm", ".ppm", ".pnm"}
+)
+#: File suffixes read as outline polygons: two numeric columns x, y (CSV/whitespace) or ``.npy``.
+OUTLINE_SUFFIXES = frozenset({".csv", ".txt", ".xy", ".npy"})
+
+
+def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
+    """Read an outline file: ``.npy`` (N, 2) or text with two numeric columns x, y.
+
+    Text files may be comma, semicolon, tab or space separated and may have one header line.
+
+    Raises
+    ------
+    ValueError
+        When the file does not hold an (N, 2) table of numbers (the message names the file).
+    """
+    p = Path(path)
+    if p.suffix.lower() == ".npy":
+        try:
+            arr = np.load(p, allow_pickle=False)
+        except (ValueError, OSError) as exc:
+            if isinstance(exc, FileNotFoundError):
+                raise
+            raise ValueError(f"{p}: not a readable .npy outline ({exc})") from exc
+    else:
+        text = p.read_text(encoding="utf-8", errors="replace")
+        rows = []
+        for lineno, line in enumerate(text.splitlines(), 1):
+            s = line.strip()
+            if not s or s.startswith("#"):
+                continue
+            parts = s.replace(",", " ").replace(";", " ").replace("\t", " ").split()
+            try:
+                rows.append([float(v) for v in parts])
+            except ValueError:
+                if not rows and lineno == 1:
+                    continue  # a header line
+                raise ValueError(f"{p}:{lineno}: not a number in {s!r}") from None
+        widths = {len(r) for r in rows}
+        if len(widths) > 1:
+            raise ValueError(f"{p}: rows have different numbers of columns {sorted(widths)}")
+        arr = np.asarray(rows, dtype=np.float64) if rows else np.zeros((0, 2))
+    arr = np.asarray(arr, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"{p}: an outline must be an (N, 2) table of x, y; got shape {arr.shape}")
+    return arr
+
+
+#: Share of the foreground pixels in dropped components above which :func:`as_shape` warns.
+DROPPED_SHARE_WARNING = 0.2
+
+
+def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None:
+    """Warn when the kept component touches the image border or the dropped ones are large.
+
+    ``size`` is the image's (height, width). The contour runs along pixel edges, so a component
+    with a pixel in column 0 has contour points at x = -0.5; smoothing keeps the contour inside
+    the convex hull of the traced one, so a component one pixel away stays at x >= 0.5.
+    """
+    dropped = list(shape.dropped_components)
+    if dropped:
+        lost = float(sum(dropped))
+        share = lost / (lost + shape.area)
+        if share > DROPPED_SHARE_WARNING:
+            warnings.warn(
+                f"{source}: the dropped components held {share:.0%} of the foreground "
+                f"(only the largest of {len(dropped) + 1} is kept): a fragmented mask, or the "
+                "wrong threshold?",
+                UserWarning,
+                stacklevel=3,
+            )
+    if size is None:
+        return
+    c = np.asarray(shape.contour)
+    height, width = size
+    lo, hi = c.min(axis=0), c.max(axis=0)
+    sides = [
+        name
+        for name, hit in (
+            ("left", lo[0] < 0.49),
+            ("top", lo[1] < 0.49),
+            ("right", hi[0] > width - 1.49),
+            ("bottom", hi[1] > height - 1.49),
+        )
+        if hit
+    ]
+    if sides:
+        warnings.warn(
+            f"{source}: the shape touches the image border ({', '.join(sides)}): it may be cut "
+            "off, or the foreground may be the background (invert?)",
+            UserWarning,
+            stacklevel=3,
+        )
+
+
+def _mask_file(p: Path, kwargs: dict[str, Any]) -> Shape:
+    """:meth:`Shape.from_mask` of an image file, with the warnings of :func:`_check_kept`.
+
+    The core refuses a colour image (pixels whose channels differ) without a threshold, unless
+    it has transparent pixels (a sprite: they are the background).
+    """
+    from medialmark._image import image_info
+
+    if not p.exists():
+        raise FileNotFoundError(errno.ENOENT, "no such file", str(p))
+    info = image_info(p)
+    shape = Shape.from_mask(p, **kwargs)
+    _check_kept(shape, str(p), None if info is None else (info.height, info.width))
+    return shape
+
+
+def _natural_key(path: Path) -> tuple[Any, ...]:
+    parts = re.split(r"(\d+)", str(path))
+    return tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts)
+
+
+def expand_inputs(
+    items: str | os.PathLike[str] | Iterable[str | os.PathLike[str]],
+) -> tuple[list[Path], list[tuple[str, str]], list[Path]]:
+    """Expand files, folders and glob patterns into the input files, as the command line does.
+
+    A folder gives every image (:data:`IMAGE_SUFFIXES`) and outline file
+    (:data:`OUTLINE_SUFFIXES`) inside it, naturally sorted (``a2`` before ``a10``); since
+    ``.csv`` and ``.txt`` are also the suffixes of notes and tables, an outline-suffixed file of a
+    folder that does not parse as an outline (:func:`read_outline`) is skipped rather than failed.
+    A glob gives every file it matches, a path itself. Duplicates are dropped.
+
+    Parameters
+    ----------
+    items
+        One path, folder or pattern, or several.
+
+    Returns
+    -------
+    paths : list of Path
+        The input files, in order.
+    bad : list of (str, str)
+        Items that name nothing, with the reason.
+    skipped : list of Path
+        Files of a folder listing that are not outlines (see :func:`skipped_note`).
+    """
+    if isinstance(items, (str, os.PathLike)):
+        items = [items]
+    suffixes = IMAGE_SUFFIXES | OUTLINE_SUFFIXES
+    found: list[Path] = []
+    bad: list[tuple[str, str]] = []
+    skipped: list[Path] = []
+    for raw in items:
+        item = os.fspath(raw)
+        p = Path(item)
+        if p.is_dir():
+            files = sorted(
+                (f for f in p.iterdir() if f.is_file() and f.suffix.lower() in suffixes),
+                key=_natural_key,
+            )
+            for f in files:
+                if f.suffix.lower() in OUTLINE_SUFFIXES:
+                    try:
+                        read_outline(f)
+                    except ValueError:
+                        skipped.append(f)
+                        continue
+                found.append(f)
+            if not files:
+                bad.append((item, "no image or outline files in this folder"))
+        elif p.exists():
+            found.append(p)
+        elif glob.has_magic(item):
+            hits = (Path(f) for f in glob.glob(item) if Path(f).is_file())
+            matched = sorted(hits, key=_natural_key)
+            if not matched:
+                bad.append((item, "no files match this pattern"))
+            found.extend(matched)
+        else:
+            bad.append((item, "no such file or directory"))
+    seen: set[str] = set()
+    unique = []
+    for f in found:
+        key = str(f.resolve())
+        if key not in seen:
+            seen.add(key)
+            unique.append(f)
+    return unique, bad, skipped
+
+
+def skipped_note(skipped: list[Path]) -> str:
+    """Return the one-line note on the files :func:`expand_inputs` skipped."""
+    return (
+        f"skipped {len(skipped)} file{'s' if len(skipped) != 1 else ''} of the input folders "
+        f"that are not outlines (two numeric columns x, y): {', '.join(map(str, skipped))}"
+    )
+
+
+def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
+    """Coerce ``x`` to a :class:`Shape`.
+
+    A Shape is returned as is. A path is read as a mask when its suffix is an image suffix
+    (:data:`IMAGE_SUFFIXES`) and as an outline otherwise (:data:`OUTLINE_SUFFIXES`). A float
+    array of shape (N, 2) is an outline; any other 2-D array (or a bool/integer one) is a mask.
+    Keyword arguments go to :meth:`Shape.from_mask` / :meth:`Shape.from_points`.
+
+    A colour image file (a pixel whose channels differ; an RGB file of grey pixels is grey) is
+    refused like an (H, W, 3) array unless a ``threshold`` is given, which reads it as grey
+    levels, or it has transparent pixels (they are the background, as :meth:`Shape.from_mask`
+    documents). Masks are checked more than :meth:`Shape.from_mask` does: a ``UserWarning``
+    naming the input says when the kept component touches the image border or when the smaller
+    components dropped held more than :data:`DROPPED_SHARE_WARNING` of the foreground.
+
+    Raises
+    ------
+    FileNotFoundError
+        When a path does not exist.
+    ValueError
+        On a colour image without ``threshold``, and on unusable input.
+    """
+    if isinstance(x, Shape):
+        return x
+    if isinstance(x, (str, os.PathLike)):
+        p = Path(x)
+        if p.suffix.lower() in IMAGE_SUFFIXES:
+            return _mask_file(p, kwargs)
+        if p.suffix.lower() in OUTLINE_SUFFIXES:
+            mask_only = {"threshold", "label", "invert"}
+            try:
+                outline = read_outline(p)
+                return Shape.from_points(
+                    outline, **{k: v for k, v in kwargs.items() if k not in mask_only}
+                )
+            except FileNotFoundError:
+                raise
+            except (MedialmarkError, ValueError, OSError) as exc:
+                if str(p) in str(exc):
+                    raise
+                raise type(exc)(f"{p}: {exc}") from exc
+        return _mask_file(p, kwargs)
+    arr = np.asarray(x)
+    if arr.ndim == 2 and arr.shape[1] == 2 and arr.dtype.kind == "f":
+        mask_only = {"threshold", "label", "invert"}
+        return Shape.from_points(arr, **{k: v for k, v in kwargs.items() if k not in mask_only})
+    if arr.ndim == 3 and arr.shape[2] in (3, 4):
+        raise ValueError(
+            f"mask: an (H, W, {arr.shape[2]}) colour image; a mask must be grey or binary: make "
+            "one first, e.g. image.mean(axis=2) > t, or pass a single channel"
+        )
+    shape = Shape.from_mask(arr, **kwargs)
+    _check_kept(shape, "mask", arr.shape[:2] if arr.ndim == 2 else None)
+    return shape
