@@ -1,0 +1,279 @@
+"""Corresponding landmarks: all shapes overlaid, tiled, or every shape on numbered pages."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from medialmark._api import Landmarks
+    from medialmark.quality import Quality
+
+from ._common import _finish, _new_axes, _pyplot, _save
+
+
+def plot_landmarks(
+    points: npt.ArrayLike,
+    *,
+    ax: Axes | None = None,
+    save: str | Path | None = None,
+    title: str | None = None,
+    tile: bool = False,
+    columns: int = 6,
+    cmap: str = "viridis",
+) -> Figure:
+    """Draw corresponding landmarks of several shapes, each landmark coloured by its index.
+
+    Parameters
+    ----------
+    points
+        (S, L, 2) landmark positions; landmark ``l`` corresponds across shapes.
+    ax
+        Axes to draw into when not tiling; a new figure when None.
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+    title
+        Title (of the axes, or of the figure when tiling).
+    tile
+        One small panel per shape instead of all shapes overlaid.
+    columns
+        Panels per row when tiling.
+    cmap
+        A matplotlib colormap name; the default is not cyclic, so that landmark 0 and the last
+        landmark (neighbours on the outline) are told apart, and a colour bar gives the index.
+
+    Returns
+    -------
+    The figure drawn into.
+    """
+    import matplotlib as mpl
+
+    pts = np.asarray(points, dtype=np.float64)
+    if pts.ndim != 3 or pts.shape[2] != 2:
+        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    s_count, l_count = pts.shape[:2]
+    colours = mpl.colormaps[cmap](np.arange(l_count) / max(l_count, 1))
+    if tile:
+        plt = _pyplot()
+        cols = max(1, min(columns, s_count))
+        rows = max(1, -(-s_count // cols))
+        fig, axes = plt.subplots(rows, cols, figsize=(2.0 * cols, 2.0 * rows), squeeze=False)
+        for i, axx in enumerate(axes.flat):
+            if i >= s_count:
+                axx.axis("off")
+                continue
+            p = pts[i]
+            closed = np.vstack([p, p[:1]])
+            axx.plot(closed[:, 0], closed[:, 1], "-", color="0.7", lw=0.6, zorder=1)
+            axx.scatter(p[:, 0], p[:, 1], c=colours, s=8, zorder=2)
+            _finish(axx, str(i))
+        if title:
+            fig.suptitle(title, fontsize=10)
+        fig.tight_layout()
+        _save(fig, save)
+        return fig  # type: ignore[no-any-return]
+    ax = _new_axes(ax)
+    for p in pts:
+        closed = np.vstack([p, p[:1]])
+        ax.plot(closed[:, 0], closed[:, 1], "-", color="0.8", lw=0.4, zorder=1)
+    flat = pts.reshape(-1, 2)
+    ax.scatter(flat[:, 0], flat[:, 1], c=np.tile(colours, (s_count, 1)), s=5, zorder=2)
+    norm = mpl.colors.Normalize(vmin=0, vmax=max(l_count - 1, 1))
+    bar = ax.figure.colorbar(
+        mpl.cm.ScalarMappable(norm=norm, cmap=mpl.colormaps[cmap]), ax=ax, shrink=0.7
+    )
+    bar.set_label("landmark index")
+    _finish(ax, title if title is not None else f"{s_count} shapes, {l_count} landmarks")
+    ax.set_xlabel(
+        f"all {s_count} shapes overlaid as given (input coordinates, y down);\n"
+        "dots: landmarks by index; grey: the polygon through each shape's landmarks",
+        fontsize=7,
+    )
+    _save(ax.figure, save)  # type: ignore[arg-type]
+    return ax.figure  # type: ignore[return-value]
+
+
+def _label_step(n: int, most: int = 12) -> int:
+    """Return the smallest step of 1, 2, 5, 10, 20, 25, 50, ... giving at most ``most`` labels."""
+    for base in (1, 10, 100, 1000, 10000):
+        for m in (1, 2, 5) if base == 1 else (1, 2, 2.5, 5):
+            step = int(m * base)
+            if -(-n // step) <= most:
+                return step
+    return max(1, n // most)
+
+
+def _page_path(pattern: str | Path, page: int) -> Path:
+    text = str(pattern)
+    if "{page}" in text:
+        return Path(text.format(page=page))
+    p = Path(text)
+    return p.with_name(f"{p.stem}_p{page}{p.suffix or '.png'}")
+
+
+def _landmark_panel(
+    ax: Axes,
+    contour: npt.NDArray[np.float64],
+    points: npt.NDArray[np.float64],
+    colours: npt.NDArray[np.float64],
+    step: int,
+    *,
+    fontsize: float = 6.0,
+    size: float = 9.0,
+) -> None:
+    """One shape: contour, landmark sequence, landmarks by colour, every ``step``-th numbered."""
+    c = np.vstack([contour, contour[:1]])
+    p = points
+    ax.plot(c[:, 0], c[:, 1], "-", color="0.55", lw=0.9, zorder=1)
+    ax.plot(p[:, 0], p[:, 1], "-", color="0.8", lw=0.5, zorder=2)
+    ax.scatter(p[:, 0], p[:, 1], c=colours, s=size, zorder=3, linewidths=0)
+    ax.scatter(p[:1, 0], p[:1, 1], s=4.5 * size, facecolors="none", edgecolors="k", zorder=4)
+    span = float(np.max(np.ptp(c, axis=0))) or 1.0
+    centre = c.mean(axis=0)
+    for j in range(0, len(p), step):
+        # the number sits just outside the contour, along the ray from the centroid
+        out = p[j] - centre
+        out = out / (np.linalg.norm(out) or 1.0)
+        q = p[j] + 0.045 * span * out
+        ax.annotate(str(j), q, fontsize=fontsize, ha="center", va="center", color="0.1", zorder=5)
+    lo, hi = np.minimum(c.min(0), p.min(0)), np.maximum(c.max(0), p.max(0))
+    pad = 0.09 * float(np.max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(hi[1] + pad, lo[1] - pad)
+
+
+def plot_all_landmarks(
+    result: Landmarks | tuple[Sequence[npt.ArrayLike], npt.ArrayLike, Quality | None],
+    out_path_pattern: str | Path,
+    *,
+    per_page: int = 16,
+    columns: int = 4,
+    names: Sequence[str] | None = None,
+    reference: int | None = None,
+    cmap: str = "viridis",
+) -> list[Path]:
+    """Draw every shape with its numbered landmarks, in pages of a grid; mark flagged shapes.
+
+    Each panel shows the shape's contour (grey), the landmark sequence as a thin line, the
+    landmarks coloured by index on a non-cyclic colour map (so that the first and the last
+    landmark are told apart; a colour bar gives the scale) and the numbers of every k-th
+    landmark (every one when there are few; landmark 0 always, with a black ring). A flagged
+    shape (:class:`~medialmark.quality.Quality`) has a red frame and its reasons in red in the
+    title; the reference has a blue frame. Panels are titled with the shape's index (from 0, as
+    in ``summary.json`` and the command line's warnings) and name.
+
+    Parameters
+    ----------
+    result
+        A :class:`~medialmark.Landmarks` (its shapes' contours, points and ``quality`` when it
+        has one), or a tuple ``(contours, points, quality)`` with ``quality`` possibly None.
+    out_path_pattern
+        Where to write the pages: a path containing ``{page}`` (formatted with the page
+        number, from 1), or a path such as ``out/landmarks.png``, written as
+        ``out/landmarks_p1.png``, ``out/landmarks_p2.png``, ...
+    per_page
+        Shapes per page.
+    columns
+        Panels per row.
+    names
+        A name per shape for the panel titles (default: a Landmarks' file names, else none).
+    reference
+        Index of the reference shape (default: a Landmarks' reference or the quality's).
+    cmap
+        Matplotlib colour map of the landmark index; use a sequential one.
+
+    Returns
+    -------
+    The paths written, one per page.
+    """
+    import matplotlib as mpl
+
+    plt = _pyplot()
+    quality: Quality | None
+    if isinstance(result, tuple):
+        contours_in, points_in, quality = result
+        contours = [np.asarray(c, dtype=np.float64) for c in contours_in]
+        pts = np.asarray(points_in, dtype=np.float64)
+    else:
+        contours = [np.asarray(s.contour, dtype=np.float64) for s in result.shapes]
+        pts = np.asarray(result.points, dtype=np.float64)
+        quality = getattr(result, "quality", None)
+        if names is None:
+            names = [Path(s).name for s in result.sources]
+        if reference is None:
+            reference = result.reference
+    if reference is None and quality is not None:
+        reference = quality.reference
+    if pts.ndim != 3 or pts.shape[2] != 2:
+        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    s_count, l_count = pts.shape[:2]
+    if len(contours) != s_count:
+        raise ValueError(f"{len(contours)} contours for {s_count} landmark sets")
+    if per_page < 1:
+        raise ValueError(f"per_page must be at least 1, got {per_page}")
+    step = _label_step(l_count)
+    colour_map = mpl.colormaps[cmap]
+    norm = mpl.colors.Normalize(vmin=0, vmax=max(l_count - 1, 1))
+    colours = colour_map(norm(np.arange(l_count)))
+    n_flagged = int(np.sum(quality.flagged)) if quality is not None else 0
+    pages = -(-s_count // per_page)
+    cols = max(1, min(columns, per_page, s_count))
+    written = []
+    for page in range(pages):
+        first = page * per_page
+        last = min(first + per_page, s_count)
+        rows = -(-(last - first) // cols)  # a short last page gets only the rows it fills
+        fig, axes = plt.subplots(
+            rows, cols, figsize=(3.3 * cols + 0.9, 3.5 * rows + 0.6), squeeze=False
+        )
+        for slot, axx in enumerate(axes.flat):
+            k = first + slot
+            if k >= last:
+                axx.axis("off")
+                continue
+            _landmark_panel(axx, contours[k], pts[k], colours, step)
+            # the index, as in summary.json and the command line's warnings
+            head = f"{k}" + (f": {names[k]}" if names is not None else "")
+            if k == reference:
+                head += " (reference)"
+            flagged = quality is not None and bool(quality.flagged[k])
+            reasons = quality.reasons(k) if quality is not None else []
+            _finish(axx, None)
+            if flagged:
+                axx.set_title(
+                    head + "\n" + "; ".join(reasons), fontsize=7.5, color="tab:red", wrap=True
+                )
+            else:
+                axx.set_title(head, fontsize=8)
+            frame = "tab:red" if flagged else ("tab:blue" if k == reference else None)
+            for spine in axx.spines.values():
+                spine.set_visible(frame is not None)
+                if frame is not None:
+                    spine.set_edgecolor(frame)
+                    spine.set_linewidth(2.5)
+        title = (
+            f"shapes {first + 1}\u2013{last} of {s_count} (index {first}\u2013{last - 1}), "
+            f"{l_count} landmarks"
+        )
+        if quality is not None:
+            title += f"; {n_flagged} flagged (red)"
+        if step > 1:
+            title += f"; landmarks 0, {step}, {2 * step}, … numbered"
+        fig.suptitle(title, fontsize=11)
+        width = 3.3 * cols + 0.9
+        fig.tight_layout(rect=(0.0, 0.0, 1.0 - 1.2 / width, 0.97))
+        bar_ax = fig.add_axes((1.0 - 1.0 / width, 0.15, 0.012, 0.7))
+        bar = fig.colorbar(mpl.cm.ScalarMappable(norm=norm, cmap=colour_map), cax=bar_ax)
+        bar.set_label("landmark index")
+        path = _page_path(out_path_pattern, page + 1)
+        _save(fig, path)
+        plt.close(fig)
+        written.append(path)
+    return written

@@ -1,0 +1,167 @@
+"""A correspondence between two shapes, side by side."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from medialmark._core import Correspondence, Shape
+
+from ._common import _finish, _new_axes, _save
+
+
+def _arc(start: int, end: int, n: int) -> npt.NDArray[np.int64]:
+    """Contour indices from ``start`` to ``end`` inclusive, forward cyclically.
+
+    The whole loop when they are equal.
+    """
+    length = (end - start) % n or n
+    return (start + np.arange(length + 1)) % n
+
+
+def plot_match(
+    m: Correspondence,
+    a: Shape,
+    b: Shape,
+    *,
+    ax: Axes | None = None,
+    save: str | Path | None = None,
+    title: str | None = None,
+    gap: float = 0.15,
+) -> Figure:
+    """Draw a correspondence: ``a`` on the left, ``b`` to its right at the same scale.
+
+    Corresponding contour segments (``m.segments``) have the same colour on both shapes; for the
+    baselines (no segments) both contours are drawn in one colour. Thin grey lines join the
+    matched samples, anchors are black squares and medial-axis endings red dots.
+
+    Parameters
+    ----------
+    m
+        The correspondence, ``match(a, b)``.
+    a, b
+        The shapes it was computed on.
+    ax
+        Axes to draw into; a new figure when None.
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+    title
+        Axes title (default: method, pair count and cost).
+    gap
+        Horizontal gap between the shapes, as a fraction of the wider one's width.
+
+    Returns
+    -------
+    The figure drawn into.
+    """
+    from matplotlib.collections import LineCollection
+
+    ax = _new_axes(ax, size=(9.0, 4.5))
+    ca = np.asarray(a.contour, dtype=np.float64)
+    cb = np.asarray(b.contour, dtype=np.float64)
+    wa = np.ptp(ca[:, 0])
+    wb = np.ptp(cb[:, 0])
+    # b's left edge sits gap * width to the right of a's right edge, vertically centred on a.
+    shift = np.array(
+        [
+            ca[:, 0].max() + gap * max(wa, wb) - cb[:, 0].min(),
+            ca[:, 1].mean() - cb[:, 1].mean(),
+        ]
+    )
+    cb = cb + shift
+    sa = np.asarray(m.samples_a, dtype=np.int64)
+    sb = np.asarray(m.samples_b, dtype=np.int64)
+    segs = np.asarray(m.segments, dtype=np.int64).reshape(-1, 2, 2)
+    if len(segs) == 0:
+        for c in (ca, cb):
+            closed = np.vstack([c, c[:1]])
+            ax.plot(closed[:, 0], closed[:, 1], "-", color="tab:blue", lw=1.6, zorder=1)
+    else:
+        import matplotlib as mpl
+
+        cmap = mpl.colormaps["tab10" if len(segs) <= 10 else "tab20"]
+        for k, seg in enumerate(segs):
+            colour = cmap(k % cmap.N)
+            for c, samples, (s0, s1) in ((ca, sa, seg[0]), (cb, sb, seg[1])):
+                idx = _arc(int(samples[s0]), int(samples[s1]), len(c))
+                ax.plot(c[idx, 0], c[idx, 1], "-", color=colour, lw=2.0, zorder=1)
+    pa = np.asarray(m.points_a, dtype=np.float64)
+    pb = np.asarray(m.points_b, dtype=np.float64) + shift
+    if len(pa):
+        lines = np.stack([pa, pb], axis=1)
+        ax.add_collection(LineCollection(list(lines), colors="0.6", linewidths=0.5, zorder=2))
+        ax.plot(pa[:, 0], pa[:, 1], ".", ms=3, color="0.25", zorder=3)
+        ax.plot(pb[:, 0], pb[:, 1], ".", ms=3, color="0.25", zorder=3)
+    ea = np.asarray(m.endings_a, dtype=np.float64).reshape(-1, 2)
+    eb = np.asarray(m.endings_b, dtype=np.float64).reshape(-1, 2) + shift
+    ends = np.vstack([ea, eb])
+    ax.plot(ends[:, 0], ends[:, 1], "o", ms=4, color="tab:red", zorder=4)
+    anchors = np.asarray(m.anchors, dtype=np.int64).reshape(-1, 2)
+    if len(anchors):
+        qa = ca[sa[anchors[:, 0]]]
+        qb = cb[sb[anchors[:, 1]]]
+        q = np.vstack([qa, qb])
+        ax.plot(q[:, 0], q[:, 1], "s", ms=6, mfc="none", mec="k", mew=1.2, zorder=5)
+    if title is None:
+        title = f"{m.method}: {len(pa)} pairs, cost {m.cost:.2f}"
+        title += " (fallback: no ending pair, the whole contour matched)" if m.fallback else ""
+    _finish(ax, title)
+    ax.legend(
+        handles=_match_legend(bool(len(segs)), bool(len(anchors))),
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.01),
+        ncol=2,
+        fontsize=7,
+        frameon=False,
+    )
+    _save(ax.figure, save)  # type: ignore[arg-type]
+    return ax.figure  # type: ignore[return-value]
+
+
+def _match_legend(segments: bool, anchors: bool) -> list[Any]:
+    """Legend entries of :func:`plot_match`: what each mark means."""
+    from matplotlib.lines import Line2D
+
+    items = [
+        Line2D(
+            [],
+            [],
+            color="0.6",
+            lw=0.8,
+            marker=".",
+            mfc="0.25",
+            mec="0.25",
+            label="matched pair (left shape -> right shape)",
+        ),
+        Line2D([], [], ls="none", marker="o", ms=4, color="tab:red", label="medial-axis ending"),
+    ]
+    if anchors:
+        items.append(
+            Line2D(
+                [],
+                [],
+                ls="none",
+                marker="s",
+                ms=6,
+                mfc="none",
+                mec="k",
+                label="anchor: matched ending tangent",
+            )
+        )
+    items.append(
+        Line2D(
+            [],
+            [],
+            color="tab:blue",
+            lw=2.0,
+            label="corresponding segments (one colour per pair)" if segments else "contour",
+        )
+    )
+    return items

@@ -1,0 +1,132 @@
+"""The shape model: modes of variation at ±k sd, and the measure curves.
+
+Compactness, generalisation and specificity against the number of modes, with error bars.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from medialmark.model import ShapeModel
+
+from ._common import _finish, _pyplot, _save
+
+
+def plot_modes(
+    model: ShapeModel,
+    *,
+    n_modes: int = 3,
+    sigmas: Sequence[float] = (-2, 0, 2),
+    save: str | Path | None = None,
+) -> Figure:
+    """Draw the main modes of variation: rows = modes, columns = multiples of the mode's sd.
+
+    Each panel is ``model.mode_shapes(mode, sigmas)[column]`` as a closed polyline, with the mean
+    shape in light grey behind it (Xie & Heng, Fig. 4/5); each title gives the mode's share of
+    the model's variance.
+
+    Parameters
+    ----------
+    model
+        A fitted :class:`~medialmark.model.ShapeModel`.
+    n_modes
+        Number of modes (rows); at most ``model.n_modes``.
+    sigmas
+        Multiples of the standard deviation (columns).
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+
+    Returns
+    -------
+    The figure.
+    """
+    plt = _pyplot()
+    rows = max(1, min(int(n_modes), model.n_modes))
+    sig = list(sigmas)
+    fig, axes = plt.subplots(rows, len(sig), figsize=(2.2 * len(sig), 2.2 * rows), squeeze=False)
+    mean = np.vstack([model.mean, model.mean[:1]])
+    all_shapes = [model.mode_shapes(r, sig) for r in range(rows)]
+    stacked = np.concatenate([s.reshape(-1, 2) for s in all_shapes] + [mean])
+    lo, hi = stacked.min(axis=0), stacked.max(axis=0)
+    pad = 0.05 * float(np.max(hi - lo))
+    var = np.asarray(model.variances, dtype=np.float64)
+    pct = 100.0 * var / var.sum() if var.size and var.sum() > 0 else None
+    for r in range(rows):
+        shapes = all_shapes[r]
+        for c, s in enumerate(sig):
+            axx = axes[r, c]
+            axx.plot(mean[:, 0], mean[:, 1], "-", color="0.82", lw=2.0, zorder=1)
+            p = np.vstack([shapes[c], shapes[c][:1]])
+            axx.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.2, zorder=2)
+            axx.set_xlim(lo[0] - pad, hi[0] + pad)
+            axx.set_ylim(hi[1] + pad, lo[1] - pad)  # same frame in every panel, y down
+            share = f" ({pct[r]:.0f} %)" if pct is not None else ""
+            _finish(axx, f"mode {r + 1}{share}, {s:+g} sd" if s else f"mode {r + 1}{share}, mean")
+    fig.suptitle(
+        "grey: mean shape; blue: mean + k sd along the mode (% of the total variance)", fontsize=8
+    )
+    fig.tight_layout()
+    _save(fig, save)
+    return fig  # type: ignore[no-any-return]
+
+
+def plot_measures(
+    results: dict[str, dict[str, tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]],
+    *,
+    save: str | Path | None = None,
+    per_landmark: bool = False,
+    unit: str = "Procrustes units (mean shape of unit centroid size)",
+) -> Figure:
+    """Compactness, generalisation and specificity against the number of modes, per method.
+
+    Parameters
+    ----------
+    results
+        ``{method: {"compactness": (values, se), "generalization": (values, se),
+        "specificity": (values, se)}}``; ``values[k]`` is the measure with ``k + 1`` modes. A
+        missing measure is skipped for that method.
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+    per_landmark
+        The compactness values are ``C(M) / L`` (say so on the axis).
+    unit
+        The length unit of the shapes, for the axis labels.
+
+    Returns
+    -------
+    The figure (three panels): each titled with "lower is better", error bars one standard
+    error, the y axes labelled with the quantity and its unit.
+    """
+    plt = _pyplot()
+    c_label = "C(M) / L = Σ λ_m / L" if per_landmark else "C(M) = Σ_{m ≤ M} λ_m"
+    names = (
+        ("compactness", "Compactness (lower is better)", f"{c_label}\n[unit²]"),
+        ("generalization", "Generalisation (lower is better)", "G(M): leave-one-out error\n[unit]"),
+        ("specificity", "Specificity (lower is better)", "Sp(M): sample to nearest shape\n[unit]"),
+    )
+    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.9))
+    for axx, (key, label, ylabel) in zip(axes, names):
+        for method, measures in results.items():
+            if key not in measures:
+                continue
+            val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
+            modes = np.arange(1, len(val) + 1)
+            axx.errorbar(modes, val, yerr=se, marker="o", ms=3, capsize=2, lw=1.2, label=method)
+        axx.set_xlabel("number of modes M")
+        axx.set_ylabel(ylabel, fontsize=8)
+        axx.set_title(label, fontsize=10)
+        axx.grid(alpha=0.3)
+        if len(results) > 0:
+            axx.legend(fontsize=8)
+    fig.suptitle(f"unit: {unit}; error bars: one standard error", fontsize=8, y=0.02)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    _save(fig, save)
+    return fig  # type: ignore[no-any-return]

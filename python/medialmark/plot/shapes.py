@@ -1,0 +1,163 @@
+"""Shapes: contour, medial axis, endings, ending tangents and γ-samples, one or a gallery."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from medialmark._core import Shape
+
+from ._common import _finish, _new_axes, _pyplot, _save
+
+
+def plot_shape(
+    shape: Shape,
+    *,
+    gamma: float = 1 / 3,
+    ax: Axes | None = None,
+    title: str | None = None,
+    exterior: bool = False,
+    save: str | Path | None = None,
+) -> Axes:
+    """Draw a shape: contour, pruned medial axis, endings, ending tangents and gamma-samples.
+
+    Parameters
+    ----------
+    shape
+        The shape to draw.
+    gamma
+        The gamma of the samples shown.
+    ax
+        Axes to draw into; a new figure when None.
+    title
+        Axes title.
+    exterior
+        Also draw the pruned exterior medial axis (dashed).
+    save
+        Write the figure to this path (PNG or SVG by suffix).
+
+    Returns
+    -------
+    The axes drawn into.
+    """
+    standalone = ax is None
+    ax = _new_axes(ax)
+    c = shape.contour
+    closed = np.vstack([c, c[:1]])
+    ax.plot(closed[:, 0], closed[:, 1], "-", color="0.35", lw=1.0, zorder=1, label="contour")
+    _draw_axis(ax, shape.medial_axis, color="tab:blue", ls="-", label="medial axis (pruned)")
+    if exterior:
+        _draw_axis(ax, shape.exterior_axis, color="tab:cyan", ls="--", label="exterior axis")
+    axis = shape.medial_axis
+    ends = axis.vertices[axis.endings] if len(axis.endings) else np.zeros((0, 2))
+    tangents = axis.tangents
+    for e, t in zip(ends, tangents):
+        for q in t:
+            ax.plot([e[0], q[0]], [e[1], q[1]], ":", color="tab:red", lw=0.9, zorder=2)
+    if len(tangents):
+        tp = tangents.reshape(-1, 2)
+        ax.plot(
+            tp[:, 0],
+            tp[:, 1],
+            "s",
+            ms=4,
+            mfc="none",
+            mec="tab:red",
+            zorder=4,
+            label="ending tangents (contact points)",
+        )
+    ax.plot(ends[:, 0], ends[:, 1], "o", ms=5, color="tab:red", zorder=4, label="endings")
+    samples = shape.gamma_samples(gamma)
+    sp = c[samples]
+    ax.plot(
+        sp[:, 0],
+        sp[:, 1],
+        ".",
+        ms=4,
+        color="tab:green",
+        zorder=3,
+        label=f"γ-samples (γ = {gamma:.3g})",
+    )
+    # The exterior axis runs out of the convex hull towards infinity: frame the shape, not it.
+    lo, hi = c.min(axis=0), c.max(axis=0)
+    pad = 0.05 * float(np.max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(hi[1] + pad, lo[1] - pad)
+    label = title if title is not None else (Path(shape.source).name if shape.source else None)
+    subtitle = f"{len(axis.endings)} endings, {len(samples)} γ-samples"
+    _finish(ax, f"{label}\n{subtitle}" if label else subtitle)
+    if standalone:
+        ax.legend(
+            loc="upper center", bbox_to_anchor=(0.5, -0.02), fontsize=7, ncol=2, frameon=False
+        )
+        ax.figure.tight_layout()  # type: ignore[union-attr]
+    _save(ax.figure, save)  # type: ignore[arg-type]
+    return ax
+
+
+def _draw_axis(ax: Axes, axis: Any, *, color: str, ls: str, label: str | None = None) -> None:
+    v = axis.vertices
+    e = axis.edges
+    if len(e) == 0:
+        return
+    from matplotlib.collections import LineCollection
+
+    segs = np.stack([v[e[:, 0]], v[e[:, 1]]], axis=1)
+    ax.add_collection(
+        LineCollection(
+            list(segs), colors=color, linewidths=1.0, linestyles=ls, zorder=2, label=label
+        )
+    )
+
+
+def plot_gallery(
+    shapes: Sequence[Shape],
+    *,
+    titles: Sequence[str] | None = None,
+    gamma: float = 1 / 3,
+    columns: int = 4,
+    most: int | None = None,
+    save: str | Path | None = None,
+) -> Figure:
+    """Draw shapes with :func:`plot_shape` in a grid, with one legend and a caption; return it.
+
+    ``most`` draws only the first ``most`` shapes; the caption then says how many of how many
+    are shown ("16 of 40 shapes").
+    """
+    plt = _pyplot()
+    total = len(shapes)
+    n = total if most is None else max(0, min(int(most), total))
+    cols = max(1, min(columns, n))
+    rows = max(1, -(-n // cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.4 * rows + 0.7), squeeze=False)
+    for i, axx in enumerate(axes.flat):
+        if i < n:
+            plot_shape(shapes[i], gamma=gamma, ax=axx, title=None if titles is None else titles[i])
+        else:
+            axx.axis("off")
+    shown = f"all {total} shapes" if n == total else f"{n} of {total} shapes (the first {n})"
+    caption = (
+        f"{shown}: contour, pruned medial axis, its endings with their two ending tangents "
+        f"(dotted), and the γ-samples; image coordinates (px, y down)"
+    )
+    handles, labels = axes.flat[0].get_legend_handles_labels() if n else ([], [])
+    fig.legend(
+        handles,
+        labels,
+        loc="lower center",
+        ncol=max(1, len(labels)),
+        fontsize=8,
+        frameon=False,
+        bbox_to_anchor=(0.5, 0.0),
+    )
+    fig.suptitle(caption, fontsize=9)
+    fig.tight_layout(rect=(0.0, 0.05, 1.0, 0.97))
+    _save(fig, save)
+    return fig  # type: ignore[no-any-return]
