@@ -16,10 +16,11 @@ use crate::groupwise::{
     self as core, landmark_with, GroupwiseParams, Landmarks, Local, Progress, Reference,
 };
 use crate::matching::MatchParams;
+use crate::python::convert::count;
 use crate::python::errors::{guarded, to_pyerr};
 use crate::python::matching::{int, parse, sc_params};
 use crate::python::runner::{pooled, supervise, PyRunner};
-use crate::python::shape::{count, PyShape};
+use crate::python::shape::PyShape;
 use crate::shape::Shape;
 use crate::{Error, Point};
 

@@ -12,10 +12,11 @@ use crate::matching::{
     match_shapes as core_match, Correspondence, MatchInput, MatchParams, DEFAULT_DENSITY,
     DEFAULT_GAMMA,
 };
-use crate::python::errors::{guarded, invalid_input, to_pyerr};
-use crate::python::shape::{
-    count, matrix_from_any, points_from_any, points_to_array, vector_from_any, PyShape,
+use crate::python::convert::{
+    count, matrix_from_any, points_from_any, points_to_array, vector_from_any,
 };
+use crate::python::errors::{guarded, invalid_input, to_pyerr};
+use crate::python::shape::PyShape;
 use crate::Error;
 
 /// One of the core's named choices (`Method`, `Pose`, `Reference`, `Unmatched`) from its name;

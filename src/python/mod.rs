@@ -3,6 +3,7 @@
 //! Conversions follow four steps: accept array-likes, validate at once, run the core with the GIL
 //! released (`py.detach`), move results out with `into_pyarray`.
 
+mod convert;
 mod errors;
 mod groupwise;
 mod matching;

@@ -4,8 +4,8 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 
+use crate::python::convert::{points_from_any, points_to_array};
 use crate::python::errors::{guarded, to_pyerr};
-use crate::python::shape::{points_from_any, points_to_array};
 use crate::synthetic;
 
 /// `count` synthetic hands, deterministic in `seed`.
