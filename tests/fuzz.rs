@@ -182,6 +182,7 @@ fn read_and_build(bytes: &[u8], ext: &str, params: &MaskParams) -> Result<(), Te
         }
         Err(
             Error::Image { .. }
+            | Error::ColourImage { .. } // a corruption that decodes into colour pixels
             | Error::Io { .. }
             | Error::InvalidInput(_)
             | Error::InvalidParameter { .. }
