@@ -325,3 +325,48 @@ fn diagonal_bridge_is_connected_and_ties_pick_first() {
         Err(Error::EmptyMask)
     ));
 }
+
+/// Writes `img` as a PNG in the system's temporary folder and reads it back with `params`.
+fn read_png(img: image::DynamicImage, name: &str, params: &MaskParams) -> Result<Mask> {
+    let path =
+        std::env::temp_dir().join(format!("medialmark-mask-{}-{name}.png", std::process::id()));
+    img.save(&path).unwrap();
+    let out = read_mask(&path, params);
+    let _ = std::fs::remove_file(&path);
+    out
+}
+
+#[test]
+fn colour_files_need_a_threshold_or_transparency() {
+    use image::{DynamicImage, ImageBuffer, Rgb, Rgba};
+    let inside = |x: u32, y: u32| (8..24).contains(&x) && (8..24).contains(&y);
+    // A colour photo (red square on blue), opaque: refused, read as grey levels with a threshold.
+    let photo = DynamicImage::ImageRgb8(ImageBuffer::from_fn(32, 32, |x, y| {
+        if inside(x, y) {
+            Rgb([200, 30, 30])
+        } else {
+            Rgb([0, 0, 255])
+        }
+    }));
+    let err = read_png(photo.clone(), "rgb", &auto()).unwrap_err();
+    assert!(matches!(err, Error::ColourImage { kind: "RGB" }), "{err:?}");
+    let m = read_png(photo.clone(), "rgb-t", &auto().with_threshold(50.0)).unwrap();
+    assert_eq!(m.count(), 16 * 16);
+    // The same photo with an alpha channel that is opaque everywhere: still a photo.
+    let opaque = DynamicImage::ImageRgba8(photo.to_rgba8());
+    let err = read_png(opaque, "rgba", &auto()).unwrap_err();
+    assert!(matches!(err, Error::ColourImage { .. }), "{err:?}");
+    // A sprite: transparent pixels are the background, whatever the colours.
+    let sprite = DynamicImage::ImageRgba8(ImageBuffer::from_fn(32, 32, |x, y| {
+        Rgba([200, 30, 30, if inside(x, y) { 255 } else { 0 }])
+    }));
+    assert_eq!(
+        read_png(sprite, "sprite", &auto()).unwrap().count(),
+        16 * 16
+    );
+    // A mask saved as RGB (grey pixels) is a grey image.
+    let grey = DynamicImage::ImageRgb8(ImageBuffer::from_fn(32, 32, |x, y| {
+        Rgb([if inside(x, y) { 255 } else { 0 }; 3])
+    }));
+    assert_eq!(read_png(grey, "grey", &auto()).unwrap().count(), 16 * 16);
+}
