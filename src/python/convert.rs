@@ -2,8 +2,8 @@
 //! checked before anything is converted, then the shape, each with an error naming what was
 //! received), arrays out (`into_pyarray`), and count arguments.
 
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
+use numpy::ndarray::{Array2, Array3};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
@@ -174,5 +174,41 @@ pub(crate) fn pairs_to_array<'py>(
         .collect();
     Array2::from_shape_vec((pairs.len(), 2), flat)
         .unwrap_or_else(|_| Array2::zeros((0, 2)))
+        .into_pyarray(py)
+}
+
+/// A row-major `rows × cols` matrix as an array (empty when the sizes do not match).
+pub(crate) fn matrix<'py>(
+    py: Python<'py>,
+    data: &[f64],
+    rows: usize,
+    cols: usize,
+) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_vec((rows, cols), data.to_vec())
+        .unwrap_or_else(|_| Array2::zeros((0, cols)))
+        .into_pyarray(py)
+}
+
+/// Per-shape point lists of `l` points each as an (S, l, 2) array.
+pub(crate) fn points_array<'py>(
+    py: Python<'py>,
+    points: &[Vec<Point>],
+    l: usize,
+) -> Bound<'py, PyArray3<f64>> {
+    let flat: Vec<f64> = points.iter().flatten().flat_map(|p| [p[0], p[1]]).collect();
+    Array3::from_shape_vec((points.len(), l, 2), flat)
+        .unwrap_or_else(|_| Array3::zeros((0, 0, 2)))
+        .into_pyarray(py)
+}
+
+/// Per-shape flags of `l` entries each as an (S, l) bool array.
+pub(crate) fn bool_array<'py>(
+    py: Python<'py>,
+    rows: &[Vec<bool>],
+    l: usize,
+) -> Bound<'py, PyArray2<bool>> {
+    let flat: Vec<bool> = rows.iter().flatten().copied().collect();
+    Array2::from_shape_vec((rows.len(), l), flat)
+        .unwrap_or_else(|_| Array2::from_elem((0, 0), false))
         .into_pyarray(py)
 }

@@ -6,7 +6,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use numpy::ndarray::{Array2, Array3};
+use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -16,7 +16,7 @@ use crate::groupwise::{
     self as core, landmark_with, GroupwiseParams, Landmarks, Local, Progress, Reference,
 };
 use crate::matching::MatchParams;
-use crate::python::convert::count;
+use crate::python::convert::{bool_array, count, indices_to_array, points_array};
 use crate::python::errors::{guarded, to_pyerr};
 use crate::python::matching::{int, parse, sc_params};
 use crate::python::runner::{pooled, supervise, PyRunner};
@@ -254,24 +254,6 @@ type BlockTransfers<'py> = (
     Bound<'py, PyArray2<f64>>,
 );
 
-fn points_array<'py>(
-    py: Python<'py>,
-    points: &[Vec<Point>],
-    l: usize,
-) -> Bound<'py, PyArray3<f64>> {
-    let flat: Vec<f64> = points.iter().flatten().flat_map(|p| [p[0], p[1]]).collect();
-    Array3::from_shape_vec((points.len(), l, 2), flat)
-        .unwrap_or_else(|_| Array3::zeros((0, 0, 2)))
-        .into_pyarray(py)
-}
-
-fn bool_array<'py>(py: Python<'py>, rows: &[Vec<bool>], l: usize) -> Bound<'py, PyArray2<bool>> {
-    let flat: Vec<bool> = rows.iter().flatten().copied().collect();
-    Array2::from_shape_vec((rows.len(), l), flat)
-        .unwrap_or_else(|_| Array2::from_elem((0, 0), false))
-        .into_pyarray(py)
-}
-
 /// The result of `landmark_shapes`, which `medialmark.landmark` wraps in its `Landmarks`: the
 /// core's `Landmarks`, its fields as numpy arrays.
 #[pyclass(name = "GroupwiseResult", module = "medialmark._core", frozen)]
@@ -289,13 +271,6 @@ impl PyGroupwiseResult {
             lm.cost_rows.len(),
         )
     }
-}
-
-fn indices<'py>(py: Python<'py>, v: &[usize]) -> Bound<'py, PyArray1<i64>> {
-    v.iter()
-        .map(|&i| i as i64)
-        .collect::<Vec<_>>()
-        .into_pyarray(py)
 }
 
 #[pymethods]
@@ -318,12 +293,12 @@ impl PyGroupwiseResult {
     /// The reference's contour indices that the landmarks are, (L,) int64.
     #[getter]
     fn reference_samples<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        indices(py, &self.lm.reference_samples)
+        indices_to_array(py, &self.lm.reference_samples)
     }
     /// The shapes whose cost rows were computed, increasing, (C,) int64.
     #[getter]
     fn cost_rows<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        indices(py, &self.lm.cost_rows)
+        indices_to_array(py, &self.lm.cost_rows)
     }
     /// Total match costs, (C, S): `costs[c, j]` of `match(cost_rows[c], j)`.
     #[getter]

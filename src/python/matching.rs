@@ -2,7 +2,6 @@
 
 use std::sync::Arc;
 
-use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
@@ -13,7 +12,8 @@ use crate::matching::{
     DEFAULT_GAMMA,
 };
 use crate::python::convert::{
-    count, matrix_from_any, points_from_any, points_to_array, vector_from_any,
+    count, matrix, matrix_from_any, pairs_to_array, points_from_any, points_to_array,
+    vector_from_any,
 };
 use crate::python::errors::{guarded, invalid_input, to_pyerr};
 use crate::python::shape::PyShape;
@@ -50,26 +50,8 @@ pub(crate) fn sc_params(
         .with_rotation_invariant(rotation_invariant)
 }
 
-fn matrix<'py>(
-    py: Python<'py>,
-    data: &[f64],
-    rows: usize,
-    cols: usize,
-) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_vec((rows, cols), data.to_vec())
-        .unwrap_or_else(|_| Array2::zeros((0, cols)))
-        .into_pyarray(py)
-}
-
 fn contexts<'py>(py: Python<'py>, sc: &ShapeContexts) -> Bound<'py, PyArray2<f64>> {
     matrix(py, sc.as_slice(), sc.len(), sc.bins())
-}
-
-fn pairs<'py>(py: Python<'py>, p: &[[usize; 2]]) -> Bound<'py, PyArray2<i64>> {
-    let flat: Vec<i64> = p.iter().flat_map(|q| [q[0] as i64, q[1] as i64]).collect();
-    Array2::from_shape_vec((p.len(), 2), flat)
-        .unwrap_or_else(|_| Array2::zeros((0, 2)))
-        .into_pyarray(py)
 }
 
 /// A correspondence between the samples of two shapes.
@@ -197,7 +179,7 @@ impl PyCorrespondence {
     /// Sample index pairs (i into `samples_a`, j into `samples_b`), (k, 2) int64.
     #[getter]
     fn pairs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
-        pairs(py, &self.m.pairs)
+        pairs_to_array(py, &self.m.pairs)
     }
     /// All samples of `a` (contour indices), matched or not.
     #[getter]
@@ -262,18 +244,18 @@ impl PyCorrespondence {
     /// Ending pairs chosen by the assignment (before the order check), (p, 2).
     #[getter]
     fn ending_assignment<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
-        pairs(py, &self.m.ending_assignment)
+        pairs_to_array(py, &self.m.ending_assignment)
     }
     /// Ending pairs kept after the order check, (q, 2).
     #[getter]
     fn ending_matches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
-        pairs(py, &self.m.ending_matches)
+        pairs_to_array(py, &self.m.ending_matches)
     }
     /// Kept anchors (tangent correspondences) as sample index pairs, (r, 2).
     #[getter]
     fn anchors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
         let p: Vec<[usize; 2]> = self.m.anchors.iter().map(|x| [x.a, x.b]).collect();
-        pairs(py, &p)
+        pairs_to_array(py, &p)
     }
     /// Corresponding segments: (s, 2, 2) int64, `[[a_start, a_end], [b_start, b_end]]` in
     /// sample positions; each runs forward (cyclically) from start to end.
