@@ -208,22 +208,7 @@ pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<us
                 continue;
             }
         }
-        chosen.clear();
-        chosen.push(q0);
-        let target = (start[q0] + n - 1) as isize;
-        let mut last = (start[q0] + len[q0] - 1) as isize;
-        let mut ok = true;
-        while last < target {
-            let x = (last + 1) as usize;
-            let (e, q) = reach[x];
-            if e <= last || chosen.len() >= limit {
-                ok = false;
-                break;
-            }
-            chosen.push(q);
-            last = e;
-        }
-        if !ok {
+        if !greedy_cover(q0, &start, &len, &reach, limit, &mut chosen) {
             continue;
         }
         sort_cyclic_dedup(&mut chosen);
@@ -498,6 +483,35 @@ fn single_cover(len: &[usize], offset: impl Fn(usize) -> usize) -> Option<usize>
         return Some(best);
     }
     None
+}
+
+/// The greedy cover from candidate `q0`: starting with its arc, repeatedly the candidate of the
+/// farthest reach ([`reach_table`]) until the contour is covered, in `chosen` (cleared first).
+/// `false` when a step gains nothing or the cover would need more than `limit` candidates.
+/// Shared by [`gamma_sample`] and its test oracle.
+fn greedy_cover(
+    q0: usize,
+    start: &[usize],
+    len: &[usize],
+    reach: &[(isize, usize)],
+    limit: usize,
+    chosen: &mut Vec<usize>,
+) -> bool {
+    let n = start.len();
+    chosen.clear();
+    chosen.push(q0);
+    let target = (start[q0] + n - 1) as isize;
+    let mut last = (start[q0] + len[q0] - 1) as isize;
+    while last < target {
+        let x = (last + 1) as usize;
+        let (e, q) = reach[x];
+        if e <= last || chosen.len() >= limit {
+            return false;
+        }
+        chosen.push(q);
+        last = e;
+    }
+    true
 }
 
 /// Farthest reach table over unrolled positions `0..2n` from the arcs (`start`, `len`) of the

@@ -6,7 +6,7 @@
 use crate::error::{Error, Result};
 use crate::geometry::{cumulative_arclength, dist2, perimeter, Point};
 
-use super::{canonical_point, check_gamma_input, max_gap, reach_table, single_cover};
+use super::{canonical_point, check_gamma_input, greedy_cover, max_gap, reach_table, single_cover};
 
 /// The original O(n a + n k log k) implementation, kept to check [`gamma_sample`] against.
 pub(super) fn gamma_sample_reference(
@@ -47,23 +47,8 @@ pub(super) fn gamma_sample_reference(
     let mut best: Option<(Vec<usize>, f64)> = None;
     let mut chosen = Vec::new();
     for q0 in 0..n {
-        chosen.clear();
-        chosen.push(q0);
-        let target = (start[q0] + n - 1) as isize;
-        let mut last = (start[q0] + len[q0] - 1) as isize;
         let limit = best.as_ref().map_or(usize::MAX, |b| b.0.len());
-        let mut ok = true;
-        while last < target {
-            let x = (last + 1) as usize;
-            let (e, q) = reach[x];
-            if e <= last || chosen.len() >= limit {
-                ok = false;
-                break;
-            }
-            chosen.push(q);
-            last = e;
-        }
-        if !ok {
+        if !greedy_cover(q0, &start, &len, &reach, limit, &mut chosen) {
             continue;
         }
         let mut cand = chosen.clone();
