@@ -24,6 +24,7 @@ from medialmark._inputs import (
     OUTLINE_SUFFIXES,
     ShapeLike,
     as_shape,
+    build_shapes,
     expand_inputs,
     read_outline,
     skipped_note,
@@ -283,24 +284,6 @@ class Landmarks:
         )
 
 
-def _source_name(x: object, index: int) -> str:
-    if isinstance(x, (str, os.PathLike)):
-        return str(x)
-    if isinstance(x, Shape) and x.source:
-        return str(x.source)
-    return str(index)
-
-
-def _build_one(x: ShapeLike, opts: dict[str, Any], gamma: float) -> Shape | BaseException:
-    try:
-        shape = as_shape(x, **opts)
-        # Fail here, by name, rather than inside the matching (and warm the gamma-sample cache).
-        shape.gamma_samples(gamma)
-    except (MedialmarkError, OSError, ValueError) as exc:
-        return exc
-    return shape
-
-
 def _landmark_inputs(
     shapes: Iterable[ShapeLike] | str | os.PathLike[str],
 ) -> tuple[list[ShapeLike], list[tuple[str, str]]]:
@@ -313,30 +296,6 @@ def _landmark_inputs(
     return list(paths), bad
 
 
-def _recheck(
-    built: list[Shape],
-    sources: list[str],
-    failed: list[tuple[str, str]],
-    gamma: float,
-    strict: bool,
-) -> tuple[list[Shape], list[str], list[tuple[str, str]]]:
-    """Gamma-sample every shape at the chosen gamma; move the ones that fail to ``failed``."""
-    keep: list[Shape] = []
-    names: list[str] = []
-    failed = list(failed)
-    for shape, name in zip(built, sources):
-        try:
-            shape.gamma_samples(gamma)
-        except (MedialmarkError, ValueError) as exc:
-            if strict:
-                raise type(exc)(f"{name}: {exc}") from exc
-            failed.append((name, str(exc)))
-            continue
-        keep.append(shape)
-        names.append(name)
-    return keep, names, failed
-
-
 def _failed_note(failed: list[tuple[str, str]], total: int) -> str:
     """Return the one-line warning on the inputs :func:`landmark` left out."""
     shown = "; ".join(f"{n} ({m})" for n, m in failed[:10])
@@ -345,37 +304,29 @@ def _failed_note(failed: list[tuple[str, str]], total: int) -> str:
 
 
 def _build_shapes(
-    items: list[ShapeLike], opts: dict[str, Any], strict: bool, gamma: float
+    items: list[ShapeLike],
+    opts: dict[str, Any],
+    strict: bool,
+    gamma: float,
+    *,
+    names: list[str] | None = None,
+    label: str = "shape",
 ) -> tuple[list[Shape], list[str], list[tuple[str, str]]]:
-    """Build (or check) the Shapes of ``items`` in order, on one thread per core.
+    """:func:`build_shapes` as the API reports it: ``(shapes, sources, failed)``.
 
-    Mask decoding, tracing, the medial axis and the gamma-samples run in Rust with the GIL
-    released, so threads overlap them (the Shape objects are made here, not pickled across
-    processes). Warnings are silenced for the whole batch unless ``strict`` (the filter is
-    process-wide, so it is set once, here, not per thread).
+    The warnings of the batch are dropped unless ``strict``; with ``strict`` they are shown and
+    the first failure is raised, naming the input: ``shape <i> (<source>): <message>``, or
+    ``<source>: <message>`` with ``label=""`` (the recheck of built shapes at another gamma).
     """
-    built: list[Shape] = []
-    sources: list[str] = []
-    failed: list[tuple[str, str]] = []
-    with warnings.catch_warnings():
-        if not strict:
-            warnings.simplefilter("ignore")
-        workers = min(os.cpu_count() or 1, max(1, len(items)))
-        if workers > 1 and len(items) > 8:
-            with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-                results = list(pool.map(lambda x: _build_one(x, opts, gamma), items))
-        else:
-            results = [_build_one(x, opts, gamma) for x in items]
-    for i, (x, got) in enumerate(zip(items, results)):
-        name = _source_name(x, i)
-        if isinstance(got, Shape):
-            built.append(got)
-            sources.append(name)
-            continue
-        if strict:
-            raise type(got)(f"shape {i} ({name}): {got}") from got
-        failed.append((name, str(got)))
-    return built, sources, failed
+    built = build_shapes(items, opts, gamma=gamma, names=names)
+    if strict:
+        for w in built.warnings:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno, source=w.source)
+        if built.errors:
+            i, name, exc = built.errors[0]
+            where = f"{label} {i} ({name})" if label else name
+            raise type(exc)(f"{where}: {exc}") from exc
+    return built.shapes, built.sources, built.failed()
 
 
 def landmark(
@@ -528,7 +479,11 @@ def landmark(
     if n_landmarks is not None and method == "medial" and len(built) >= 2:
         gamma = _gamma_for_count(built, int(n_landmarks))
         config = _core.GroupwiseConfig(**{**settings, "gamma": gamma})
-        built, sources, failed = _recheck(built, sources, failed, gamma, strict)
+        # The shapes again, at the chosen gamma: the ones it does not sample are left out too.
+        built, sources, more = _build_shapes(
+            list(built), {}, strict, gamma, names=sources, label=""
+        )
+        failed = [*failed, *more]
     # Fewer than 2 usable shapes are refused by the core, with the count; the inputs left out
     # are named in that error, or in a warning once the run has succeeded.
     note = _failed_note(failed, len(built) + len(failed)) if failed else None

@@ -3,17 +3,21 @@
 :func:`as_shape` turns any of them into a :class:`~medialmark.Shape` (with the warnings a user
 needs: a shape touching the image border, large dropped components), :func:`expand_inputs`
 expands folders and globs as the command line does, :func:`read_outline` reads a two-column
-outline file. :mod:`medialmark._api` re-exports them.
+outline file, :func:`build_shapes` builds a whole list of inputs and collects the ones that
+fail. :mod:`medialmark._api` re-exports them; the API and every command line command build their
+inputs with :func:`build_shapes` and only report its failures their own way.
 """
 
 from __future__ import annotations
 
+import concurrent.futures
 import errno
 import glob
 import os
 import re
 import warnings
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Union
 
@@ -26,8 +30,10 @@ __all__ = [
     "DROPPED_SHARE_WARNING",
     "IMAGE_SUFFIXES",
     "OUTLINE_SUFFIXES",
+    "BuiltShapes",
     "ShapeLike",
     "as_shape",
+    "build_shapes",
     "expand_inputs",
     "read_outline",
     "skipped_note",
@@ -284,3 +290,114 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
     shape = Shape.from_mask(arr, **kwargs)
     _check_kept(shape, "mask", arr.shape[:2] if arr.ndim == 2 else None)
     return shape
+
+
+@dataclass(frozen=True)
+class BuiltShapes:
+    """What :func:`build_shapes` made of a list of inputs, in input order.
+
+    Attributes
+    ----------
+    shapes
+        The Shape of every usable input.
+    sources
+        The name of each of ``shapes``: its path, its ``Shape.source``, or its index.
+    kept
+        The input index of each of ``shapes``.
+    errors
+        ``(index, source, exception)`` of every input that failed.
+    warnings
+        The warnings raised while building (each names its input), in input order.
+    """
+
+    shapes: list[Shape]
+    sources: list[str]
+    kept: list[int]
+    errors: list[tuple[int, str, BaseException]]
+    warnings: list[warnings.WarningMessage]
+
+    def failed(self) -> list[tuple[str, str]]:
+        """``(source, message)`` of every input that failed, as the API reports them."""
+        return [(name, str(exc)) for _, name, exc in self.errors]
+
+
+def _source_name(x: object, index: int) -> str:
+    if isinstance(x, (str, os.PathLike)):
+        return str(x)
+    if isinstance(x, Shape) and x.source:
+        return str(x.source)
+    return str(index)
+
+
+def _build_one(x: ShapeLike, opts: dict[str, Any], gamma: float | None) -> Shape | BaseException:
+    try:
+        shape = as_shape(x, **opts)
+        if gamma is not None:
+            # Fail here, by name, rather than inside the matching (and warm the gamma-sample cache).
+            shape.gamma_samples(gamma)
+    except (MedialmarkError, OSError, ValueError) as exc:
+        return exc
+    return shape
+
+
+def build_shapes(
+    items: Sequence[ShapeLike],
+    shape_options: dict[str, Any] | None = None,
+    *,
+    gamma: float | None = None,
+    names: Sequence[str] | None = None,
+) -> BuiltShapes:
+    """Build the Shape of every input (:func:`as_shape`); the ones that fail are collected.
+
+    Nothing is raised or shown: an unusable input goes to ``errors`` and the rest are finished,
+    and the warnings of the batch are recorded. Each caller reports them its own way (the API
+    warns or raises, the command line prints one line per input). With ``gamma``, each shape is
+    also gamma-sampled at it, so that a shape that cannot be fails here, by name (passing the
+    shapes of a :class:`BuiltShapes` again checks them at another gamma).
+
+    The inputs are built on one thread per core: mask decoding, tracing, the medial axis and the
+    gamma-samples run in Rust with the GIL released, so threads overlap them (the Shape objects
+    are made here, not pickled across processes). The warning filter is process-wide, so it is
+    set once, here, around the whole batch; the warnings are then put in input order (by the
+    input each names; the others last).
+
+    Parameters
+    ----------
+    items
+        Anything :func:`as_shape` accepts.
+    shape_options
+        Keyword arguments of :func:`as_shape`.
+    gamma
+        Also gamma-sample every shape at this gamma; None: do not.
+    names
+        The source name of each input (default: its path, its ``Shape.source`` or its index).
+    """
+    opts = dict(shape_options or {})
+    workers = min(os.cpu_count() or 1, max(1, len(items)))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        if workers > 1 and len(items) > 8:
+            with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+                results = list(pool.map(lambda x: _build_one(x, opts, gamma), items))
+        else:
+            results = [_build_one(x, opts, gamma) for x in items]
+    sources = [
+        str(names[i]) if names is not None else _source_name(x, i) for i, x in enumerate(items)
+    ]
+    order: dict[str, int] = {}
+    for i, name in enumerate(sources):
+        order.setdefault(name, i)
+
+    def position(w: warnings.WarningMessage) -> tuple[int, str]:
+        message = str(w.message)
+        return order.get(message.split(": ", 1)[0], len(items)), message
+
+    built = BuiltShapes([], [], [], [], sorted(caught, key=position))
+    for i, (name, got) in enumerate(zip(sources, results)):
+        if isinstance(got, Shape):
+            built.shapes.append(got)
+            built.sources.append(name)
+            built.kept.append(i)
+        else:
+            built.errors.append((i, name, got))
+    return built

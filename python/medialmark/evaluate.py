@@ -49,8 +49,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from medialmark._api import ShapeLike, as_shape, landmark
+from medialmark._api import ShapeLike, landmark
 from medialmark._core import MedialmarkError, Shape
+from medialmark._inputs import build_shapes
 from medialmark.evaluate_transfer import groupwise_transfer_error
 from medialmark.io import package_version
 from medialmark.model import ShapeModel, compactness, generalization, specificity
@@ -201,6 +202,8 @@ class Table1:
         name.
     units
         The frame of every number (:data:`UNITS`).
+    shapes
+        The :class:`~medialmark.Shape` of each of ``sources`` (not in :meth:`to_dict`).
 
     """
 
@@ -209,6 +212,7 @@ class Table1:
     failed: list[tuple[str, str]]
     parameters: dict[str, Any]
     units: str = UNITS
+    shapes: list[Shape] = field(default_factory=list, repr=False)
 
     def curves(self) -> dict[str, dict[str, tuple[FloatArray, FloatArray]]]:
         """Curves for :func:`medialmark.plot.plot_measures`.
@@ -375,36 +379,6 @@ def _evaluate(
     )
 
 
-def _build(
-    inputs: Sequence[ShapeLike], shape_options: dict[str, Any], names: Sequence[str] | None
-) -> tuple[list[Shape], list[int], list[str], list[tuple[str, str]]]:
-    import os
-
-    shapes: list[Shape] = []
-    keep: list[int] = []
-    sources: list[str] = []
-    failed: list[tuple[str, str]] = []
-    for i, x in enumerate(inputs):
-        if names is not None:
-            name = str(names[i])
-        elif isinstance(x, (str, os.PathLike)):
-            name = str(x)
-        elif isinstance(x, Shape) and x.source:
-            name = str(x.source)
-        else:
-            name = str(i)
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                shapes.append(as_shape(x, **shape_options))
-        except (MedialmarkError, OSError, ValueError) as exc:
-            failed.append((name, str(exc)))
-            continue
-        keep.append(i)
-        sources.append(name)
-    return shapes, keep, sources, failed
-
-
 def compare_models(
     outlines_or_shapes: Sequence[ShapeLike],
     *,
@@ -483,7 +457,8 @@ def compare_models(
     opts = dict(shape_options or {})
     if names is not None and len(names) != len(outlines_or_shapes):
         raise ValueError(f"names: expected {len(outlines_or_shapes)}, got {len(names)}")
-    shapes, keep, sources, failed = _build(outlines_or_shapes, opts, names)
+    built = build_shapes(outlines_or_shapes, opts, names=names)  # its warnings are not shown
+    shapes, keep, sources = built.shapes, built.kept, built.sources
     if len(shapes) < 3:
         raise MedialmarkError(
             f"a model comparison needs at least 3 usable shapes, got {len(shapes)}"
@@ -596,4 +571,10 @@ def compare_models(
         "slide": slide,
         "slide_options": dict(slide_options or {}),
     }
-    return Table1(results=results, sources=sources, failed=failed, parameters=params)
+    return Table1(
+        results=results,
+        sources=sources,
+        failed=built.failed(),
+        parameters=params,
+        shapes=shapes,
+    )

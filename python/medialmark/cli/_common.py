@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import concurrent.futures
 import os
 import sys
-import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -14,7 +12,8 @@ from typing import Any
 import numpy as np
 
 import medialmark as mm
-from medialmark._api import _build_one, _gamma_for_count, expand_inputs, skipped_note
+from medialmark._api import _gamma_for_count, expand_inputs, skipped_note
+from medialmark._inputs import build_shapes
 from medialmark.io import FORMATS
 
 EXIT_OK = 0
@@ -103,54 +102,30 @@ def _shape_options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _load_shapes(
-    paths: Sequence[Path],
+    items: Sequence[Any],
     opts: dict[str, Any],
     *,
-    gamma: float,
+    gamma: float | None,
     strict: bool,
+    names: Sequence[str] | None = None,
 ) -> tuple[list[mm.Shape], list[str], list[tuple[str, str]]]:
-    """Build a Shape from every path; report each unusable one on stderr and keep going.
+    """:func:`medialmark._inputs.build_shapes` as the command line reports it.
 
-    The paths are read on one thread per core (the Rust core releases the GIL); the warnings of
-    the batch are recorded together and printed afterwards in input order (each names its file).
-    Each input is built by the library's ``_build_one``. The batch is not
-    ``_api._build_shapes``: that one silences the warnings and keeps only ``str(exc)`` of a
-    failure, where the command line prints the warnings and words OS errors itself (``_message``).
+    The warnings of the batch are printed in input order (each names its file), then each
+    unusable input as one error line (``strict``: the first one is the error of the command),
+    with OS errors worded by ``_message``; the rest are kept. Returns ``(shapes, names, failed)``.
     """
-
-    def build(p: Path) -> mm.Shape | BaseException:
-        return _build_one(p, opts, gamma)  # the library's per-input build, errors returned
-
-    workers = min(os.cpu_count() or 1, max(1, len(paths)))
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        if workers > 1 and len(paths) > 8:
-            with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-                results = list(pool.map(build, paths))
-        else:
-            results = [build(p) for p in paths]
-    order = {str(p): i for i, p in enumerate(paths)}
-
-    def position(message: str) -> int:
-        head = message.split(": ", 1)[0]
-        return order.get(head, len(paths))
-
-    for w in sorted(caught, key=lambda w: (position(str(w.message)), str(w.message))):
+    built = build_shapes(items, opts, gamma=gamma, names=names)
+    for w in built.warnings:
         _eprint("warning", str(w.message))
-    shapes: list[mm.Shape] = []
-    names: list[str] = []
     failed: list[tuple[str, str]] = []
-    for p, got in zip(paths, results):
-        if not isinstance(got, mm.Shape):
-            msg = _message(got)
-            if strict:
-                raise CliError(_named(p, msg)) from got
-            _eprint("error", _named(p, msg))
-            failed.append((str(p), msg))
-            continue
-        shapes.append(got)
-        names.append(str(p))
-    return shapes, names, failed
+    for _, name, exc in built.errors:
+        msg = _message(exc)
+        if strict:
+            raise CliError(_named(name, msg)) from exc
+        _eprint("error", _named(name, msg))
+        failed.append((name, msg))
+    return built.shapes, built.sources, failed
 
 
 def _read_landmark_file(
@@ -185,21 +160,11 @@ def _gamma_for_landmarks(
         args.gamma = _gamma_for_count(shapes, n, label="--landmarks")
     except ValueError as exc:
         raise CliError(str(exc)) from exc
-    keep: list[mm.Shape] = []
-    kept: list[str] = []
-    failed = list(failed)
-    for shape, name in zip(shapes, names):
-        try:
-            shape.gamma_samples(args.gamma)
-        except (mm.MedialmarkError, ValueError) as exc:
-            if args.strict:
-                raise CliError(_named(name, _message(exc))) from exc
-            _eprint("error", _named(name, _message(exc)))
-            failed.append((name, _message(exc)))
-            continue
-        keep.append(shape)
-        kept.append(name)
-    return keep, kept, failed
+    # The shapes again, at that gamma: the ones it does not sample are reported and left out.
+    shapes, names, more = _load_shapes(
+        shapes, {}, gamma=args.gamma, strict=args.strict, names=names
+    )
+    return shapes, names, [*failed, *more]
 
 
 def _short_names(paths: Sequence[str]) -> list[str]:

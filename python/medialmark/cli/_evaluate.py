@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import argparse
 import time
-import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-import medialmark as mm
 from medialmark.cli._common import (
     EXIT_OK,
     EXIT_PARTIAL,
@@ -75,25 +73,15 @@ def _evaluate_report(
     report: Any,
     path: Path,
     table: Any,
-    items: Sequence[Any],
-    names: Sequence[str],
-    opts: dict[str, Any],
     failed: Sequence[tuple[str, str]],
     seconds: float,
     args: argparse.Namespace,
 ) -> None:
     """Write the ``evaluate --report`` page: the medial landmarks on every shape, the curves."""
     med = table.results["medial"]
-    used: list[Any] = []
-    left = iter(zip(names, items))
-    for source in table.sources:  # the shapes compare_models kept, in input order
-        used.append(next(x for n, x in left if n == source))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # reported when compare_models read them
-        contours = [mm.as_shape(x, **opts).contour for x in used]
     report.write_report(
         path,
-        contours=contours,
+        contours=[s.contour for s in table.shapes],  # the shapes compare_models kept
         points=med.points,
         names=_short_names(table.sources),
         reference=med.reference,
@@ -157,9 +145,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     with _staging(out) as stage:
         _write_table(stage, table, plot)
         if report is not None:
-            _evaluate_report(
-                report, stage / "report.html", table, items, names, opts, failed, seconds, args
-            )
+            _evaluate_report(report, stage / "report.html", table, failed, seconds, args)
     print(table.to_markdown())
     print(
         f"medialmark evaluate: wrote {out}/"

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 import medialmark as mm
-from medialmark.cli._common import EXIT_OK, CliError, _message, _named, _shape_options
+from medialmark.cli._common import EXIT_OK, _load_shapes, _shape_options
 from medialmark.cli._output import _csv_text, _figure, _plot_module, _write_text
 
 
@@ -21,13 +21,8 @@ def _degrees(radians: float) -> float:
 
 def _cmd_match(args: argparse.Namespace) -> int:
     opts = _shape_options(args)
-    shapes = []
-    for p in (args.a, args.b):
-        try:
-            shapes.append(mm.as_shape(p, **opts))
-        except (mm.MedialmarkError, OSError, ValueError) as exc:
-            raise CliError(_named(p, _message(exc))) from exc
-    a, b = shapes
+    # Both are needed: read in turn, the first that fails is the error (the second is not read).
+    a, b = (_load_shapes([p], opts, gamma=None, strict=True)[0][0] for p in (args.a, args.b))
     m = mm.match(
         a,
         b,
