@@ -194,8 +194,27 @@ def match(
     )
 
 
+class _PointSet:
+    """``n_shapes`` and ``n_landmarks`` of a result whose ``points`` are (S, L, 2).
+
+    Shared by :class:`Landmarks` and :class:`medialmark.evaluate.ModelResult`.
+    """
+
+    points: npt.NDArray[np.float64]
+
+    @property
+    def n_shapes(self) -> int:
+        """Number of shapes S."""
+        return int(self.points.shape[0])
+
+    @property
+    def n_landmarks(self) -> int:
+        """Number of landmarks L per shape."""
+        return int(self.points.shape[1])
+
+
 @dataclass(frozen=True)
-class Landmarks:
+class Landmarks(_PointSet):
     """Corresponding landmarks of a set of shapes (the result of :func:`landmark`).
 
     Attributes
@@ -254,16 +273,6 @@ class Landmarks:
     transfer_costs: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     rotations: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     reflected: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
-
-    @property
-    def n_shapes(self) -> int:
-        """Number of landmarked shapes S."""
-        return int(self.points.shape[0])
-
-    @property
-    def n_landmarks(self) -> int:
-        """Number of landmarks L per shape."""
-        return int(self.points.shape[1])
 
     @property
     def quality(self) -> Quality:

@@ -49,7 +49,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from medialmark._api import ShapeLike, landmark
+from medialmark._api import Landmarks, ShapeLike, _PointSet, landmark
 from medialmark._core import MedialmarkError, Shape
 from medialmark._inputs import build_shapes
 from medialmark.evaluate_transfer import groupwise_transfer_error
@@ -78,7 +78,7 @@ _METHOD_LABELS = {
 
 
 @dataclass(frozen=True)
-class ModelResult:
+class ModelResult(_PointSet):
     """One model of a :class:`Table1`.
 
     Attributes
@@ -124,16 +124,6 @@ class ModelResult:
     reference: int = -1
     note: str = ""
     human_error: tuple[float, float] | None = None
-
-    @property
-    def n_shapes(self) -> int:
-        """Number of shapes S."""
-        return int(self.points.shape[0])
-
-    @property
-    def n_landmarks(self) -> int:
-        """Number of landmarks L."""
-        return int(self.points.shape[1])
 
     @property
     def label(self) -> str:
@@ -480,6 +470,21 @@ def compare_models(
         mean, se, _ = groupwise_transfer_error(shapes, points, human, reference)
         return mean, se
 
+    def automatic(
+        key: str, lms: Landmarks, points: FloatArray | None = None, note: str = ""
+    ) -> ModelResult:
+        """Return the model of the landmarks ``lms`` (``points``: the same ones, slid)."""
+        pts = lms.points if points is None else points
+        return _evaluate(
+            key,
+            pts,
+            matched_fraction=float(np.mean(lms.matched)),
+            reference=lms.reference,
+            human_error=human_error(pts, lms.reference),
+            note=note,
+            **common,
+        )
+
     results: dict[str, ModelResult] = {}
     med = landmark(
         shapes,
@@ -490,25 +495,14 @@ def compare_models(
         progress=progress,
     )
     n_lm = med.n_landmarks
-    results["medial"] = _evaluate(
-        "medial",
-        med.points,
-        matched_fraction=float(np.mean(med.matched)),
-        reference=med.reference,
-        human_error=human_error(med.points, med.reference),
-        **common,
-    )
+    results["medial"] = automatic("medial", med)
     paper = landmark(shapes, gamma=gamma, method="xie_heng", pose="fixed", progress=progress)
-    results["xie_heng"] = _evaluate(
+    results["xie_heng"] = automatic(
         "xie_heng",
-        paper.points,
-        matched_fraction=float(np.mean(paper.matched)),
-        reference=paper.reference,
-        human_error=human_error(paper.points, paper.reference),
+        paper,
         note=""
         if paper.n_landmarks == n_lm
         else f"L = {paper.n_landmarks} (its reference's gamma-samples), not the medial L = {n_lm}.",
-        **common,
     )
     arc = landmark(
         shapes,
@@ -519,32 +513,22 @@ def compare_models(
         reflection=reflection,
         progress=progress,
     )
-    results["arclength"] = _evaluate(
-        "arclength",
-        arc.points,
-        matched_fraction=float(np.mean(arc.matched)),
-        reference=arc.reference,
-        human_error=human_error(arc.points, arc.reference),
-        **common,
-    )
+    results["arclength"] = automatic("arclength", arc)
     if slide is not None:
         for key, lms in (("medial_slid", med), ("arclength_slid", arc)):
             with warnings.catch_warnings():
                 # Convergence is reported in the row's note instead.
                 warnings.filterwarnings("ignore", "slide_semilandmarks: stopped", UserWarning)
                 sl = slide_semilandmarks(lms, criterion=slide, **dict(slide_options or {}))
-            results[key] = _evaluate(
+            results[key] = automatic(
                 key,
+                lms,
                 sl.points,
-                matched_fraction=float(np.mean(lms.matched)),
-                reference=lms.reference,
-                human_error=human_error(sl.points, lms.reference),
                 note=(
                     f"slid ({slide}): {sl.iterations} iterations, "
                     + ("converged" if sl.converged else "not converged")
                     + f", closest pair {sl.closest:.2f} of the mean spacing"
                 ),
-                **common,
             )
     if human is not None:
         lh = human.shape[1]
