@@ -1,10 +1,7 @@
-"""The ground-truth warp of benches/correspondence_gt.py: Jacobian, inverse, displacement, truth."""
+"""The ground truth of benches/correspondence_gt.py (benches/_ground_truth.py): Jacobian, inverse,
+displacement, truth."""
 
 from __future__ import annotations
-
-import importlib.util
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,19 +10,9 @@ from medialmark import datasets
 
 pytest.importorskip("scipy")  # the bench's noise and component filters use scipy.ndimage
 
-BENCH = Path(__file__).resolve().parents[2] / "benches" / "correspondence_gt.py"
-
-
-def _load_bench():
-    spec = importlib.util.spec_from_file_location("correspondence_gt", BENCH)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules["correspondence_gt"] = mod  # dataclasses look their module up by name
-    spec.loader.exec_module(mod)
-    return mod
-
-
-gt = _load_bench()
+# benches/ is on the test path (pyproject.toml: pytest's pythonpath), as it is for the scripts.
+import _ground_truth as gt
+from _peers import fraction_of_points, point_at_fraction
 
 
 def _ellipse(rx: float = 40.0, ry: float = 22.0, pad: int = 16) -> np.ndarray:
@@ -93,7 +80,7 @@ def test_rendered_mask_follows_the_warp(source):
     cb = gt.contour_of(b)
     # the warped outline lies on B's outline to within about a pixel, and fits the canvas
     d = np.linalg.norm(
-        gt.point_at_fraction(cb, gt.fraction_of_points(cb, warp.forward(ca))) - warp.forward(ca),
+        point_at_fraction(cb, fraction_of_points(cb, warp.forward(ca))) - warp.forward(ca),
         axis=1,
     )
     assert np.max(d) < 1.5
@@ -129,12 +116,12 @@ def test_noise_keeps_one_shape_and_a_local_outline(source):
     noisy = gt.add_noise(b, np.random.default_rng(6))
     changed = int(np.sum(noisy ^ b))
     assert 0 < changed < 0.05 * b.sum()
-    assert gt._n_components(noisy) >= 2  # detached specks
+    assert gt.n_components(noisy) >= 2  # detached specks
     main = gt.largest_component(noisy)
     assert np.any(main & ~b) and np.any(b & ~main)  # attached specks and notches
     # the outline changes only locally
     cb, cn = gt.contour_of(b), gt.contour_of(noisy)
-    d = np.linalg.norm(gt.point_at_fraction(cn, gt.fraction_of_points(cn, cb)) - cb, axis=1)
+    d = np.linalg.norm(point_at_fraction(cn, fraction_of_points(cn, cb)) - cb, axis=1)
     assert np.max(d) <= 4.0
 
 
