@@ -214,6 +214,19 @@ class Quality:
         }
 
 
+def _landmark_sets(points: npt.ArrayLike, contours: Sequence[Any] | None = None) -> FloatArray:
+    """``points`` as an (S, L, 2) float array, with one of ``contours`` per set when given.
+
+    The check of every landmark-set argument of :func:`assess` and the landmark figures.
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    if pts.ndim != 3 or pts.shape[2] != 2:
+        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    if contours is not None and len(contours) != pts.shape[0]:
+        raise ValueError(f"{len(contours)} contours for {pts.shape[0]} landmark sets")
+    return pts
+
+
 def contour_fractions(contour: npt.ArrayLike, points: npt.ArrayLike) -> FloatArray:
     """Position of each point's nearest contour point, as a fraction of the perimeter.
 
@@ -367,12 +380,8 @@ def assess(
     ValueError
         When the shapes of the arguments disagree or a contour is degenerate.
     """
-    pts = np.asarray(points, dtype=np.float64)
-    if pts.ndim != 3 or pts.shape[2] != 2:
-        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    pts = _landmark_sets(points, contours)
     s_count, l_count = pts.shape[:2]
-    if len(contours) != s_count:
-        raise ValueError(f"{len(contours)} contours for {s_count} landmark sets")
     if l_count < 2:
         raise ValueError(f"points: need at least 2 landmarks per shape, got {l_count}")
     if reference is not None and not 0 <= reference < s_count:

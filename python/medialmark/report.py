@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from medialmark.io import atomic_write, package_version
 from medialmark.model import ShapeModel
-from medialmark.quality import Quality, assess, per_shape
+from medialmark.quality import Quality, _landmark_sets, assess, per_shape
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -425,10 +425,8 @@ def write_report(
     ImportError
         Without matplotlib.
     """
-    pts = np.asarray(points, dtype=np.float64)
+    pts = _landmark_sets(points)
     cons = [np.asarray(c, dtype=np.float64) for c in contours]
-    if pts.ndim != 3 or pts.shape[2] != 2:
-        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
     s_count, l_count = pts.shape[:2]
     if len(cons) != s_count or len(names) != s_count:
         raise ValueError(f"{len(cons)} contours and {len(names)} names for {s_count} shapes")

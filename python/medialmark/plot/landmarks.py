@@ -16,6 +16,8 @@ if TYPE_CHECKING:
     from medialmark._api import Landmarks
     from medialmark.quality import Quality
 
+from medialmark.quality import _landmark_sets
+
 from ._common import _finish, _new_axes, _pyplot, _save
 
 
@@ -55,9 +57,7 @@ def plot_landmarks(
     """
     import matplotlib as mpl
 
-    pts = np.asarray(points, dtype=np.float64)
-    if pts.ndim != 3 or pts.shape[2] != 2:
-        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    pts = _landmark_sets(points)
     s_count, l_count = pts.shape[:2]
     colours = mpl.colormaps[cmap](np.arange(l_count) / max(l_count, 1))
     if tile:
@@ -211,11 +211,8 @@ def plot_all_landmarks(
             reference = result.reference
     if reference is None and quality is not None:
         reference = quality.reference
-    if pts.ndim != 3 or pts.shape[2] != 2:
-        raise ValueError(f"points: expected shape (S, L, 2), got {pts.shape}")
+    pts = _landmark_sets(pts, contours)
     s_count, l_count = pts.shape[:2]
-    if len(contours) != s_count:
-        raise ValueError(f"{len(contours)} contours for {s_count} landmark sets")
     if per_page < 1:
         raise ValueError(f"per_page must be at least 1, got {per_page}")
     step = _label_step(l_count)
