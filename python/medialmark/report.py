@@ -169,15 +169,12 @@ def _modes(model: ShapeModel, n_modes: int = 3) -> str:
 
 def _curves(curves: Mapping[str, Mapping[str, tuple[Any, Any]]]) -> str:
     """Compactness, generalisation, specificity against M, one line per model, se as bars."""
+    from medialmark.plot import _measure_lines
+
     fig = _figure(13.0, 4.0)
     axes = fig.subplots(1, 3)
     for ax, (key, title, unit) in zip(axes, _MEASURES):
-        for label, measures in curves.items():
-            if key not in measures:
-                continue
-            val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
-            m = np.arange(1, len(val) + 1)
-            ax.errorbar(m, val, yerr=se, marker="o", ms=3, capsize=2, lw=1.2, label=label)
+        _measure_lines(ax, curves, key)
         ax.set_title(f"{title}: lower is better", fontsize=10)
         ax.set_xlabel("number of modes M")
         ax.set_ylabel(unit, fontsize=8)

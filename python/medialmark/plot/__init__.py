@@ -13,6 +13,7 @@ from .landmarks import _label_step as _label_step  # used by the report
 from .landmarks import _landmark_panel as _landmark_panel
 from .landmarks import plot_all_landmarks, plot_landmarks
 from .match import plot_match
+from .model import _measure_lines as _measure_lines  # used by the report
 from .model import plot_measures, plot_modes
 from .shapes import plot_gallery, plot_shape
 

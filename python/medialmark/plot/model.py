@@ -5,14 +5,15 @@ Compactness, generalisation and specificity against the number of modes, with er
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
     from medialmark.model import ShapeModel
@@ -78,6 +79,20 @@ def plot_modes(
     return fig  # type: ignore[no-any-return]
 
 
+def _measure_lines(ax: Axes, curves: Mapping[str, Mapping[str, tuple[Any, Any]]], key: str) -> None:
+    """Draw the measure ``key`` of every model against M, one line each, se as error bars.
+
+    ``curves`` is ``{model: {measure: (values, se)}}``; a model without ``key`` is skipped. The
+    panels of :func:`plot_measures` and of the report's curves.
+    """
+    for label, measures in curves.items():
+        if key not in measures:
+            continue
+        val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
+        modes = np.arange(1, len(val) + 1)
+        ax.errorbar(modes, val, yerr=se, marker="o", ms=3, capsize=2, lw=1.2, label=label)
+
+
 def plot_measures(
     results: dict[str, dict[str, tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]],
     *,
@@ -114,12 +129,7 @@ def plot_measures(
     )
     fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.9))
     for axx, (key, label, ylabel) in zip(axes, names):
-        for method, measures in results.items():
-            if key not in measures:
-                continue
-            val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
-            modes = np.arange(1, len(val) + 1)
-            axx.errorbar(modes, val, yerr=se, marker="o", ms=3, capsize=2, lw=1.2, label=method)
+        _measure_lines(axx, results, key)
         axx.set_xlabel("number of modes M")
         axx.set_ylabel(ylabel, fontsize=8)
         axx.set_title(label, fontsize=10)
