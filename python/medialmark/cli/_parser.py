@@ -12,6 +12,7 @@ from medialmark.cli._landmark import _cmd_landmark
 from medialmark.cli._match import _cmd_match
 from medialmark.cli._model import _cmd_model
 from medialmark.io import FORMATS
+from medialmark.semilandmarks import CRITERIA
 
 
 def _add_shape_options(p: argparse.ArgumentParser) -> None:
@@ -36,6 +37,11 @@ def _add_pose_options(p: argparse.ArgumentParser) -> None:
         "fixed: the shapes are pre-aligned, compare them as given (default: %(default)s)",
     )
     p.add_argument("--reflection", action="store_true", help="also match mirror images")
+
+
+def _add_specificity_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--n-samples", type=int, default=1000, help="specificity samples per M")
+    p.add_argument("--seed", type=int, default=0, help="seed of the specificity samples")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -101,7 +107,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     lp.add_argument(
         "--slide",
-        choices=("procrustes", "bending"),
+        choices=CRITERIA,
         help="then slide the landmarks along the outlines as semilandmarks, minimising this "
         "criterion (default: no sliding; see medialmark.semilandmarks)",
     )
@@ -148,8 +154,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     op.add_argument("--out", required=True, help="output folder")
     op.add_argument("--modes", type=int, help="number of modes kept (default: all)")
-    op.add_argument("--n-samples", type=int, default=1000, help="specificity samples per M")
-    op.add_argument("--seed", type=int, default=0, help="seed of the specificity samples")
+    _add_specificity_options(op)
     op.add_argument("--no-plot", action="store_true", help="write no figures")
     op.set_defaults(func=_cmd_model)
 
@@ -173,11 +178,10 @@ def _parser() -> argparse.ArgumentParser:
     ep.add_argument("--no-human", action="store_true", help="leave the human model out")
     ep.add_argument("--gamma", type=float, default=1 / 3, help=gamma_help)
     ep.add_argument("--max-modes", type=int, default=10, help="largest M of the curves")
-    ep.add_argument("--n-samples", type=int, default=1000, help="specificity samples per M")
-    ep.add_argument("--seed", type=int, default=0, help="seed of the specificity samples")
+    _add_specificity_options(ep)
     ep.add_argument(
         "--slide",
-        choices=("procrustes", "bending"),
+        choices=CRITERIA,
         help="also report both automatic models after sliding their landmarks as semilandmarks",
     )
     _add_pose_options(ep)
