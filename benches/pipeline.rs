@@ -14,7 +14,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use medialmark::contour::{self, ContourParams};
+use medialmark::contour::{self, Contour, ContourParams};
 use medialmark::descriptor::{shape_contexts, ShapeContextParams};
 use medialmark::matching::{match_inputs, MatchInput, MatchParams};
 use medialmark::rng::SplitMix64;
@@ -26,7 +26,7 @@ const CONTOUR_SIZES: [usize; 6] = [500, 1000, 2000, 4000, 8000, 20000];
 const MATRIX_SIZES: [usize; 4] = [50, 100, 200, 500];
 
 /// The default synthetic hand resampled at `n` points (no smoothing).
-fn dense_hand(n: usize) -> Vec<Point> {
+fn dense_hand(n: usize) -> Contour {
     let hand = synthetic::hand(&HandParams::default());
     match contour::resample(&hand, &ContourParams::default().with_samples(n)) {
         Ok(c) => c.points,

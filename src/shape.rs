@@ -11,7 +11,7 @@
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
-use crate::contour::{self, Contour, ContourParams};
+use crate::contour::{self, Contour, ContourParams, Resampled};
 use crate::descriptor::ShapeContextParams;
 use crate::error::{Error, Result};
 use crate::geometry::Point;
@@ -107,7 +107,7 @@ pub struct Shape(Arc<ShapeData>);
 
 #[derive(Debug)]
 struct ShapeData {
-    contour: Contour,
+    contour: Resampled,
     skeleton: Skeleton,
     lfs: Vec<f64>,
     dropped: Vec<usize>,
@@ -230,7 +230,7 @@ impl Shape {
     }
 
     fn finish(
-        contour: Contour,
+        contour: Resampled,
         medial: &MedialParams,
         dropped: Vec<usize>,
         holes_filled: usize,
@@ -276,14 +276,7 @@ impl Shape {
                 points.len()
             )));
         }
-        if let Some(i) = points
-            .iter()
-            .position(|p| !(p[0].is_finite() && p[1].is_finite()))
-        {
-            return Err(Error::InvalidInput(format!(
-                "contour point {i} is not finite"
-            )));
-        }
+        let points = Contour::new(points)?;
         for (name, v) in [("perimeter", perimeter), ("area", area)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::InvalidInput(format!(
@@ -296,7 +289,7 @@ impl Shape {
                 "a dense contour must be positively oriented".into(),
             ));
         }
-        let contour = Contour {
+        let contour = Resampled {
             points,
             perimeter,
             area,
@@ -311,7 +304,7 @@ impl Shape {
 
     /// The dense contour: closed, uniform arc-length spacing, positive shoelace area, starting at
     /// the canonical point (farthest from the area centroid).
-    pub fn contour(&self) -> &[Point] {
+    pub fn contour(&self) -> &Contour {
         &self.0.contour.points
     }
 
@@ -409,7 +402,7 @@ impl Shape {
         let axis = &self.0.skeleton.interior;
         let endings: Vec<Point> = axis.endings.iter().map(|&v| axis.vertices[v]).collect();
         MatchInput::new(
-            self.0.contour.points.clone(),
+            self.0.contour.points.to_vec(),
             samples,
             endings,
             axis.tangents.clone(),

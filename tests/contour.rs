@@ -52,7 +52,7 @@ fn pipeline(path: &Path, params: &ContourParams) -> Result<Outcome, Error> {
     let r = resample(&b, params)?;
     Ok(Outcome {
         dropped: c.dropped.len(),
-        points: r.points,
+        points: r.points.into_points(),
     })
 }
 

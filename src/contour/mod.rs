@@ -6,6 +6,8 @@
 //!   area, simple) and fixes its orientation.
 //! - [`resample`]: validates, optionally smooths (circular Gaussian along arc length), picks a
 //!   canonical start point and resamples at exactly uniform arc length.
+//! - [`Contour`]: a closed contour of at least 3 finite points, checked once by [`Contour::new`];
+//!   the one home of that rule, taken by every later stage.
 //!
 //! Orientation: every polygon this module returns has **positive** [`signed_area`] on `(x, y)`
 //! (the project's fixed orientation).
@@ -22,6 +24,9 @@ use crate::geometry::{
     area_centroid, bounding_box, dist, orient, perimeter, segments_intersect, signed_area, Point,
 };
 use crate::mask::Mask;
+
+mod checked;
+pub use checked::Contour;
 
 /// Gaussian sigma, in pixels, recommended for contours traced from masks (see the
 /// [module docs](self) for the measurement). Use it as
@@ -176,12 +181,12 @@ impl ContourParams {
     }
 }
 
-/// A closed contour sampled at uniform arc length.
+/// A closed contour sampled at uniform arc length (what [`resample`] returns).
 #[derive(Clone, Debug)]
-pub struct Contour {
+pub struct Resampled {
     /// The samples, positive orientation, first point not repeated; `points[0]` is the canonical
     /// start (the point farthest from the area centroid).
-    pub points: Vec<Point>,
+    pub points: Contour,
     /// Length of the (smoothed) curve the points were sampled from; the arc-length step between
     /// consecutive points is `perimeter / points.len()`.
     pub perimeter: f64,
@@ -299,7 +304,7 @@ pub const MAX_SMOOTHING_FRACTION: f64 = 20.0;
 /// # Runtime
 /// O(n + samples) plus, with smoothing, O(m · sigma / ds) for the m = perimeter / ds dense points
 /// (about 33 multiply-adds per dense point).
-pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Contour> {
+pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Resampled> {
     params.validate()?;
     let poly = validate_polygon(polygon)?;
     let mut poly = start_at_canonical(poly);
@@ -338,8 +343,8 @@ pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Contour> {
             per / params.samples as f64
         )));
     }
-    Ok(Contour {
-        points,
+    Ok(Resampled {
+        points: Contour::new(points)?,
         perimeter: per,
         area,
     })

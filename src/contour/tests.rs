@@ -389,3 +389,41 @@ fn smoothing_reduces_staircase() {
         dev(&raw.points)
     );
 }
+
+#[test]
+fn contour_new_refuses_each_invalid_contour_with_its_message() {
+    let msg = |points: Vec<Point>| match Contour::new(points) {
+        Err(Error::InvalidInput(m)) => m,
+        other => panic!("expected InvalidInput, got {other:?}"),
+    };
+    assert_eq!(msg(vec![]), "contour is empty");
+    assert_eq!(
+        msg(vec![[0.0, 0.0]]),
+        "contour needs at least 3 points, got 1"
+    );
+    assert_eq!(
+        msg(vec![[0.0, 0.0], [1.0, 0.0]]),
+        "contour needs at least 3 points, got 2"
+    );
+    let tri = vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for coord in 0..2 {
+            let mut p = tri.clone();
+            p[2][coord] = bad;
+            assert_eq!(msg(p), "contour point 2 is not finite");
+        }
+    }
+    // The first non-finite point is named.
+    let mut p = tri.clone();
+    p[1][0] = f64::NAN;
+    p[2][1] = f64::NAN;
+    assert_eq!(msg(p), "contour point 1 is not finite");
+    // Accepted: the points come back unchanged, whatever the orientation or area (stages that
+    // need more check it themselves).
+    let line = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+    let c = Contour::new(line.clone()).unwrap();
+    assert_eq!(c.as_slice(), &line[..]);
+    assert_eq!((c.len(), c[1]), (3, [1.0, 0.0]));
+    assert_eq!(Contour::try_from(&line[..]).unwrap(), c);
+    assert_eq!(c.into_points(), line);
+}
