@@ -14,6 +14,7 @@
 //! survives pruning (a disc) it keeps the centre of the maximal inscribed circle, so the LFS of a
 //! circle is its radius, the maximal inscribed radius.
 
+use crate::contour::Contour;
 use crate::error::{Error, Result};
 use crate::geometry::{bounding_box, point_segment_dist2, Point};
 use crate::medial::{MedialAxis, Skeleton};
@@ -23,9 +24,10 @@ use crate::medial::{MedialAxis, Skeleton};
 ///
 /// # Errors
 ///
-/// [`Error::InvalidInput`] when the contour is empty, a contour point or an axis vertex is not finite, or an axis
-/// edge refers to a vertex that does not exist; [`Error::Degenerate`] when the skeleton has no
-/// vertex at all (then every LFS would be infinite).
+/// [`Error::InvalidInput`] when an axis vertex is not finite or an axis edge refers to a vertex
+/// that does not exist (the contour was checked when it became a [`Contour`]);
+/// [`Error::Degenerate`] when the skeleton has no vertex at all (then every LFS would be
+/// infinite).
 ///
 /// # Runtime
 ///
@@ -33,18 +35,7 @@ use crate::medial::{MedialAxis, Skeleton};
 /// each of the n contour points is then queried nearest-first, starting from its distance to the
 /// previous point's nearest segment (at most `LFS(p_(i-1)) + |p_i - p_(i-1)|`), so a query visits O(log m) nodes on
 /// well-behaved shapes: O((n + m) log m) in all (worst case O(n m) for adversarial layouts).
-pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<f64>> {
-    if contour.is_empty() {
-        return Err(Error::InvalidInput("contour is empty".into()));
-    }
-    if let Some(i) = contour
-        .iter()
-        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
-    {
-        return Err(Error::InvalidInput(format!(
-            "contour point {i} is not finite"
-        )));
-    }
+pub fn local_feature_size(contour: &Contour, skeleton: &Skeleton) -> Result<Vec<f64>> {
     let mut segs = Vec::new();
     collect_segments(&skeleton.interior, "interior", &mut segs)?;
     collect_segments(&skeleton.exterior, "exterior", &mut segs)?;
@@ -54,7 +45,7 @@ pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<
     let mut out = Vec::with_capacity(contour.len());
     let bvh = SegmentBvh::new(segs, bounding_box(contour));
     let mut prev: Option<usize> = None;
-    for &p in contour {
+    for &p in contour.iter() {
         // Warm start: the previous point's nearest segment is usually (nearly) this one's, so
         // its exact distance is a tight initial bound for the nearest-first search.
         let (d, k) = bvh.nearest(p, prev);

@@ -1,33 +1,41 @@
-//! Shared helpers of the crate's unit tests: synthetic contours (circle, ellipse, rectangle, star,
+//! Shared helpers of the crate's unit tests: synthetic contours ([`Contour`]s: circle, ellipse, rectangle, star,
 //! noisy circle, hand), the test stream of uniform numbers, marching squares and the shared-data
 //! loaders. Compiled only under `cfg(test)`.
 
+use crate::contour::Contour;
 use crate::geometry::{dist, perimeter, resample_closed, signed_area, Point};
 use crate::rng::SplitMix64;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
-pub(crate) fn circle(r: f64, n: usize) -> Vec<Point> {
-    (0..n)
-        .map(|i| {
-            let t = 2.0 * PI * i as f64 / n as f64;
-            [r * t.cos(), r * t.sin()]
-        })
-        .collect()
+/// `points` as a [`Contour`] (panics when they are not a valid one).
+pub(crate) fn contour(points: Vec<Point>) -> Contour {
+    Contour::new(points).unwrap()
 }
 
-pub(crate) fn ellipse(a: f64, b: f64, n: usize) -> Vec<Point> {
+pub(crate) fn circle(r: f64, n: usize) -> Contour {
+    contour(
+        (0..n)
+            .map(|i| {
+                let t = 2.0 * PI * i as f64 / n as f64;
+                [r * t.cos(), r * t.sin()]
+            })
+            .collect(),
+    )
+}
+
+pub(crate) fn ellipse(a: f64, b: f64, n: usize) -> Contour {
     let dense: Vec<Point> = (0..20 * n)
         .map(|i| {
             let t = 2.0 * PI * i as f64 / (20 * n) as f64;
             [a * t.cos(), b * t.sin()]
         })
         .collect();
-    resample_closed(&dense, n)
+    contour(resample_closed(&dense, n))
 }
 
 /// Axis-aligned rectangle [0,w]x[0,h] with corner radius rc (0 = sharp), n points.
-pub(crate) fn rectangle(w: f64, h: f64, rc: f64, n: usize) -> Vec<Point> {
+pub(crate) fn rectangle(w: f64, h: f64, rc: f64, n: usize) -> Contour {
     let mut dense = Vec::new();
     let corners = [[w - rc, rc], [w - rc, h - rc], [rc, h - rc], [rc, rc]];
     let m = 4000;
@@ -54,11 +62,11 @@ pub(crate) fn rectangle(w: f64, h: f64, rc: f64, n: usize) -> Vec<Point> {
         }
     }
     dense.dedup_by(|a, b| dist(*a, *b) < 1e-12);
-    resample_closed(&dense, n)
+    contour(resample_closed(&dense, n))
 }
 
 /// Five-lobed star r(t) = r0 (1 + amp cos 5t), uniformly resampled.
-pub(crate) fn star(r0: f64, amp: f64, n: usize) -> Vec<Point> {
+pub(crate) fn star(r0: f64, amp: f64, n: usize) -> Contour {
     let dense: Vec<Point> = (0..20 * n)
         .map(|i| {
             let t = 2.0 * PI * i as f64 / (20 * n) as f64;
@@ -66,24 +74,26 @@ pub(crate) fn star(r0: f64, amp: f64, n: usize) -> Vec<Point> {
             [r * t.cos(), r * t.sin()]
         })
         .collect();
-    resample_closed(&dense, n)
+    contour(resample_closed(&dense, n))
 }
 
 /// Circle with radial noise of relative amplitude `amp`.
-pub(crate) fn noisy_circle(r: f64, amp: f64, n: usize, seed: u64) -> Vec<Point> {
+pub(crate) fn noisy_circle(r: f64, amp: f64, n: usize, seed: u64) -> Contour {
     let mut st = SplitMix64::new(seed);
-    (0..n)
-        .map(|i| {
-            let t = 2.0 * PI * i as f64 / n as f64;
-            let rr = r * (1.0 + amp * (2.0 * st.next_f64() - 1.0));
-            [rr * t.cos(), rr * t.sin()]
-        })
-        .collect()
+    contour(
+        (0..n)
+            .map(|i| {
+                let t = 2.0 * PI * i as f64 / n as f64;
+                let rr = r * (1.0 + amp * (2.0 * st.next_f64() - 1.0));
+                [rr * t.cos(), rr * t.sin()]
+            })
+            .collect(),
+    )
 }
 
 /// Boundary of a union of discs and capsules, traced on a fine grid by marching squares and
 /// resampled uniformly: a synthetic hand with a palm disc and five capsule fingers.
-pub(crate) fn hand(n: usize) -> Vec<Point> {
+pub(crate) fn hand(n: usize) -> Contour {
     // Palm centre (0,0) radius 40; fingers: (angle deg, length, radius).
     let fingers = [
         (150.0f64, 70.0, 7.0),
@@ -109,7 +119,7 @@ pub(crate) fn hand(n: usize) -> Vec<Point> {
         v
     };
     let poly = iso_contour(&f, [-160.0, -60.0], [160.0, 160.0], 0.25);
-    resample_closed(&poly, n)
+    contour(resample_closed(&poly, n))
 }
 
 /// Marching squares of the zero level set of `f` (positive inside) over a box, returning the
@@ -215,7 +225,7 @@ pub(crate) fn data_root() -> Option<std::path::PathBuf> {
 /// Crude boundary of a binary image: marching squares through pixel-edge midpoints (the
 /// image padded with background), optional circular Gaussian smoothing (sigma in samples),
 /// uniform resampling at `spacing` pixels.
-pub(crate) fn image_contour(path: &std::path::Path, smooth: f64, spacing: f64) -> Vec<Point> {
+pub(crate) fn image_contour(path: &std::path::Path, smooth: f64, spacing: f64) -> Contour {
     let img = image::open(path).unwrap().to_luma8();
     let (w, h) = (img.width() as usize, img.height() as usize);
     let inside = |i: usize, j: usize| {
@@ -249,5 +259,5 @@ pub(crate) fn image_contour(path: &std::path::Path, smooth: f64, spacing: f64) -
             .collect();
     }
     let n = (perimeter(&poly) / spacing).round() as usize;
-    resample_closed(&poly, n)
+    contour(resample_closed(&poly, n))
 }

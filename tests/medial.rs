@@ -4,7 +4,7 @@
 
 mod common;
 
-use medialmark::contour::{resample, trace_boundary, ContourParams};
+use medialmark::contour::{resample, trace_boundary, Contour, ContourParams};
 use medialmark::geometry::{dist, Point};
 use medialmark::lfs::local_feature_size;
 use medialmark::mask::{largest_component, read_mask, MaskParams};
@@ -12,14 +12,18 @@ use medialmark::medial::{medial_axis, MedialParams, Skeleton};
 use medialmark::sampling::{gamma_sample, satisfies_gamma};
 use medialmark::synthetic::{circle, ellipse, hand, rectangle, HandParams};
 
-fn skel(c: &[Point]) -> Skeleton {
+fn skel(c: &Contour) -> Skeleton {
     medial_axis(c, &MedialParams::default()).unwrap()
+}
+
+fn closed(points: Vec<Point>) -> Contour {
+    Contour::new(points).unwrap()
 }
 
 #[test]
 fn rectangle_has_four_endings_near_its_corners() {
     let (w, h) = (300.0, 150.0);
-    let c = rectangle([200.0, 100.0], w, h, 1800);
+    let c = closed(rectangle([200.0, 100.0], w, h, 1800));
     let sk = skel(&c);
     let ax = &sk.interior;
     assert_eq!(ax.endings.len(), 4, "{:?}", ax.endings);
@@ -36,7 +40,7 @@ fn rectangle_has_four_endings_near_its_corners() {
 
 #[test]
 fn circle_has_no_endings_and_lfs_is_the_radius() {
-    let c = circle([0.0, 0.0], 80.0, 1000);
+    let c = closed(circle([0.0, 0.0], 80.0, 1000));
     let sk = skel(&c);
     assert!(sk.interior.endings.len() <= 1);
     let lfs = local_feature_size(&c, &sk).unwrap();
@@ -52,7 +56,7 @@ fn ellipse_has_two_endings_near_the_ends_of_its_axis() {
     let (a, b) = (200.0, 100.0);
     let theta: f64 = 0.4;
     let centre = [300.0, 250.0];
-    let c = ellipse(centre, a, b, theta, 2000);
+    let c = closed(ellipse(centre, a, b, theta, 2000));
     let sk = skel(&c);
     let ax = &sk.interior;
     assert_eq!(ax.endings.len(), 2, "{:?}", ax.endings);
@@ -85,7 +89,7 @@ fn tip_count(sk: &Skeleton, centre: Point, palm: f64, up: Point) -> usize {
 #[test]
 fn synthetic_hand_has_one_ending_per_finger() {
     let p = HandParams::default();
-    let c = hand(&p);
+    let c = closed(hand(&p));
     let sk = skel(&c);
     let n = sk.interior.endings.len();
     let tips = tip_count(&sk, p.center, p.palm_radius, [0.0, -1.0]);
@@ -101,7 +105,7 @@ fn synthetic_hand_has_one_ending_per_finger() {
 
 #[test]
 fn ending_count_is_invariant_to_pose_and_start() {
-    let base = hand(&HandParams::default());
+    let base = closed(hand(&HandParams::default()));
     let sk = skel(&base);
     let (ni, ne) = (sk.interior.endings.len(), sk.exterior.endings.len());
     for (k, (rot, scale, shift)) in [(0.7, 1.0, 0usize), (2.0, 0.5, 311), (-1.2, 2.5, 977)]
@@ -115,7 +119,7 @@ fn ending_count_is_invariant_to_pose_and_start() {
         let mut c = hand(&p);
         let len = c.len();
         c.rotate_left(shift % len);
-        let s2 = skel(&c);
+        let s2 = skel(&closed(c));
         assert_eq!(s2.interior.endings.len(), ni, "pose {k}");
         assert!(
             s2.exterior.endings.len().abs_diff(ne) <= 1,
@@ -127,7 +131,7 @@ fn ending_count_is_invariant_to_pose_and_start() {
 
 #[test]
 fn gamma_sampling_of_a_hand() {
-    let c = hand(&HandParams::default());
+    let c = closed(hand(&HandParams::default()));
     let sk = skel(&c);
     let lfs = local_feature_size(&c, &sk).unwrap();
     let mut prev = usize::MAX;

@@ -84,6 +84,7 @@ mod topology;
 mod triangulation;
 mod voronoi;
 
+use crate::contour::Contour;
 use crate::error::{Error, Result};
 use crate::geometry::{cumulative_arclength, dist, perimeter, Point};
 use triangulation::Triangulated;
@@ -209,15 +210,16 @@ const _: () = {
 ///
 /// # Errors
 ///
-/// [`Error::InvalidInput`] for fewer than 3 points, a non-finite coordinate or a negatively
-/// oriented contour; [`Error::InvalidParameter`] for `prune` outside `[0, 0.5]`;
+/// [`Error::InvalidInput`] for a negatively oriented contour (the count and finiteness of its
+/// points were checked when it became a [`Contour`]); [`Error::InvalidParameter`] for `prune`
+/// outside `[0, 0.5]`;
 /// [`Error::Degenerate`] for a zero-area contour or when the triangulation fails;
 /// [`Error::SelfIntersecting`] when two contour edges cross.
 ///
 /// # Runtime
 ///
 /// O(n log n) for n contour points (the constrained Delaunay triangulation); the rest is linear.
-pub fn medial_axis(contour: &[Point], params: &MedialParams) -> Result<Skeleton> {
+pub fn medial_axis(contour: &Contour, params: &MedialParams) -> Result<Skeleton> {
     params.validate()?;
     let tri = Triangulated::new(contour)?;
     let s = cumulative_arclength(contour);
@@ -243,7 +245,7 @@ pub fn medial_axis(contour: &[Point], params: &MedialParams) -> Result<Skeleton>
 /// # Runtime
 ///
 /// O(n log n) for n contour points.
-pub fn raw_medial_axis(contour: &[Point]) -> Result<Skeleton> {
+pub fn raw_medial_axis(contour: &Contour) -> Result<Skeleton> {
     let tri = Triangulated::new(contour)?;
     let interior = tri
         .side(Side::Interior)

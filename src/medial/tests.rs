@@ -4,7 +4,7 @@ use super::triangulation::EXTERIOR_FAR;
 use super::*;
 use crate::contour::{resample, ContourParams};
 use crate::testutil::{
-    circle, data_root, ellipse, hand, image_contour, noisy_circle, rectangle, star,
+    circle, contour, data_root, ellipse, hand, image_contour, noisy_circle, rectangle, star,
 };
 
 #[test]
@@ -161,6 +161,7 @@ fn invariance_of_ending_count() {
         .collect();
     let mut shifted = moved.clone();
     shifted.rotate_left(377);
+    let shifted = contour(shifted);
     let sk = medial_axis(&shifted, &MedialParams::default()).unwrap();
     assert_eq!(sk.interior.endings.len(), ni);
     assert_eq!(sk.exterior.endings.len(), ne);
@@ -168,26 +169,26 @@ fn invariance_of_ending_count() {
 
 #[test]
 fn errors() {
+    // Too few or non-finite points cannot reach the stage: `Contour::new` refuses them (its
+    // unit test in `contour::tests`).
     let p = MedialParams::default();
-    assert!(matches!(
-        medial_axis(&[[0.0, 0.0], [1.0, 0.0]], &p),
-        Err(Error::InvalidInput(_))
-    ));
-    let mut c = circle(10.0, 50);
-    c[3][1] = f64::NAN;
-    assert!(matches!(medial_axis(&c, &p), Err(Error::InvalidInput(_))));
-    let mut c = circle(10.0, 50);
-    c.reverse();
+    let c = contour(circle(10.0, 50).iter().rev().copied().collect());
     assert!(matches!(medial_axis(&c, &p), Err(Error::InvalidInput(_))));
     let c = circle(10.0, 50);
     assert!(matches!(
         medial_axis(&c, &MedialParams::default().with_prune(0.7)),
         Err(Error::InvalidParameter { name: "prune", .. })
     ));
-    let line = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+    let line = contour(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]);
     assert!(matches!(medial_axis(&line, &p), Err(Error::Degenerate(_))));
     // A bow tie with positive net area: self-intersecting.
-    let bow = [[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [1.0, -1.0], [0.0, 2.0]];
+    let bow = contour(vec![
+        [0.0, 0.0],
+        [4.0, 0.0],
+        [4.0, 2.0],
+        [1.0, -1.0],
+        [0.0, 2.0],
+    ]);
     let r = medial_axis(&bow, &p);
     assert!(
         matches!(
@@ -202,8 +203,9 @@ fn errors() {
 
 #[test]
 fn duplicate_points_are_tolerated() {
-    let mut c = circle(50.0, 400);
+    let mut c = circle(50.0, 400).into_points();
     c.insert(10, c[10]);
+    let c = contour(c);
     let sk = medial_axis(&c, &MedialParams::default()).unwrap();
     assert!(sk.interior.endings.len() <= 1);
     for g in &sk.interior.generators {
@@ -277,7 +279,7 @@ fn kimia_hand_figures() {
                 }
             }
         };
-        for p in &c {
+        for p in c.iter() {
             plot(*p, [0, 0, 0], 0);
         }
         for (ax, col) in [(&sk.interior, [0, 0, 255]), (&sk.exterior, [0, 160, 0])] {

@@ -1,5 +1,6 @@
 //! Constrained Delaunay triangulation of the contour and the inside/outside labelling of its faces.
 
+use crate::contour::Contour;
 use crate::error::{Error, Result};
 use crate::geometry::{bbox_diagonal, bounding_box, segments_cross, signed_area, Point};
 use crate::rng::splitmix64;
@@ -32,22 +33,9 @@ pub(super) struct Triangulated {
 /// determines the local feature size: the interior axis is always within one diagonal.
 pub(super) const EXTERIOR_FAR: f64 = 4.0;
 
-/// Validates the contract shared by all functions of the medial-axis stage.
-pub(crate) fn validate_contour(contour: &[Point]) -> Result<()> {
-    if contour.len() < 3 {
-        return Err(Error::InvalidInput(format!(
-            "contour needs at least 3 points, got {}",
-            contour.len()
-        )));
-    }
-    if let Some(i) = contour
-        .iter()
-        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
-    {
-        return Err(Error::InvalidInput(format!(
-            "contour point {i} is not finite"
-        )));
-    }
+/// Checks what the medial-axis stage needs beyond a valid [`Contour`] (at least 3 finite points,
+/// checked when it was made): some enclosed area and positive orientation.
+pub(crate) fn validate_contour(contour: &Contour) -> Result<()> {
     let a = signed_area(contour);
     let scale = bbox_diagonal(contour);
     if a.abs() <= 1e-12 * scale * scale || scale == 0.0 {
@@ -105,7 +93,7 @@ fn hilbert_index(mut x: u32, mut y: u32) -> u64 {
 
 impl Triangulated {
     /// Triangulates `contour` (validated first) and labels its faces.
-    pub(super) fn new(contour: &[Point]) -> Result<Triangulated> {
+    pub(super) fn new(contour: &Contour) -> Result<Triangulated> {
         validate_contour(contour)?;
         let n = contour.len();
         // Incremental insertion in a biased randomized insertion order (BRIO: geometric rounds,

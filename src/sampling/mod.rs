@@ -1,8 +1,10 @@
 //! Choosing landmark candidates on a dense contour: γ-sampling by the local feature size
 //! (paper section 2.2), and two baselines for comparison (even in arc length, curvature maxima).
 //!
-//! All functions return increasing indices into the contour.
+//! All functions return increasing indices into the contour, a [`Contour`] (checked when it was
+//! made, not here).
 
+use crate::contour::Contour;
 use crate::error::{Error, Result};
 use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimeter, Point};
 
@@ -22,9 +24,8 @@ use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimete
 ///
 /// # Errors
 ///
-/// [`Error::InvalidParameter`] when `gamma` is not in `(0, 1)`; [`Error::InvalidInput`] when the
-/// contour is empty or not finite, `lfs` has a different length, or an LFS value is not finite
-/// and positive.
+/// [`Error::InvalidParameter`] when `gamma` is not in `(0, 1)`; [`Error::InvalidInput`] when
+/// `lfs` has a different length from the contour or an LFS value is not finite and positive.
 ///
 /// # Runtime
 ///
@@ -32,7 +33,7 @@ use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimete
 /// best count: each arc is found by a binary search in arc length plus a short walk over the
 /// points whose chord is shorter than their arc, each greedy run is counted in O(log n) by
 /// binary lifting over a farthest-reach table, and only runs with a minimal count are walked.
-pub fn gamma_sample(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<Vec<usize>> {
+pub fn gamma_sample(contour: &Contour, lfs: &[f64], gamma: f64) -> Result<Vec<usize>> {
     check_gamma_input(contour, lfs, gamma)?;
     let n = contour.len();
     // Arcs: start (in 0..n) and length (number of points, <= n) for each candidate q, exactly
@@ -296,23 +297,7 @@ fn canonical_point(contour: &[Point]) -> usize {
     best
 }
 
-fn validate(contour: &[Point]) -> Result<()> {
-    if contour.is_empty() {
-        return Err(Error::InvalidInput("contour is empty".into()));
-    }
-    if let Some(i) = contour
-        .iter()
-        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
-    {
-        return Err(Error::InvalidInput(format!(
-            "contour point {i} is not finite"
-        )));
-    }
-    Ok(())
-}
-
-fn check_count(contour: &[Point], n: usize) -> Result<()> {
-    validate(contour)?;
+fn check_count(contour: &Contour, n: usize) -> Result<()> {
     if n == 0 || n > contour.len() {
         return Err(Error::param(
             "n",
@@ -327,13 +312,12 @@ fn check_count(contour: &[Point], n: usize) -> Result<()> {
 ///
 /// # Errors
 ///
-/// [`Error::InvalidParameter`] when `n` is 0 or larger than the number of contour points;
-/// [`Error::InvalidInput`] for an empty or non-finite contour.
+/// [`Error::InvalidParameter`] when `n` is 0 or larger than the number of contour points.
 ///
 /// # Runtime
 ///
 /// O(len + n).
-pub fn even_sample(contour: &[Point], n: usize) -> Result<Vec<usize>> {
+pub fn even_sample(contour: &Contour, n: usize) -> Result<Vec<usize>> {
     check_count(contour, n)?;
     let m = contour.len();
     let s = cumulative_arclength(contour);
@@ -377,7 +361,7 @@ pub fn even_sample(contour: &[Point], n: usize) -> Result<Vec<usize>> {
 /// # Runtime
 ///
 /// O(len log len + len · n) (the fill step is O(len) per added point).
-pub fn curvature_sample(contour: &[Point], n: usize) -> Result<Vec<usize>> {
+pub fn curvature_sample(contour: &Contour, n: usize) -> Result<Vec<usize>> {
     check_count(contour, n)?;
     let m = contour.len();
     let s = cumulative_arclength(contour);
@@ -558,14 +542,13 @@ fn reach_table(start: &[usize], len: &[usize]) -> Vec<(isize, usize)> {
 
 /// Checks the arguments of [`gamma_sample`] (shared with its test oracle, which checks only the
 /// sampling).
-fn check_gamma_input(contour: &[Point], lfs: &[f64], gamma: f64) -> Result<()> {
+fn check_gamma_input(contour: &Contour, lfs: &[f64], gamma: f64) -> Result<()> {
     if !(gamma > 0.0 && gamma < 1.0) {
         return Err(Error::param(
             "gamma",
             format!("must be in (0, 1), got {gamma}"),
         ));
     }
-    validate(contour)?;
     let n = contour.len();
     if lfs.len() != n {
         return Err(Error::InvalidInput(format!(

@@ -3,14 +3,15 @@
 //! the greedy cover (every start tried, no binary lifting), and shares the rest with it: the
 //! argument checks, the single-sample case and the farthest-reach table.
 
+use crate::contour::Contour;
 use crate::error::{Error, Result};
-use crate::geometry::{cumulative_arclength, dist2, perimeter, Point};
+use crate::geometry::{cumulative_arclength, dist2, perimeter};
 
 use super::{canonical_point, check_gamma_input, greedy_cover, max_gap, reach_table, single_cover};
 
 /// The original O(n a + n k log k) implementation, kept to check [`gamma_sample`] against.
 pub(super) fn gamma_sample_reference(
-    contour: &[Point],
+    contour: &Contour,
     lfs: &[f64],
     gamma: f64,
 ) -> Result<Vec<usize>> {

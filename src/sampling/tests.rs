@@ -5,9 +5,9 @@ use super::*;
 use crate::lfs::local_feature_size;
 use crate::medial::{medial_axis, MedialParams};
 use crate::rng::SplitMix64;
-use crate::testutil::{circle, ellipse, hand, star};
+use crate::testutil::{circle, contour, ellipse, hand, star};
 
-fn lfs_of(c: &[Point]) -> Vec<f64> {
+fn lfs_of(c: &Contour) -> Vec<f64> {
     let sk = medial_axis(c, &MedialParams::default()).unwrap();
     local_feature_size(c, &sk).unwrap()
 }
@@ -37,8 +37,9 @@ fn gamma_sample_is_start_invariant() {
     let lfs = lfs_of(&c);
     let s0 = gamma_sample(&c, &lfs, 0.4).unwrap();
     for shift in [1usize, 137, 600] {
-        let mut c2 = c.clone();
+        let mut c2 = c.to_vec();
         c2.rotate_left(shift);
+        let c2 = contour(c2);
         let mut l2 = lfs.clone();
         l2.rotate_left(shift);
         let s2 = gamma_sample(&c2, &l2, 0.4).unwrap();
@@ -121,7 +122,7 @@ fn gamma_sample_is_minimal_on_small_cases() {
 #[test]
 fn gamma_sample_matches_reference() {
     let mut st = SplitMix64::new(7);
-    let mut shapes: Vec<(Vec<Point>, Vec<f64>)> = Vec::new();
+    let mut shapes: Vec<(Contour, Vec<f64>)> = Vec::new();
     for c in [
         ellipse(200.0, 100.0, 900),
         star(100.0, 0.3, 1100),
