@@ -402,7 +402,7 @@ impl Shape {
         let axis = &self.0.skeleton.interior;
         let endings: Vec<Point> = axis.endings.iter().map(|&v| axis.vertices[v]).collect();
         MatchInput::new(
-            self.0.contour.points.to_vec(),
+            self.0.contour.points.clone(),
             samples,
             endings,
             axis.tangents.clone(),

@@ -17,6 +17,7 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use medialmark::assign::lapjv;
+use medialmark::contour::Contour;
 use medialmark::descriptor::ShapeContextParams;
 use medialmark::geometry::Point;
 use medialmark::mask::{binarize, read_mask, MaskParams, Pixels};
@@ -489,7 +490,7 @@ fn build_input(p: &Parts, sc: &ShapeContextParams) -> medialmark::Result<MatchIn
     }
     let endings = p.endings.iter().map(|&(x, y)| [x, y]).collect();
     let tangents = p.tangents.iter().map(|&(a, b)| [a, b]).collect();
-    MatchInput::new(contour, samples, endings, tangents, sc)
+    MatchInput::new(Contour::new(contour)?, samples, endings, tangents, sc)
 }
 
 /// Tampering with the public fields of a valid input after construction.
@@ -530,8 +531,13 @@ fn apply_tamper(a: &mut MatchInput, b: &MatchInput, t: &Tamper) {
             a.descriptors = b.descriptors.clone();
             a.ending_descriptors = b.tangent_descriptors.clone();
         }
-        Tamper::ReverseContour => a.contour.reverse(),
-        Tamper::TruncateContour(k) => a.contour.truncate(*k),
+        Tamper::ReverseContour => {
+            a.contour = Contour::new(a.contour.iter().rev().copied().collect()).unwrap();
+        }
+        Tamper::TruncateContour(k) => {
+            // A contour of fewer than 3 points cannot be made: truncate to 3 at least.
+            a.contour = Contour::new(a.contour[..(*k).clamp(3, a.contour.len())].to_vec()).unwrap();
+        }
         Tamper::OtherParams => a.shape_context = a.shape_context.clone().with_radial_bins(3),
     }
 }
@@ -818,7 +824,7 @@ fn catalogue_of_bad_inputs() {
     let c = circle([0.0, 0.0], 10.0, 100);
     let cw: Vec<Point> = c.iter().rev().copied().collect();
     let mi = |c: &[Point], s: Vec<usize>, e: Vec<Point>, t: Vec<[usize; 2]>| {
-        MatchInput::new(c.to_vec(), s, e, t, &sc)
+        MatchInput::new(Contour::new(c.to_vec())?, s, e, t, &sc)
     };
     expect!(
         f,

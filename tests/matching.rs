@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use medialmark::assign::lapjv;
+use medialmark::contour::Contour;
 use medialmark::descriptor::{chi2, shape_contexts, ShapeContextParams};
 use medialmark::matching::{match_inputs, MatchInput, MatchParams, Method, Pose};
 use medialmark::Point;
@@ -33,6 +34,7 @@ fn with_endings(contour: Vec<Point>, step: usize, params: &ShapeContextParams) -
         }
     }
     let samples = (0..n).step_by(step).collect();
+    let contour = Contour::new(contour).unwrap();
     MatchInput::new(contour, samples, endings, tangents, params).unwrap()
 }
 

@@ -10,17 +10,20 @@ use crate::error::{Error, Result};
 /// Puts the samples of `a` and `b` in correspondence with `params.method` (see the module docs).
 ///
 /// ```
+/// use medialmark::contour::Contour;
 /// use medialmark::descriptor::ShapeContextParams;
 /// use medialmark::matching::{match_inputs, MatchInput, MatchParams};
 ///
 /// // An ellipse, 200 contour points, counter-clockwise; the two ends of its major axis are the
 /// // medial-axis endings, touching the contour at one point each.
-/// let contour: Vec<[f64; 2]> = (0..200)
-///     .map(|k| {
-///         let t = std::f64::consts::TAU * k as f64 / 200.0;
-///         [30.0 * t.cos(), 10.0 * t.sin()]
-///     })
-///     .collect();
+/// let contour = Contour::new(
+///     (0..200)
+///         .map(|k| {
+///             let t = std::f64::consts::TAU * k as f64 / 200.0;
+///             [30.0 * t.cos(), 10.0 * t.sin()]
+///         })
+///         .collect(),
+/// )?;
 /// let samples: Vec<usize> = (0..200).step_by(4).collect();
 /// let endings = vec![[30.0 - 10.0 / 3.0, 0.0], [-30.0 + 10.0 / 3.0, 0.0]];
 /// let tangents = vec![[0, 0], [100, 100]];

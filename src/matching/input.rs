@@ -1,5 +1,6 @@
 //! What matching needs from one shape: [`MatchInput`], its validation and its descriptors.
 
+use crate::contour::Contour;
 use crate::descriptor::{
     mean_pairwise_distance, shape_contexts_with_scale, ShapeContextParams, ShapeContexts,
 };
@@ -12,7 +13,7 @@ use crate::geometry::Point;
 #[derive(Clone, Debug)]
 pub struct MatchInput {
     /// Dense closed contour, positive orientation, uniform spacing.
-    pub contour: Vec<Point>,
+    pub contour: Contour,
     /// Strictly increasing indices into `contour`: the samples to put in correspondence.
     pub samples: Vec<usize>,
     /// Medial-axis ending positions.
@@ -56,16 +57,16 @@ impl MatchInput {
     /// points (the tip of the protrusion the ending belongs to).
     ///
     /// # Errors
-    /// [`Error::InvalidInput`] when the contour has fewer than 3 points or non-finite ones or is
-    /// not positively oriented (see [`signed_area`](crate::geometry::signed_area)), there
-    /// are fewer than 3 samples, the samples are not strictly increasing or out of range, the
+    /// [`Error::InvalidInput`] when the contour is not positively oriented (see
+    /// [`signed_area`](crate::geometry::signed_area); its count and finiteness were checked when
+    /// it became a [`Contour`]), there are fewer than 3 samples, the samples are not strictly increasing or out of range, the
     /// ending and tangent counts differ, or a tangent index is out of range; errors of
     /// [`shape_contexts_with_scale`].
     ///
     /// # Runtime
     /// O(r² + r·(n + 3e)) for r = [`REFERENCE_POINTS`] reference points, n samples and e endings.
     pub fn new(
-        contour: Vec<Point>,
+        contour: Contour,
         samples: Vec<usize>,
         endings: Vec<Point>,
         tangents: Vec<[usize; 2]>,
@@ -77,7 +78,7 @@ impl MatchInput {
     /// [`MatchInput::new`] with the distance unit given (a rotated or mirrored copy of an input
     /// has its input's unit), skipping its O(r²) computation.
     pub(crate) fn build(
-        contour: Vec<Point>,
+        contour: Contour,
         samples: Vec<usize>,
         endings: Vec<Point>,
         tangents: Vec<[usize; 2]>,
@@ -190,25 +191,12 @@ pub(super) fn reference_points_n(contour: &[Point], count: usize) -> Vec<Point> 
 }
 
 fn validate_parts(
-    contour: &[Point],
+    contour: &Contour,
     samples: &[usize],
     endings: &[Point],
     tangents: &[[usize; 2]],
 ) -> Result<()> {
     let n = contour.len();
-    if n < 3 {
-        return Err(Error::InvalidInput(format!(
-            "contour needs at least 3 points, got {n}"
-        )));
-    }
-    if let Some(i) = contour
-        .iter()
-        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
-    {
-        return Err(Error::InvalidInput(format!(
-            "contour point {i} is not finite"
-        )));
-    }
     if crate::geometry::signed_area(contour) <= 0.0 {
         return Err(Error::InvalidInput(
             "contour must have positive orientation (signed area > 0)".to_string(),

@@ -33,6 +33,7 @@
 
 use super::dispatch::match_in_frame;
 use super::{reference_points_n, refine, Correspondence, MatchInput, MatchParams, Method, Pose};
+use crate::contour::Contour;
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 
@@ -206,8 +207,9 @@ pub(crate) fn transformed(
         )
     };
     let endings = b.endings.iter().map(|&p| rot(mirror(p))).collect();
+    // A rotation can overflow a huge coordinate: the turned points are checked again.
     let input = MatchInput::build(
-        contour,
+        Contour::new(contour)?,
         samples,
         endings,
         tangents,

@@ -9,6 +9,7 @@ use crate::descriptor::ShapeContextParams;
 use crate::error::Error;
 use crate::geometry::Point;
 use crate::rng::SplitMix64;
+use crate::testutil::contour as closed;
 
 /// The cyclic programme by brute force over the starts (the implementation before the
 /// divide and conquer): the oracle of `cyclic_assignment`.
@@ -256,7 +257,7 @@ fn input_from(
 ) -> MatchInput {
     let samples: Vec<usize> = (offset..contour.len()).step_by(step).collect();
     let (e, t) = endings_of(&contour, 6);
-    MatchInput::new(contour, samples, e, t, p).unwrap()
+    MatchInput::new(closed(contour), samples, e, t, p).unwrap()
 }
 
 fn restart(c: &[Point], r: usize) -> Vec<Point> {
@@ -421,7 +422,7 @@ fn circle_falls_back_to_cyclic_dp() {
         })
         .collect();
     let a = MatchInput::new(
-        circle.clone(),
+        closed(circle.clone()),
         (0..240).step_by(3).collect(),
         vec![],
         vec![],
@@ -429,7 +430,7 @@ fn circle_falls_back_to_cyclic_dp() {
     )
     .unwrap();
     let b = MatchInput::new(
-        restart(&circle, 30),
+        closed(restart(&circle, 30)),
         (0..240).step_by(4).collect(),
         vec![],
         vec![],
@@ -483,12 +484,19 @@ fn unmatched_endings_and_dummy_cost() {
 fn invalid_inputs_are_rejected() {
     let p = ShapeContextParams::default();
     let c = shape_a();
-    assert!(MatchInput::new(c.clone(), vec![0, 1], vec![], vec![], &p).is_err());
-    assert!(MatchInput::new(c.clone(), vec![0, 5, 5, 9], vec![], vec![], &p).is_err());
-    assert!(MatchInput::new(c.clone(), vec![0, 5, 400], vec![], vec![], &p).is_err());
-    assert!(MatchInput::new(c.clone(), vec![0, 5, 9], vec![[0.0, 0.0]], vec![], &p).is_err());
+    assert!(MatchInput::new(closed(c.clone()), vec![0, 1], vec![], vec![], &p).is_err());
+    assert!(MatchInput::new(closed(c.clone()), vec![0, 5, 5, 9], vec![], vec![], &p).is_err());
+    assert!(MatchInput::new(closed(c.clone()), vec![0, 5, 400], vec![], vec![], &p).is_err());
     assert!(MatchInput::new(
-        c.clone(),
+        closed(c.clone()),
+        vec![0, 5, 9],
+        vec![[0.0, 0.0]],
+        vec![],
+        &p
+    )
+    .is_err());
+    assert!(MatchInput::new(
+        closed(c.clone()),
         vec![0, 5, 9],
         vec![[0.0, 0.0]],
         vec![[0, 400]],
@@ -496,7 +504,7 @@ fn invalid_inputs_are_rejected() {
     )
     .is_err());
     let rev: Vec<Point> = c.iter().rev().copied().collect();
-    assert!(MatchInput::new(rev, vec![0, 5, 9], vec![], vec![], &p).is_err());
+    assert!(MatchInput::new(closed(rev), vec![0, 5, 9], vec![], vec![], &p).is_err());
     let a = input_from(c, 4, 0, &p);
     let mut bad = a.clone();
     bad.samples.pop();
