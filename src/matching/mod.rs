@@ -7,7 +7,8 @@
 //! 0. **Pose** ([`pose`], [`MatchParams::pose`]). With [`Pose::Auto`] (the default) `b` is
 //!    rotated (and, with [`MatchParams::reflection`], mirrored) into `a`'s frame before any
 //!    descriptor is compared: candidate rotations from a Procrustes scan over cyclic shifts are
-//!    each matched in full and ranked by the elastic energy of the result. Measured on the
+//!    each matched (on a sparser `b`, the close ones again on all of it) and ranked by the
+//!    elastic energy of the result. Measured on the
 //!    ground-truth benchmark (`benches/correspondence_gt.py`, tuning split, mean error in % of
 //!    √area): with a fixed frame the error is 190 % over the full circle of rotations, with
 //!    tangent-relative descriptors (`rotation_invariant`) 1.35 % on held-out shapes but with

@@ -22,14 +22,23 @@
 //!    misaligns.
 //! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
 //!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
-//!    when it lowers the energy. Only the winner is then matched on all of `b`'s candidates.
+//!    when it lowers the energy.
+//! 4. **Contenders.** The screened poses whose energy is within [`CONTENDER_RATIO`] (1.5) of the
+//!    best are matched again on all of `b`'s candidates and ranked by the same key; the winner's
+//!    match is the result (with a single contender, the winner alone is matched on all). The
+//!    sparse screen's match is coarser, and its energy picked a wrong pose where two are close:
+//!    on 100 tuning pairs (seed 1) of the pre-aligned Momocs sets, screening alone turned 13
+//!    hearts and 12 fishes by more than 60° (p90 of the human-landmark transfer 0.87 and 1.24 of
+//!    √area); with the contenders ranked on all candidates 7 and 7 (p90 0.19 and 0.74), at about
+//!    0.4 extra full matches a pair. Ranking every candidate on all of `b`'s candidates gave 6
+//!    and 8 wrong.
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,
 //! scale, translation or start point of either input (up to rounding).
 //!
 //! # Runtime
 //! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
-//! computation and one match per candidate and the refinement.
+//! computation and one match per candidate and the refinement, and one full match per contender.
 
 use super::dispatch::match_in_frame;
 use super::{reference_points_n, refine, Correspondence, MatchInput, MatchParams, Method, Pose};
@@ -261,21 +270,21 @@ pub(super) fn best_pose(
 ) -> Result<Correspondence> {
     // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
     // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
-    let mut best: Option<((f64, f64), Correspondence)> = None;
+    let mut best: Option<(Key, Correspondence)> = None;
+    // Every screened pose with its key, in the order tried.
+    let mut screened: Vec<(f64, bool, Key)> = Vec::new();
     let consider = |(m, e): (Correspondence, Option<f64>),
-                    best: &mut Option<((f64, f64), Correspondence)>| {
-        let mean = m.cost / m.pairs.len().max(1) as f64;
-        let key = (e.unwrap_or(f64::INFINITY), mean);
-        let better = best
-            .as_ref()
-            .is_none_or(|(k, _)| key.0 < k.0 || (key.0 == k.0 && key.1 < k.1));
-        if better {
+                    best: &mut Option<(Key, Correspondence)>,
+                    screened: &mut Vec<(f64, bool, Key)>| {
+        let key = key_of(&m, e);
+        screened.push((m.rotation, m.reflected, key));
+        if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
             *best = Some((key, m));
         }
     };
     // Screening on a sparser `b`: when it offers several times as many candidates as `a` has
-    // samples (the dense candidates of [`Method::Medial`]), the pose is chosen on every k-th of
-    // them, and only the winner is matched on all.
+    // samples (the dense candidates of [`Method::Medial`]), the poses are screened on every k-th
+    // of them, and only the contenders are matched on all.
     let k = b.samples.len() / a.samples.len().max(1);
     let sparse;
     let screen = if k >= 2 && params.method == Method::Medial {
@@ -293,7 +302,11 @@ pub(super) fn best_pose(
         b
     };
     for &(rotation, reflected) in poses {
-        consider(posed(a, screen, params, rotation, reflected)?, &mut best);
+        consider(
+            posed(a, screen, params, rotation, reflected)?,
+            &mut best,
+            &mut screened,
+        );
     }
     if matches!(params.pose, Pose::Auto | Pose::Near(_)) && params.pose_candidates > 1 {
         if let Some((_, m)) = &best {
@@ -309,26 +322,76 @@ pub(super) fn best_pose(
                     consider(
                         posed(a, screen, params, rotation + delta, reflected)?,
                         &mut best,
+                        &mut screened,
                     );
                 }
             }
         }
     }
-    let (rotation, reflected) = best
+    let (best_key, rotation, reflected) = best
         .as_ref()
-        .map(|(_, m)| (m.rotation, m.reflected))
+        .map(|(key, m)| (*key, m.rotation, m.reflected))
         .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
-    if !std::ptr::eq(screen, b) {
+    if std::ptr::eq(screen, b) {
+        return best
+            .map(|(key, mut m)| {
+                m.energy = key.energy.is_finite().then_some(key.energy);
+                m
+            })
+            .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()));
+    }
+    // The contenders: the screened poses whose energy is within CONTENDER_RATIO of the best.
+    // The sparse screen's energies are noisy (a coarser match), so when several poses are
+    // close they are ranked again on all of `b`'s candidates (see the module docs).
+    let mut contenders: Vec<(f64, bool)> = vec![(rotation, reflected)];
+    if best_key.energy.is_finite() {
+        for &(r, f, key) in &screened {
+            if key.energy <= CONTENDER_RATIO * best_key.energy
+                && !contenders.iter().any(|&(r0, f0)| r0 == r && f0 == f)
+            {
+                contenders.push((r, f));
+            }
+        }
+    }
+    let mut winner: Option<(Key, Correspondence)> = None;
+    for (rotation, reflected) in contenders {
         let (mut m, e) = posed(a, b, params, rotation, reflected)?;
         m.energy = e;
-        return Ok(m);
+        let key = key_of(&m, e);
+        if winner.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
+            winner = Some((key, m));
+        }
     }
-    best.map(|((e, _), mut m)| {
-        m.energy = e.is_finite().then_some(e);
-        m
-    })
-    .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))
+    winner
+        .map(|(_, m)| m)
+        .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))
 }
+
+/// How a pose candidate's match ranks: by elastic energy (infinite where undefined), then by
+/// the mean χ² per pair.
+#[derive(Clone, Copy, Debug)]
+struct Key {
+    energy: f64,
+    mean_cost: f64,
+}
+
+impl Key {
+    fn better_than(&self, other: &Key) -> bool {
+        self.energy < other.energy
+            || (self.energy == other.energy && self.mean_cost < other.mean_cost)
+    }
+}
+
+fn key_of(m: &Correspondence, energy: Option<f64>) -> Key {
+    Key {
+        energy: energy.unwrap_or(f64::INFINITY),
+        mean_cost: m.cost / m.pairs.len().max(1) as f64,
+    }
+}
+
+/// Screened poses whose energy is within this factor of the best are ranked again on all of
+/// `b`'s candidates (step 4 of the module docs).
+pub const CONTENDER_RATIO: f64 = 1.5;
 
 /// Grid points of the elastic energy that ranks pose candidates.
 const POSE_ENERGY_POINTS: usize = 256;

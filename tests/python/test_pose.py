@@ -203,3 +203,28 @@ def test_quality_flags_a_shape_turned_against_an_agreeing_group():
     # Arbitrary poses: no pose flags.
     q = assess([ellipse] * 6, pts, rotations=np.radians([0, 60, 120, 180, 240, 300]), reference=0)
     assert not q.flagged.any()
+
+
+@pytest.mark.parametrize("name", ["hearts", "nsfishes"])
+def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str):
+    """The Momocs hearts and fishes are pre-aligned, so the true relative rotation of every pair
+    is near 0: the default's estimated pose must be within 60° of it on nearly every pair. On
+    these 100 pairs (seed 1, the tuning pairs of benches/landmark_transfer.py) the sparse pose
+    screen alone turned 13 hearts and 12 fishes; with the close poses ranked again on all of
+    b's candidates, 7 and 7."""
+    from medialmark.datasets import load_momocs
+    from medialmark.evaluate_transfer import sample_pairs
+
+    from .conftest import require_data
+
+    require_data("momocs_outlines")
+    outlines, _, _ = load_momocs(name)
+    shapes: dict[int, mm.Shape] = {}
+    turned = 0
+    for i, j in sample_pairs(len(outlines), 100, seed=1):
+        for k in (i, j):
+            if k not in shapes:
+                shapes[k] = mm.Shape.from_points(np.asarray(outlines[k], np.float64))
+        m = mm.match(shapes[i], shapes[j])
+        turned += abs((np.degrees(m.rotation) + 180.0) % 360.0 - 180.0) > 60.0
+    assert turned <= 9
