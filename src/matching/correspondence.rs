@@ -62,6 +62,15 @@ pub struct Correspondence {
     /// [`Pose::Fixed`](super::Pose::Fixed) or where it is undefined. Lower means the outlines
     /// agree better in this pose.
     pub energy: Option<f64>,
+    /// How sure the pose is: the least [`energy`](Self::energy) of a pose candidate at least 60°
+    /// from this one (or mirrored relative to it) over this one's (`+inf` when this one's is 0).
+    /// At least 1 for the candidates ranked on all of `b`'s candidates; one ranked only on the
+    /// sparse screen is compared by its screened energy. Near 1, a clearly different pose fits
+    /// about as well — a near-symmetric shape, or
+    /// an outline that does not fix its own rotation — and the pose may be wrong. `None` with
+    /// [`Pose::Fixed`](super::Pose::Fixed), a single pose candidate, or no distinct candidate
+    /// with a defined energy.
+    pub pose_margin: Option<f64>,
     /// Per pair, the partner's position on `b` as a continuous contour parameter (contour index
     /// `k + f` is `f` of the way from point `k` to `k + 1`). The sample's own index for every
     /// method but [`Method::Medial`] with [`MatchParams::refine`](super::MatchParams::refine),

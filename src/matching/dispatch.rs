@@ -206,6 +206,7 @@ pub(super) fn match_in_frame(
         fallback: false,
         rotation: 0.0,
         energy: None,
+        pose_margin: None,
         positions_b: Vec::new(),
         reflected: false,
     };

@@ -32,6 +32,13 @@
 //!    √area); with the contenders ranked on all candidates 7 and 7 (p90 0.19 and 0.74), at about
 //!    0.4 extra full matches a pair. Ranking every candidate on all of `b`'s candidates gave 6
 //!    and 8 wrong.
+//! 5. **Margin.** [`Correspondence::pose_margin`](super::Correspondence::pose_margin): the
+//!    least energy of a tried pose at least [`MARGIN_SEPARATION`] (60°) away, or mirrored, over
+//!    the winner's. Below 1.25 the pose is uncertain: on the ground-truth benchmark's tuning
+//!    split that marks the two near-symmetric devices it gets wrong and 2 of 236 right pairs; held
+//!    out, device1-2 (clean and noisy), device9-15 and device1-13 (noisy) and 1 of 234 right
+//!    pairs; on the tuning pairs of the Momocs hearts 3 of the 7 wrong poses and 3 of 93 right
+//!    ones (fishes: 1 of 6, and 15 of 94 right ones; their outlines barely fix the rotation).
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,
 //! scale, translation or start point of either input (up to rounding).
@@ -333,12 +340,14 @@ pub(super) fn best_pose(
         .map(|(key, m)| (*key, m.rotation, m.reflected))
         .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
     if std::ptr::eq(screen, b) {
-        return best
+        let mut m = best
             .map(|(key, mut m)| {
                 m.energy = key.energy.is_finite().then_some(key.energy);
                 m
             })
-            .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()));
+            .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+        m.pose_margin = pose_margin(&m, &screened);
+        return Ok(m);
     }
     // The contenders: the screened poses whose energy is within CONTENDER_RATIO of the best.
     // The sparse screen's energies are noisy (a coarser match), so when several poses are
@@ -358,13 +367,41 @@ pub(super) fn best_pose(
         let (mut m, e) = posed(a, b, params, rotation, reflected)?;
         m.energy = e;
         let key = key_of(&m, e);
+        // The pose's energy on all candidates replaces its screened one.
+        for x in screened.iter_mut() {
+            if x.0 == rotation && x.1 == reflected {
+                x.2 = key;
+            }
+        }
         if winner.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
             winner = Some((key, m));
         }
     }
-    winner
+    let mut m = winner
         .map(|(_, m)| m)
-        .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))
+        .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+    m.pose_margin = pose_margin(&m, &screened);
+    Ok(m)
+}
+
+/// Poses at least this far (radians, 60°) from the chosen one, or mirrored relative to it, are
+/// the alternatives of [`Correspondence::pose_margin`].
+pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
+
+/// The least energy of a distinct pose (see [`MARGIN_SEPARATION`]) over the chosen match's
+/// energy; `None` when either is undefined or no distinct pose was tried.
+fn pose_margin(m: &Correspondence, tried: &[(f64, bool, Key)]) -> Option<f64> {
+    let e = m.energy.filter(|e| e.is_finite())?;
+    let alt = tried
+        .iter()
+        .filter(|(r, f, _)| *f != m.reflected || angle_between(*r, m.rotation) >= MARGIN_SEPARATION)
+        .map(|(_, _, k)| k.energy)
+        .filter(|x| x.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    if !alt.is_finite() {
+        return None;
+    }
+    Some(if e > 0.0 { alt / e } else { f64::INFINITY })
 }
 
 /// How a pose candidate's match ranks: by elastic energy (infinite where undefined), then by

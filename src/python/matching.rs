@@ -125,6 +125,14 @@ impl PyCorrespondence {
     fn reflected(&self) -> bool {
         self.m.reflected
     }
+    /// How sure the pose is: the least elastic energy of a pose candidate at least 60° from the
+    /// chosen one (or mirrored) over the chosen one's; near 1 means a clearly different pose fits
+    /// about as well (the pose may be wrong). None with `pose="fixed"`, `pose_candidates=1`, or
+    /// no such candidate.
+    #[getter]
+    fn pose_margin(&self) -> Option<f64> {
+        self.m.pose_margin
+    }
     /// Positions on `a` of the corresponding pairs, (k, 2), in curve order of `a`.
     #[getter]
     fn points_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

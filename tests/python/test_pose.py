@@ -228,3 +228,26 @@ def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str):
         m = mm.match(shapes[i], shapes[j])
         turned += abs((np.degrees(m.rotation) + 180.0) % 360.0 - 180.0) > 60.0
     assert turned <= 9
+
+
+def _star(arms: int, n: int = 720, wobble: float = 0.0) -> np.ndarray:
+    t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    r = 100.0 * (1.0 + 0.35 * np.cos(arms * t) + wobble * np.cos(t + 0.3))
+    return np.stack([r * np.cos(t), r * np.sin(t)], axis=1) + 300.0
+
+
+@pytest.mark.parametrize("arms", [4, 5])
+def test_pose_margin_says_when_another_pose_fits_about_as_well(arms: int):
+    """A slightly lopsided k-armed star fits a regular one about as well turned by 360°/k as in
+    any other arm's pose: its pose margin is near 1. Two hands' outlines fix their relative
+    rotation: their margin is large. With ``pose="fixed"`` or one candidate there is no pose
+    to be unsure of."""
+    regular = mm.Shape.from_points(_star(arms))
+    lopsided, _ = _similarity(_star(arms, wobble=0.02), 37.0, 1.3, (20.0, -15.0), 100)
+    m = mm.match(regular, mm.Shape.from_points(lopsided))
+    assert m.pose_margin is not None and 1.0 <= m.pose_margin < 1.1
+    hands = [mm.Shape.from_points(p) for p in mm.synthetic.hands(2, seed=3)]
+    m = mm.match(hands[0], hands[1])
+    assert m.pose_margin is not None and m.pose_margin > 2.0
+    assert mm.match(hands[0], hands[1], pose="fixed").pose_margin is None
+    assert mm.match(hands[0], hands[1], pose_candidates=1).pose_margin is None
