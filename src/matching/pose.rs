@@ -34,10 +34,10 @@
 //!    and 8 wrong.
 //! 5. **Margin.** [`Correspondence::pose_margin`](super::Correspondence::pose_margin): the
 //!    least energy of a tried pose at least [`MARGIN_SEPARATION`] (60°) away, or mirrored, over
-//!    the winner's. Below 1.25 the pose is uncertain: on the ground-truth benchmark's tuning
-//!    split that marks the two near-symmetric devices it gets wrong and 2 of 236 right pairs; held
-//!    out, device1-2 (clean and noisy), device9-15 and device1-13 (noisy) and 1 of 234 right
-//!    pairs; on the tuning pairs of the Momocs hearts 3 of the 7 wrong poses and 3 of 93 right
+//!    the winner's. Below 1.25 the pose is uncertain. On the ground-truth benchmark that marks,
+//!    of the pairs with a gross error, device2-16 (tuning split, clean and noisy), device1-2
+//!    (held out, clean and noisy) and device9-15 (held out, noisy), and 2 of 236 and 1 of 234
+//!    right pairs; on the Momocs tuning pairs 3 of the 7 wrong hearts poses and 3 of 93 right
 //!    ones (fishes: 1 of 6, and 15 of 94 right ones; their outlines barely fix the rotation).
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,
