@@ -203,3 +203,51 @@ def test_quality_flags_a_shape_turned_against_an_agreeing_group():
     # Arbitrary poses: no pose flags.
     q = assess([ellipse] * 6, pts, rotations=np.radians([0, 60, 120, 180, 240, 300]), reference=0)
     assert not q.flagged.any()
+
+
+@pytest.mark.parametrize("name", ["hearts", "nsfishes"])
+def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str):
+    """The Momocs hearts and fishes are pre-aligned, so the true relative rotation of every pair
+    is near 0: the default's estimated pose must be within 60° of it on nearly every pair. On
+    these 100 pairs (seed 1, the tuning pairs of benches/landmark_transfer.py) the sparse pose
+    screen alone turned 13 hearts and 12 fishes; with the close poses ranked again on all of
+    b's candidates, 7 and 7."""
+    from medialmark.datasets import load_momocs
+    from medialmark.evaluate_transfer import sample_pairs
+
+    from .conftest import require_data
+
+    require_data("momocs_outlines")
+    outlines, _, _ = load_momocs(name)
+    shapes: dict[int, mm.Shape] = {}
+    turned = 0
+    for i, j in sample_pairs(len(outlines), 100, seed=1):
+        for k in (i, j):
+            if k not in shapes:
+                shapes[k] = mm.Shape.from_points(np.asarray(outlines[k], np.float64))
+        m = mm.match(shapes[i], shapes[j])
+        turned += abs((np.degrees(m.rotation) + 180.0) % 360.0 - 180.0) > 60.0
+    assert turned <= 9
+
+
+def _star(arms: int, n: int = 720, wobble: float = 0.0) -> np.ndarray:
+    t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    r = 100.0 * (1.0 + 0.35 * np.cos(arms * t) + wobble * np.cos(t + 0.3))
+    return np.stack([r * np.cos(t), r * np.sin(t)], axis=1) + 300.0
+
+
+@pytest.mark.parametrize("arms", [4, 5])
+def test_pose_margin_says_when_another_pose_fits_about_as_well(arms: int):
+    """A slightly lopsided k-armed star fits a regular one about as well turned by 360°/k as in
+    any other arm's pose: its pose margin is near 1. Two hands' outlines fix their relative
+    rotation: their margin is large. With ``pose="fixed"`` or one candidate there is no pose
+    to be unsure of."""
+    regular = mm.Shape.from_points(_star(arms))
+    lopsided, _ = _similarity(_star(arms, wobble=0.02), 37.0, 1.3, (20.0, -15.0), 100)
+    m = mm.match(regular, mm.Shape.from_points(lopsided))
+    assert m.pose_margin is not None and 1.0 <= m.pose_margin < 1.1
+    hands = [mm.Shape.from_points(p) for p in mm.synthetic.hands(2, seed=3)]
+    m = mm.match(hands[0], hands[1])
+    assert m.pose_margin is not None and m.pose_margin > 2.0
+    assert mm.match(hands[0], hands[1], pose="fixed").pose_margin is None
+    assert mm.match(hands[0], hands[1], pose_candidates=1).pose_margin is None
