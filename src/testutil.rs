@@ -198,6 +198,31 @@ pub(crate) fn marching(
     best
 }
 
+/// FNV-1a over words: the count and the bits of every coordinate, polygon after polygon (the
+/// pins of outputs that must stay bit-identical).
+#[derive(Default)]
+pub(crate) struct Checksum(pub(crate) u64);
+
+impl Checksum {
+    pub(crate) fn word(&mut self, w: u64) {
+        if self.0 == 0 {
+            self.0 = 0xcbf2_9ce4_8422_2325;
+        }
+        for b in w.to_le_bytes() {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    pub(crate) fn poly(&mut self, p: &[Point]) {
+        self.word(p.len() as u64);
+        for q in p {
+            self.word(q[0].to_bits());
+            self.word(q[1].to_bits());
+        }
+    }
+}
+
 pub(crate) fn data_root() -> Option<std::path::PathBuf> {
     let root = std::env::var_os("MEDIALMARK_DATA")
         .map(std::path::PathBuf::from)

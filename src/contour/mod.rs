@@ -590,4 +590,6 @@ fn brute_force(pts: &[Point]) -> Option<(usize, usize)> {
 }
 
 #[cfg(test)]
+mod marching_pins;
+#[cfg(test)]
 mod tests;

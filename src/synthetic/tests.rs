@@ -384,3 +384,38 @@ fn render_png() {
     kidneys.extend(kidney_family(5, 11));
     tile(&kidneys, 256, "/tmp/synthetic_kidneys.png");
 }
+
+/// The level-set tracer's own output, to the bit (checksum computed before the three tracers
+/// were written once): two discs meeting at a point (saddle cells), a NaN hole, nothing inside.
+#[test]
+fn level_set_tracer_is_pinned() {
+    let mut all = crate::testutil::Checksum::default();
+    let discs = |p: Point| {
+        let a = ((p[0] - 10.0).powi(2) + (p[1] - 10.0).powi(2)).sqrt() - 5.0;
+        let b = ((p[0] - 17.5).powi(2) + (p[1] - 17.5).powi(2)).sqrt() - 5.6;
+        a.min(b)
+    };
+    all.poly(&trace_largest_loop(discs, [0.0, 0.0, 30.0, 30.0], 60));
+    all.poly(&trace_largest_loop(discs, [0.0, 0.0, 30.0, 30.0], 61));
+    let holed = |p: Point| {
+        if (p[0] - 1.0).abs() < 0.3 && p[1] > 0.0 {
+            f64::NAN
+        } else {
+            p[0].hypot(p[1] * 1.7) - 3.0
+        }
+    };
+    all.poly(&trace_largest_loop(holed, [-4.0, -3.0, 4.0, 3.0], 90));
+    all.poly(&trace_largest_loop(
+        |p: Point| {
+            smin(
+                capsule_sd(p, [0.0, 0.0], [5.0, 1.0], 1.0),
+                p[0].hypot(p[1]) - 2.0,
+                0.8,
+            )
+        },
+        [-3.0, -3.0, 7.0, 3.0],
+        133,
+    ));
+    assert!(trace_largest_loop(|_: Point| 1.0, [0.0, 0.0, 1.0, 1.0], 10).is_empty());
+    assert_eq!(all.0, 13899742821805454470, "trace_largest_loop");
+}
