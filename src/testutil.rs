@@ -2,9 +2,9 @@
 //! noisy circle, hand), the test stream of uniform numbers, marching squares and the shared-data
 //! loaders. Compiled only under `cfg(test)`.
 
+use crate::contour::marching::Grid;
 use crate::geometry::{dist, perimeter, resample_closed, signed_area, Point};
 use crate::rng::SplitMix64;
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 pub(crate) fn circle(r: f64, n: usize) -> Vec<Point> {
@@ -132,64 +132,30 @@ pub(crate) fn iso_contour(f: &dyn Fn(f64, f64) -> f64, lo: Point, hi: Point, h: 
     })
 }
 
-/// Generic marching squares on a grid of `inside` flags; `cut` gives the crossing point on
-/// the grid edge from an inside node to an outside node. Returns the longest loop, positively
-/// oriented. Saddles are resolved as "inside connected".
+/// Marching squares on a grid of `inside` flags ([`Grid`], saddles resolved as "inside
+/// connected"); `cut` gives the crossing point on the grid edge from an inside node to an outside
+/// node. Returns the longest loop (the first of the longest by count), positively oriented.
 pub(crate) fn marching(
     nx: usize,
     ny: usize,
     inside: &dyn Fn(usize, usize) -> bool,
     cut: &dyn Fn((usize, usize), (usize, usize)) -> Point,
 ) -> Vec<Point> {
-    // Grid edge ids: horizontal (i,j)-(i+1,j) = 2*(j*nx+i), vertical (i,j)-(i,j+1) = +1.
-    let hid = |i: usize, j: usize| 2 * (j * nx + i);
-    let vid = |i: usize, j: usize| 2 * (j * nx + i) + 1;
-    let mut next: HashMap<usize, usize> = HashMap::new();
-    let mut point: HashMap<usize, Point> = HashMap::new();
-    for j in 0..ny - 1 {
-        for i in 0..nx - 1 {
-            // corners ccw; cell edge k joins corner k and corner k+1
-            let cs = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
-            let c = cs.map(|(a, b)| inside(a, b));
-            let eid = [hid(i, j), vid(i + 1, j), hid(i, j + 1), vid(i, j)];
-            let is_exit = |k: usize| c[k] && !c[(k + 1) % 4];
-            let is_entry = |k: usize| !c[k] && c[(k + 1) % 4];
-            for x in (0..4).filter(|&k| is_exit(k)) {
-                let mut y = (x + 1) % 4;
-                while !is_entry(y) {
-                    y = (y + 1) % 4;
-                }
-                for k in [x, y] {
-                    let (p, q) = (cs[k], cs[(k + 1) % 4]);
-                    point
-                        .entry(eid[k])
-                        .or_insert_with(|| if c[k] { cut(p, q) } else { cut(q, p) });
-                }
-                // inside is left of the segment from the exit crossing to the entry crossing
-                next.insert(eid[x], eid[y]);
-            }
-        }
-    }
-    let mut keys: Vec<usize> = next.keys().copied().collect();
-    keys.sort_unstable();
-    let mut visited = std::collections::HashSet::new();
+    let grid = Grid::new(nx, ny, inside, |_, _| true);
     let mut best: Vec<Point> = Vec::new();
-    for &k0 in &keys {
-        if visited.contains(&k0) {
-            continue;
-        }
-        let mut pts = Vec::new();
-        let mut k = k0;
-        loop {
-            visited.insert(k);
-            pts.push(point[&k]);
-            match next.get(&k) {
-                Some(&nk) if !visited.contains(&nk) => k = nk,
-                _ => break,
-            }
-        }
-        if pts.len() > best.len() {
-            best = pts;
+    for edges in grid.loops() {
+        if edges.len() > best.len() {
+            best = edges
+                .into_iter()
+                .map(|e| {
+                    let (p, q) = grid.ends(e);
+                    if inside(p.0, p.1) {
+                        cut(p, q)
+                    } else {
+                        cut(q, p)
+                    }
+                })
+                .collect();
         }
     }
     if signed_area(&best) < 0.0 {

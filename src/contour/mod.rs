@@ -23,6 +23,8 @@ use crate::geometry::{
 };
 use crate::mask::Mask;
 
+pub(crate) mod marching;
+
 /// Gaussian sigma, in pixels, recommended for contours traced from masks (see the
 /// [module docs](self) for the measurement). Use it as
 /// `ContourParams::default().with_smoothing(DEFAULT_MASK_SMOOTHING)` or [`ContourParams::for_mask`].
@@ -60,60 +62,28 @@ pub fn trace_boundary(mask: &Mask) -> Result<Vec<Point>> {
         .position(|&b| b)
         .ok_or(Error::EmptyMask)?;
     let (fx, fy) = (first % w, first / w);
-    // Padded coordinates: padded (i, j) is mask pixel (i - 1, j - 1); row/column 0 and w + 1 /
-    // h + 1 are background.
-    let px = |i: usize, j: usize| -> bool { i >= 1 && j >= 1 && mask.get(i - 1, j - 1) };
-    // Cell (i, j) has corners TL = (i, j), TR = (i+1, j), BL = (i, j+1), BR = (i+1, j+1).
-    // Sides: 0 top, 1 right, 2 bottom, 3 left.
-    let start = (fx, fy, 2u8); // only BR is foreground in this cell: crossings on right and bottom
-    let (mut ci, mut cj, mut entry) = start;
-    let mut out: Vec<Point> = Vec::new();
-    let limit = 4 * (w + 1) * (h + 1) + 4;
-    loop {
-        let (tl, tr) = (px(ci, cj), px(ci + 1, cj));
-        let (bl, br) = (px(ci, cj + 1), px(ci + 1, cj + 1));
-        let crosses = [tl != tr, tr != br, bl != br, tl != bl];
-        let exit = if crosses.iter().all(|&c| c) {
-            // Saddle: the foreground diagonal is connected.
-            if tl {
-                [1, 0, 3, 2][entry as usize]
-            } else {
-                [3, 2, 1, 0][entry as usize]
-            }
-        } else {
-            match (0..4u8).find(|&s| s != entry && crosses[s as usize]) {
-                Some(s) => s,
-                None => {
-                    return Err(Error::Degenerate(
-                        "internal: boundary tracing lost the curve".into(),
-                    ))
-                }
-            }
-        };
-        let (x, y) = (ci as f64 - 1.0, cj as f64 - 1.0);
-        out.push(match exit {
-            0 => [x + 0.5, y],
-            1 => [x + 1.0, y + 0.5],
-            2 => [x + 0.5, y + 1.0],
-            _ => [x, y + 0.5],
-        });
-        // Exits never leave the padded grid: its outer ring is background.
-        match exit {
-            0 => cj -= 1,
-            1 => ci += 1,
-            2 => cj += 1,
-            _ => ci -= 1,
-        }
-        entry = (exit + 2) % 4;
-        if (ci, cj, entry) == start {
-            break;
-        }
-        if out.len() > limit {
-            return Err(Error::Degenerate(
-                "internal: boundary tracing did not close".into(),
-            ));
-        }
-    }
+    // Padded nodes: padded (i, j) is mask pixel (i - 1, j - 1); rows and columns 0 and w + 1 /
+    // h + 1 are background, so the curve never reaches the grid's border. Saddles: the
+    // foreground diagonal is joined.
+    let grid = marching::Grid::new(
+        w + 2,
+        h + 2,
+        |i, j| i >= 1 && j >= 1 && mask.get(i - 1, j - 1),
+        |_, _| true,
+    );
+    // Start at the crossing just above the first foreground pixel (padded node (fx + 1, fy + 1)
+    // inside, the node above it outside, as everything before it in raster order).
+    let edges = grid
+        .follow(grid.vertical(fx + 1, fy))
+        .ok_or_else(|| Error::Degenerate("internal: boundary tracing did not close".into()))?;
+    // Crossings at the midpoint of the edge, in the mask's frame.
+    let mut out: Vec<Point> = edges
+        .into_iter()
+        .map(|e| {
+            let ((i0, j0), (i1, j1)) = grid.ends(e);
+            [0.5 * (i0 + i1) as f64 - 1.0, 0.5 * (j0 + j1) as f64 - 1.0]
+        })
+        .collect();
     if signed_area(&out) < 0.0 {
         out.reverse();
     }

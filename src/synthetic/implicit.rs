@@ -1,5 +1,6 @@
 //! Implicit-function helpers: smooth minimum and maximum, capsule distances, boxes, and the marching-squares tracer of a level set.
 
+use crate::contour::marching::Grid;
 use crate::geometry::{dist, signed_area, Point};
 
 /// Polynomial smooth minimum (C¹); blends within a band of width `k`.
@@ -70,80 +71,41 @@ pub(super) fn trace_largest_loop(
             };
         }
     }
-    let inside = |k: usize| val[k] < 0.0;
-
-    // Edge ids: 2*node for the horizontal edge node→node+1, 2*node+1 for the vertical edge
-    // node→node+stride. next[entry edge of a cell] = exit edge of that cell; walking every cell's
-    // corners in the same rotational order makes an edge an entry for exactly one of its cells.
-    const NONE: u32 = u32::MAX;
-    let mut next = vec![NONE; 2 * stride * (ny + 1)];
-    for j in 0..ny {
-        for i in 0..nx {
+    let grid = Grid::new(
+        stride,
+        ny + 1,
+        |i, j| val[j * stride + i] < 0.0,
+        // Saddle: the cell centre decides whether the inside diagonal is joined.
+        |i, j| {
             let k0 = j * stride + i;
-            let corners = [k0, k0 + 1, k0 + 1 + stride, k0 + stride];
-            let edges = [2 * k0, 2 * (k0 + 1) + 1, 2 * (k0 + stride), 2 * k0 + 1];
-            let s = corners.map(inside);
-            let transitions = (0..4).filter(|&m| s[m] != s[(m + 1) % 4]).count();
-            if transitions == 0 {
-                continue;
-            }
-            // Pairs (entry, exit) of cell-cycle edge indices.
-            let mut link = |a: usize, b: usize| {
-                // Edge m runs from corner m to corner m+1: entry when it goes outside → inside.
-                let (entry, exit) = if s[(a + 1) % 4] { (a, b) } else { (b, a) };
-                next[edges[entry]] = edges[exit] as u32;
-            };
-            if transitions == 2 {
-                let entry = (0..4).find(|&m| !s[m] && s[(m + 1) % 4]);
-                let exit = (0..4).find(|&m| s[m] && !s[(m + 1) % 4]);
-                if let (Some(a), Some(b)) = (entry, exit) {
-                    link(a, b);
-                }
-            } else {
-                // Saddle: decide by the cell centre which diagonal pair is connected, then cut
-                // off each corner of the other kind by the two edges next to it.
-                let centre_inside = corners.iter().map(|&k| val[k]).sum::<f64>() < 0.0;
-                for (m, &sm) in s.iter().enumerate() {
-                    if sm != centre_inside {
-                        link((m + 3) % 4, m);
-                    }
-                }
-            }
-        }
-    }
-
+            [k0, k0 + 1, k0 + 1 + stride, k0 + stride]
+                .iter()
+                .map(|&k| val[k])
+                .sum::<f64>()
+                < 0.0
+        },
+    );
     let point_on = |e: usize| -> Point {
-        let k = e / 2;
-        let (a, b) = if e % 2 == 0 {
-            (k, k + 1)
-        } else {
-            (k, k + stride)
-        };
-        let (va, vb) = (val[a], val[b]);
+        let ((ia, ja), (ib, jb)) = grid.ends(e);
+        let (va, vb) = (val[ja * stride + ia], val[jb * stride + ib]);
         let t = if (va - vb).abs() > 0.0 {
             (va / (va - vb)).clamp(0.0, 1.0)
         } else {
             0.5
         };
-        let pa = node(a % stride, a / stride);
-        let pb = node(b % stride, b / stride);
+        let (pa, pb) = (node(ia, ja), node(ib, jb));
         [pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1])]
     };
 
-    let mut visited = vec![false; next.len()];
     let mut best: Vec<Point> = Vec::new();
     let mut best_area = 0.0f64;
-    for start in 0..next.len() {
-        if next[start] == NONE || visited[start] {
-            continue;
-        }
-        let mut lp = Vec::new();
-        let mut e = start;
-        while !visited[e] && next[e] != NONE {
-            visited[e] = true;
-            lp.push(point_on(e));
-            e = next[e] as usize;
-        }
+    for mut edges in grid.loops() {
+        // Each loop from the same start, walked the other way round (inside on the right): the
+        // order this tracer has always produced. Kept because the duplicate-dropping below keeps
+        // the first point of a run in walking order, so the other direction would move points
+        // and change every synthetic shape in the last bits.
+        edges[1..].reverse();
+        let lp: Vec<Point> = edges.into_iter().map(point_on).collect();
         let a = signed_area(&lp).abs();
         if lp.len() >= 3 && a > best_area {
             best_area = a;
