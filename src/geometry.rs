@@ -186,8 +186,9 @@ pub fn segments_intersect(p1: Point, p2: Point, q1: Point, q2: Point) -> bool {
 /// point `k` at arc length `total * k / n`, linearly interpolated on its edge. The polygon is
 /// returned unchanged when it has fewer than 2 points, `n` is 0 or its length is 0.
 ///
-/// (`contour`'s resampling uses its own arithmetic, `k * (total / n)` with a clamped edge
-/// parameter, and stays there: the two differ in the last bits.)
+/// The stops are [`even_arc_stops`]. (`contour`'s resampling uses its own arithmetic,
+/// `k * (total / n)` with a clamped edge parameter, and stays there: the two differ in the last
+/// bits.)
 pub(crate) fn resample_closed(poly: &[Point], n: usize) -> Vec<Point> {
     let m = poly.len();
     if m < 2 || n == 0 {
@@ -204,19 +205,46 @@ pub(crate) fn resample_closed(poly: &[Point], n: usize) -> Vec<Point> {
     if total <= 0.0 {
         return poly.to_vec();
     }
-    let mut out = Vec::with_capacity(n);
+    even_arc_stops(&cum[..m], total, n)
+        .map(|stop| {
+            let (a, b) = (poly[stop.seg], poly[(stop.seg + 1) % m]);
+            let t = stop.frac;
+            [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+        })
+        .collect()
+}
+
+/// One of [`even_arc_stops`]: arc length `s` lies on segment `seg`, which runs from arc length
+/// `cum[seg]` to `end`, at the fraction `frac` of its length.
+pub(crate) struct ArcStop {
+    pub(crate) seg: usize,
+    pub(crate) s: f64,
+    pub(crate) end: f64,
+    pub(crate) frac: f64,
+}
+
+/// The rule of evenly spaced stops on a closed curve, shared by every resampler: stop `k` of `n`
+/// is at arc length `total * k / n`, on the last segment `seg` with `cum[seg] <= s` (a forward
+/// cursor: zero-length segments are stepped over), where `cum[i]` is the arc length at vertex `i`
+/// (`cum[0] = 0`, non-decreasing, not empty) and the last segment, from the last vertex, ends at
+/// `total`. `frac` is `(s - cum[seg]) / (end - cum[seg])`, 0 on a zero-length segment.
+pub(crate) fn even_arc_stops(
+    cum: &[f64],
+    total: f64,
+    n: usize,
+) -> impl Iterator<Item = ArcStop> + '_ {
+    let m = cum.len();
     let mut seg = 0;
-    for k in 0..n {
+    (0..n).map(move |k| {
         let s = total * k as f64 / n as f64;
         while seg + 1 < m && cum[seg + 1] <= s {
             seg += 1;
         }
-        let len = cum[seg + 1] - cum[seg];
-        let t = if len > 0.0 { (s - cum[seg]) / len } else { 0.0 };
-        let (a, b) = (poly[seg], poly[(seg + 1) % m]);
-        out.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
-    }
-    out
+        let end = if seg + 1 < m { cum[seg + 1] } else { total };
+        let len = end - cum[seg];
+        let frac = if len > 0.0 { (s - cum[seg]) / len } else { 0.0 };
+        ArcStop { seg, s, end, frac }
+    })
 }
 
 #[cfg(test)]

@@ -4,7 +4,9 @@
 //! All functions return increasing indices into the contour.
 
 use crate::error::{Error, Result};
-use crate::geometry::{area_centroid, cumulative_arclength, dist, dist2, perimeter, Point};
+use crate::geometry::{
+    area_centroid, cumulative_arclength, dist, dist2, even_arc_stops, perimeter, Point,
+};
 
 /// The smallest γ-sample of a dense contour: the fewest contour points `S` such that every
 /// contour point `p` has a sample `q` in `S` with `|p - q| <= gamma * lfs[q]`.
@@ -339,13 +341,8 @@ pub fn even_sample(contour: &[Point], n: usize) -> Result<Vec<usize>> {
     let s = cumulative_arclength(contour);
     let total = perimeter(contour);
     let mut out = Vec::with_capacity(n);
-    let mut j = 0;
-    for k in 0..n {
-        let t = total * k as f64 / n as f64;
-        while j + 1 < m && s[j + 1] <= t {
-            j += 1;
-        }
-        let next_s = if j + 1 < m { s[j + 1] } else { total };
+    for (k, stop) in even_arc_stops(&s, total, n).enumerate() {
+        let (j, t, next_s) = (stop.seg, stop.s, stop.end);
         let mut idx = if j + 1 < m && next_s - t < t - s[j] {
             j + 1
         } else {

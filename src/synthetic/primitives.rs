@@ -1,6 +1,6 @@
 //! Primitive outlines: circle, ellipse and rectangle, evenly spaced.
 
-use crate::geometry::{dist, Point};
+use crate::geometry::{dist, even_arc_stops, Point};
 
 /// A circle of radius `r` (its absolute value) as `n` points (at least 3), evenly spaced,
 /// positively oriented, the first at angle 0.
@@ -37,23 +37,16 @@ pub fn ellipse(center: Point, a: f64, b: f64, angle: f64, n: usize) -> Vec<Point
         prev = p;
     }
     let (sn, cs) = angle.sin_cos();
-    let mut out = Vec::with_capacity(n);
-    let mut i = 0;
-    for k in 0..n {
-        let s = acc * k as f64 / n as f64;
-        while i + 1 < m && cum[i + 1] <= s {
-            i += 1;
-        }
-        let len = cum[i + 1] - cum[i];
-        let frac = if len > 0.0 { (s - cum[i]) / len } else { 0.0 };
-        let t = std::f64::consts::TAU * (i as f64 + frac) / m as f64;
-        let p = at(t);
-        out.push([
-            center[0] + cs * p[0] - sn * p[1],
-            center[1] + sn * p[0] + cs * p[1],
-        ]);
-    }
-    out
+    even_arc_stops(&cum[..m], acc, n)
+        .map(|stop| {
+            let t = std::f64::consts::TAU * (stop.seg as f64 + stop.frac) / m as f64;
+            let p = at(t);
+            [
+                center[0] + cs * p[0] - sn * p[1],
+                center[1] + sn * p[0] + cs * p[1],
+            ]
+        })
+        .collect()
 }
 
 /// An axis-aligned `w` × `h` rectangle (absolute values) as `n` points (at least 4) along the
