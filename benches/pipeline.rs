@@ -4,7 +4,7 @@
 //! Run with `cargo bench --bench pipeline`; a single stage with e.g.
 //! `cargo bench --bench pipeline -- medial_axis`.
 //!
-//! The constrained Delaunay triangulation inside [`medialmark::medial::medial_axis`] is not
+//! The constrained Delaunay triangulation inside [`medialmark::medial_axis`] is not
 //! public, so it has no group of its own; `raw_medial_axis/<n>` (triangulation + unpruned
 //! skeleton) next to `medial_axis/<n>` shows what the pruning costs.
 // Benchmark set-up may panic: unwrap keeps the timed closures short and readable.
@@ -14,12 +14,14 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use medialmark::contour::{self, ContourParams};
-use medialmark::descriptor::{shape_contexts, ShapeContextParams};
-use medialmark::matching::{match_inputs, MatchInput, MatchParams};
-use medialmark::rng::SplitMix64;
 use medialmark::synthetic::{self, HandParams};
-use medialmark::{assign, lfs, mask, medial, sampling, Point, Shape, ShapeParams};
+use medialmark::SplitMix64;
+use medialmark::{
+    gamma_sample, lapjv, largest_component, local_feature_size, medial_axis, raw_medial_axis,
+    resample, trace_boundary, ContourParams, MedialParams, Point, Shape, ShapeParams,
+};
+use medialmark::{match_inputs, MatchInput, MatchParams};
+use medialmark::{shape_contexts, ShapeContextParams};
 
 const MASK_SIZES: [usize; 4] = [256, 512, 1024, 2048];
 const CONTOUR_SIZES: [usize; 6] = [500, 1000, 2000, 4000, 8000, 20000];
@@ -28,7 +30,7 @@ const MATRIX_SIZES: [usize; 4] = [50, 100, 200, 500];
 /// The default synthetic hand resampled at `n` points (no smoothing).
 fn dense_hand(n: usize) -> Vec<Point> {
     let hand = synthetic::hand(&HandParams::default());
-    match contour::resample(&hand, &ContourParams::default().with_samples(n)) {
+    match resample(&hand, &ContourParams::default().with_samples(n)) {
         Ok(c) => c.points,
         Err(e) => panic!("resampling the hand at {n} points: {e}"),
     }
@@ -48,9 +50,9 @@ fn bench_contour(c: &mut Criterion) {
         group.throughput(Throughput::Elements((size * size) as u64));
         group.bench_with_input(BenchmarkId::from_parameter(size), &m, |b, m| {
             b.iter(|| {
-                let component = mask::largest_component(black_box(m)).unwrap();
-                let outline = contour::trace_boundary(&component.mask).unwrap();
-                contour::resample(&outline, &params).unwrap()
+                let component = largest_component(black_box(m)).unwrap();
+                let outline = trace_boundary(&component.mask).unwrap();
+                resample(&outline, &params).unwrap()
             })
         });
     }
@@ -58,13 +60,13 @@ fn bench_contour(c: &mut Criterion) {
 }
 
 fn bench_medial_axis(c: &mut Criterion) {
-    let params = medial::MedialParams::default();
+    let params = MedialParams::default();
     let mut group = c.benchmark_group("medial_axis");
     for n in CONTOUR_SIZES {
         let pts = dense_hand(n);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &pts, |b, pts| {
-            b.iter(|| medial::medial_axis(black_box(pts), &params).unwrap())
+            b.iter(|| medial_axis(black_box(pts), &params).unwrap())
         });
     }
     group.finish();
@@ -74,20 +76,20 @@ fn bench_medial_axis(c: &mut Criterion) {
         let pts = dense_hand(n);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &pts, |b, pts| {
-            b.iter(|| medial::raw_medial_axis(black_box(pts)).unwrap())
+            b.iter(|| raw_medial_axis(black_box(pts)).unwrap())
         });
     }
     group.finish();
 }
 
 fn bench_lfs_and_sampling(c: &mut Criterion) {
-    let params = medial::MedialParams::default();
+    let params = MedialParams::default();
     let inputs: Vec<_> = CONTOUR_SIZES
         .iter()
         .map(|&n| {
             let pts = dense_hand(n);
-            let skeleton = medial::medial_axis(&pts, &params).unwrap();
-            let lfs = lfs::local_feature_size(&pts, &skeleton).unwrap();
+            let skeleton = medial_axis(&pts, &params).unwrap();
+            let lfs = local_feature_size(&pts, &skeleton).unwrap();
             (n, pts, skeleton, lfs)
         })
         .collect();
@@ -96,7 +98,7 @@ fn bench_lfs_and_sampling(c: &mut Criterion) {
     for (n, pts, skeleton, _) in &inputs {
         group.throughput(Throughput::Elements(*n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), n, |b, _| {
-            b.iter(|| lfs::local_feature_size(black_box(pts), black_box(skeleton)).unwrap())
+            b.iter(|| local_feature_size(black_box(pts), black_box(skeleton)).unwrap())
         });
     }
     group.finish();
@@ -105,7 +107,7 @@ fn bench_lfs_and_sampling(c: &mut Criterion) {
     for (n, pts, _, lfs) in &inputs {
         group.throughput(Throughput::Elements(*n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), n, |b, _| {
-            b.iter(|| sampling::gamma_sample(black_box(pts), black_box(lfs), 1.0 / 3.0).unwrap())
+            b.iter(|| gamma_sample(black_box(pts), black_box(lfs), 1.0 / 3.0).unwrap())
         });
     }
     group.finish();
@@ -129,7 +131,7 @@ fn bench_lapjv(c: &mut Criterion) {
     for n in MATRIX_SIZES {
         let cost = uniform_stream(n as u64, n * n);
         group.bench_with_input(BenchmarkId::from_parameter(n), &cost, |b, cost| {
-            b.iter(|| assign::lapjv(black_box(cost), n, n).unwrap())
+            b.iter(|| lapjv(black_box(cost), n, n).unwrap())
         });
     }
     group.finish();

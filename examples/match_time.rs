@@ -3,8 +3,8 @@
 //! match_time [REPS]`; `valgrind --tool=callgrind` on it counts instructions per function).
 use std::time::Instant;
 
-use medialmark::matching::{match_shapes, MatchParams};
 use medialmark::synthetic::hand_family;
+use medialmark::{match_shapes, MatchParams};
 use medialmark::{Shape, ShapeParams};
 
 fn main() -> medialmark::Result<()> {

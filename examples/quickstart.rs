@@ -1,8 +1,8 @@
 //! Quick start: landmark a synthetic hand, then match two hands.
 //!
 //! Run with `cargo run --example quickstart`.
-use medialmark::matching::{match_shapes, MatchParams, DEFAULT_DENSITY, DEFAULT_GAMMA};
 use medialmark::synthetic::{hand, hand_family, HandParams};
+use medialmark::{match_shapes, MatchParams, DEFAULT_DENSITY, DEFAULT_GAMMA};
 use medialmark::{Shape, ShapeParams};
 
 fn main() -> medialmark::Result<()> {

@@ -1,9 +1,9 @@
 //! Prints the time of each pipeline stage on the synthetic hand at a few contour sizes.
 use std::time::Instant;
 
-use medialmark::contour::{resample, ContourParams};
 use medialmark::synthetic::{hand, HandParams};
-use medialmark::{lfs, medial, sampling};
+use medialmark::{gamma_sample, local_feature_size, medial_axis, MedialParams};
+use medialmark::{resample, ContourParams};
 
 fn main() -> medialmark::Result<()> {
     let outline = hand(&HandParams::default());
@@ -17,13 +17,13 @@ fn main() -> medialmark::Result<()> {
         let c = resample(&outline, &ContourParams::default().with_samples(n))?;
         let t_res = t.elapsed();
         let t = Instant::now();
-        let sk = medial::medial_axis(&c.points, &medial::MedialParams::default())?;
+        let sk = medial_axis(&c.points, &MedialParams::default())?;
         let t_med = t.elapsed();
         let t = Instant::now();
-        let l = lfs::local_feature_size(&c.points, &sk)?;
+        let l = local_feature_size(&c.points, &sk)?;
         let t_lfs = t.elapsed();
         let t = Instant::now();
-        let g = sampling::gamma_sample(&c.points, &l, 1.0 / 3.0)?;
+        let g = gamma_sample(&c.points, &l, 1.0 / 3.0)?;
         let t_g = t.elapsed();
         println!(
             "n={n:6} resample {:8.3} ms  medial {:8.3} ms  lfs {:8.3} ms  gamma {:8.3} ms ({} samples)",

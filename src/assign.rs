@@ -1,19 +1,6 @@
-//! Dense linear assignment: the shortest augmenting path form of Jonker & Volgenant (LAPJV) as
-//! described by Crouse, *On implementing 2D rectangular assignment algorithms* (IEEE TAES 2016),
-//! the algorithm behind `scipy.optimize.linear_sum_assignment`.
+//! Dense linear assignment (Jonker & Volgenant, LAPJV).
 //!
-//! Why it is written here rather than taken from a crate: the `lapjv` crate is square-only, takes
-//! an `ndarray` matrix and has no notion of forbidden (+inf) entries; `pathfinding`'s
-//! `kuhn_munkres` needs a weight type with `Ord` (so not `f64`) and maximises. Matching needs f64
-//! costs, rectangular matrices, +inf as "forbidden", clear errors on NaN, and deterministic ties
-//! (ideally scipy's, so that the Python tests can compare against it) — about 150 lines.
-//!
-//! Tie rule (deterministic, the same as scipy's): rows are inserted in increasing index order (for
-//! a matrix with more rows than columns, the transpose is solved, so "rows" are the columns); each
-//! insertion runs a Dijkstra search over the columns, scanning the not-yet-reached columns in the
-//! order of an array that starts as `cols-1, ..., 1, 0` and from which reached columns are removed
-//! by swapping in the last entry; among columns at equal tentative distance the first in that scan
-//! wins, except that a free column beats an assigned one. A constant matrix thus gives the identity.
+//! What a user needs to know is on [`lapjv`] (the stage is used through the crate root).
 
 use crate::error::{Error, Result};
 
@@ -54,6 +41,23 @@ impl Assignment {
 /// O(k² · l) for k = min(rows, cols) and l = max(rows, cols) in the worst case (k Dijkstra
 /// searches over l columns, each step O(l)); O(k · l) memory when the matrix is transposed, O(l)
 /// otherwise.
+///
+/// Dense linear assignment: the shortest augmenting path form of Jonker & Volgenant (LAPJV) as
+/// described by Crouse, *On implementing 2D rectangular assignment algorithms* (IEEE TAES 2016),
+/// the algorithm behind `scipy.optimize.linear_sum_assignment`.
+///
+/// Why it is written here rather than taken from a crate: the `lapjv` crate is square-only, takes
+/// an `ndarray` matrix and has no notion of forbidden (+inf) entries; `pathfinding`'s
+/// `kuhn_munkres` needs a weight type with `Ord` (so not `f64`) and maximises. Matching needs f64
+/// costs, rectangular matrices, +inf as "forbidden", clear errors on NaN, and deterministic ties
+/// (ideally scipy's, so that the Python tests can compare against it) — about 150 lines.
+///
+/// Tie rule (deterministic, the same as scipy's): rows are inserted in increasing index order (for
+/// a matrix with more rows than columns, the transpose is solved, so "rows" are the columns); each
+/// insertion runs a Dijkstra search over the columns, scanning the not-yet-reached columns in the
+/// order of an array that starts as `cols-1, ..., 1, 0` and from which reached columns are removed
+/// by swapping in the last entry; among columns at equal tentative distance the first in that scan
+/// wins, except that a free column beats an assigned one. A constant matrix thus gives the identity.
 pub fn lapjv(cost: &[f64], rows: usize, cols: usize) -> Result<Assignment> {
     if rows.checked_mul(cols) != Some(cost.len()) {
         return Err(Error::InvalidInput(format!(

@@ -1,12 +1,16 @@
 //! The one error type of the crate.
 //!
-//! Messages are short, lowercase and say what is wrong and where ("mask has no foreground pixels",
-//! "point 12 is not finite"). Callers that process many shapes add the shape's name or index around
-//! them (see [`Error::in_shape`]).
+//! What a user needs to know is on [`Error`] (the stage is used through the crate root).
 
 use std::path::PathBuf;
 
 /// Everything that can go wrong in medialmark.
+///
+/// The one error type of the crate.
+///
+/// Messages are short, lowercase and say what is wrong and where ("mask has no foreground pixels",
+/// "point 12 is not finite"). Callers that process many shapes add the shape's name or index around
+/// them (see [`Error::in_shape`]).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {

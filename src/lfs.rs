@@ -1,18 +1,6 @@
 //! Local feature size of a contour (paper section 2.2).
 //!
-//! The local feature size `LFS(p)` of a point `p` of a curve is its distance to the curve's medial
-//! axis (Amenta & Bern). The medial axis of a *curve* has two sides: the part inside the curve
-//! and the part outside it. Both count — this is Amenta's definition, and it matters for shapes
-//! such as hands: between two fingers the inside axis is a finger-width away, but the outside
-//! axis of the narrow gap between the fingers runs much closer to the boundary at the bottom of
-//! the concavity, and a sampling that ignored it would put too few points where two parts of the
-//! boundary come close to each other.
-//!
-//! The axis is taken as the union of its edges (segments), not only its vertices, and the
-//! distance is exact for that union. A side whose pruned axis is empty contributes infinity.
-//! [`medial_axis`](crate::medial::medial_axis) never leaves the interior side empty: when no edge
-//! survives pruning (a disc) it keeps the centre of the maximal inscribed circle, so the LFS of a
-//! circle is its radius, the maximal inscribed radius.
+//! What a user needs to know is on [`local_feature_size`] (the stage is used through the crate root).
 
 use crate::error::{Error, Result};
 use crate::geometry::{bounding_box, point_segment_dist2, Point};
@@ -33,6 +21,22 @@ use crate::medial::{MedialAxis, Skeleton};
 /// each of the n contour points is then queried nearest-first, starting from its distance to the
 /// previous point's nearest segment (at most `LFS(p_(i-1)) + |p_i - p_(i-1)|`), so a query visits O(log m) nodes on
 /// well-behaved shapes: O((n + m) log m) in all (worst case O(n m) for adversarial layouts).
+///
+/// Local feature size of a contour (paper section 2.2).
+///
+/// The local feature size `LFS(p)` of a point `p` of a curve is its distance to the curve's medial
+/// axis (Amenta & Bern). The medial axis of a *curve* has two sides: the part inside the curve
+/// and the part outside it. Both count — this is Amenta's definition, and it matters for shapes
+/// such as hands: between two fingers the inside axis is a finger-width away, but the outside
+/// axis of the narrow gap between the fingers runs much closer to the boundary at the bottom of
+/// the concavity, and a sampling that ignored it would put too few points where two parts of the
+/// boundary come close to each other.
+///
+/// The axis is taken as the union of its edges (segments), not only its vertices, and the
+/// distance is exact for that union. A side whose pruned axis is empty contributes infinity.
+/// [`medial_axis`](crate::medial::medial_axis) never leaves the interior side empty: when no edge
+/// survives pruning (a disc) it keeps the centre of the maximal inscribed circle, so the LFS of a
+/// circle is its radius, the maximal inscribed radius.
 pub fn local_feature_size(contour: &[Point], skeleton: &Skeleton) -> Result<Vec<f64>> {
     if contour.is_empty() {
         return Err(Error::InvalidInput("contour is empty".into()));

@@ -3,25 +3,45 @@
 //! Automatic landmarking of 2D shapes from the medial axis, after Xie & Heng, *Shape Modeling Using
 //! Automatic Landmarking* (MICCAI 2005).
 //!
-//! The pipeline, one module per stage, in the order the data flows:
+//! Every stage is a function at the crate root, in the order the data flows:
 //!
-//! 1. [`mask`]: an image or pixel array to a binary mask (its largest component, holes filled);
-//! 2. [`contour`]: the traced outline (or a given polygon) validated, smoothed and resampled at
-//!    uniform arc length;
-//! 3. [`medial`]: the medial axis from the constrained Delaunay triangulation (`spade`), pruned,
-//!    with its endings and their two ending tangents;
-//! 4. [`lfs`]: the local feature size of every contour point;
-//! 5. [`sampling`]: γ-sampling (every point within γ·LFS of a sample);
-//! 6. [`descriptor`]: shape contexts and the χ² cost;
-//! 7. [`matching`]: the correspondence of two shapes in any pose (endings aligned in cyclic order,
-//!    the consecutive assignment inside each segment pair, elastic refinement), built on
-//!    [`assign`] (Jonker–Volgenant);
-//! 8. [`groupwise`]: all pairs, the reference of least total cost, its landmarks carried to every
-//!    shape.
+//! 1. **Mask**: [`read_mask`] (an image file) or [`binarize`] (a pixel array, [`Pixels`]) with
+//!    [`MaskParams`] to a [`Mask`]; [`largest_component`] keeps its largest [`Component`], holes
+//!    filled.
+//! 2. **Contour**: [`trace_boundary`] the mask's outline (or take a given polygon);
+//!    [`resample`] validates it ([`validate_polygon`]), smooths it and resamples it at uniform
+//!    arc length ([`ContourParams`], [`DEFAULT_MASK_SMOOTHING`]) into a [`Contour`].
+//! 3. **Medial axis**: [`medial_axis`] from the constrained Delaunay triangulation (`spade`),
+//!    pruned ([`MedialParams`]), with its endings and their two ending tangents ([`MedialAxis`],
+//!    its [`Skeleton`]).
+//! 4. **Local feature size** of every contour point: [`local_feature_size`].
+//! 5. **Sampling**: [`gamma_sample`], every contour point within γ·LFS of a sample
+//!    ([`satisfies_gamma`] checks it); the baselines [`even_sample`] and [`curvature_sample`].
+//! 6. **Descriptors**: [`shape_contexts`] ([`ShapeContextParams`], [`ShapeContexts`]) and the χ²
+//!    cost ([`chi2`], [`chi2_matrix`]).
+//! 7. **Matching**: [`match_shapes`] (or [`match_inputs`] on [`MatchInput`]s) with
+//!    [`MatchParams`] ([`Method`], [`Pose`]): the correspondence of two shapes in any pose
+//!    (endings aligned in cyclic order, the consecutive assignment inside each segment pair,
+//!    elastic refinement), a [`Correspondence`] of [`Anchor`]s and [`Segment`]s, built on
+//!    [`lapjv`] (Jonker–Volgenant, an [`Assignment`]).
+//! 8. **Groupwise**: [`landmark`] with [`GroupwiseParams`] ([`Reference`], [`Unmatched`],
+//!    [`Progress`]): all pairs, the reference of least total cost, its landmarks carried to every
+//!    shape ([`Landmarks`]).
 //!
-//! [`Shape`] runs stages 1–5 once and holds the results; [`synthetic`] makes test shapes;
-//! [`geometry`] and [`rng`] are the small shared helpers. Every fallible function returns
-//! [`Result`] with the one [`Error`] enum.
+//! [`Shape`] ([`ShapeParams`]) runs stages 1–5 once and holds the results. Every fallible function
+//! returns [`Result`] with the one [`Error`] enum. [`SplitMix64`] is the seeded stream behind
+//! every random choice.
+//!
+//! Three public modules group what would crowd the root or does not belong to the pipeline:
+//! - [`synthetic`]: the deterministic test shapes (hands, kidneys, primitives) and the polygon
+//!   rasteriser, a family of generators named by what they draw (`synthetic::hand`,
+//!   `synthetic::circle`);
+//! - [`geometry`]: the small 2D helpers outlines need (distances, areas, orientation, segment
+//!   tests), whose short names (`dist`, `orient`) would say little at the root; [`Point`] is also
+//!   at the root;
+//! - [`runner`]: what running [`landmark_with`]'s matches elsewhere takes (a
+//!   [`Runner`](runner::Runner), the blocks of work and the functions that compute them), needed
+//!   only to write a runner.
 //!
 //! ```
 //! use medialmark::{landmark, match_shapes, synthetic, GroupwiseParams, MatchParams, Shape, ShapeParams};
@@ -44,33 +64,278 @@
 //! assert!(lm.points.iter().all(|p| p.len() == lm.points[0].len()));
 //! # Ok::<(), medialmark::Error>(())
 //! ```
+//!
+//! # Matching, stage by stage
+//!
+//! [`Method::Medial`], medialmark's default, runs these stages; [`Method::XieHeng`] is the
+//! paper's method (stages 1–5 with a linear assignment in 1 and no regularisation in 4):
+//!
+//! 0. **Pose** ([`MatchParams::pose`], [below](#pose)). With [`Pose::Auto`] (the default) `b` is
+//!    rotated (and, with [`MatchParams::reflection`], mirrored) into `a`'s frame before any
+//!    descriptor is compared: candidate rotations from a Procrustes scan over cyclic shifts are
+//!    each matched in full and ranked by the elastic energy of the result. Measured on the
+//!    ground-truth benchmark (`benches/correspondence_gt.py`, tuning split, mean error in % of
+//!    √area): with a fixed frame the error is 190 % over the full circle of rotations, with
+//!    tangent-relative descriptors (`rotation_invariant`) 1.35 % on held-out shapes but with
+//!    whole-contour slips, with the estimated pose 1.49 % before and 0.29 % after the elastic
+//!    refinement (stage 6). Ranking candidates by mean χ² instead of elastic energy picked a
+//!    wrong 120° rotation on 12 of 80 pairs of the 3-fold Momocs hearts (p90 of the human
+//!    landmark transfer 1.01 against 0.14 of √area).
+//! 1. **Endings.** [`Method::Medial`]: the endings, ordered by their tips along the contour,
+//!    are aligned as two cyclic sequences (the module `endings`): matched pairs never cross, an
+//!    unmatched ending costs half the dummy cost, so a finger is never skipped while its
+//!    neighbour gets two, and k-fold symmetric shapes get a rotation of their arms.
+//!    [`Method::XieHeng`]: the χ² cost between the shape contexts of the medial-axis endings of
+//!    the two shapes is solved by [`lapjv`] on the matrix
+//!    `min(cost, dummy_cost)`; pairs whose real cost is `>= dummy_cost` are then dropped. This is
+//!    exactly the dummy-padded assignment in which leaving
+//!    a pair of endings unmatched costs `dummy_cost` (so endings may stay unmatched when the counts
+//!    differ and also when their best real cost is too high), without building the padded matrix.
+//! 2. **Tangent points.** Each matched ending pair maps its two boundary contact points
+//!    `t0 → t0'` and `t1 → t1'`. The contact points are ordered as in
+//!    [`MedialAxis::tangents`](crate::medial::MedialAxis::tangents) (walking the contour forward
+//!    from `t0` to `t1` passes through the tip) and both contours are positively oriented, so this
+//!    is the only orientation-preserving mapping; the paper's alternative, the crossed mapping
+//!    `t0 → t1', t1 → t0'`, would reverse the direction of travel at the tip and make the two
+//!    anchors of one ending pair enclose a short arc on one shape and nearly the whole contour on
+//!    the other (measured on the Momocs hearts: choosing by χ² picked it for many sharp tips,
+//!    whose two contact points have near-identical descriptors, and those pairs gave the largest
+//!    landmark-transfer errors). Contact points are contour indices; each is
+//!    **snapped to the nearest sample** along the contour (so the landmarks stay the γ-samples), the
+//!    earlier sample on a tie. Each mapping is an *anchor* `(sample of a, sample of b)`; repeated
+//!    anchors are merged.
+//! 3. **Order consistency.** Anchors that would break the common cyclic order would make the
+//!    segments cross. The kept anchors are the **largest subset whose order along a's contour is a
+//!    cyclic rotation of their order along b's** (both strictly increasing), and among subsets of
+//!    that size the one with the smallest summed anchor χ². Found exactly: for every rotation a
+//!    maximum-size / minimum-cost increasing subsequence with a Fenwick tree, O(k² log k) for k
+//!    anchors.
+//! 4. **Segments.** Consecutive kept anchors cut both contours into corresponding segments. Inside
+//!    each, the side with fewer interior samples (m) has every sample matched, in order, to m of the
+//!    other side's n interior samples, minimising the summed χ² — a dynamic programme over the
+//!    O(m·(n−m+1)) band of feasible cells; ties prefer the earlier sample of the longer side.
+//!    [`Method::Medial`] adds to each pair's χ² an arc-length regularisation
+//!    ([`MatchParams::regularization`]): on smooth stretches, where neighbouring shape contexts
+//!    barely differ, the plain programme pushes the matches to the start of the segment.
+//! 5. **Fallback.** With no kept anchor (e.g. a circle has no medial endings) the same order
+//!    preserving programme runs over the whole contour for every cyclic start: sample 0 of the
+//!    shape with fewer samples is matched to each sample of the other in turn and the cheapest
+//!    result is kept ([`Correspondence::fallback`] is then `true`). Optimal paths of different
+//!    starts do not cross, so a divide and conquer over the starts (Maes 1990) confines each
+//!    start's programme to the strip between two solved ones: O(n·m·log n), not O(n·m·(n − m)).
+//!
+//! 6. **Refinement** ([`Method::Medial`], [`MatchParams::refine`], [below](#elastic-refinement)): the
+//!    partners on `b` are moved to where an elastic (square-root-velocity) registration of the
+//!    two outlines within a band around the medial map puts them: continuous contour positions
+//!    ([`Correspondence::positions_b`]), between `b`'s samples.
+//!
+//! [`match_shapes`] picks the samples: `a`'s γ-samples, and on `b` its γ-samples
+//! ([`Method::XieHeng`]) or `density ×` as many evenly spaced candidates ([`Method::Medial`]).
+//!
+//! The pairs are returned in the curve order of `a` (increasing sample index of `a`); every pair's
+//! cost is the χ² of the two samples' shape contexts and [`Correspondence::cost`] is their sum.
+//! Every sample of the shape with fewer samples within each segment is matched, so there are at most
+//! `min(a.samples.len(), b.samples.len())` pairs.
+//!
+//! **Symmetry.** With [`Pose::Fixed`] and each shape offering its own samples, when every stage
+//! has a unique optimum — the generic case for real-valued
+//! descriptors — `match_inputs(b, a)` gives the same pairs with the roles swapped and the same
+//! cost: χ² is exactly symmetric, the assignment, the subset and the
+//! segment programme (whose shorter/longer roles do not depend on the argument order) are all
+//! symmetric problems. With ties (e.g. equal integer costs) the tie rules may pick different
+//! optima in the two directions.
+//!
+//! Baselines: [`Method::ShapeContext`] (Belongie et al.) — one global
+//! [`lapjv`] assignment on the sample χ² matrix, no order constraint;
+//! [`Method::ArcLength`] — the samples of the shape with
+//! fewer samples at their proportional arc-length position on the other (`j = ⌊i·n_long/n_short⌋`,
+//! plus a cyclic shift), with the shift of minimum summed χ².
+//!
+//! ## Pose
+//!
+//! Pose: the rotation (and, if asked, reflection) that brings shape `b` into the frame of shape
+//! `a` before their shape contexts are compared ([`Pose::Auto`]).
+//!
+//! Shape contexts with absolute angles discriminate well (the top of a shape is not its bottom)
+//! but only between shapes in the same pose; tangent-relative angles are invariant but lose that
+//! discrimination (measured: 5-armed stars skip an arm in 14 of 20 groupwise results with them).
+//! So the pose is estimated first and the absolute-angle match runs in the aligned frame:
+//!
+//! 1. **Candidates.** Both contours are taken at [`REFERENCE_POINTS`]
+//!    points of even arc length, centred, as complex numbers. For every cyclic shift `s` the best
+//!    similarity fit of `b` (shifted by `s`) onto `a` has rotation `arg c_s` and quality
+//!    `|c_s| / (‖a‖ ‖b‖)` with `c_s = Σ_k a_k · conj(b_{k+s})` (complex Procrustes). The local
+//!    maxima of the quality over `s` are the candidate poses, best first, at most
+//!    `candidates` of them at least [`MIN_SEPARATION`] radians apart. With `reflection`, the
+//!    mirrored `b` is scanned the same way.
+//! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
+//!    recomputed, and the match run (on every k-th of `b`'s dense candidates when it offers
+//!    several times as many as `a` has samples); the candidate of least elastic energy
+//!    (`refine::energy` at 256 points) wins, the mean χ² per pair breaking ties and standing in
+//!    where the energy is undefined. The shift scan alone is not trusted: it compares even
+//!    arc-length parametrisations, which a non-uniform stretch of the outline (a longer finger)
+//!    misaligns.
+//! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
+//!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
+//!    when it lowers the energy. Only the winner is then matched on all of `b`'s candidates.
+//!
+//! Every step depends only on relative positions, so the result is the same for any rotation,
+//! scale, translation or start point of either input (up to rounding).
+//!
+//! Runtime:
+//! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
+//! computation and one match per candidate and the refinement.
+//!
+//! ## Elastic refinement
+//!
+//! Elastic refinement of a correspondence ([`Method::Medial`], the last stage):
+//! the partners on `b` are moved off the sample grid to where the outline's geometry says they
+//! belong.
+//!
+//! The medial stages fix the structure (which part goes where) but place a partner only as well
+//! as a 60-bin shape context tells neighbouring contour points apart, which on smooth stretches
+//! is poorly (measured on warped MPEG-7 / Kimia-99 shapes: 1.4 % of √area mean error, against
+//! 0.8 % for elastic registration). This stage registers the two outlines elastically *inside a
+//! band around the medial correspondence*:
+//!
+//! 1. Both contours are taken at [`REFINE_POINTS`] points of even arc length, lengths scaled to
+//!    1, `b` in `a`'s frame (the match's pose, corrected by the rotation that superimposes the
+//!    matched pairs).
+//! 2. A path through the grid `(i on a, j on b)` with steps `(di, dj)` in 1..=3 costs, per step,
+//!    the square-root-velocity distance of the two chords `A`, `B` it joins,
+//!    `|A| + |B| − 2 A·B / √(|A| |B|)` — zero exactly when the chords are equal, so stretching and
+//!    turning are both paid for (Srivastava et al.'s elastic metric on polygons). A dynamic
+//!    programme finds the cheapest closed path within `±`[`REFINE_BAND`] of the medial map.
+//! 3. The cycle is closed at the medial map's partner of `a`'s grid point 0; a second pass
+//!    starts half-way round at the first pass's partner there, so no point keeps the error of
+//!    the arbitrary first start.
+//!
+//! The partner of each pair is then `a`'s sample carried along the refined path (a continuous
+//! contour parameter of `b`, [`Correspondence::positions_b`]).
+//!
+//! Runtime:
+//! O(R · w · 7) per pass for R grid points and a band w wide: two passes at
+//! `COARSE_POINTS` in ±[`REFINE_BAND`] of the perimeter, two at [`REFINE_POINTS`] in
+//! ±`FINE_BAND` grid points, plus O(R) resampling. The chords are computed once per pass
+//! (`Chords`): 2.2× fewer instructions in the passes than chord by chord (callgrind on
+//! `cargo run --release --example match_time 1`), with the same paths bit for bit.
+//!
+//! # Groupwise landmarking
+//!
+//! Groupwise landmarking (paper section 4): match the shapes pairwise, take the shape with the
+//! least matching cost as the reference, and carry its samples to every other shape.
+//!
+//! - Reference: the shape `r` minimising `Σ_j cost(r, j) / pairs(r, j)`, the summed *mean* χ² per
+//!   correspondence over its matches against all other shapes. The paper sums raw match costs; a
+//!   raw sum favours the shape with the fewest samples (fewer terms), so it is normalised per
+//!   correspondence here.
+//! - Choosing it ([`Reference`]): [`Reference::Exact`] computes the criterion of every shape from
+//!   all S² − S ordered matches, as the paper does. That is hopeless for large cohorts, so above
+//!   [`AUTO_EXACT_LIMIT`] shapes the default is [`Reference::Sampled`], a medoid local search:
+//!   the criterion (against all S shapes, so it is exact for every shape it is computed for) of a
+//!   seeded sample of `candidates` shapes, then of the `candidates` shapes nearest to the best so
+//!   far by mean cost, round after round until the best stops changing or `rounds` is reached.
+//!   Shapes that match the current best cheaply are the likely better medoids; the search stops
+//!   at a shape that is the best among its nearest neighbours. It costs at most
+//!   `rounds · candidates · (S − 1)` matches instead of S² − S, and its cost table is
+//!   `rows × S`, not S × S. `benches/reference_choice.py` measures how often it agrees with the
+//!   exact choice.
+//! - Landmarks: the reference's samples. On shape `k` a landmark is the sample of `k` matched to it
+//!   by `match(r, k)`; where a reference sample has no partner on `k`, the default
+//!   ([`Unmatched::Interpolate`]) places it by arc-length interpolation between the partners of
+//!   its nearest matched neighbours along the reference curve, so every shape carries all L
+//!   landmarks; [`Unmatched::Drop`] keeps only the samples matched in every shape, as the paper
+//!   did.
+//! - Candidates on the other shapes: for the final transfer `match(r, k)` the reference keeps its
+//!   γ-samples, but shape `k` offers `density × L` evenly spaced candidate points
+//!   ([`GroupwiseParams::density`], default 4) instead of its own γ-samples. The consecutive
+//!   assignment then chooses, in order, which candidate each landmark lands on. With only `k`'s
+//!   own (sparse) γ-samples to choose from, every landmark would be snapped to the nearest of them
+//!   — a tangential jitter of up to half a sample spacing that the shape model would count as
+//!   shape variation. The pairwise costs that choose the reference use the γ-samples on both sides.
+//! - Poses: every match estimates the pose of its second shape
+//!   ([`Pose::Auto`]). The S² (or sampled) cost-table matches take it
+//!   from the Procrustes scan alone (one candidate): they
+//!   only rank the shapes as references. The S − 1 final transfers run the full pose search
+//!   and the elastic refinement ([pose](#pose) and
+//!   [elastic refinement](#elastic-refinement)).
+//! - Pose consensus
+//!   ([`GroupwiseParams::consensus`], with [`Pose::Auto`]): a
+//!   near-circular or 2-fold outline does not fix its own rotation, so a shape of a pre-aligned
+//!   group can be
+//!   matched turned. When the estimated rotations agree (mean resultant length ≥ 0.5, S ≥ 5),
+//!   every shape turned more than 60° from the group's mean rotation is matched again near it
+//!   ([`Pose::Near`]), and that match is kept when its elastic energy
+//!   is at most 1.25 times the free match's. It depends on rotations relative to the reference
+//!   only, so results stay
+//!   invariant to the poses of the inputs wherever their outlines decide.
+//! - Where the work runs ([`Runner`](runner::Runner)): the matches are cut into
+//!   [`CostBlock`](runner::CostBlock)s and [`TransferBlock`](runner::TransferBlock)s of about [`GroupwiseParams::block_size`] matches. [`Local`](runner::Local) runs them here,
+//!   one block at a time, each on all of rayon's threads; the Python layer has a runner that sends
+//!   them to a `concurrent.futures.Executor` (a process pool, a Dask cluster). A block's result
+//!   is a pure function of its shapes and the parameters ([`cost_block`](runner::cost_block), [`transfer_block`](runner::transfer_block)),
+//!   and the results are placed by index before anything is summed, so the output is
+//!   bit-identical whatever the runner, the block size or the thread count.
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used))]
 
-pub mod assign;
-pub mod contour;
-pub mod descriptor;
-pub mod error;
+mod assign;
+mod contour;
+mod descriptor;
+mod error;
 pub mod geometry;
 mod graph;
-pub mod groupwise;
-pub mod lfs;
-pub mod mask;
-pub mod matching;
-pub mod medial;
+mod groupwise;
+mod lfs;
+mod mask;
+mod matching;
+mod medial;
 #[cfg(feature = "python")]
 mod python;
-pub mod rng;
-pub mod sampling;
-pub mod shape;
+mod rng;
+mod sampling;
+mod shape;
 pub mod synthetic;
 #[cfg(test)]
 pub(crate) mod testutil;
 
+pub use assign::{lapjv, Assignment};
+pub use contour::{
+    resample, trace_boundary, validate_polygon, Contour, ContourParams, DEFAULT_MASK_SMOOTHING,
+    MAX_COORDINATE, MAX_SMOOTHING_FRACTION,
+};
+pub use descriptor::{
+    chi2, chi2_matrix, mean_pairwise_distance, shape_contexts, shape_contexts_with_scale,
+    ShapeContextParams, ShapeContexts,
+};
 pub use error::{Error, Result};
 pub use geometry::Point;
-pub use groupwise::{landmark, GroupwiseParams, Landmarks};
-pub use matching::{match_shapes, Correspondence, MatchParams, Method, Pose};
+pub use groupwise::{
+    landmark, landmark_with, GroupwiseParams, Landmarks, Progress, Reference, Unmatched,
+    AUTO_EXACT_LIMIT,
+};
+pub use lfs::local_feature_size;
+pub use mask::{binarize, largest_component, read_mask, Component, Mask, MaskParams, Pixels};
+pub use matching::{
+    angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
+    MatchParams, Method, Pose, Segment, DEFAULT_DENSITY, DEFAULT_GAMMA, DEFAULT_REGULARIZATION,
+    MIN_SEPARATION, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS,
+};
+pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};
+pub use rng::{splitmix64, SplitMix64};
+pub use sampling::{curvature_sample, even_sample, gamma_sample, satisfies_gamma};
 pub use shape::{Shape, ShapeParams};
+
+pub mod runner {
+    //! Running the matches of [`landmark_with`](crate::landmark_with) elsewhere: a [`Runner`] is
+    //! handed [`Job`]s of [`CostBlock`]s and [`TransferBlock`]s and returns what [`cost_block`]
+    //! and [`transfer_block`] compute for them; [`Local`] runs them here (what
+    //! [`landmark`](crate::landmark) uses). [`resolve`] fixes the parameters every block of one
+    //! run must share.
+    pub use crate::groupwise::{
+        cost_block, resolve, transfer_block, CostBlock, Job, Local, PairCost, Runner,
+        TransferBlock, Transferred,
+    };
+}
 
 // The README's Rust quick start is compiled and run as a doctest (its other code blocks are
 // marked as bash, python or text, which rustdoc does not run).

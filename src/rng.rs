@@ -1,15 +1,6 @@
 //! The crate's one seeded random stream: splitmix64 (Steele, Lea & Flood 2014).
 //!
-//! Tiny, fast, and good enough for shape jitter, test inputs and insertion orders; every use in
-//! the crate is deterministic (a fixed seed), so results are reproducible to the bit. Not for
-//! cryptography.
-//!
-//! ```
-//! use medialmark::rng::SplitMix64;
-//! let mut rng = SplitMix64::new(7);
-//! let u = rng.next_f64();
-//! assert!((0.0..1.0).contains(&u));
-//! ```
+//! What a user needs to know is on [`SplitMix64`] (the stage is used through the crate root).
 
 /// The splitmix64 increment (the golden-ratio "gamma", `2^64 / φ` rounded to odd).
 const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -31,6 +22,19 @@ pub fn splitmix64(z: u64) -> u64 {
 
 /// A splitmix64 stream: the state advances by a fixed odd increment and each output is the mix
 /// of the new state.
+///
+/// The crate's one seeded random stream: splitmix64 (Steele, Lea & Flood 2014).
+///
+/// Tiny, fast, and good enough for shape jitter, test inputs and insertion orders; every use in
+/// the crate is deterministic (a fixed seed), so results are reproducible to the bit. Not for
+/// cryptography.
+///
+/// ```
+/// use medialmark::SplitMix64;
+/// let mut rng = SplitMix64::new(7);
+/// let u = rng.next_f64();
+/// assert!((0.0..1.0).contains(&u));
+/// ```
 #[derive(Clone, Debug)]
 pub struct SplitMix64 {
     state: u64,

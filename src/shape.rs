@@ -180,7 +180,7 @@ impl Shape {
     }
 
     /// Builds a shape from raw pixels (row-major, `width * height` values), with the foreground
-    /// rule of [`crate::mask`] and [`ShapeParams::mask`].
+    /// rule of [`MaskParams`](crate::MaskParams) and [`ShapeParams::mask`].
     ///
     /// # Errors
     /// As [`mask::binarize`] and [`Shape::from_mask`].

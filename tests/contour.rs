@@ -7,13 +7,13 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use medialmark::contour::{
+use medialmark::geometry::{dist, point_segment_dist, signed_area, Point};
+use medialmark::Error;
+use medialmark::SplitMix64;
+use medialmark::{binarize, largest_component, read_mask, Mask, MaskParams, Pixels};
+use medialmark::{
     resample, trace_boundary, validate_polygon, ContourParams, DEFAULT_MASK_SMOOTHING,
 };
-use medialmark::geometry::{dist, point_segment_dist, signed_area, Point};
-use medialmark::mask::{binarize, largest_component, read_mask, Mask, MaskParams, Pixels};
-use medialmark::rng::SplitMix64;
-use medialmark::Error;
 
 fn data_root() -> PathBuf {
     match std::env::var_os("MEDIALMARK_DATA") {

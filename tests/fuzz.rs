@@ -16,12 +16,12 @@ use std::io::Cursor;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use medialmark::assign::lapjv;
-use medialmark::descriptor::ShapeContextParams;
 use medialmark::geometry::Point;
-use medialmark::mask::{binarize, read_mask, MaskParams, Pixels};
-use medialmark::matching::{match_inputs, MatchInput, MatchParams, Method};
-use medialmark::medial::MedialParams;
+use medialmark::lapjv;
+use medialmark::MedialParams;
+use medialmark::ShapeContextParams;
+use medialmark::{binarize, read_mask, MaskParams, Pixels};
+use medialmark::{match_inputs, MatchInput, MatchParams, Method};
 use medialmark::{Error, Shape, ShapeParams};
 use proptest::prelude::*;
 use proptest::test_runner::Config as ProptestConfig;
@@ -591,9 +591,9 @@ macro_rules! expect {
 /// Every entry of the catalogue in `docs/robustness.md` gives the documented outcome.
 #[test]
 fn catalogue_of_bad_inputs() {
-    use medialmark::groupwise::{landmark, GroupwiseParams, Progress};
-    use medialmark::mask::Mask;
     use medialmark::synthetic::{circle, ellipse};
+    use medialmark::Mask;
+    use medialmark::{landmark, GroupwiseParams, Progress};
     let d = ShapeParams::default();
     let c50 = circle([0.0, 0.0], 10.0, 50);
     let scaled = |f: f64| -> Vec<Point> { c50.iter().map(|p| [p[0] * f, p[1] * f]).collect() };

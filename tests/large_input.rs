@@ -19,8 +19,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use medialmark::geometry::Point;
-use medialmark::mask::{binarize, MaskParams, Pixels};
-use medialmark::rng::SplitMix64;
+use medialmark::SplitMix64;
+use medialmark::{binarize, MaskParams, Pixels};
 use medialmark::{Shape, ShapeParams};
 
 static SERIAL: Mutex<()> = Mutex::new(());

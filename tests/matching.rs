@@ -3,10 +3,10 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use medialmark::assign::lapjv;
-use medialmark::descriptor::{chi2, shape_contexts, ShapeContextParams};
-use medialmark::matching::{match_inputs, MatchInput, MatchParams, Method, Pose};
+use medialmark::lapjv;
 use medialmark::Point;
+use medialmark::{chi2, shape_contexts, ShapeContextParams};
+use medialmark::{match_inputs, MatchInput, MatchParams, Method, Pose};
 
 /// A rounded "plus" shape r(θ) = 1 + 0.35 cos 4θ + 0.1 cos(θ − 0.5), `n` points, counter-clockwise.
 fn plus(n: usize, scale: f64, start: usize) -> Vec<Point> {

@@ -4,13 +4,13 @@
 
 mod common;
 
-use medialmark::contour::{resample, trace_boundary, ContourParams};
 use medialmark::geometry::{dist, Point};
-use medialmark::lfs::local_feature_size;
-use medialmark::mask::{largest_component, read_mask, MaskParams};
-use medialmark::medial::{medial_axis, MedialParams, Skeleton};
-use medialmark::sampling::{gamma_sample, satisfies_gamma};
+use medialmark::local_feature_size;
 use medialmark::synthetic::{circle, ellipse, hand, rectangle, HandParams};
+use medialmark::{gamma_sample, satisfies_gamma};
+use medialmark::{largest_component, read_mask, MaskParams};
+use medialmark::{medial_axis, MedialParams, Skeleton};
+use medialmark::{resample, trace_boundary, ContourParams};
 
 fn skel(c: &[Point]) -> Skeleton {
     medial_axis(c, &MedialParams::default()).unwrap()

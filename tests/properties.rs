@@ -12,13 +12,13 @@
 
 use std::f64::consts::TAU;
 
-use medialmark::assign::lapjv;
-use medialmark::descriptor::ShapeContextParams;
 use medialmark::geometry::{bounding_box, dist, Point};
-use medialmark::groupwise::{self, GroupwiseParams, Landmarks};
-use medialmark::matching::{match_inputs, MatchParams, Method};
-use medialmark::medial::MedialParams;
+use medialmark::lapjv;
 use medialmark::synthetic::{ellipse, hand_family, kidney_family};
+use medialmark::MedialParams;
+use medialmark::ShapeContextParams;
+use medialmark::{landmark, GroupwiseParams, Landmarks};
+use medialmark::{match_inputs, MatchParams, Method};
 use medialmark::{Error, Shape, ShapeParams};
 use proptest::prelude::*;
 use proptest::test_runner::Config as ProptestConfig;
@@ -271,7 +271,7 @@ proptest! {
         let params = GroupwiseParams::default()
             .with_matching(MatchParams::default().with_method(method))
             .with_density(density);
-        match groupwise::landmark(&shapes, &params, None) {
+        match landmark(&shapes, &params, None) {
             Ok(l) => {
                 prop_assert_eq!(l.points.len(), shapes.len());
                 let len = l.points[0].len();
@@ -554,7 +554,7 @@ proptest! {
             .collect();
         let method = [Method::Medial, Method::ShapeContext, Method::ArcLength][method as usize];
         let params = GroupwiseParams::default().with_matching(MatchParams::default().with_method(method));
-        let run = || groupwise::landmark(&shapes, &params, None).map(|l| bits(&l)).map_err(|e| e.to_string());
+        let run = || landmark(&shapes, &params, None).map(|l| bits(&l)).map_err(|e| e.to_string());
         let pool = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
         let r0 = run();
         let r1 = run();

@@ -1,21 +1,6 @@
 //! From a mask or a polygon to a dense, canonical contour.
 //!
-//! - [`trace_boundary`]: the sub-pixel outer boundary of a mask (marching squares at level 0.5,
-//!   pixel `(x, y)` centred at coordinates `(x, y)`).
-//! - [`validate_polygon`]: checks a user polygon (finite, at least three distinct points, non-zero
-//!   area, simple) and fixes its orientation.
-//! - [`resample`]: validates, optionally smooths (circular Gaussian along arc length), picks a
-//!   canonical start point and resamples at exactly uniform arc length.
-//!
-//! Orientation: every polygon this module returns has **positive** [`signed_area`] on `(x, y)`
-//! (the project's fixed orientation).
-//!
-//! # The default smoothing for mask contours
-//!
-//! A traced mask boundary is a staircase: its vertices are within half a pixel of the true curve,
-//! but its direction jumps by 45° at every step, which the medial axis turns into spurious
-//! branches. [`DEFAULT_MASK_SMOOTHING`] = 1.5 px was chosen by measurement: see
-//! `docs/contour-measurements.md`.
+//! What a user needs to know is on [`resample`] (the stage is used through the crate root).
 
 use crate::error::{Error, Result};
 use crate::geometry::{
@@ -26,7 +11,7 @@ use crate::mask::Mask;
 pub(crate) mod marching;
 
 /// Gaussian sigma, in pixels, recommended for contours traced from masks (see the
-/// [module docs](self) for the measurement). Use it as
+/// [`resample`] and `docs/contour-measurements.md` for the measurement). Use it as
 /// `ContourParams::default().with_smoothing(DEFAULT_MASK_SMOOTHING)` or [`ContourParams::for_mask`].
 pub const DEFAULT_MASK_SMOOTHING: f64 = 1.5;
 
@@ -269,6 +254,25 @@ pub const MAX_SMOOTHING_FRACTION: f64 = 20.0;
 /// # Runtime
 /// O(n + samples) plus, with smoothing, O(m · sigma / ds) for the m = perimeter / ds dense points
 /// (about 33 multiply-adds per dense point).
+///
+/// From a mask or a polygon to a dense, canonical contour.
+///
+/// - [`trace_boundary`]: the sub-pixel outer boundary of a mask (marching squares at level 0.5,
+///   pixel `(x, y)` centred at coordinates `(x, y)`).
+/// - [`validate_polygon`]: checks a user polygon (finite, at least three distinct points, non-zero
+///   area, simple) and fixes its orientation.
+/// - [`resample`]: validates, optionally smooths (circular Gaussian along arc length), picks a
+///   canonical start point and resamples at exactly uniform arc length.
+///
+/// Orientation: every polygon this module returns has **positive** [`signed_area`] on `(x, y)`
+/// (the project's fixed orientation).
+///
+/// # The default smoothing for mask contours
+///
+/// A traced mask boundary is a staircase: its vertices are within half a pixel of the true curve,
+/// but its direction jumps by 45° at every step, which the medial axis turns into spurious
+/// branches. [`DEFAULT_MASK_SMOOTHING`] = 1.5 px was chosen by measurement: see
+/// `docs/contour-measurements.md`.
 pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Contour> {
     params.validate()?;
     let poly = validate_polygon(polygon)?;

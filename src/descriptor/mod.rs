@@ -1,29 +1,33 @@
-//! Shape contexts (Belongie, Malik & Puzicha, *Shape Matching and Object Recognition Using Shape
-//! Contexts*, PAMI 2002): for each query point, a log-polar histogram of where the other points of a
-//! shape lie relative to it, and the χ² distance between two such histograms.
+//! Shape contexts and the χ² distance between them.
 //!
-//! Conventions (those of Belongie's reference code unless noted):
-//!
-//! - Distances are divided by the **mean pairwise distance** of `points`, so the histograms are
-//!   invariant to scale; they are differences of points, so they are invariant to translation.
-//! - `radial_bins` bins are log-spaced: `radial_bins` bin edges run geometrically from `r_inner` to
-//!   `r_outer` (times the mean distance). The innermost bin also holds everything closer than
-//!   `r_inner`; points at `r_outer` or beyond are **not counted** (Belongie discards them). With one
-//!   radial bin, that bin is `[0, r_outer)`.
-//! - `angular_bins` equal sectors, bin 0 starting at angle 0 (the +x axis) and going towards +y.
-//! - A point coincident with the query (closer than `1e-9` times the mean distance) is skipped, so a
-//!   sample's own position does not count in its own histogram.
-//! - Each histogram is normalised to sum 1. A query with no point in range keeps an all-zero
-//!   histogram; [`chi2`] of two empty histograms is 0, of an empty and a non-empty one 1.
-//! - Absolute angles by default. With [`ShapeContextParams::rotation_invariant`] each query's angles
-//!   are measured from its own reference direction (normally the local contour tangent). The shapes
-//!   users landmark are usually in a consistent pose, and there absolute angles discriminate better
-//!   (a rotation invariant descriptor cannot tell the top of a shape from the bottom by direction).
+//! What a user needs to know is on [`ShapeContextParams`] (the stage is used through the crate root).
 
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 
 /// Parameters of [`shape_contexts`].
+///
+/// Shape contexts (Belongie, Malik & Puzicha, *Shape Matching and Object Recognition Using Shape
+/// Contexts*, PAMI 2002): for each query point, a log-polar histogram of where the other points of a
+/// shape lie relative to it, and the χ² distance between two such histograms.
+///
+/// Conventions (those of Belongie's reference code unless noted):
+///
+/// - Distances are divided by the **mean pairwise distance** of `points`, so the histograms are
+///   invariant to scale; they are differences of points, so they are invariant to translation.
+/// - `radial_bins` bins are log-spaced: `radial_bins` bin edges run geometrically from `r_inner` to
+///   `r_outer` (times the mean distance). The innermost bin also holds everything closer than
+///   `r_inner`; points at `r_outer` or beyond are **not counted** (Belongie discards them). With one
+///   radial bin, that bin is `[0, r_outer)`.
+/// - `angular_bins` equal sectors, bin 0 starting at angle 0 (the +x axis) and going towards +y.
+/// - A point coincident with the query (closer than `1e-9` times the mean distance) is skipped, so a
+///   sample's own position does not count in its own histogram.
+/// - Each histogram is normalised to sum 1. A query with no point in range keeps an all-zero
+///   histogram; [`chi2`] of two empty histograms is 0, of an empty and a non-empty one 1.
+/// - Absolute angles by default. With [`ShapeContextParams::rotation_invariant`] each query's angles
+///   are measured from its own reference direction (normally the local contour tangent). The shapes
+///   users landmark are usually in a consistent pose, and there absolute angles discriminate better
+///   (a rotation invariant descriptor cannot tell the top of a shape from the bottom by direction).
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShapeContextParams {

@@ -1,40 +1,6 @@
 //! From pixels to a clean binary mask: decoding, the foreground rule, and the largest component.
 //!
-//! # The foreground rule
-//!
-//! [`binarize`] (and [`read_mask`], which decodes a file and then applies the same rule) decides
-//! which pixels are the object. Without options it does what users of mask files mean:
-//!
-//! - **`label` given**: foreground = pixels equal to `label` (bool pixels count as 0/1).
-//! - **`threshold` given**: foreground = pixels with value `> threshold`.
-//!   Giving both `label` and `threshold` is an [`Error::InvalidParameter`].
-//! - **bool** pixels: `true` is foreground.
-//! - **integer** pixels taking exactly two distinct values: the larger value is foreground
-//!   (so 0/1 and 0/255 masks both work). More than two values: the image is grey-scale and is
-//!   thresholded by Otsu's method (exact, on the distinct values; no binning), bright
-//!   (`value > t`) is foreground. A caller with a label image passes `label`.
-//! - **float** pixels: all values in `[0, 1]` and exactly two distinct values: the larger is
-//!   foreground; otherwise Otsu as for integers. NaN pixels are an [`Error::InvalidInput`] naming
-//!   the first bad pixel `(x, y)` (always); infinite pixels are rejected the same way unless
-//!   `label` or `threshold` is given.
-//! - **a single-valued image** (no contrast): the value `0` (or `false`) is all background, any
-//!   other value is all foreground; so it always ends in [`Error::EmptyMask`] or
-//!   [`Error::FullMask`].
-//! - **`invert`** flips the decision above.
-//! - Afterwards: no foreground pixel → [`Error::EmptyMask`]; no background pixel →
-//!   [`Error::FullMask`].
-//!
-//! For image files, 16-bit images stay 16-bit and 32-bit float images stay float. With an alpha
-//! channel, a **transparent pixel (alpha below half of its maximum) is background**, always (also
-//! with `invert`); the rule above is then applied to the luminance of the opaque pixels only, and
-//! if those all have the same luminance (a one-colour sprite on a transparent background) they
-//! are the foreground. **Colour** (an RGB or palette image with a pixel whose channels differ) is
-//! a photograph, not a mask: without a transparent pixel and without a `threshold` it is refused
-//! ([`Error::ColourImage`]) — the automatic rule would otherwise threshold its luminance into an
-//! arbitrary shape. With a `threshold` (or transparency) its luminance (Rec. 709 weights) is used.
-//! An RGB file whose pixels are all grey (a mask saved as RGB) is a grey image.
-//!
-//! Coordinates: `x` is the column, `y` the row; the data is row-major, `data[y * width + x]`.
+//! What a user needs to know is on [`MaskParams`] (the stage is used through the crate root).
 
 use std::path::Path;
 
@@ -141,7 +107,45 @@ impl Pixels<'_> {
     }
 }
 
-/// How [`binarize`] and [`read_mask`] pick the foreground (see the [module docs](self)).
+/// How [`binarize`] and [`read_mask`] pick the foreground (the rule is below).
+///
+/// From pixels to a clean binary mask: decoding, the foreground rule, and the largest component.
+///
+/// # The foreground rule
+///
+/// [`binarize`] (and [`read_mask`], which decodes a file and then applies the same rule) decides
+/// which pixels are the object. Without options it does what users of mask files mean:
+///
+/// - **`label` given**: foreground = pixels equal to `label` (bool pixels count as 0/1).
+/// - **`threshold` given**: foreground = pixels with value `> threshold`.
+///   Giving both `label` and `threshold` is an [`Error::InvalidParameter`].
+/// - **bool** pixels: `true` is foreground.
+/// - **integer** pixels taking exactly two distinct values: the larger value is foreground
+///   (so 0/1 and 0/255 masks both work). More than two values: the image is grey-scale and is
+///   thresholded by Otsu's method (exact, on the distinct values; no binning), bright
+///   (`value > t`) is foreground. A caller with a label image passes `label`.
+/// - **float** pixels: all values in `[0, 1]` and exactly two distinct values: the larger is
+///   foreground; otherwise Otsu as for integers. NaN pixels are an [`Error::InvalidInput`] naming
+///   the first bad pixel `(x, y)` (always); infinite pixels are rejected the same way unless
+///   `label` or `threshold` is given.
+/// - **a single-valued image** (no contrast): the value `0` (or `false`) is all background, any
+///   other value is all foreground; so it always ends in [`Error::EmptyMask`] or
+///   [`Error::FullMask`].
+/// - **`invert`** flips the decision above.
+/// - Afterwards: no foreground pixel → [`Error::EmptyMask`]; no background pixel →
+///   [`Error::FullMask`].
+///
+/// For image files, 16-bit images stay 16-bit and 32-bit float images stay float. With an alpha
+/// channel, a **transparent pixel (alpha below half of its maximum) is background**, always (also
+/// with `invert`); the rule above is then applied to the luminance of the opaque pixels only, and
+/// if those all have the same luminance (a one-colour sprite on a transparent background) they
+/// are the foreground. **Colour** (an RGB or palette image with a pixel whose channels differ) is
+/// a photograph, not a mask: without a transparent pixel and without a `threshold` it is refused
+/// ([`Error::ColourImage`]) — the automatic rule would otherwise threshold its luminance into an
+/// arbitrary shape. With a `threshold` (or transparency) its luminance (Rec. 709 weights) is used.
+/// An RGB file whose pixels are all grey (a mask saved as RGB) is a grey image.
+///
+/// Coordinates: `x` is the column, `y` the row; the data is row-major, `data[y * width + x]`.
 #[non_exhaustive]
 #[derive(Clone, Debug, Default)]
 pub struct MaskParams {
@@ -191,7 +195,7 @@ impl MaskParams {
     }
 }
 
-/// Turns pixels into a [`Mask`] by the foreground rule of the [module docs](self).
+/// Turns pixels into a [`Mask`] by the foreground rule of [`MaskParams`].
 ///
 /// # Errors
 /// [`Error::InvalidInput`] for a zero size, `width * height != pixels.len()`, or a NaN (or, for the
@@ -223,7 +227,7 @@ pub fn binarize(
 }
 
 /// Reads an image file (PNG, GIF, BMP, TIFF, JPEG, PNM) and applies the foreground rule of the
-/// [module docs](self) (16-bit kept, transparent pixels are background, colour only with a
+/// [`MaskParams`] (16-bit kept, transparent pixels are background, colour only with a
 /// threshold or transparency).
 ///
 /// # Errors

@@ -57,7 +57,7 @@ pub struct Correspondence {
     /// [`reflected`](Self::reflected) — to bring it into `a`'s frame; 0 with
     /// [`Pose::Fixed`](super::Pose::Fixed).
     pub rotation: f64,
-    /// The elastic energy ([`refine`](super::refine)'s square-root-velocity distance at 256
+    /// The elastic energy (the elastic refinement's square-root-velocity distance at 256
     /// points, near this correspondence) that ranked the pose candidates; `None` with
     /// [`Pose::Fixed`](super::Pose::Fixed) or where it is undefined. Lower means the outlines
     /// agree better in this pose.
@@ -65,7 +65,7 @@ pub struct Correspondence {
     /// Per pair, the partner's position on `b` as a continuous contour parameter (contour index
     /// `k + f` is `f` of the way from point `k` to `k + 1`). The sample's own index for every
     /// method but [`Method::Medial`] with [`MatchParams::refine`](super::MatchParams::refine),
-    /// which moves it to where the elastic refinement puts it ([`refine`](super::refine)).
+    /// which moves it to where the elastic refinement puts it ([`MatchParams::refine`](crate::MatchParams::refine)).
     pub positions_b: Vec<f64>,
     /// `true` when the mirror image of `b` matched
     /// (only with [`MatchParams::reflection`](super::MatchParams::reflection)). The pairs still

@@ -10,8 +10,8 @@ use crate::error::{Error, Result};
 /// Puts the samples of `a` and `b` in correspondence with `params.method` (see the module docs).
 ///
 /// ```
-/// use medialmark::descriptor::ShapeContextParams;
-/// use medialmark::matching::{match_inputs, MatchInput, MatchParams};
+/// use medialmark::ShapeContextParams;
+/// use medialmark::{match_inputs, MatchInput, MatchParams};
 ///
 /// // An ellipse, 200 contour points, counter-clockwise; the two ends of its major axis are the
 /// // medial-axis endings, touching the contour at one point each.

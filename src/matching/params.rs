@@ -57,7 +57,7 @@ impl std::str::FromStr for Method {
 /// relative to the first.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Pose {
-    /// Estimate the rotation (see [`pose`](super::pose)) and match in the aligned frame: the result
+    /// Estimate the rotation (see [Pose](crate#pose)) and match in the aligned frame: the result
     /// does not depend on the rotation of either input. The default.
     Auto,
     /// The shapes are already in a common pose: compare them as given (absolute angles).
@@ -65,7 +65,7 @@ pub enum Pose {
     /// The rotation of `b` relative to `a` is known to be about this many radians
     /// (counter-clockwise in x, y; [`Correspondence::rotation`](super::Correspondence::rotation)'s
     /// convention): `b` is matched there, then the rotation is refined as with [`Pose::Auto`].
-    /// Groupwise landmarking uses it for its pose consensus ([`crate::groupwise`]).
+    /// Groupwise landmarking uses it for its pose consensus ([`GroupwiseParams::consensus`](crate::GroupwiseParams::consensus)).
     Near(f64),
 }
 
@@ -113,11 +113,11 @@ pub struct MatchParams {
     /// Also try the mirror image of the second shape (left and right hands, leaves); default
     /// `false`. The mirrored pose is kept when it matches more cheaply.
     pub reflection: bool,
-    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [`pose`](super::pose)). With 1,
+    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [Pose](crate#pose)). With 1,
     /// the best shift of the Procrustes scan gives the rotation, with no ranking by elastic energy
     /// and no
     /// refinement: the fast estimate that groupwise landmarking uses for the cost table that
-    /// chooses the reference ([`crate::groupwise`]).
+    /// chooses the reference ([`landmark`](crate::landmark)).
     pub pose_candidates: usize,
     /// Weight of the arc-length regularisation of [`Method::Medial`]'s segment programme
     /// (default [`DEFAULT_REGULARIZATION`]): a pair whose relative positions along its segment
@@ -125,7 +125,7 @@ pub struct MatchParams {
     /// 0 gives the paper's programme.
     pub regularization: f64,
     /// [`Method::Medial`]: refine the partners on `b` elastically within a band around the
-    /// medial correspondence ([`refine`](super::refine)); default `true`.
+    /// medial correspondence ([elastic refinement](crate#elastic-refinement)); default `true`.
     pub refine: bool,
 }
 

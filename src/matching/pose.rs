@@ -1,35 +1,7 @@
 //! Pose: the rotation (and, if asked, reflection) that brings shape `b` into the frame of shape
 //! `a` before their shape contexts are compared ([`Pose::Auto`](super::Pose)).
 //!
-//! Shape contexts with absolute angles discriminate well (the top of a shape is not its bottom)
-//! but only between shapes in the same pose; tangent-relative angles are invariant but lose that
-//! discrimination (measured: 5-armed stars skip an arm in 14 of 20 groupwise results with them).
-//! So the pose is estimated first and the absolute-angle match runs in the aligned frame:
-//!
-//! 1. **Candidates.** Both contours are taken at [`REFERENCE_POINTS`](super::REFERENCE_POINTS)
-//!    points of even arc length, centred, as complex numbers. For every cyclic shift `s` the best
-//!    similarity fit of `b` (shifted by `s`) onto `a` has rotation `arg c_s` and quality
-//!    `|c_s| / (‖a‖ ‖b‖)` with `c_s = Σ_k a_k · conj(b_{k+s})` (complex Procrustes). The local
-//!    maxima of the quality over `s` are the candidate poses, best first, at most
-//!    `candidates` of them at least [`MIN_SEPARATION`] radians apart. With `reflection`, the
-//!    mirrored `b` is scanned the same way.
-//! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
-//!    recomputed, and the match run (on every k-th of `b`'s dense candidates when it offers
-//!    several times as many as `a` has samples); the candidate of least elastic energy
-//!    (`refine::energy` at 256 points) wins, the mean χ² per pair breaking ties and standing in
-//!    where the energy is undefined. The shift scan alone is not trusted: it compares even
-//!    arc-length parametrisations, which a non-uniform stretch of the outline (a longer finger)
-//!    misaligns.
-//! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
-//!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
-//!    when it lowers the energy. Only the winner is then matched on all of `b`'s candidates.
-//!
-//! Every step depends only on relative positions, so the result is the same for any rotation,
-//! scale, translation or start point of either input (up to rounding).
-//!
-//! # Runtime
-//! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
-//! computation and one match per candidate and the refinement.
+//! Described in the crate root's documentation ("Pose").
 
 use super::dispatch::match_in_frame;
 use super::{reference_points_n, refine, Correspondence, MatchInput, MatchParams, Method, Pose};

@@ -2,33 +2,7 @@
 //! the partners on `b` are moved off the sample grid to where the outline's geometry says they
 //! belong.
 //!
-//! The medial stages fix the structure (which part goes where) but place a partner only as well
-//! as a 60-bin shape context tells neighbouring contour points apart, which on smooth stretches
-//! is poorly (measured on warped MPEG-7 / Kimia-99 shapes: 1.4 % of √area mean error, against
-//! 0.8 % for elastic registration). This stage registers the two outlines elastically *inside a
-//! band around the medial correspondence*:
-//!
-//! 1. Both contours are taken at [`REFINE_POINTS`] points of even arc length, lengths scaled to
-//!    1, `b` in `a`'s frame (the match's pose, corrected by the rotation that superimposes the
-//!    matched pairs).
-//! 2. A path through the grid `(i on a, j on b)` with steps `(di, dj)` in 1..=3 costs, per step,
-//!    the square-root-velocity distance of the two chords `A`, `B` it joins,
-//!    `|A| + |B| − 2 A·B / √(|A| |B|)` — zero exactly when the chords are equal, so stretching and
-//!    turning are both paid for (Srivastava et al.'s elastic metric on polygons). A dynamic
-//!    programme finds the cheapest closed path within `±`[`REFINE_BAND`] of the medial map.
-//! 3. The cycle is closed at the medial map's partner of `a`'s grid point 0; a second pass
-//!    starts half-way round at the first pass's partner there, so no point keeps the error of
-//!    the arbitrary first start.
-//!
-//! The partner of each pair is then `a`'s sample carried along the refined path (a continuous
-//! contour parameter of `b`, [`Correspondence::positions_b`](super::Correspondence)).
-//!
-//! # Runtime
-//! O(R · w · 7) per pass for R grid points and a band w wide: two passes at
-//! `COARSE_POINTS` in ±[`REFINE_BAND`] of the perimeter, two at [`REFINE_POINTS`] in
-//! ±`FINE_BAND` grid points, plus O(R) resampling. The chords are computed once per pass
-//! (`Chords`): 2.2× fewer instructions in the passes than chord by chord (callgrind on
-//! `cargo run --release --example match_time 1`), with the same paths bit for bit.
+//! Described in the crate root's documentation ("Elastic refinement").
 
 use super::{pose, Correspondence, MatchInput};
 use crate::geometry::Point;

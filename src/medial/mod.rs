@@ -1,81 +1,6 @@
-//! The medial axis of a closed contour, from the Voronoi diagram of its dense boundary samples
-//! (paper section 2.1).
+//! The medial axis of a closed contour, from the Voronoi diagram of its dense boundary samples.
 //!
-//! The contour's points are triangulated with a *constrained* Delaunay triangulation (spade) whose
-//! constraint edges are the contour's edges. The Voronoi vertices of the samples are the
-//! circumcentres of the Delaunay triangles, and a Voronoi edge joins the circumcentres of two
-//! triangles that share a Delaunay edge. Triangles inside the curve give the **interior** axis,
-//! triangles outside it (inside the convex hull) the **exterior** axis; both converge to the
-//! medial axis of the curve as the sampling gets denser (Brandt & Algazi 1992, Amenta et al.).
-//!
-//! # Why a constrained triangulation
-//!
-//! With dense sampling the contour's edges are Delaunay edges anyway, so the CDT equals the
-//! plain Delaunay triangulation almost everywhere. Where it does not (a sharp corner, a
-//! one-pixel neck, spacing that is not quite uniform), a plain triangulation would have triangles
-//! that straddle the curve and could not be called inside or outside. With the contour edges
-//! as constraints every triangle is entirely on one side, and the side is found exactly: the
-//! triangle left of a directed contour edge is inside (the contour is positively oriented), the
-//! one on its right outside, and a flood fill across non-constraint edges labels the rest. The
-//! price is a few constrained-Delaunay (not Delaunay) triangles whose circumcentres can lie a
-//! little off; they are small and at the boundary, where pruning removes them.
-//!
-//! The triangulation is built incrementally (points in a biased randomized insertion order,
-//! Hilbert order within each round), then every contour edge is made a constraint; with dense
-//! samples the edge is almost always already a Delaunay edge and marking it is O(1). The result
-//! is the same CDT as spade's bulk loader (the CDT of a point set and constraints is unique up to
-//! cocircular ties), but linear in practice where the bulk loader is quadratic on curve samples.
-//!
-//! # Pruning
-//!
-//! The raw Voronoi skeleton has a spurious branch for every wiggle of the sampled boundary.
-//! An edge is kept when its **boundary-length residual** (Ogniewicz & Kübler 1995) is large: the
-//! edge is dual to a Delaunay edge between two contour points `a`, `b` (its *generators*), and the
-//! residual is the length of the shorter contour arc between `a` and `b` — the amount of boundary
-//! that the part of the axis beyond this edge "explains". An edge survives when
-//! `residual >= prune * perimeter`. The criterion is scale invariant (a ratio of lengths), does not
-//! depend on where the contour starts, and is monotone along the axis: the residual grows from the
-//! tip of a branch towards the centre of the shape, so the surviving interior edges form one
-//! connected tree and every surviving branch is merely shortened at its tip. A threshold relative
-//! to the local radius alone (arc / r) is not used: it is blind to the size of the shape, so a
-//! tiny but sharp bump of pixel noise (arc several times its tiny radius) would keep its branch.
-//!
-//! The arc residual has one blind spot: near the centre of a round part (a palm, a noisy disc)
-//! the generators of every edge are far apart along the contour, so short spurs survive there.
-//! A second stage removes them, in the spirit of the scale axis transform (Giesen et al. 2009):
-//! a leaf branch (from an ending to its base, a junction) is removed when all its discs lie
-//! inside the base disc scaled by `1 + protrusion`, i.e. when
-//! `max_v (|x_v - x_base| + r_v - r_base) < protrusion * r_base`; branches are removed least
-//! protruding first and the test is repeated until every leaf branch passes. A finger protrudes
-//! by its length (several palm radii), the corner of a rectangle by `sqrt 2 - 1 = 0.41` of the
-//! end disc, a noise spur by the noise amplitude over the radius. A lone path whose discs all
-//! lie in its largest end disc scaled likewise collapses to that disc (a near-circle).
-//!
-//! After pruning, edges shorter than `1e-9` times the contour's bounding-box diagonal are
-//! contracted: cocircular samples (a sampled circle, the round cap of a finger) produce many
-//! Delaunay triangles with one and the same circumcentre, which would otherwise make a bush of
-//! zero-length branches. For the interior axis the largest connected component (by total edge
-//! length) is kept (a safety net; by monotonicity there is only one). For the exterior axis every
-//! component is kept: the exterior of a hand has one tree per concavity (one between each pair
-//! of fingers), all of which matter for the local feature size.
-//!
-//! If no interior edge survives (a disc), the interior axis is the single vertex of the largest
-//! inscribed circle: "no ending" is a legal outcome. If no exterior edge survives (a convex
-//! shape), the exterior axis is empty.
-//!
-//! # Choosing `prune`
-//!
-//! The defaults come from measurements on the 11 Kimia-99 hands: see `docs/medial-measurements.md`.
-//!
-//! The protrusion stage is applied to the interior axis only: on the exterior side it would
-//! also remove wide V-shaped gaps (a wedge of opening angle θ has relative protrusion
-//! `(1 - sin θ/2) / sin θ/2`, 0.155 at 120°), such as the one between thumb and index finger.
-//!
-//! # Degree-1 vertices of the exterior axis
-//!
-//! The exterior axis of a concavity runs out through the convex hull (its Voronoi edge goes to
-//! infinity and is dropped). Those open ends are degree-1 vertices but not endings of the
-//! shape: they are listed in [`MedialAxis::open_ends`], not in [`MedialAxis::endings`].
+//! What a user needs to know is on [`MedialAxis`] (the stage is used through the crate root).
 
 mod prune;
 #[cfg(test)]
@@ -144,6 +69,85 @@ impl MedialParams {
 
 /// One side (interior or exterior) of a medial axis: a graph whose vertices are Voronoi vertices
 /// (centres of maximal discs) and whose edges are Voronoi edges.
+///
+/// The medial axis of a closed contour, from the Voronoi diagram of its dense boundary samples
+/// (paper section 2.1).
+///
+/// The contour's points are triangulated with a *constrained* Delaunay triangulation (spade) whose
+/// constraint edges are the contour's edges. The Voronoi vertices of the samples are the
+/// circumcentres of the Delaunay triangles, and a Voronoi edge joins the circumcentres of two
+/// triangles that share a Delaunay edge. Triangles inside the curve give the **interior** axis,
+/// triangles outside it (inside the convex hull) the **exterior** axis; both converge to the
+/// medial axis of the curve as the sampling gets denser (Brandt & Algazi 1992, Amenta et al.).
+///
+/// # Why a constrained triangulation
+///
+/// With dense sampling the contour's edges are Delaunay edges anyway, so the CDT equals the
+/// plain Delaunay triangulation almost everywhere. Where it does not (a sharp corner, a
+/// one-pixel neck, spacing that is not quite uniform), a plain triangulation would have triangles
+/// that straddle the curve and could not be called inside or outside. With the contour edges
+/// as constraints every triangle is entirely on one side, and the side is found exactly: the
+/// triangle left of a directed contour edge is inside (the contour is positively oriented), the
+/// one on its right outside, and a flood fill across non-constraint edges labels the rest. The
+/// price is a few constrained-Delaunay (not Delaunay) triangles whose circumcentres can lie a
+/// little off; they are small and at the boundary, where pruning removes them.
+///
+/// The triangulation is built incrementally (points in a biased randomized insertion order,
+/// Hilbert order within each round), then every contour edge is made a constraint; with dense
+/// samples the edge is almost always already a Delaunay edge and marking it is O(1). The result
+/// is the same CDT as spade's bulk loader (the CDT of a point set and constraints is unique up to
+/// cocircular ties), but linear in practice where the bulk loader is quadratic on curve samples.
+///
+/// # Pruning
+///
+/// The raw Voronoi skeleton has a spurious branch for every wiggle of the sampled boundary.
+/// An edge is kept when its **boundary-length residual** (Ogniewicz & Kübler 1995) is large: the
+/// edge is dual to a Delaunay edge between two contour points `a`, `b` (its *generators*), and the
+/// residual is the length of the shorter contour arc between `a` and `b` — the amount of boundary
+/// that the part of the axis beyond this edge "explains". An edge survives when
+/// `residual >= prune * perimeter`. The criterion is scale invariant (a ratio of lengths), does not
+/// depend on where the contour starts, and is monotone along the axis: the residual grows from the
+/// tip of a branch towards the centre of the shape, so the surviving interior edges form one
+/// connected tree and every surviving branch is merely shortened at its tip. A threshold relative
+/// to the local radius alone (arc / r) is not used: it is blind to the size of the shape, so a
+/// tiny but sharp bump of pixel noise (arc several times its tiny radius) would keep its branch.
+///
+/// The arc residual has one blind spot: near the centre of a round part (a palm, a noisy disc)
+/// the generators of every edge are far apart along the contour, so short spurs survive there.
+/// A second stage removes them, in the spirit of the scale axis transform (Giesen et al. 2009):
+/// a leaf branch (from an ending to its base, a junction) is removed when all its discs lie
+/// inside the base disc scaled by `1 + protrusion`, i.e. when
+/// `max_v (|x_v - x_base| + r_v - r_base) < protrusion * r_base`; branches are removed least
+/// protruding first and the test is repeated until every leaf branch passes. A finger protrudes
+/// by its length (several palm radii), the corner of a rectangle by `sqrt 2 - 1 = 0.41` of the
+/// end disc, a noise spur by the noise amplitude over the radius. A lone path whose discs all
+/// lie in its largest end disc scaled likewise collapses to that disc (a near-circle).
+///
+/// After pruning, edges shorter than `1e-9` times the contour's bounding-box diagonal are
+/// contracted: cocircular samples (a sampled circle, the round cap of a finger) produce many
+/// Delaunay triangles with one and the same circumcentre, which would otherwise make a bush of
+/// zero-length branches. For the interior axis the largest connected component (by total edge
+/// length) is kept (a safety net; by monotonicity there is only one). For the exterior axis every
+/// component is kept: the exterior of a hand has one tree per concavity (one between each pair
+/// of fingers), all of which matter for the local feature size.
+///
+/// If no interior edge survives (a disc), the interior axis is the single vertex of the largest
+/// inscribed circle: "no ending" is a legal outcome. If no exterior edge survives (a convex
+/// shape), the exterior axis is empty.
+///
+/// # Choosing `prune`
+///
+/// The defaults come from measurements on the 11 Kimia-99 hands: see `docs/medial-measurements.md`.
+///
+/// The protrusion stage is applied to the interior axis only: on the exterior side it would
+/// also remove wide V-shaped gaps (a wedge of opening angle θ has relative protrusion
+/// `(1 - sin θ/2) / sin θ/2`, 0.155 at 120°), such as the one between thumb and index finger.
+///
+/// # Degree-1 vertices of the exterior axis
+///
+/// The exterior axis of a concavity runs out through the convex hull (its Voronoi edge goes to
+/// infinity and is dropped). Those open ends are degree-1 vertices but not endings of the
+/// shape: they are listed in [`MedialAxis::open_ends`], not in [`MedialAxis::endings`].
 #[derive(Clone, Debug, Default)]
 pub struct MedialAxis {
     /// Voronoi vertices: circumcentres of Delaunay triangles of this side.

@@ -12,16 +12,15 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::groupwise::{
-    self as core, landmark_with, GroupwiseParams, Landmarks, Local, Progress, Reference,
-};
-use crate::matching::MatchParams;
 use crate::python::convert::{bool_array, count, indices_to_array, points_array};
 use crate::python::errors::{guarded, to_pyerr};
 use crate::python::matching::{int, parse, sc_params};
 use crate::python::runner::{pooled, supervise, PyRunner};
 use crate::python::shape::PyShape;
-use crate::shape::Shape;
+use crate::runner::{self as core, Local};
+use crate::MatchParams;
+use crate::Shape;
+use crate::{landmark_with, GroupwiseParams, Landmarks, Progress, Reference};
 use crate::{Error, Point};
 
 /// The keyword arguments a `GroupwiseConfig` was made with (for pickling and `repr`).

@@ -5,12 +5,7 @@ use std::sync::Arc;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::assign::lapjv;
-use crate::descriptor::{chi2, shape_contexts, ShapeContextParams, ShapeContexts};
-use crate::matching::{
-    match_shapes as core_match, Correspondence, MatchInput, MatchParams, DEFAULT_DENSITY,
-    DEFAULT_GAMMA,
-};
+use crate::lapjv;
 use crate::python::convert::{
     count, matrix, matrix_from_any, pairs_to_array, points_from_any, points_to_array,
     vector_from_any,
@@ -18,6 +13,11 @@ use crate::python::convert::{
 use crate::python::errors::{guarded, invalid_input, to_pyerr};
 use crate::python::shape::PyShape;
 use crate::Error;
+use crate::{chi2, shape_contexts, ShapeContextParams, ShapeContexts};
+use crate::{
+    match_shapes as core_match, Correspondence, MatchInput, MatchParams, DEFAULT_DENSITY,
+    DEFAULT_GAMMA,
+};
 
 /// One of the core's named choices (`Method`, `Pose`, `Reference`, `Unmatched`) from its name;
 /// the core's error (an `InvalidInputError` naming the parameter) otherwise.
@@ -144,7 +144,7 @@ impl PyCorrespondence {
             .m
             .positions_b
             .iter()
-            .map(|&t| crate::matching::refine::point_at(&self.b.contour, t))
+            .map(|&t| crate::point_at(&self.b.contour, t))
             .collect();
         points_to_array(py, &p)
     }

@@ -9,8 +9,9 @@ use numpy::{PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-use crate::groupwise::{CostBlock, Job, PairCost, Progress, Runner, TransferBlock, Transferred};
+use crate::runner::{CostBlock, Job, PairCost, Runner, TransferBlock, Transferred};
 use crate::Error;
+use crate::Progress;
 
 /// The process that loaded this module (set by the module's init).
 static HOME_PID: OnceLock<u32> = OnceLock::new();

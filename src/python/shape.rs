@@ -11,14 +11,14 @@ use pyo3::exceptions::{PyTypeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
-use crate::mask::{MaskParams, Pixels};
-use crate::medial::MedialAxis;
 use crate::python::convert::{
     check_object_elements, count, dtype_kind, indices_to_array, pairs_to_array, points_from_any,
     points_to_array,
 };
 use crate::python::errors::{guarded, invalid_input, to_pyerr};
-use crate::shape::{Shape, ShapeParams};
+use crate::MedialAxis;
+use crate::{MaskParams, Pixels};
+use crate::{Shape, ShapeParams};
 
 pub(crate) fn shape_params(
     samples: usize,
@@ -467,7 +467,7 @@ pub fn _shape_from_state(
     source: Option<String>,
 ) -> PyResult<PyShape> {
     let pts = points_from_any(py, contour, "contour")?;
-    let medial = crate::medial::MedialParams { prune, protrusion };
+    let medial = crate::MedialParams { prune, protrusion };
     let shape = guarded(py, || {
         Shape::from_contour(pts, perimeter, area, &medial, dropped, holes_filled)
     })?
