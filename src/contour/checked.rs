@@ -8,9 +8,10 @@ use crate::geometry::Point;
 /// A closed contour (first point not repeated) of at least 3 points, every coordinate finite.
 ///
 /// This type is the one home of the contour-validity rule: [`Contour::new`] checks it once, and
-/// every stage that works on a contour — the medial axis ([`crate::medial::medial_axis`]), the
-/// local feature size ([`crate::lfs::local_feature_size`]), the samplings
-/// ([`crate::sampling`]), the match inputs ([`crate::matching::MatchInput`]) and
+/// every stage that works on a contour — the medial axis ([`crate::medial_axis`]), the
+/// local feature size ([`crate::local_feature_size`]), the samplings
+/// ([`crate::gamma_sample`], [`crate::even_sample`], [`crate::curvature_sample`]), the match
+/// inputs ([`crate::MatchInput`]) and
 /// [`crate::Shape`] — takes a `Contour` and does not check it again. Points from outside (a
 /// polygon, a pickled shape, a test) become a `Contour` through [`Contour::new`], which is the
 /// check. The points cannot be changed afterwards; [`Contour::into_points`] gives them back.
@@ -18,7 +19,7 @@ use crate::geometry::Point;
 /// What a stage needs beyond this rule stays in that stage: the medial axis needs a positively
 /// oriented contour enclosing some area, matching a positive orientation, a [`crate::Shape`] at
 /// least 16 points; a user polygon is checked further (magnitude, distinct points, area,
-/// simplicity) by [`validate_polygon`](super::validate_polygon).
+/// simplicity) by [`validate_polygon`](crate::validate_polygon).
 ///
 /// The points are reached as a slice (`Contour` dereferences to `[Point]`).
 #[derive(Clone, Debug, PartialEq)]

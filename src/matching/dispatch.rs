@@ -10,9 +10,9 @@ use crate::error::{Error, Result};
 /// Puts the samples of `a` and `b` in correspondence with `params.method` (see the module docs).
 ///
 /// ```
-/// use medialmark::contour::Contour;
-/// use medialmark::descriptor::ShapeContextParams;
-/// use medialmark::matching::{match_inputs, MatchInput, MatchParams};
+/// use medialmark::Contour;
+/// use medialmark::ShapeContextParams;
+/// use medialmark::{match_inputs, MatchInput, MatchParams};
 ///
 /// // An ellipse, 200 contour points, counter-clockwise; the two ends of its major axis are the
 /// // medial-axis endings, touching the contour at one point each.

@@ -1,51 +1,7 @@
 //! Pose: the rotation (and, if asked, reflection) that brings shape `b` into the frame of shape
 //! `a` before their shape contexts are compared ([`Pose::Auto`](super::Pose)).
 //!
-//! Shape contexts with absolute angles discriminate well (the top of a shape is not its bottom)
-//! but only between shapes in the same pose; tangent-relative angles are invariant but lose that
-//! discrimination (measured: 5-armed stars skip an arm in 14 of 20 groupwise results with them).
-//! So the pose is estimated first and the absolute-angle match runs in the aligned frame:
-//!
-//! 1. **Candidates.** Both contours are taken at [`REFERENCE_POINTS`](super::REFERENCE_POINTS)
-//!    points of even arc length, centred, as complex numbers. For every cyclic shift `s` the best
-//!    similarity fit of `b` (shifted by `s`) onto `a` has rotation `arg c_s` and quality
-//!    `|c_s| / (‖a‖ ‖b‖)` with `c_s = Σ_k a_k · conj(b_{k+s})` (complex Procrustes). The local
-//!    maxima of the quality over `s` are the candidate poses, best first, at most
-//!    `candidates` of them at least [`MIN_SEPARATION`] radians apart. With `reflection`, the
-//!    mirrored `b` is scanned the same way.
-//! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
-//!    recomputed, and the match run (on every k-th of `b`'s dense candidates when it offers
-//!    several times as many as `a` has samples); the candidate of least elastic energy
-//!    (`refine::energy` at 256 points) wins, the mean χ² per pair breaking ties and standing in
-//!    where the energy is undefined. The shift scan alone is not trusted: it compares even
-//!    arc-length parametrisations, which a non-uniform stretch of the outline (a longer finger)
-//!    misaligns.
-//! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
-//!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
-//!    when it lowers the energy.
-//! 4. **Contenders.** The screened poses whose energy is within [`CONTENDER_RATIO`] (1.5) of the
-//!    best are matched again on all of `b`'s candidates and ranked by the same key; the winner's
-//!    match is the result (with a single contender, the winner alone is matched on all). The
-//!    sparse screen's match is coarser, and its energy picked a wrong pose where two are close:
-//!    on 100 tuning pairs (seed 1) of the pre-aligned Momocs sets, screening alone turned 13
-//!    hearts and 12 fishes by more than 60° (p90 of the human-landmark transfer 0.87 and 1.24 of
-//!    √area); with the contenders ranked on all candidates 7 and 7 (p90 0.19 and 0.74), at about
-//!    0.4 extra full matches a pair. Ranking every candidate on all of `b`'s candidates gave 6
-//!    and 8 wrong.
-//! 5. **Margin.** [`Correspondence::pose_margin`](super::Correspondence::pose_margin): the
-//!    least energy of a tried pose at least [`MARGIN_SEPARATION`] (60°) away, or mirrored, over
-//!    the winner's. Below 1.25 the pose is uncertain. On the ground-truth benchmark that marks,
-//!    of the pairs with a gross error, device2-16 (tuning split, clean and noisy), device1-2
-//!    (held out, clean and noisy) and device9-15 (held out, noisy), and 2 of 236 and 1 of 234
-//!    right pairs; on the Momocs tuning pairs 3 of the 7 wrong hearts poses and 3 of 93 right
-//!    ones (fishes: 1 of 6, and 15 of 94 right ones; their outlines barely fix the rotation).
-//!
-//! Every step depends only on relative positions, so the result is the same for any rotation,
-//! scale, translation or start point of either input (up to rounding).
-//!
-//! # Runtime
-//! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
-//! computation and one match per candidate and the refinement, and one full match per contender.
+//! Described in the crate root's documentation ("Pose").
 
 use super::dispatch::match_in_frame;
 use super::{reference_points_n, refine, Correspondence, MatchInput, MatchParams, Method, Pose};
