@@ -254,6 +254,11 @@ class Landmarks(_PointSet):
         reference's frame (``pose="auto"``; 0 with ``pose="fixed"``).
     reflected
         (S,) bool: the shape's mirror image matched (``reflection=True`` only).
+    pose_margins
+        (S,) how sure the pose of each shape's match is (``Correspondence.pose_margin``: the
+        energy of the best other pose 60 degrees or more away over the chosen one's; below 1.25
+        another pose fits about as well). NaN on the reference, on a shape the pose consensus
+        re-matched at the group's rotation, and where the match has none (``pose="fixed"``).
     """
 
     points: npt.NDArray[np.float64]
@@ -273,6 +278,7 @@ class Landmarks(_PointSet):
     transfer_costs: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     rotations: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     reflected: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    pose_margins: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
 
     @property
     def quality(self) -> Quality:
@@ -530,6 +536,7 @@ def landmark(
         transfer_costs=raw.transfer_costs,
         rotations=raw.rotations,
         reflected=raw.reflected,
+        pose_margins=raw.pose_margins,
     )
     return lm if n_landmarks is None else fit_landmark_count(lm, int(n_landmarks))
 

@@ -27,6 +27,12 @@ change and flags the shapes where one of them is out of line:
     near-circular or 2-fold outline does not fix its own rotation -- and ``pose="fixed"`` is
     the remedy. In a group of shapes in arbitrary poses the rotations do not agree and nothing
     is flagged.
+``pose_margin``
+    How sure the pose of the shape's match is (``Landmarks.pose_margins``,
+    ``Correspondence.pose_margin``): the elastic energy of the best other pose tried (60 degrees
+    or more away) over the chosen one's. Below 1.25 another pose fits about as well -- a
+    near-symmetric outline -- and the landmarks may be a turned copy; the shape is flagged
+    unless the group's rotations agree and its own agrees with them.
 
 Everything here is plain numpy on the dense contours and the landmarks; nothing is rematched.
 
@@ -97,9 +103,12 @@ class Quality:
     pose_concentration
         Length of the mean unit vector of the rotations, in [0, 1] (1: all equal; NaN without
         rotations).
+    pose_margin
+        (S,) the pose margin of each shape's match (NaN where it has none: the reference, a
+        shape re-matched at the group's pose, ``pose="fixed"``); None when none were given.
     flagged
         (S,) bool: any of the flags below fired.
-    flag_fallback, flag_gap, flag_order, flag_cost, flag_pose
+    flag_fallback, flag_gap, flag_order, flag_cost, flag_pose, flag_pose_unsure
         (S,) bool: which test fired.
     reference
         The reference shape's index, or None.
@@ -124,17 +133,24 @@ class Quality:
     pose_offset: FloatArray | None = None
     pose_concentration: float = float("nan")
     flag_pose: npt.NDArray[np.bool_] | None = None
+    pose_margin: FloatArray | None = None
+    flag_pose_unsure: npt.NDArray[np.bool_] | None = None
 
     def _pose_flags(self) -> npt.NDArray[np.bool_]:
         if self.flag_pose is None:
             return np.zeros(len(self.max_gap), dtype=bool)
         return self.flag_pose
 
+    def _unsure_flags(self) -> npt.NDArray[np.bool_]:
+        if self.flag_pose_unsure is None:
+            return np.zeros(len(self.max_gap), dtype=bool)
+        return self.flag_pose_unsure
+
     @property
     def flagged(self) -> npt.NDArray[np.bool_]:
         """(S,) bool: the shapes with at least one flag."""
         out = self.flag_fallback | self.flag_gap | self.flag_order | self.flag_cost
-        return np.asarray(out | self._pose_flags(), dtype=bool)
+        return np.asarray(out | self._pose_flags() | self._unsure_flags(), dtype=bool)
 
     @property
     def n_shapes(self) -> int:
@@ -151,6 +167,7 @@ class Quality:
             + self.flag_order.astype(int)
             + self.flag_cost.astype(int)
             + self._pose_flags().astype(int)
+            + self._unsure_flags().astype(int)
         )
         score = np.nan_to_num(self.cost_score, nan=-np.inf)
         order = sorted(idx.tolist(), key=lambda k: (-n_flags[k], -score[k], -self.max_gap[k], k))
@@ -181,6 +198,11 @@ class Quality:
                 f"turned {self.pose_offset[k]:.0f} deg against the group "
                 "(pre-aligned shapes? try pose='fixed')"
             )
+        if self._unsure_flags()[k] and self.pose_margin is not None:
+            out.append(
+                f"pose unsure: another pose fits within {self.pose_margin[k]:.2f}x "
+                "(near-symmetric outline?)"
+            )
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -208,6 +230,7 @@ class Quality:
                     "cost_score": num(self.cost_score[k]),
                     "cost_ratio": num(self.cost_ratio[k]),
                     "pose_offset": None if self.pose_offset is None else num(self.pose_offset[k]),
+                    "pose_margin": None if self.pose_margin is None else num(self.pose_margin[k]),
                 }
                 for k in range(self.n_shapes)
             ],
@@ -312,6 +335,8 @@ def assess(
     rotations: npt.ArrayLike | None = None,
     pose_offset: float = 60.0,
     pose_concentration: float = 0.5,
+    pose_margins: npt.ArrayLike | None = None,
+    pose_margin_min: float = 1.25,
 ) -> Quality:
     """Measure and flag, per shape, the usual failures of a groupwise landmark result.
 
@@ -370,6 +395,15 @@ def assess(
         ``pose_concentration``. With a share p of a pre-aligned group flipped by 180 degrees
         the concentration is 1 - 2p, so 0.5 flags up to a quarter of the group; shapes in
         arbitrary poses have a concentration near 0.
+    pose_margins
+        (S,) each shape's pose margin (``Landmarks.pose_margins``; NaN where none). None: no
+        pose-margin flags.
+    pose_margin_min
+        Flag a shape whose pose margin is below this, unless the group's rotations agree
+        (concentration at least ``pose_concentration``) and the shape is within
+        ``pose_offset`` of them. 1.25 was chosen on the tuning split of the ground-truth
+        benchmark (``benches/correspondence_gt.py``): held out, it marks the near-symmetric
+        device whose turned copy was taken and 1 of 234 right pairs.
 
     Returns
     -------
@@ -443,10 +477,23 @@ def assess(
         offsets = np.degrees(np.abs(np.angle(z * np.conj(mean) / max(conc, 1e-300))))
         flag_pose = np.asarray((offsets > pose_offset) & (conc >= pose_concentration), dtype=bool)
 
+    margins: FloatArray | None = None
+    flag_unsure: npt.NDArray[np.bool_] | None = None
+    if pose_margins is not None:
+        margins = np.asarray(pose_margins, dtype=np.float64).reshape(-1)
+        if margins.shape != (s_count,):
+            raise ValueError(f"pose_margins: expected shape ({s_count},), got {margins.shape}")
+        unsure = np.nan_to_num(margins, nan=np.inf) < pose_margin_min
+        if offsets is not None and conc >= pose_concentration:
+            unsure &= offsets > pose_offset  # the group's agreeing pose confirms this one
+        flag_unsure = np.asarray(unsure, dtype=bool)
+
     return Quality(
         pose_offset=offsets,
         pose_concentration=conc,
         flag_pose=flag_pose,
+        pose_margin=margins,
+        flag_pose_unsure=flag_unsure,
         fallback=fb,
         max_gap=max_gap,
         gap_ratio=ratio,
@@ -471,6 +518,7 @@ def assess(
             "flag_fallback": flag_fallback,
             "pose_offset": pose_offset,
             "pose_concentration": pose_concentration,
+            "pose_margin_min": pose_margin_min,
         },
     )
 
@@ -511,6 +559,7 @@ def assess_landmarks(
         fallback=per_shape(lm, "fallback"),
         transfer_costs=per_shape(lm, "transfer_costs"),
         rotations=per_shape(lm, "rotations"),
+        pose_margins=per_shape(lm, "pose_margins"),
         reference=lm.reference,
         **thresholds,
     )

@@ -35,6 +35,11 @@ pub struct Landmarks {
     pub rotations: Vec<f64>,
     /// Per shape: whether its mirror image matched the reference.
     pub reflected: Vec<bool>,
+    /// Per shape: how sure the pose of its transfer match is
+    /// ([`Correspondence::pose_margin`](crate::matching::Correspondence::pose_margin)); `None` on
+    /// the reference, for a shape the pose consensus re-matched near the group's rotation, and
+    /// where the match has none.
+    pub pose_margins: Vec<Option<f64>>,
     /// Row-major C × S number of corresponding pairs of each match.
     pub pair_counts: Vec<usize>,
 }
@@ -116,6 +121,7 @@ pub fn landmark_with(
     let mut rotations = vec![0.0; s];
     let mut reflected = vec![false; s];
     let mut energies: Vec<Option<f64>> = vec![None; s];
+    let mut pose_margins: Vec<Option<f64>> = vec![None; s];
     let contour = shapes[r].contour();
     points[r] = reference_samples.iter().map(|&i| contour[i]).collect();
     matched[r] = vec![true; l];
@@ -148,6 +154,7 @@ pub fn landmark_with(
             rotations[k] = t.rotation;
             reflected[k] = t.reflected;
             energies[k] = t.energy;
+            pose_margins[k] = t.pose_margin;
         }
     }
     let near = consensus::rematch(shapes, r, &params, &rotations, &reflected, &energies, l)?;
@@ -158,6 +165,7 @@ pub fn landmark_with(
         transfer_costs[k] = t.cost;
         rotations[k] = t.rotation;
         reflected[k] = t.reflected;
+        pose_margins[k] = None; // placed at the group's pose, not chosen among candidates
     }
     let mut reference_samples = reference_samples;
     if params.unmatched == Unmatched::Drop {
@@ -175,5 +183,6 @@ pub fn landmark_with(
         transfer_costs,
         rotations,
         reflected,
+        pose_margins,
     })
 }

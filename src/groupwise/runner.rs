@@ -51,6 +51,9 @@ pub struct Transferred {
     /// The match's elastic energy
     /// ([`Correspondence::energy`](crate::matching::Correspondence::energy)).
     pub energy: Option<f64>,
+    /// How sure the match's pose is
+    /// ([`Correspondence::pose_margin`](crate::matching::Correspondence::pose_margin)).
+    pub pose_margin: Option<f64>,
 }
 
 /// What a [`Runner`] works on: the shapes, the parameters (with the baselines' sample count

@@ -57,6 +57,7 @@ pub fn transfer_block(
                 rotation: m.rotation,
                 reflected: m.reflected,
                 energy: m.energy,
+                pose_margin: m.pose_margin,
             })
         })
         .collect()

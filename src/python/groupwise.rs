@@ -336,6 +336,18 @@ impl PyGroupwiseResult {
     fn reflected<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
         self.lm.reflected.clone().into_pyarray(py)
     }
+    /// Per shape: how sure the pose of its transfer match is (`Correspondence.pose_margin`),
+    /// (S,); NaN on the reference, a shape re-matched at the group's pose, or without one.
+    #[getter]
+    fn pose_margins<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let m: Vec<f64> = self
+            .lm
+            .pose_margins
+            .iter()
+            .map(|x| x.unwrap_or(f64::NAN))
+            .collect();
+        m.into_pyarray(py)
+    }
     fn __repr__(&self) -> String {
         let (s, l, c) = self.sizes();
         format!(
@@ -465,10 +477,11 @@ pub fn transfer_block<'py>(
                 t.rotation,
                 f64::from(u8::from(t.reflected)),
                 t.energy.unwrap_or(f64::NAN),
+                t.pose_margin.unwrap_or(f64::NAN),
             ]
         })
         .collect();
-    let info = Array2::from_shape_vec((res.len(), 5), info)
+    let info = Array2::from_shape_vec((res.len(), 6), info)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let (pts, matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) =
         res.into_iter().map(|t| (t.points, t.matched)).unzip();

@@ -146,9 +146,9 @@ impl Runner for PyRunner {
                 PyReadonlyArray2<'_, f64>,
             ) = item.extract()?;
             let (p, m, info) = (p.as_array(), m.as_array(), info.as_array());
-            if info.nrows() != p.shape()[0] || info.ncols() != 5 {
+            if info.nrows() != p.shape()[0] || info.ncols() != 6 {
                 return Err(PyValueError::new_err(format!(
-                    "transfer info must be ({}, 5), got {:?}",
+                    "transfer info must be ({}, 6), got {:?}",
                     p.shape()[0],
                     info.shape()
                 )));
@@ -164,6 +164,7 @@ impl Runner for PyRunner {
                     rotation: inf[2],
                     reflected: inf[3] != 0.0,
                     energy: inf[4].is_finite().then_some(inf[4]),
+                    pose_margin: (!inf[5].is_nan()).then_some(inf[5]),
                 })
                 .collect())
         })

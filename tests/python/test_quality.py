@@ -316,3 +316,58 @@ def test_cli_warns_about_flagged_shapes_and_writes_quality(tmp_path: Path) -> No
         assert line in warned
     assert (tmp_path / "out" / "landmarks_p1.png").exists()
     assert "landmarks_p1.png" in summary["outputs"]
+
+
+def test_e_an_unsure_pose_is_flagged_unless_the_group_confirms_it(hands: list[mm.Shape]) -> None:
+    pts = clean_points(hands)
+    s = len(hands)
+    margins = np.full(s, 3.0)
+    margins[0] = np.nan  # the reference
+    margins[2] = 1.05  # another pose fits about as well
+    margins[3] = np.nan  # re-matched at the group's pose: no margin
+    contours = [h.contour for h in hands]
+    # Rotations that do not agree (shapes in arbitrary poses): the margin alone decides.
+    spread = np.linspace(0.0, 2.0 * np.pi, s, endpoint=False)
+    q = assess(contours, pts, rotations=spread, pose_margins=margins, reference=0)
+    assert q.flagged_indices == [2]
+    assert q.reasons(2) == ["pose unsure: another pose fits within 1.05x (near-symmetric outline?)"]
+    assert q.to_dict()["shapes"][2]["pose_margin"] == 1.05
+    assert q.to_dict()["thresholds"]["pose_margin_min"] == 1.25
+    # A pre-aligned group whose rotations agree, shape 2 among them: the group confirms its pose.
+    q = assess(contours, pts, rotations=np.zeros(s), pose_margins=margins, reference=0)
+    assert not q.flagged.any()
+    # ... but a shape turned against the agreeing group is flagged for both reasons.
+    turned = np.zeros(s)
+    turned[2] = np.pi
+    q = assess(contours, pts, rotations=turned, pose_margins=margins, reference=0)
+    assert q.flagged_indices == [2] and len(q.reasons(2)) == 2
+    with pytest.raises(ValueError, match="pose_margins"):
+        assess(contours, pts, pose_margins=margins[:-1])
+
+
+def _star(phase: float, n: int = 720) -> np.ndarray:
+    t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    r = 100.0 * (1.0 + 0.35 * np.cos(4 * t) + 0.004 * np.cos(t + phase))
+    return np.stack([r * np.cos(t), r * np.sin(t)], axis=1) + 300.0
+
+
+def test_landmarks_carry_each_shapes_pose_margin() -> None:
+    """Four-armed stars, each lopsided in its own direction by 0.4 %, in arbitrary poses: every
+    match finds other arm rotations fitting about as well (margins below 1.25). Hands in
+    arbitrary poses: their outlines fix the rotation (margins far above). The reference has
+    none."""
+    rng = np.random.default_rng(0)
+
+    def turned(p: np.ndarray) -> np.ndarray:
+        t = float(rng.uniform(0.0, 2.0 * np.pi))
+        rot = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+        return np.roll(p @ rot.T, int(rng.integers(0, len(p))), axis=0)
+
+    stars = mm.landmark([turned(_star(float(rng.uniform(0.0, 6.28)))) for _ in range(6)])
+    m = stars.pose_margins
+    assert m.shape == (6,) and np.isnan(m[stars.reference])
+    assert np.nanmax(m) < 1.25 and np.isfinite(m).sum() >= 3
+    hands = mm.landmark([turned(p) for p in mm.synthetic.hands(6, seed=2)])
+    m = hands.pose_margins
+    assert np.isnan(m[hands.reference]) and np.nanmin(m) > 2.0
+    assert not hands.quality.flag_pose_unsure.any()  # type: ignore[union-attr]
