@@ -129,35 +129,9 @@ fn pass(
     band: usize,
 ) -> Option<(f64, Vec<(usize, usize)>)> {
     let r = ga.len();
-    let lo: Vec<usize> = (0..=r)
-        .map(|i| {
-            let c = center[i].round() as i64 - band as i64;
-            c.max((start + i / 3) as i64) as usize
-        })
-        .collect();
-    let hi: Vec<usize> = (0..=r)
-        .map(|i| {
-            let c = center[i].round() as i64 + band as i64;
-            (c.max(0) as usize).min(start + 3 * i)
-        })
-        .collect();
-    if lo[0] > start || hi[0] < start || lo[r] > start + r || hi[r] < start + r {
-        return None;
-    }
-    let mut off = Vec::with_capacity(r + 2);
-    let mut size = 0;
-    for i in 0..=r {
-        off.push(size);
-        size += hi[i].saturating_sub(lo[i]) + 1;
-    }
-    let mut d = vec![f64::INFINITY; size];
-    let mut from = vec![u8::MAX; size];
-    let idx = |i: usize, j: usize| -> Option<usize> {
-        (j >= lo[i] && j <= hi[i]).then(|| off[i] + j - lo[i])
-    };
-    if let Some(k) = idx(0, start) {
-        d[k] = 0.0;
-    }
+    let cells = Band::new(r, start, center, band)?;
+    let (lo, hi, off) = (&cells.lo, &cells.hi, &cells.off);
+    let (mut d, mut from) = cells.start_at(start);
     // b's chords unrolled over every column the band can reach, so no index wraps below.
     let ca = Chords::new(ga, r);
     let cb = Chords::new(gb, hi.iter().copied().max().unwrap_or(0) + 1);
@@ -203,21 +177,85 @@ fn pass(
         d[row..row + best.len()].copy_from_slice(&best);
         from[row..row + how.len()].copy_from_slice(&how);
     }
-    let end = idx(r, start + r)?;
-    if !d[end].is_finite() {
-        return None;
+    cells.cheapest_path(&d, &from, start)
+}
+
+/// The cells of a banded pass: row `i` (a's grid point) holds the columns `lo[i]..=hi[i]`
+/// (b's grid, unrolled), `center(i) ± band` cut to the slopes a path can take from `start`;
+/// the rows are stored one after another from `off[i]`. Shared by [`pass`] and its test oracle.
+struct Band {
+    lo: Vec<usize>,
+    hi: Vec<usize>,
+    off: Vec<usize>,
+    size: usize,
+}
+
+impl Band {
+    /// `None` when the band misses the path's start `(0, start)` or end `(r, start + r)`.
+    fn new(r: usize, start: usize, center: &[f64], band: usize) -> Option<Band> {
+        let lo: Vec<usize> = (0..=r)
+            .map(|i| {
+                let c = center[i].round() as i64 - band as i64;
+                c.max((start + i / 3) as i64) as usize
+            })
+            .collect();
+        let hi: Vec<usize> = (0..=r)
+            .map(|i| {
+                let c = center[i].round() as i64 + band as i64;
+                (c.max(0) as usize).min(start + 3 * i)
+            })
+            .collect();
+        if lo[0] > start || hi[0] < start || lo[r] > start + r || hi[r] < start + r {
+            return None;
+        }
+        let mut off = Vec::with_capacity(r + 2);
+        let mut size = 0;
+        for i in 0..=r {
+            off.push(size);
+            size += hi[i].saturating_sub(lo[i]) + 1;
+        }
+        Some(Band { lo, hi, off, size })
     }
-    let mut path = vec![(r, start + r)];
-    let (mut i, mut j) = (r, start + r);
-    while i > 0 {
-        let k = idx(i, j)?;
-        let (di, dj) = *STEPS.get(from[k] as usize)?;
-        i -= di;
-        j -= dj;
-        path.push((i, j));
+
+    /// The storage index of cell `(i, j)`, if the band holds it.
+    fn idx(&self, i: usize, j: usize) -> Option<usize> {
+        (j >= self.lo[i] && j <= self.hi[i]).then(|| self.off[i] + j - self.lo[i])
     }
-    path.reverse();
-    Some((d[end], path))
+
+    /// The path costs (0 at the start cell, infinite elsewhere) and step choices (none yet).
+    fn start_at(&self, start: usize) -> (Vec<f64>, Vec<u8>) {
+        let mut d = vec![f64::INFINITY; self.size];
+        if let Some(k) = self.idx(0, start) {
+            d[k] = 0.0;
+        }
+        (d, vec![u8::MAX; self.size])
+    }
+
+    /// The cost of the cheapest path to `(r, start + r)` and its nodes, followed back through
+    /// the step choices `from`; `None` when that cell was not reached.
+    fn cheapest_path(
+        &self,
+        d: &[f64],
+        from: &[u8],
+        start: usize,
+    ) -> Option<(f64, Vec<(usize, usize)>)> {
+        let r = self.lo.len() - 1;
+        let end = self.idx(r, start + r)?;
+        if !d[end].is_finite() {
+            return None;
+        }
+        let mut path = vec![(r, start + r)];
+        let (mut i, mut j) = (r, start + r);
+        while i > 0 {
+            let k = self.idx(i, j)?;
+            let (di, dj) = *STEPS.get(from[k] as usize)?;
+            i -= di;
+            j -= dj;
+            path.push((i, j));
+        }
+        path.reverse();
+        Some((d[end], path))
+    }
 }
 
 /// The grids and the medial map of a refinement at `points` grid points.
@@ -385,16 +423,13 @@ fn register(
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
-mod tests {
-    use super::*;
+mod reference;
 
-    fn chord_cost(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
-        let (ax, ay) = (a1[0] - a0[0], a1[1] - a0[1]);
-        let (bx, by) = (b1[0] - b0[0], b1[1] - b0[1]);
-        let la = (ax * ax + ay * ay).sqrt();
-        let lb = (bx * bx + by * by).sqrt();
-        srv_cost(la, lb, ax * bx + ay * by)
-    }
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::reference::chord_cost;
+    use super::*;
 
     #[test]
     fn knot_map_interpolates_and_wraps() {
@@ -413,148 +448,5 @@ mod tests {
         assert!(z.abs() < 1e-15);
         assert!(chord_cost([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [2.0, 0.0]) > 0.1);
         assert!(chord_cost([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 1.0]) > 1.0);
-    }
-
-    /// The cell-by-cell dynamic programme [`pass`] replaced (its first version), as an oracle.
-    fn pass_reference(
-        ga: &[Point],
-        gb: &[Point],
-        start: usize,
-        center: &[f64],
-        band: usize,
-    ) -> Option<(f64, Vec<(usize, usize)>)> {
-        let r = ga.len();
-        let lo: Vec<usize> = (0..=r)
-            .map(|i| {
-                let c = center[i].round() as i64 - band as i64;
-                c.max((start + i / 3) as i64) as usize
-            })
-            .collect();
-        let hi: Vec<usize> = (0..=r)
-            .map(|i| {
-                let c = center[i].round() as i64 + band as i64;
-                (c.max(0) as usize).min(start + 3 * i)
-            })
-            .collect();
-        if lo[0] > start || hi[0] < start || lo[r] > start + r || hi[r] < start + r {
-            return None;
-        }
-        let mut off = Vec::with_capacity(r + 2);
-        let mut size = 0;
-        for i in 0..=r {
-            off.push(size);
-            size += hi[i].saturating_sub(lo[i]) + 1;
-        }
-        let mut d = vec![f64::INFINITY; size];
-        let mut from = vec![u8::MAX; size];
-        let idx = |i: usize, j: usize| -> Option<usize> {
-            (j >= lo[i] && j <= hi[i]).then(|| off[i] + j - lo[i])
-        };
-        if let Some(k) = idx(0, start) {
-            d[k] = 0.0;
-        }
-        let at = |g: &[Point], j: usize| g[j % g.len()];
-        for i in 1..=r {
-            for j in lo[i]..=hi[i] {
-                let mut best = f64::INFINITY;
-                let mut how = u8::MAX;
-                for (s, &(di, dj)) in STEPS.iter().enumerate() {
-                    if di > i || dj > j {
-                        continue;
-                    }
-                    let Some(p) = idx(i - di, j - dj) else {
-                        continue;
-                    };
-                    let prev = d[p];
-                    if !prev.is_finite() {
-                        continue;
-                    }
-                    let c = prev + chord_cost(at(ga, i - di), at(ga, i), at(gb, j - dj), at(gb, j));
-                    if c < best {
-                        best = c;
-                        how = s as u8;
-                    }
-                }
-                let k = off[i] + j - lo[i];
-                d[k] = best;
-                from[k] = how;
-            }
-        }
-        let end = idx(r, start + r)?;
-        if !d[end].is_finite() {
-            return None;
-        }
-        let mut path = vec![(r, start + r)];
-        let (mut i, mut j) = (r, start + r);
-        while i > 0 {
-            let k = idx(i, j)?;
-            let (di, dj) = *STEPS.get(from[k] as usize)?;
-            i -= di;
-            j -= dj;
-            path.push((i, j));
-        }
-        path.reverse();
-        Some((d[end], path))
-    }
-
-    fn wobbly(n: usize, phase: f64, amp: f64) -> Vec<Point> {
-        (0..n)
-            .map(|k| {
-                let t = std::f64::consts::TAU * k as f64 / n as f64;
-                let r = 1.0 + amp * (3.0 * t + phase).sin();
-                [r * t.cos() / 7.0, r * t.sin() / 7.0]
-            })
-            .collect()
-    }
-
-    #[test]
-    fn pass_matches_the_cell_by_cell_programme_bit_for_bit() {
-        let mut seed = 7u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for case in 0..40 {
-            let r = 24 + case % 7;
-            let ga = wobbly(r, next(), 0.3 * next());
-            let gb = wobbly(r, 6.0 * next(), 0.3 * next());
-            let start = (next() * r as f64) as usize % r;
-            let band = 2 + case % 4;
-            // A map that wanders off the diagonal, so some rows' bands are empty.
-            let push = 8.0 * next();
-            let center: Vec<f64> = (0..=r)
-                .map(|i| {
-                    let x = i as f64 / r as f64;
-                    start as f64 + i as f64 + push * (std::f64::consts::PI * x).sin()
-                })
-                .collect();
-            let got = pass(&ga, &gb, start, &center, band);
-            let want = pass_reference(&ga, &gb, start, &center, band);
-            match (got, want) {
-                (None, None) => {}
-                (Some((c1, p1)), Some((c2, p2))) => {
-                    assert_eq!(c1.to_bits(), c2.to_bits(), "case {case}");
-                    assert_eq!(p1, p2, "case {case}");
-                }
-                (g, w) => panic!(
-                    "case {case}: {:?} against {:?}",
-                    g.map(|x| x.0),
-                    w.map(|x| x.0)
-                ),
-            }
-        }
-    }
-
-    #[test]
-    fn pass_survives_a_row_with_an_empty_band() {
-        let r = 12;
-        let (ga, gb) = (wobbly(r, 0.0, 0.2), wobbly(r, 1.0, 0.2));
-        let mut center: Vec<f64> = (0..=r).map(|i| i as f64).collect();
-        center[1] = 8.0; // lo[1] = 6 > hi[1] = 3
-        let got = pass(&ga, &gb, 0, &center, 2);
-        let want = pass_reference(&ga, &gb, 0, &center, 2);
-        assert_eq!(got.map(|x| x.0.to_bits()), want.map(|x| x.0.to_bits()));
     }
 }

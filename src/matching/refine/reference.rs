@@ -1,0 +1,112 @@
+//! The cell-by-cell dynamic programme [`pass`](super::pass) replaced (its first version),
+//! kept as a test oracle: the same band, start and path ([`Band`](super::Band)), each cell's
+//! steps tried one by one with the chord cost computed on the spot.
+
+use super::{pass, srv_cost, Band, STEPS};
+use crate::geometry::Point;
+use crate::rng::SplitMix64;
+
+/// The square-root-velocity cost of matching chord `a0 → a1` with chord `b0 → b1`.
+pub(super) fn chord_cost(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
+    let (ax, ay) = (a1[0] - a0[0], a1[1] - a0[1]);
+    let (bx, by) = (b1[0] - b0[0], b1[1] - b0[1]);
+    let la = (ax * ax + ay * ay).sqrt();
+    let lb = (bx * bx + by * by).sqrt();
+    srv_cost(la, lb, ax * bx + ay * by)
+}
+
+fn pass_reference(
+    ga: &[Point],
+    gb: &[Point],
+    start: usize,
+    center: &[f64],
+    band: usize,
+) -> Option<(f64, Vec<(usize, usize)>)> {
+    let r = ga.len();
+    let cells = Band::new(r, start, center, band)?;
+    let (mut d, mut from) = cells.start_at(start);
+    let at = |g: &[Point], j: usize| g[j % g.len()];
+    for i in 1..=r {
+        for j in cells.lo[i]..=cells.hi[i] {
+            let mut best = f64::INFINITY;
+            let mut how = u8::MAX;
+            for (s, &(di, dj)) in STEPS.iter().enumerate() {
+                if di > i || dj > j {
+                    continue;
+                }
+                let Some(p) = cells.idx(i - di, j - dj) else {
+                    continue;
+                };
+                let prev = d[p];
+                if !prev.is_finite() {
+                    continue;
+                }
+                let c = prev + chord_cost(at(ga, i - di), at(ga, i), at(gb, j - dj), at(gb, j));
+                if c < best {
+                    best = c;
+                    how = s as u8;
+                }
+            }
+            let k = cells.off[i] + j - cells.lo[i];
+            d[k] = best;
+            from[k] = how;
+        }
+    }
+    cells.cheapest_path(&d, &from, start)
+}
+
+fn wobbly(n: usize, phase: f64, amp: f64) -> Vec<Point> {
+    (0..n)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / n as f64;
+            let r = 1.0 + amp * (3.0 * t + phase).sin();
+            [r * t.cos() / 7.0, r * t.sin() / 7.0]
+        })
+        .collect()
+}
+
+#[test]
+fn pass_matches_the_cell_by_cell_programme_bit_for_bit() {
+    let mut rng = SplitMix64::new(7);
+    let mut next = || rng.next_f64();
+    for case in 0..40 {
+        let r = 24 + case % 7;
+        let ga = wobbly(r, next(), 0.3 * next());
+        let gb = wobbly(r, 6.0 * next(), 0.3 * next());
+        let start = (next() * r as f64) as usize % r;
+        let band = 2 + case % 4;
+        // A map that wanders off the diagonal, so some rows' bands are empty.
+        let push = 8.0 * next();
+        let center: Vec<f64> = (0..=r)
+            .map(|i| {
+                let x = i as f64 / r as f64;
+                start as f64 + i as f64 + push * (std::f64::consts::PI * x).sin()
+            })
+            .collect();
+        let got = pass(&ga, &gb, start, &center, band);
+        let want = pass_reference(&ga, &gb, start, &center, band);
+        match (got, want) {
+            (None, None) => {}
+            (Some((c1, p1)), Some((c2, p2))) => {
+                assert_eq!(c1.to_bits(), c2.to_bits(), "case {case}");
+                assert_eq!(p1, p2, "case {case}");
+            }
+            (g, w) => panic!(
+                "case {case}: {:?} against {:?}",
+                g.map(|x| x.0),
+                w.map(|x| x.0)
+            ),
+        }
+    }
+}
+
+#[test]
+fn pass_survives_a_row_with_an_empty_band() {
+    let r = 12;
+    let (ga, gb) = (wobbly(r, 0.0, 0.2), wobbly(r, 1.0, 0.2));
+    let mut center: Vec<f64> = (0..=r).map(|i| i as f64).collect();
+    center[1] = 8.0; // lo[1] = 6 > hi[1] = 3
+    let got = pass(&ga, &gb, 0, &center, 2);
+    let want = pass_reference(&ga, &gb, 0, &center, 2);
+    assert_eq!(got.map(|x| x.0.to_bits()), want.map(|x| x.0.to_bits()));
+}
