@@ -193,7 +193,7 @@
 //!    uncertain. On the ground-truth benchmark that marks, of the pairs with a gross error,
 //!    device2-16 (tuning split, clean and noisy), device1-2 (held out, clean and noisy) and
 //!    device9-15 (held out, noisy), and 2 of 236 and 1 of 234 right pairs; on the Momocs tuning
-//!    pairs 3 of the 7 wrong hearts poses and 3 of 93 right ones (fishes: 1 of 6, and 15 of 94
+//!    pairs 3 of the 7 wrong hearts poses and 3 of 93 right ones (fishes: 1 of 7, and 14 of 93
 //!    right ones; their outlines barely fix the rotation).
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,

@@ -64,10 +64,12 @@ pub struct Correspondence {
     pub energy: Option<f64>,
     /// How sure the pose is: the least [`energy`](Self::energy) of a pose candidate at least 60°
     /// from this one (or mirrored relative to it) over this one's (`+inf` when this one's is 0).
-    /// At least 1 for the candidates ranked on all of `b`'s candidates; one ranked only on the
-    /// sparse screen is compared by its screened energy. Near 1, a clearly different pose fits
-    /// about as well — a near-symmetric shape, or
-    /// an outline that does not fix its own rotation — and the pose may be wrong. `None` with
+    /// Each ratio is taken at one resolution: a pose matched on all of `b`'s candidates against
+    /// this one's energy (at least 1), a pose only screened on the sparser `b` (see
+    /// [`CONTENDER_RATIO`](crate::CONTENDER_RATIO)) against the best screened energy (at least
+    /// 1.5 by construction). Near 1, a clearly different pose fits about as well — a
+    /// near-symmetric shape, or an outline that does not fix its own rotation — and the pose
+    /// may be wrong. `None` with
     /// [`Pose::Fixed`](super::Pose::Fixed), a single pose candidate, or no distinct candidate
     /// with a defined energy.
     pub pose_margin: Option<f64>,

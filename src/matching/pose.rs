@@ -304,7 +304,7 @@ pub(super) fn best_pose(
                 m
             })
             .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
-        m.pose_margin = pose_margin(&m, &screened);
+        m.pose_margin = pose_margin(&m, &screened, &[], best_key.energy);
         return Ok(m);
     }
     // The contenders: the screened poses whose energy is within CONTENDER_RATIO of the best.
@@ -321,16 +321,12 @@ pub(super) fn best_pose(
         }
     }
     let mut winner: Option<(Key, Correspondence)> = None;
-    for (rotation, reflected) in contenders {
+    let mut ranked: Vec<(f64, bool, Key)> = Vec::new();
+    for &(rotation, reflected) in &contenders {
         let (mut m, e) = posed(a, b, params, rotation, reflected)?;
         m.energy = e;
         let key = key_of(&m, e);
-        // The pose's energy on all candidates replaces its screened one.
-        for x in screened.iter_mut() {
-            if x.0 == rotation && x.1 == reflected {
-                x.2 = key;
-            }
-        }
+        ranked.push((rotation, reflected, key));
         if winner.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
             winner = Some((key, m));
         }
@@ -338,7 +334,11 @@ pub(super) fn best_pose(
     let mut m = winner
         .map(|(_, m)| m)
         .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
-    m.pose_margin = pose_margin(&m, &screened);
+    let screened_only: Vec<(f64, bool, Key)> = screened
+        .into_iter()
+        .filter(|&(r, f, _)| !contenders.iter().any(|&(r0, f0)| r0 == r && f0 == f))
+        .collect();
+    m.pose_margin = pose_margin(&m, &ranked, &screened_only, best_key.energy);
     Ok(m)
 }
 
@@ -346,20 +346,36 @@ pub(super) fn best_pose(
 /// the alternatives of [`Correspondence::pose_margin`].
 pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
 
-/// The least energy of a distinct pose (see [`MARGIN_SEPARATION`]) over the chosen match's
-/// energy; `None` when either is undefined or no distinct pose was tried.
-fn pose_margin(m: &Correspondence, tried: &[(f64, bool, Key)]) -> Option<f64> {
+/// The least energy of a distinct pose (see [`MARGIN_SEPARATION`]) over the chosen one's, each
+/// ratio taken at one resolution: a pose matched on all of `b`'s candidates (`ranked`, with the
+/// chosen match `m`) against `m`'s energy, a pose only screened (`screened_only`) against the
+/// best screened energy. `None` when the chosen energy is undefined or no distinct pose has one.
+fn pose_margin(
+    m: &Correspondence,
+    ranked: &[(f64, bool, Key)],
+    screened_only: &[(f64, bool, Key)],
+    best_screened: f64,
+) -> Option<f64> {
     let e = m.energy.filter(|e| e.is_finite())?;
-    let alt = tried
+    let distinct = |&&(r, f, _): &&(f64, bool, Key)| {
+        f != m.reflected || angle_between(r, m.rotation) >= MARGIN_SEPARATION
+    };
+    let ratio = |x: f64, of: f64| if of > 0.0 { x / of } else { f64::INFINITY };
+    ranked
         .iter()
-        .filter(|(r, f, _)| *f != m.reflected || angle_between(*r, m.rotation) >= MARGIN_SEPARATION)
-        .map(|(_, _, k)| k.energy)
-        .filter(|x| x.is_finite())
-        .fold(f64::INFINITY, f64::min);
-    if !alt.is_finite() {
-        return None;
-    }
-    Some(if e > 0.0 { alt / e } else { f64::INFINITY })
+        .filter(distinct)
+        .filter(|(_, _, k)| k.energy.is_finite())
+        .map(|(_, _, k)| ratio(k.energy, e))
+        .chain(
+            screened_only
+                .iter()
+                .filter(distinct)
+                .filter(|(_, _, k)| k.energy.is_finite())
+                .map(|(_, _, k)| ratio(k.energy, best_screened)),
+        )
+        .fold(None, |acc: Option<f64>, x| {
+            Some(acc.map_or(x, |a| a.min(x)))
+        })
 }
 
 /// How a pose candidate's match ranks: by elastic energy (infinite where undefined), then by
