@@ -199,10 +199,7 @@ class Quality:
                 "(pre-aligned shapes? try pose='fixed')"
             )
         if self._unsure_flags()[k] and self.pose_margin is not None:
-            out.append(
-                f"pose unsure: another pose fits within {self.pose_margin[k]:.2f}x "
-                "(near-symmetric outline?)"
-            )
+            out.append(f"pose unsure: another pose fits within {self.pose_margin[k]:.2f}x")
         return out
 
     def to_dict(self) -> dict[str, Any]:

@@ -330,7 +330,7 @@ def test_e_an_unsure_pose_is_flagged_unless_the_group_confirms_it(hands: list[mm
     spread = np.linspace(0.0, 2.0 * np.pi, s, endpoint=False)
     q = assess(contours, pts, rotations=spread, pose_margins=margins, reference=0)
     assert q.flagged_indices == [2]
-    assert q.reasons(2) == ["pose unsure: another pose fits within 1.05x (near-symmetric outline?)"]
+    assert q.reasons(2) == ["pose unsure: another pose fits within 1.05x"]
     assert q.to_dict()["shapes"][2]["pose_margin"] == 1.05
     assert q.to_dict()["thresholds"]["pose_margin_min"] == 1.25
     # A pre-aligned group whose rotations agree, shape 2 among them: the group confirms its pose.
