@@ -71,6 +71,7 @@ about 9 minutes on 2 shared cores (elastic 1.2 s a match, pair generation 70 s, 
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import sys
 import time
@@ -102,17 +103,27 @@ from _peers import elastic_knots, fraction_of_points
 import medialmark as mm
 from medialmark import datasets
 from medialmark.evaluate_transfer import cyclic_map
+from medialmark.quality import assess
 
 # Methods: fn(case) -> (knots_a, knots_b) in perimeter fractions; the wall time is measured around it.
 Method = Callable[[Case], tuple[FloatArray, FloatArray]]
 
 
+# A pose margin below this marks a match whose pose medialmark itself is unsure of: the default
+# of ``lm.quality`` (``medialmark.quality.assess``), one home for the threshold.
+POSE_MARGIN_MIN: float = inspect.signature(assess).parameters["pose_margin_min"].default
+
+
 def medialmark_method(kw: dict[str, Any]) -> Method:
+    """A medialmark row; after each call ``run.pose_margin`` holds the match's pose margin."""
+
     def run(case: Case) -> tuple[FloatArray, FloatArray]:
+        run.pose_margin = None  # type: ignore[attr-defined]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             sa, sb = mm.Shape.from_mask(case.a), mm.Shape.from_mask(case.b)
         m = mm.match(sa, sb, **kw)
+        run.pose_margin = m.pose_margin  # type: ignore[attr-defined]
         pa, pb = np.asarray(m.points_a), np.asarray(m.points_b)
         return fraction_of_points(case.ca, pa), fraction_of_points(case.cb, pb)
 
@@ -326,11 +337,14 @@ def main(argv: Sequence[str] | None = None) -> None:
         pp: dict[str, list[float]] = {}
         for variant, cs in cases.items():
             err = np.empty((len(cs), N_QUERY))
+            unsure = np.zeros(len(cs), dtype=bool)
             for i, case in enumerate(cs):
                 t1 = time.perf_counter()
                 try:
                     ka, kb = method(case)
                     err[i] = case_errors(case, ka, kb)
+                    margin = getattr(method, "pose_margin", None)
+                    unsure[i] = margin is not None and margin < POSE_MARGIN_MIN
                 except Exception as exc:  # a failed match counts as the worst error
                     out["failures"] += 1
                     err[i] = 0.5 * case.unit
@@ -339,6 +353,9 @@ def main(argv: Sequence[str] | None = None) -> None:
             out[variant] = summarize(err, rot)
             keep = np.array([not f for f in flags[variant]])
             out[f"{variant}_unflagged"] = summarize(err[keep], rot[keep])
+            if hasattr(method, "pose_margin"):
+                out[f"{variant}_sure"] = summarize(err[~unsure], rot[~unsure])
+                out[f"{variant}_unsure"] = [pairs[i].pid for i in np.flatnonzero(unsure)]
             for s in sets:
                 sel = np.array([p.pid.startswith(s + ":") for p in pairs])
                 out[f"{variant}_{s}"] = summarize(err[sel], rot[sel])
@@ -365,6 +382,21 @@ def main(argv: Sequence[str] | None = None) -> None:
         labels,
         f"unflagged cases only ({n_flag['clean']} clean, {n_flag['noisy']} noisy set aside)",
     )
+    marked = {k: v for k, v in results.items() if "clean_sure" in v}
+    if marked:
+        for k, v in marked.items():
+            for variant in ("clean", "noisy"):
+                ids = v[f"{variant}_unsure"]
+                print(f"{k}, {variant}: pose unsure (pose_margin < {POSE_MARGIN_MIN}): "
+                      f"{len(ids)}: {'; '.join(ids) or 'none'}")  # fmt: skip
+        sub = {
+            k: {**v, "clean": v["clean_sure"], "noisy": v["noisy_sure"]} for k, v in marked.items()
+        }
+        print_tables(
+            sub,
+            list(marked),
+            f"without the pairs medialmark marks pose-unsure (pose_margin < {POSE_MARGIN_MIN})",
+        )
     if len(sets) > 1:
         for s in sets:
             sub = {

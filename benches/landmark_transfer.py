@@ -12,11 +12,17 @@ drawn uniformly over the full circle (seeded, numpy default_rng(12345)), so ever
 random relative pose. Rows: medialmark's default (``medial``, pose estimated), the paper's
 method (``xie_heng``) and the baselines, all with the default ``pose="auto"``, and the default
 with ``pose="fixed"`` (comparing the shapes as given).
+
+As given (no ``--rotate``) the sets are pre-aligned, so the true relative rotation of every pair
+is near 0: the script also counts the pairs the default turns by more than 60 degrees, and how
+many of those and of the others ``Correspondence.pose_margin`` marks as unsure (below the
+``lm.quality`` default, 1.25).
 """
 
 from __future__ import annotations
 
 import argparse
+import inspect
 import time
 
 import numpy as np
@@ -25,6 +31,7 @@ from _peers import elastic_knots, even_arclength_knots, fraction_of_points, poin
 import medialmark as mm
 from medialmark.datasets import available, load_imm_cardiac, load_momocs
 from medialmark.evaluate_transfer import cyclic_map, evaluate, summarize
+from medialmark.quality import assess
 
 METHODS = ("medial", "xie_heng", "shape_context", "arclength")
 FIXED = "medial pose=fixed"
@@ -47,6 +54,26 @@ PEERS = {
     "elastic n=200": lambda ca, cb: elastic_knots(ca, cb, t=200),
     "elastic n=100": lambda ca, cb: elastic_knots(ca, cb, t=100),
 }
+
+
+POSE_MARGIN_MIN: float = inspect.signature(assess).parameters["pose_margin_min"].default
+
+
+def pose_check(outlines, pairs, shape_options) -> tuple[int, int, int, int]:
+    """On pre-aligned outlines: (pairs turned > 60 deg by the default, of those marked unsure,
+    pairs not turned, of those marked unsure)."""
+    shapes = [mm.Shape.from_points(np.asarray(o, np.float64), **shape_options) for o in outlines]
+    turned = marked_turned = kept = marked_kept = 0
+    for i, j in pairs:
+        m = mm.match(shapes[i], shapes[j])
+        unsure = m.pose_margin is not None and m.pose_margin < POSE_MARGIN_MIN
+        if abs((np.degrees(m.rotation) + 180.0) % 360.0 - 180.0) > 60.0:
+            turned += 1
+            marked_turned += unsure
+        else:
+            kept += 1
+            marked_kept += unsure
+    return turned, marked_turned, kept, marked_kept
 
 
 def peer_errors(outlines, lms, pairs, shape_options, peer) -> dict:
@@ -131,6 +158,13 @@ def main() -> None:
             r = res[m]
             rows.append((name, len(res["pairs"]), m, r["mean"], r["median"], r["p90"]))
         print(f"{name}: {len(res['pairs'])} pairs, {dt:.1f} s", flush=True)
+        if not args.rotate:
+            t, mt, k, mk = pose_check(outlines, pair_list, shape_options)
+            print(
+                f"  {name}: the default turned {t} of {len(pair_list)} pairs by > 60 deg; "
+                f"pose_margin < {POSE_MARGIN_MIN} marks {mt} of them and {mk} of the other {k}",
+                flush=True,
+            )
     print()
     print("| set | pairs | method | mean | median | p90 |")
     print("|---|---|---|---|---|---|")
