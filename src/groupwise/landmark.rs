@@ -3,7 +3,7 @@
 
 use super::cost::{resolve, samples_for};
 use super::{consensus, reference, unmatched};
-use super::{GroupwiseParams, Job, Local, Progress, Runner, TransferBlock, Unmatched};
+use super::{GroupwiseParams, Job, Local, Progress, Runner, TransferBlock, Transferred, Unmatched};
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::shape::Shape;
@@ -114,17 +114,6 @@ pub fn landmark_with(
         })
         .collect();
     let results = runner.transfers(&job, &blocks)?;
-    let mut points: Vec<Vec<Point>> = vec![Vec::new(); s];
-    let mut matched: Vec<Vec<bool>> = vec![Vec::new(); s];
-    let mut fallback = vec![false; s];
-    let mut transfer_costs = vec![0.0; s];
-    let mut rotations = vec![0.0; s];
-    let mut reflected = vec![false; s];
-    let mut energies: Vec<Option<f64>> = vec![None; s];
-    let mut pose_margins: Vec<Option<f64>> = vec![None; s];
-    let contour = shapes[r].contour();
-    points[r] = reference_samples.iter().map(|&i| contour[i]).collect();
-    matched[r] = vec![true; l];
     if results.len() != blocks.len() {
         return Err(Error::Runner(format!(
             "{} results for {} transfer blocks",
@@ -132,6 +121,8 @@ pub fn landmark_with(
             blocks.len()
         )));
     }
+    // Each target's transfer, in shape order (None on the reference).
+    let mut done: Vec<Option<Transferred>> = (0..s).map(|_| None).collect();
     for (b, res) in blocks.iter().zip(results) {
         if res.len() != b.targets.len() {
             return Err(Error::Runner(format!(
@@ -147,26 +138,29 @@ pub fn landmark_with(
                     t.points.len()
                 )));
             }
-            points[k] = t.points;
-            matched[k] = t.matched;
-            fallback[k] = t.fallback;
-            transfer_costs[k] = t.cost;
-            rotations[k] = t.rotation;
-            reflected[k] = t.reflected;
-            energies[k] = t.energy;
-            pose_margins[k] = t.pose_margin;
+            done[k] = Some(t);
         }
     }
+    let rotations = per_shape(&done, |t| t.rotation, 0.0);
+    let reflected = per_shape(&done, |t| t.reflected, false);
+    let energies = per_shape(&done, |t| t.energy, None);
     let near = consensus::rematch(shapes, r, &params, &rotations, &reflected, &energies, l)?;
-    for (k, t) in near {
-        points[k] = t.points;
-        matched[k] = t.matched;
-        fallback[k] = t.fallback;
-        transfer_costs[k] = t.cost;
-        rotations[k] = t.rotation;
-        reflected[k] = t.reflected;
-        pose_margins[k] = None; // placed at the group's pose, not chosen among candidates
+    for (k, mut t) in near {
+        t.pose_margin = None; // placed at the group's pose, not chosen among candidates
+        done[k] = Some(t);
     }
+    let rotations = per_shape(&done, |t| t.rotation, 0.0);
+    let reflected = per_shape(&done, |t| t.reflected, false);
+    let transfer_costs = per_shape(&done, |t| t.cost, 0.0);
+    let fallback = per_shape(&done, |t| t.fallback, false);
+    let pose_margins = per_shape(&done, |t| t.pose_margin, None);
+    let contour = shapes[r].contour();
+    let (mut points, mut matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) = done
+        .into_iter()
+        .map(|t| t.map_or_else(|| (Vec::new(), Vec::new()), |t| (t.points, t.matched)))
+        .unzip();
+    points[r] = reference_samples.iter().map(|&i| contour[i]).collect();
+    matched[r] = vec![true; l];
     let mut reference_samples = reference_samples;
     if params.unmatched == Unmatched::Drop {
         unmatched::keep_matched_everywhere(&mut points, &mut matched, &mut reference_samples)?;
@@ -185,4 +179,15 @@ pub fn landmark_with(
         reflected,
         pose_margins,
     })
+}
+
+/// One field of every shape's transfer, `default` on the reference (which has none).
+fn per_shape<T: Copy>(
+    done: &[Option<Transferred>],
+    f: impl Fn(&Transferred) -> T,
+    default: T,
+) -> Vec<T> {
+    done.iter()
+        .map(|t| t.as_ref().map_or(default, &f))
+        .collect()
 }
