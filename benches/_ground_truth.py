@@ -12,6 +12,7 @@ script here does).
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -53,6 +54,7 @@ KIMIA_TUNE = (1, 3, 5, 7)  # fish, quadruped, aeroplane, hand
 KIMIA_HELDOUT = (2, 4, 6, 8, 9)  # rabbit, human, blob, ray, tool
 SETS = ("mpeg7", "kimia")
 SPLITS = ("tune", "heldout")
+CLASSES = "classes"  # the split label of pairs drawn from chosen classes (make_pairs)
 
 N_QUERY = 40  # points carried per pair
 GROSS = 5.0  # % of sqrt(area(B))
@@ -393,10 +395,15 @@ def contour_of(mask: BoolArray) -> FloatArray:
         return np.asarray(mm.Shape.from_mask(mask).contour, dtype=np.float64)
 
 
+def _split_key(split: str) -> int:
+    """The split's place in the seeds: a listed split, or ``CLASSES`` (a chosen class list)."""
+    return SPLITS.index(split) if split in SPLITS else len(SPLITS)
+
+
 def make_pair(
     path: Path, set_name: str, split: str, i: int, n: int, seed: int, source_size: float
 ) -> Pair:
-    si, sp = SETS.index(set_name), SPLITS.index(split)
+    si, sp = SETS.index(set_name), _split_key(split)
     rng = np.random.default_rng([seed, si, sp, i])
     a = normalise_source(_load_mask(path), source_size)
     ca = contour_of(a)
@@ -407,9 +414,29 @@ def make_pair(
     return Pair(f"{set_name}:{split}:{i}:{path.stem}", a, b, b_noisy, warp)
 
 
-def make_pairs(set_name: str, split: str, n: int, seed: int, source_size: float) -> list[Pair]:
+def make_pairs(
+    set_name: str,
+    split: str,
+    n: int,
+    seed: int,
+    source_size: float,
+    classes: Sequence[str] = (),
+) -> list[Pair]:
+    """The seeded pairs of a split; with ``classes`` (MPEG-7 class names), instead every shape of
+    those classes in turn (a stress set such as the near-symmetric devices; ids ``mpeg7:classes:i``)."""
+    if classes:
+        if set_name != "mpeg7":
+            raise ValueError("classes select MPEG-7 shapes")
+        chosen = set(classes)
+        paths = [p for p in datasets.mpeg7_paths() if p.stem.rsplit("-", 1)[0] in chosen]
+        if not paths:
+            raise ValueError(f"no MPEG-7 shapes of the classes {sorted(chosen)}")
+        return [
+            make_pair(paths[i % len(paths)], set_name, CLASSES, i, n, seed, source_size)
+            for i in range(n)
+        ]
     paths = shape_paths(set_name, split)
-    si, sp = SETS.index(set_name), SPLITS.index(split)
+    si, sp = SETS.index(set_name), _split_key(split)
     pick = np.random.default_rng([seed, si, sp]).integers(len(paths), size=n)
     return [
         make_pair(paths[k], set_name, split, i, n, seed, source_size) for i, k in enumerate(pick)

@@ -1,7 +1,8 @@
 """Ground-truth correspondence (issue 11): known smooth warps of real masks, error along the contour.
 
     python benches/correspondence_gt.py [--set mpeg7|kimia|both] [--split tune|heldout]
-        [--pairs 60] [--seed 0] [--methods LABEL,LABEL,...] [--json OUT] [--dump DIR]
+        [--pairs 60] [--seed 0[,1,...]] [--methods LABEL,LABEL,...] [--json OUT] [--dump DIR]
+        [--classes CLASS,CLASS,...]
 
 For a source mask A (a real silhouette, re-rasterised to sqrt(area) = ``--source-size`` pixels so
 that Kimia-99's 128-pixel shapes and MPEG-7's larger ones are comparable) a warp W = S o D is drawn:
@@ -64,7 +65,11 @@ Methods (``--methods``, comma-separated labels):
 Splits: MPEG-7 classes alternately in alphabetical order (lists below), Kimia-99 classes 1, 3, 5, 7
 (tune) and 2, 4, 6, 8, 9 (held out); pair i of a set draws its source shape, its warp and its noise
 from ``numpy.random.default_rng([seed, set, split, i, ...])``. Pair ids are
-``set:split:i:file-stem``. Default run (both sets, held out, 60 pairs each, all default methods):
+``set:split:i:file-stem`` (``@seed`` appended when ``--seed`` lists several seeds, whose pairs
+are pooled: each seed's rotations are stratified over the circle). ``--classes device1,device3`` replaces the split by every shape of
+those MPEG-7 classes in turn (ids ``mpeg7:classes:i:file-stem``, seeded apart from the splits): a
+stress set such as the rotating devices, whose near-symmetric copies the splits meet only a few
+times. Default run (both sets, held out, 60 pairs each, all default methods):
 about 9 minutes on 2 shared cores (elastic 1.2 s a match, pair generation 70 s, medialmark 20-60 ms).
 """
 
@@ -267,7 +272,17 @@ def main(argv: Sequence[str] | None = None) -> None:
     ap.add_argument("--set", choices=("mpeg7", "kimia", "both"), default="both")
     ap.add_argument("--split", choices=SPLITS, default="heldout")
     ap.add_argument("--pairs", type=int, default=60, help="pairs per set (default 60)")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument(
+        "--classes",
+        default="",
+        help="comma-separated MPEG-7 classes: every shape of them in turn instead of a split "
+        "(a stress set, e.g. the rotating devices device1,device3,device5,device7)",
+    )
+    ap.add_argument(
+        "--seed",
+        default="0",
+        help="seed, or comma-separated seeds whose pairs are pooled (ids then end in @seed)",
+    )
     ap.add_argument("--methods", default=",".join(DEFAULT_METHODS), help="comma-separated labels")
     ap.add_argument(
         "--source-size", type=float, default=100.0, help="sqrt(area(A)) in px; 0 = as stored"
@@ -287,7 +302,10 @@ def main(argv: Sequence[str] | None = None) -> None:
         known = ", ".join(method_table(args.elastic_seeds))
         ap.error(f"unknown methods {unknown}; known: {known}, or 'medialmark key=value ...'")
     table = {x: row for x, row in rows.items() if row is not None}
+    classes = tuple(c.strip() for c in args.classes.split(",") if c.strip())
     sets = SETS if args.set == "both" else (args.set,)
+    if classes:
+        sets = ("mpeg7",)
     sets = tuple(s for s in sets if _available(s))
     if not sets:
         print(f"no data under {datasets.data_root()}: nothing to do")
@@ -295,11 +313,18 @@ def main(argv: Sequence[str] | None = None) -> None:
 
     t0 = time.perf_counter()
     pairs: list[Pair] = []
-    for s in sets:
-        pairs += make_pairs(s, args.split, args.pairs, args.seed, args.source_size)
+    seeds = [int(x) for x in str(args.seed).split(",") if x.strip()]
+    for seed in seeds:
+        for s in sets:
+            drawn = make_pairs(s, args.split, args.pairs, seed, args.source_size, classes)
+            if len(seeds) > 1:
+                for p in drawn:
+                    p.pid = f"{p.pid}@{seed}"
+            pairs += drawn
     t_pairs = time.perf_counter() - t0
+    split = f"classes {','.join(classes)}" if classes else args.split
     print(
-        f"{len(pairs)} pairs ({', '.join(sets)}, {args.split}, seed {args.seed}) in {t_pairs:.1f} s",
+        f"{len(pairs)} pairs ({', '.join(sets)}, {split}, seed {args.seed}) in {t_pairs:.1f} s",
         flush=True,
     )
     cases = {
@@ -370,7 +395,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         )
 
     print_tables(
-        results, labels, f"{' + '.join(sets)}, {args.split}, {len(pairs)} pairs, seed {args.seed}"
+        results, labels, f"{' + '.join(sets)}, {split}, {len(pairs)} pairs, seed {args.seed}"
     )
     n_flag = {v: sum(map(bool, fl)) for v, fl in flags.items()}
     sub = {

@@ -148,6 +148,22 @@ def test_real_pair_truth_is_consistent():
         assert np.mean(err) < 5.0
 
 
+@pytest.mark.skipif(
+    not datasets.available("mpeg7_ce1_partb"),
+    reason=f"MPEG-7 data not found under {datasets.data_root()} (set MEDIALMARK_DATA)",
+)
+def test_class_stress_set_takes_every_shape_of_the_classes_in_turn():
+    pairs = gt.make_pairs("mpeg7", "heldout", 3, 0, 100.0, classes=("device1",))
+    assert [p.pid for p in pairs] == [f"mpeg7:classes:{i}:device1-{i + 1}" for i in range(3)]
+    # seeded apart from the splits: the held-out pair 0 of the same seed has another warp
+    split = gt.make_pairs("mpeg7", "heldout", 1, 0, 100.0)[0]
+    assert pairs[0].warp.theta != split.warp.theta
+    with pytest.raises(ValueError, match="no MPEG-7 shapes"):
+        gt.make_pairs("mpeg7", "heldout", 1, 0, 100.0, classes=("nosuchclass",))
+    with pytest.raises(ValueError, match="MPEG-7"):
+        gt.make_pairs("kimia", "heldout", 1, 0, 100.0, classes=("device1",))
+
+
 def test_flags_symmetric_sources_and_changed_outlines(source):
     a, ca = source
     warp, canvas = gt.make_warp(ca, np.random.default_rng(11), margin=8.0)
