@@ -64,6 +64,10 @@ __all__ = ["Quality", "assess", "assess_landmarks", "contour_fractions"]
 
 FloatArray = npt.NDArray[np.float64]
 
+# When at least this share of the shapes with a pose margin (and at least two) are flagged
+# pose-unsure, the group's outlines likely do not fix their own rotation (Quality.advice).
+_UNSURE_SHARE = 0.5
+
 # Steps shorter than this fraction of the perimeter count as "no step": landmarks piled onto one
 # point project to parameters that differ by rounding only, and must not read as backward steps.
 _TIE = 1e-6
@@ -147,10 +151,26 @@ class Quality:
         return self.flag_pose_unsure
 
     @property
+    def flag_kinds(self) -> dict[str, npt.NDArray[np.bool_]]:
+        """Each test's (S,) bool flags by short name.
+
+        ``fallback``, ``gap``, ``order``, ``cost``, ``turned`` (against an agreeing group,
+        ``flag_pose``) and ``unsure`` (``flag_pose_unsure``); the pose ones are all False when
+        no rotations or margins were given.
+        """
+        return {
+            "fallback": self.flag_fallback,
+            "gap": self.flag_gap,
+            "order": self.flag_order,
+            "cost": self.flag_cost,
+            "turned": self._pose_flags(),
+            "unsure": self._unsure_flags(),
+        }
+
+    @property
     def flagged(self) -> npt.NDArray[np.bool_]:
         """(S,) bool: the shapes with at least one flag."""
-        out = self.flag_fallback | self.flag_gap | self.flag_order | self.flag_cost
-        return np.asarray(out | self._pose_flags() | self._unsure_flags(), dtype=bool)
+        return np.asarray(np.any(list(self.flag_kinds.values()), axis=0), dtype=bool)
 
     @property
     def n_shapes(self) -> int:
@@ -161,17 +181,34 @@ class Quality:
     def flagged_indices(self) -> list[int]:
         """Indices of the flagged shapes, worst first (most flags, then highest cost score)."""
         idx = np.flatnonzero(self.flagged)
-        n_flags = (
-            self.flag_fallback.astype(int)
-            + self.flag_gap.astype(int)
-            + self.flag_order.astype(int)
-            + self.flag_cost.astype(int)
-            + self._pose_flags().astype(int)
-            + self._unsure_flags().astype(int)
-        )
+        n_flags = np.sum([f.astype(int) for f in self.flag_kinds.values()], axis=0)
         score = np.nan_to_num(self.cost_score, nan=-np.inf)
         order = sorted(idx.tolist(), key=lambda k: (-n_flags[k], -score[k], -self.max_gap[k], k))
         return [int(k) for k in order]
+
+    @property
+    def advice(self) -> list[str]:
+        """Group-level hints, one sentence each (empty when there are none).
+
+        When at least half of the shapes whose match has a pose margin (and at least two) are
+        flagged pose-unsure, the group's outlines probably do not fix their own rotation
+        (near-circular, or near-symmetric like a 2- or 3-fold shape): a rotation-invariant
+        match then turns some shapes at random, and pre-aligned data should be compared as
+        given. The command line prints these after the per-shape lines, and ``summary.json``
+        keeps them (``quality.advice``).
+        """
+        out = []
+        if self.pose_margin is not None:
+            with_margin = int(np.isfinite(self.pose_margin).sum())
+            unsure = int(self._unsure_flags().sum())
+            if unsure >= 2 and unsure >= _UNSURE_SHARE * with_margin:
+                out.append(
+                    f"{unsure} of {with_margin} shapes have an unsure pose: these outlines may "
+                    "not fix their own rotation (near-circular or near-symmetric); if the "
+                    "shapes are pre-aligned, compare them as given with pose='fixed' "
+                    "(--pose fixed)"
+                )
+        return out
 
     def reasons(self, k: int) -> list[str]:
         """Why shape ``k`` is flagged, one short phrase per flag (empty when it is not).
@@ -211,6 +248,7 @@ class Quality:
         return {
             "n_flagged": int(np.sum(self.flagged)),
             "flagged": self.flagged_indices,
+            "advice": self.advice,
             "reference": self.reference,
             "gap_baseline": num(self.gap_baseline),
             "thresholds": dict(self.thresholds),

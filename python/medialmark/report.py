@@ -318,12 +318,7 @@ def _shape_rows(
     reference: int | None,
 ) -> str:
     order = quality.flagged_indices + [k for k in range(quality.n_shapes) if not quality.flagged[k]]
-    kinds = {
-        "fallback": quality.flag_fallback,
-        "gap": quality.flag_gap,
-        "order": quality.flag_order,
-        "cost": quality.flag_cost,
-    }
+    kinds = quality.flag_kinds
     out = []
     for k in order:
         flags = [name for name, f in kinds.items() if f[k]]
@@ -479,14 +474,20 @@ def write_report(
         f"landmarks exceeds {th['gap_ratio']:g}× the reference's largest gap "
         f"({quality.gap_baseline:.1f} %) and {th['min_gap']:g} % of the perimeter, when its "
         "landmarks leave the contour order, or when its transfer cost is a robust outlier "
-        f"(z &gt; {th['cost_z']:g} and over {th['min_cost_ratio']:g}× the median). "
+        f"(z &gt; {th['cost_z']:g} and over {th['min_cost_ratio']:g}× the median), when it "
+        f"was turned more than {th['pose_offset']:g}° against a group whose rotations agree, "
+        f"or when its pose is unsure (another pose fits within {th['pose_margin_min']:g}×, "
+        "unless an agreeing group confirms it). "
         "Click a column to sort; open this page as "
         "<code>report.html#flagged</code> to start with the flagged shapes only.</p>",
+        *(f'<p class="bad">{html.escape(hint)}</p>' for hint in quality.advice),
         '<div class="controls">'
         f'<label><input type="checkbox" id="flagged-only"> flagged only ({n_flagged})</label>'
         '<label>flag <select id="flag-kind"><option value="">any</option>'
         '<option value="fallback">fallback</option><option value="gap">gap</option>'
         '<option value="order">order break</option><option value="cost">cost outlier</option>'
+        '<option value="turned">turned against the group</option>'
+        '<option value="unsure">unsure pose</option>'
         "</select></label>"
         '<label>name <input type="search" id="name-filter" placeholder="filter by name">'
         '</label><span id="shown-count" class="muted"></span></div>',

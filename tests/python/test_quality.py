@@ -345,6 +345,31 @@ def test_e_an_unsure_pose_is_flagged_unless_the_group_confirms_it(hands: list[mm
         assess(contours, pts, pose_margins=margins[:-1])
 
 
+def test_most_shapes_unsure_advises_the_fixed_pose(hands: list[mm.Shape]) -> None:
+    """The group-level hint fires when at least half of the shapes with a margin (and two or
+    more) are pose-unsure, and is kept in the JSON; one unsure shape alone is only its flag."""
+    pts = clean_points(hands)
+    s = len(hands)
+    contours = [h.contour for h in hands]
+    spread = np.linspace(0.0, 2.0 * np.pi, s, endpoint=False)
+    margins = np.full(s, 1.05)
+    margins[0] = np.nan  # the reference
+    q = assess(contours, pts, rotations=spread, pose_margins=margins, reference=0)
+    assert q.flag_kinds["unsure"].sum() == s - 1
+    (hint,) = q.advice
+    assert hint.startswith(f"{s - 1} of {s - 1} shapes have an unsure pose")
+    assert "pose='fixed'" in hint and "--pose fixed" in hint
+    assert q.to_dict()["advice"] == [hint]
+    margins[2:] = 3.0  # one unsure shape of s - 1
+    q = assess(contours, pts, rotations=spread, pose_margins=margins, reference=0)
+    assert q.flagged_indices == [1] and q.advice == [] and q.to_dict()["advice"] == []
+    # A group whose rotations agree confirms the poses: nothing unsure, no advice.
+    margins[:] = 1.05
+    q = assess(contours, pts, rotations=np.zeros(s), pose_margins=margins, reference=0)
+    assert not q.flagged.any() and q.advice == []
+    assert assess(contours, pts).advice == []  # no margins given
+
+
 def _star(phase: float, n: int = 720) -> np.ndarray:
     t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
     r = 100.0 * (1.0 + 0.35 * np.cos(4 * t) + 0.004 * np.cos(t + phase))
@@ -371,3 +396,21 @@ def test_landmarks_carry_each_shapes_pose_margin() -> None:
     m = hands.pose_margins
     assert np.isnan(m[hands.reference]) and np.nanmin(m) > 2.0
     assert not hands.quality.flag_pose_unsure.any()  # type: ignore[union-attr]
+    assert hands.quality.advice == []
+
+
+def test_near_circular_real_outlines_get_the_fixed_pose_advice() -> None:
+    """IMM cardiac endocardium contours (near-circular, pre-aligned): the default's poses are
+    mostly unsure, and the group-level hint says so; compared as given there is no margin."""
+    from medialmark import datasets
+
+    if not datasets.available("imm_cardiac_lv"):
+        pytest.skip(
+            f"IMM cardiac data not found under {datasets.data_root()} (set MEDIALMARK_DATA)"
+        )
+    outlines, _ = datasets.load_imm_cardiac("endo")
+    shapes = [mm.Shape.from_points(np.asarray(o, np.float64)) for o in outlines]
+    q = mm.landmark(shapes).quality
+    assert q.flag_kinds["unsure"].sum() >= (len(shapes) - 1) / 2
+    assert len(q.advice) == 1 and "pose='fixed'" in q.advice[0]
+    assert mm.landmark(shapes, pose="fixed").quality.advice == []

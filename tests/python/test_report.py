@@ -125,6 +125,37 @@ def test_report_is_self_contained_and_flagged_first(
     assert 'id="measures"' not in text  # no curves without a Table1
 
 
+def test_report_shows_pose_flags_and_the_groups_advice(
+    bad_group: tuple[list[mm.Shape], np.ndarray, list[str]], tmp_path: Path
+) -> None:
+    """Shapes flagged only for their pose carry that kind (the filter finds them), and the
+    group-level advice of most shapes' poses being unsure heads the table."""
+    from medialmark.quality import assess
+    from medialmark.report import write_report
+
+    shapes, points, names = bad_group
+    contours = [s.contour for s in shapes]
+    margins = np.array([np.nan, 1.1, 1.05, 3.0, 1.2, 1.0, 3.0, 1.1])
+    spread = np.linspace(0.0, 2.0 * np.pi, len(shapes), endpoint=False)
+    quality = assess(contours, points, rotations=spread, pose_margins=margins, reference=0)
+    out = write_report(
+        tmp_path / "report.html",
+        contours=contours,
+        points=points,
+        names=names,
+        quality=quality,
+        reference=0,
+    )
+    page = check_self_contained(out)
+    flags = {r["data-index"]: r["data-flags"] for r in rows(page)}
+    assert flags["1"] == "unsure" and flags["3"] == "order" and flags["6"] == "gap"
+    assert flags["2"] == "unsure" and flags["0"] == ""
+    text = out.read_text(encoding="utf-8")
+    assert '<option value="unsure">' in text and '<option value="turned">' in text
+    assert "5 of 7 shapes have an unsure pose" in text
+    assert "pose=&#x27;fixed&#x27;" in text
+
+
 def test_landmarks_report_and_evaluate_curves(tmp_path: Path) -> None:
     from medialmark.evaluate import compare_models
     from medialmark.report import landmarks_report, write_report

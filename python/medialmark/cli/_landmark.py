@@ -129,6 +129,8 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     quality = _quality(lm, points)
     for k in quality.flagged_indices:
         _eprint("warning", f"shape {k} ({names[k]}): " + "; ".join(quality.reasons(k)))
+    for hint in quality.advice:
+        _eprint("warning", hint)
     quality_doc = quality.to_dict()
     for rec in quality_doc["shapes"]:
         rec["name"] = short[rec["index"]]
