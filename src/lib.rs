@@ -188,8 +188,22 @@
 //!    √area); with the contenders ranked on all candidates 7 and 7 (p90 0.19 and 0.74), at about
 //!    0.4 extra full matches a pair. Ranking every candidate on all of `b`'s candidates gave 6
 //!    and 8 wrong.
-//! 5. **Margin.** [`Correspondence::pose_margin`]: the least energy of a tried pose at least
-//!    [`MARGIN_SEPARATION`] (60°) away, or mirrored, over the winner's. Below 1.25 the pose is
+//! 5. **Tie-break.** Contenders within [`TIE_RATIO`] (1.25) of the best contender's energy are
+//!    ranked again by their energy at 1024 grid points (at most the dense contours' points; no
+//!    tie-break when that is not more than 256). A near-symmetric shape's copies differ in small
+//!    details, which the 256-point grid smooths over (smoothing the grid further made it worse):
+//!    on a stress set of every shape of the tuning split's rotating devices (MPEG-7 device0, 2,
+//!    4, 6, 8; 100 pairs of `benches/correspondence_gt.py --classes`) the pairs with a gross
+//!    mean error fell from 11 to 8 clean and 13 to 8 noisy (mean error 26.6 → 18.5 % of √area
+//!    clean, 29.3 → 17.0 % noisy). Taking every pose's energy at 1024 points instead gave
+//!    16.2 / 20.1 %, at about three times the time of a match (`examples/match_time`: 40 ms
+//!    against 14–17 ms). The ground-truth tuning split and the Momocs tuning pairs gave the
+//!    same figures as without.
+//! 6. **Margin.** [`Correspondence::pose_margin`]: the least energy of a tried pose at least
+//!    [`MARGIN_SEPARATION`] (60°) away, or mirrored, over the winner's, each ratio at one
+//!    resolution: the contenders' energies on all of `b`'s candidates against the winner's, the
+//!    screened-only poses' against the best screened one (the tie-break's energies are not used,
+//!    so a broken tie leaves a margin below [`TIE_RATIO`]). Below 1.25 the pose is
 //!    uncertain. On the ground-truth benchmark that marks, of the pairs with a gross error,
 //!    device2-16 (tuning split, clean and noisy), device1-2 (held out, clean and noisy) and
 //!    device9-15 (held out, noisy), and 2 of 236 and 1 of 234 right pairs; on the Momocs tuning
@@ -201,7 +215,8 @@
 //!
 //! Runtime:
 //! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
-//! computation and one match per candidate and the refinement, and one full match per contender.
+//! computation and one match per candidate and the refinement, one full match per contender, and
+//! one 1024-point energy per tied contender.
 //!
 //! ## Elastic refinement
 //!
@@ -336,7 +351,7 @@ pub use matching::{
     angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
     MatchParams, Method, Pose, Segment, CONTENDER_RATIO, DEFAULT_DENSITY, DEFAULT_GAMMA,
     DEFAULT_REGULARIZATION, MARGIN_SEPARATION, MIN_SEPARATION, REFERENCE_POINTS, REFINE_BAND,
-    REFINE_POINTS,
+    REFINE_POINTS, TIE_RATIO,
 };
 pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};
 pub use rng::{splitmix64, SplitMix64};

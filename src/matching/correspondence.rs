@@ -65,11 +65,12 @@ pub struct Correspondence {
     /// How sure the pose is: the least [`energy`](Self::energy) of a pose candidate at least 60°
     /// from this one (or mirrored relative to it) over this one's (`+inf` when this one's is 0).
     /// Each ratio is taken at one resolution: a pose matched on all of `b`'s candidates against
-    /// this one's energy (at least 1), a pose only screened on the sparser `b` (see
-    /// [`CONTENDER_RATIO`](crate::CONTENDER_RATIO)) against the best screened energy (at least
-    /// 1.5 by construction). Near 1, a clearly different pose fits about as well — a
-    /// near-symmetric shape, or an outline that does not fix its own rotation — and the pose
-    /// may be wrong. `None` with
+    /// this one's energy (at least 1, unless the tie-break at a finer grid chose this pose
+    /// over a better one there: see [`TIE_RATIO`](crate::TIE_RATIO)), a pose only screened on
+    /// the sparser `b` (see [`CONTENDER_RATIO`](crate::CONTENDER_RATIO)) against the best
+    /// screened energy (at least 1.5 by construction). Near 1 (or below), a clearly different
+    /// pose fits about as well — a near-symmetric shape, or an outline that does not fix its
+    /// own rotation — and the pose may be wrong. `None` with
     /// [`Pose::Fixed`](super::Pose::Fixed), a single pose candidate, or no distinct candidate
     /// with a defined energy.
     pub pose_margin: Option<f64>,

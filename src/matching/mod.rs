@@ -25,7 +25,7 @@ pub use input::{MatchInput, REFERENCE_POINTS};
 pub use params::{
     MatchParams, Method, Pose, DEFAULT_DENSITY, DEFAULT_GAMMA, DEFAULT_REGULARIZATION,
 };
-pub use pose::{angle_between, CONTENDER_RATIO, MARGIN_SEPARATION, MIN_SEPARATION};
+pub use pose::{angle_between, CONTENDER_RATIO, MARGIN_SEPARATION, MIN_SEPARATION, TIE_RATIO};
 pub use refine::{point_at, REFINE_BAND, REFINE_POINTS};
 
 use input::reference_points_n;

@@ -53,7 +53,8 @@ fn centred(points: &[Point]) -> Vec<Point> {
     points.iter().map(|p| [p[0] - mx, p[1] - my]).collect()
 }
 
-/// The candidate poses of `b` relative to `a`, best first (see the module docs).
+/// The candidate poses of `b` relative to `a`, best first (step 1 of "Pose" in the crate
+/// root's documentation).
 pub(crate) fn candidates(
     a: &MatchInput,
     b: &MatchInput,
@@ -237,10 +238,10 @@ pub(super) fn best_pose(
     // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
     let mut best: Option<(Key, Correspondence)> = None;
     // Every screened pose with its key, in the order tried.
-    let mut screened: Vec<(f64, bool, Key)> = Vec::new();
+    let mut screened: Vec<Tried> = Vec::new();
     let consider = |(m, e): (Correspondence, Option<f64>),
                     best: &mut Option<(Key, Correspondence)>,
-                    screened: &mut Vec<(f64, bool, Key)>| {
+                    screened: &mut Vec<Tried>| {
         let key = key_of(&m, e);
         screened.push((m.rotation, m.reflected, key));
         if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
@@ -304,12 +305,12 @@ pub(super) fn best_pose(
                 m
             })
             .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
-        m.pose_margin = pose_margin(&m, &screened, &[], best_key.energy);
+        m.pose_margin = pose_margin(&m, &[(&screened[..], Some(best_key.energy))]);
         return Ok(m);
     }
     // The contenders: the screened poses whose energy is within CONTENDER_RATIO of the best.
     // The sparse screen's energies are noisy (a coarser match), so when several poses are
-    // close they are ranked again on all of `b`'s candidates (see the module docs).
+    // close they are ranked again on all of `b`'s candidates (step 4 of "Pose").
     let mut contenders: Vec<(f64, bool)> = vec![(rotation, reflected)];
     if best_key.energy.is_finite() {
         for &(r, f, key) in &screened {
@@ -320,25 +321,77 @@ pub(super) fn best_pose(
             }
         }
     }
-    let mut winner: Option<(Key, Correspondence)> = None;
-    let mut ranked: Vec<(f64, bool, Key)> = Vec::new();
+    let mut framed: Vec<(Key, Framed)> = Vec::new();
     for &(rotation, reflected) in &contenders {
-        let (mut m, e) = posed(a, b, params, rotation, reflected)?;
-        m.energy = e;
-        let key = key_of(&m, e);
-        ranked.push((rotation, reflected, key));
-        if winner.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
-            winner = Some((key, m));
+        let f = Framed::new(a, b, params, rotation, reflected)?;
+        framed.push((key_of(&f.m, f.energy), f));
+    }
+    // The tie-break: when contenders within TIE_RATIO of the best include distinct poses, those
+    // contenders are ranked by their energy at TIE_POINTS (a near-symmetric shape's copies
+    // differ in detail that the coarser grid smooths over).
+    let best_ranked = framed
+        .iter()
+        .map(|(k, _)| k.energy)
+        .fold(f64::INFINITY, f64::min);
+    let close: Vec<usize> = (0..framed.len())
+        .filter(|&i| best_ranked.is_finite() && framed[i].0.energy <= TIE_RATIO * best_ranked)
+        .collect();
+    // Only a tie between distinct poses (see MARGIN_SEPARATION) is broken: a near-duplicate of
+    // the best (its refined rotation) is the same pose.
+    let distinct = |i: usize, j: usize| {
+        let (x, y) = (&framed[i].1.m, &framed[j].1.m);
+        x.reflected != y.reflected || angle_between(x.rotation, y.rotation) >= MARGIN_SEPARATION
+    };
+    let tied = close
+        .iter()
+        .any(|&i| close.iter().any(|&j| i < j && distinct(i, j)));
+    let mut fine: Vec<(usize, Key)> = Vec::new();
+    let tie_points = TIE_POINTS.min(a.contour.len()).min(b.contour.len());
+    if tied && tie_points > POSE_ENERGY_POINTS {
+        for &i in &close {
+            let (key, f) = &framed[i];
+            if let Some(e) = refine::energy(a, &f.bt, &f.m, tie_points) {
+                fine.push((i, Key { energy: e, ..*key }));
+            }
+        }
+        if fine.len() < 2 {
+            fine.clear(); // nothing to break a tie between: the coarser ranking stands
         }
     }
-    let mut m = winner
-        .map(|(_, m)| m)
-        .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
-    let screened_only: Vec<(f64, bool, Key)> = screened
+    let winner = if fine.is_empty() {
+        (0..framed.len()).fold(None, |w: Option<usize>, i| match w {
+            Some(j) if !framed[i].0.better_than(&framed[j].0) => Some(j),
+            _ => Some(i),
+        })
+    } else {
+        fine.iter()
+            .fold(None, |w: Option<(usize, Key)>, &(i, k)| match w {
+                Some((j, kj)) if !k.better_than(&kj) => Some((j, kj)),
+                _ => Some((i, k)),
+            })
+            .map(|(i, _)| i)
+    }
+    .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+    // The margin is taken from the contenders' energies at the ranking resolution (against the
+    // chosen one's) and the screened-only poses' (against the best screened), so that its scale
+    // does not depend on whether a tie was broken: when the winner is one of two distinct tied
+    // poses, the other is within TIE_RATIO there, so the margin stays below it.
+    let ranked: Vec<Tried> = framed
+        .iter()
+        .map(|(k, f)| (f.m.rotation, f.m.reflected, *k))
+        .collect();
+    let screened_only: Vec<Tried> = screened
         .into_iter()
         .filter(|&(r, f, _)| !contenders.iter().any(|&(r0, f0)| r0 == r && f0 == f))
         .collect();
-    m.pose_margin = pose_margin(&m, &ranked, &screened_only, best_key.energy);
+    let (_, f) = framed.swap_remove(winner);
+    let (mut m, e) = f.into_posed(b);
+    m.energy = e;
+    let groups = [
+        (&ranked[..], m.energy),
+        (&screened_only[..], Some(best_key.energy)),
+    ];
+    m.pose_margin = pose_margin(&m, &groups);
     Ok(m)
 }
 
@@ -347,36 +400,32 @@ pub(super) fn best_pose(
 pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
 
 /// The least energy of a distinct pose (see [`MARGIN_SEPARATION`]) over the chosen one's, each
-/// ratio taken at one resolution: a pose matched on all of `b`'s candidates (`ranked`, with the
-/// chosen match `m`) against `m`'s energy, a pose only screened (`screened_only`) against the
-/// best screened energy. `None` when the chosen energy is undefined or no distinct pose has one.
-fn pose_margin(
-    m: &Correspondence,
-    ranked: &[(f64, bool, Key)],
-    screened_only: &[(f64, bool, Key)],
-    best_screened: f64,
-) -> Option<f64> {
-    let e = m.energy.filter(|e| e.is_finite())?;
-    let distinct = |&&(r, f, _): &&(f64, bool, Key)| {
+/// ratio taken at one resolution: every group holds poses whose energies were taken alike, with
+/// the energy they are measured against (the chosen match's, or the best of that group's
+/// resolution). `None` when the chosen energy is undefined or no distinct pose has one.
+fn pose_margin(m: &Correspondence, groups: &[(&[Tried], Option<f64>)]) -> Option<f64> {
+    m.energy.filter(|e| e.is_finite())?;
+    let distinct = |&&(r, f, _): &&Tried| {
         f != m.reflected || angle_between(r, m.rotation) >= MARGIN_SEPARATION
     };
     let ratio = |x: f64, of: f64| if of > 0.0 { x / of } else { f64::INFINITY };
-    ranked
+    groups
         .iter()
-        .filter(distinct)
-        .filter(|(_, _, k)| k.energy.is_finite())
-        .map(|(_, _, k)| ratio(k.energy, e))
-        .chain(
-            screened_only
+        .filter_map(|&(entries, of)| of.filter(|e| e.is_finite()).map(|of| (entries, of)))
+        .flat_map(|(entries, of)| {
+            entries
                 .iter()
                 .filter(distinct)
                 .filter(|(_, _, k)| k.energy.is_finite())
-                .map(|(_, _, k)| ratio(k.energy, best_screened)),
-        )
+                .map(move |(_, _, k)| ratio(k.energy, of))
+        })
         .fold(None, |acc: Option<f64>, x| {
             Some(acc.map_or(x, |a| a.min(x)))
         })
 }
+
+/// A tried pose: its rotation, whether it was mirrored, and how its match ranks.
+type Tried = (f64, bool, Key);
 
 /// How a pose candidate's match ranks: by elastic energy (infinite where undefined), then by
 /// the mean χ² per pair.
@@ -401,14 +450,74 @@ fn key_of(m: &Correspondence, energy: Option<f64>) -> Key {
 }
 
 /// Screened poses whose energy is within this factor of the best are ranked again on all of
-/// `b`'s candidates (step 4 of the module docs).
+/// `b`'s candidates (step 4 of "Pose" in the crate root's documentation).
 pub const CONTENDER_RATIO: f64 = 1.5;
 
 /// Grid points of the elastic energy that ranks pose candidates.
 const POSE_ENERGY_POINTS: usize = 256;
 
+/// Contenders whose energy is within this factor of the best are ranked again by their energy
+/// at [`TIE_POINTS`] (step 5 of "Pose" in the crate root's documentation).
+pub const TIE_RATIO: f64 = 1.25;
+
+/// Grid points of the tie-break's energy (at most the dense contours' points; no tie-break
+/// when that is not more than [`POSE_ENERGY_POINTS`]).
+const TIE_POINTS: usize = 1024;
+
 /// Refinement rotations smaller than this (radians, 1°) are not re-matched.
 const REFINE_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
+
+/// A pose's match in the frame of the turned `b` (`bt`: `b` mirrored if asked, then rotated,
+/// its descriptors taken there; `map` from `bt`'s sample positions to `b`'s), kept whole so that
+/// its energy can be taken again at another resolution ([`best_pose`]'s tie-break).
+struct Framed {
+    m: Correspondence,
+    energy: Option<f64>,
+    bt: MatchInput,
+    map: Vec<usize>,
+}
+
+impl Framed {
+    fn new(
+        a: &MatchInput,
+        b: &MatchInput,
+        params: &MatchParams,
+        rotation: f64,
+        reflected: bool,
+    ) -> Result<Framed> {
+        let (bt, map) = transformed(b, rotation, reflected)?;
+        let mut m = match_in_frame(a, &bt, params)?;
+        // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
+        let energy = if params.pose_candidates > 1 {
+            refine::energy(a, &bt, &m, POSE_ENERGY_POINTS)
+        } else {
+            None
+        };
+        m.rotation = rotation;
+        m.reflected = reflected;
+        Ok(Framed { m, energy, bt, map })
+    }
+
+    /// The match with its pairs, anchors and segments in `b`'s own sample positions.
+    fn into_posed(self, b: &MatchInput) -> (Correspondence, Option<f64>) {
+        let Framed {
+            mut m, energy, map, ..
+        } = self;
+        if m.reflected {
+            for p in &mut m.pairs {
+                p[1] = map[p[1]];
+            }
+            m.positions_b = m.pairs.iter().map(|&[_, j]| b.samples[j] as f64).collect();
+            for x in &mut m.anchors {
+                x.b = map[x.b];
+            }
+            for g in &mut m.segments {
+                g.b = [map[g.b[0]], map[g.b[1]]];
+            }
+        }
+        (m, energy)
+    }
+}
 
 /// The match of `a` with `b` mirrored (if `reflected`) and rotated by `rotation`, with the pairs,
 /// anchors and segments expressed in `b`'s own sample positions.
@@ -419,29 +528,7 @@ pub(super) fn posed(
     rotation: f64,
     reflected: bool,
 ) -> Result<(Correspondence, Option<f64>)> {
-    let (bt, map) = transformed(b, rotation, reflected)?;
-    let mut m = match_in_frame(a, &bt, params)?;
-    // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
-    let energy = if params.pose_candidates > 1 {
-        refine::energy(a, &bt, &m, POSE_ENERGY_POINTS)
-    } else {
-        None
-    };
-    m.rotation = rotation;
-    m.reflected = reflected;
-    if reflected {
-        for p in &mut m.pairs {
-            p[1] = map[p[1]];
-        }
-        m.positions_b = m.pairs.iter().map(|&[_, j]| b.samples[j] as f64).collect();
-        for x in &mut m.anchors {
-            x.b = map[x.b];
-        }
-        for g in &mut m.segments {
-            g.b = [map[g.b[0]], map[g.b[1]]];
-        }
-    }
-    Ok((m, energy))
+    Ok(Framed::new(a, b, params, rotation, reflected)?.into_posed(b))
 }
 
 #[cfg(test)]

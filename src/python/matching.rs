@@ -127,8 +127,9 @@ impl PyCorrespondence {
     }
     /// How sure the pose is: the least elastic energy of a pose candidate at least 60° from the
     /// chosen one (or mirrored) over the chosen one's; near 1 means a clearly different pose fits
-    /// about as well (the pose may be wrong). None with `pose="fixed"`, `pose_candidates=1`, or
-    /// no such candidate.
+    /// about as well (the pose may be wrong), below 1 that the finer tie-break between two close
+    /// poses chose this one. None with `pose="fixed"`, `pose_candidates=1`, or no such
+    /// candidate.
     #[getter]
     fn pose_margin(&self) -> Option<f64> {
         self.m.pose_margin

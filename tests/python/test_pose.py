@@ -230,6 +230,31 @@ def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str):
     assert turned <= 9
 
 
+def test_near_symmetric_devices_rarely_take_a_symmetric_copy():
+    """Rotating devices of MPEG-7's tuning split (device0 and device2, every shape once, under
+    the ground-truth bench's warps at any rotation, clean and noisy): near-symmetric outlines
+    whose copies differ in small details. Ranking tied poses by the elastic energy at 1024
+    points brought the pairs with a gross mean error (a symmetric copy) here from 22 to 16 of
+    80 (10 → 8 clean, 12 → 8 noisy; see "Pose" in the crate docs, step 5)."""
+    pytest.importorskip("scipy")  # the ground truth's noise filters
+    import _ground_truth as gt
+
+    from .conftest import require_data
+
+    require_data("mpeg7_ce1_partb")
+    wrong = 0
+    for p in gt.make_pairs("mpeg7", "tune", 40, 0, 100.0, classes=("device0", "device2")):
+        for b in (p.b, p.b_noisy):
+            case = gt.make_case(p.a, b, p.warp)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # specks: "kept the largest component"
+                m = mm.match(mm.Shape.from_mask(case.a), mm.Shape.from_mask(case.b))
+            ka = gt.fraction_of_points(case.ca, np.asarray(m.points_a))
+            kb = gt.fraction_of_points(case.cb, np.asarray(m.points_b))
+            wrong += float(np.mean(gt.case_errors(case, ka, kb))) > gt.GROSS
+    assert wrong <= 18
+
+
 def _star(arms: int, n: int = 720, wobble: float = 0.0) -> np.ndarray:
     t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
     r = 100.0 * (1.0 + 0.35 * np.cos(arms * t) + wobble * np.cos(t + 0.3))
@@ -245,7 +270,8 @@ def test_pose_margin_says_when_another_pose_fits_about_as_well(arms: int):
     regular = mm.Shape.from_points(_star(arms))
     lopsided, _ = _similarity(_star(arms, wobble=0.02), 37.0, 1.3, (20.0, -15.0), 100)
     m = mm.match(regular, mm.Shape.from_points(lopsided))
-    assert m.pose_margin is not None and 1.0 <= m.pose_margin < 1.1
+    # below 1 when the finer tie-break chose a pose that fits a little worse at 256 points
+    assert m.pose_margin is not None and 0.9 <= m.pose_margin < 1.1
     hands = [mm.Shape.from_points(p) for p in mm.synthetic.hands(2, seed=3)]
     m = mm.match(hands[0], hands[1])
     assert m.pose_margin is not None and m.pose_margin > 2.0
