@@ -203,11 +203,12 @@
 //!    [`MARGIN_SEPARATION`] (60°) away, or mirrored, over the winner's, each ratio at one
 //!    resolution: the contenders' energies on all of `b`'s candidates against the winner's, the
 //!    screened-only poses' against the best screened one (the tie-break's energies are not used,
-//!    so a broken tie leaves a margin below [`TIE_RATIO`]). Below 1.25 the pose is
-//!    uncertain. On the ground-truth benchmark that marks, of the pairs with a gross error,
-//!    device2-16 (tuning split, clean and noisy), device1-2 (held out, clean and noisy) and
-//!    device9-15 (held out, noisy), and 2 of 236 and 1 of 234 right pairs; on the Momocs tuning
-//!    pairs 3 of the 7 wrong hearts poses and 3 of 93 right ones (fishes: 1 of 7, and 14 of 93
+//!    so a broken tie leaves a margin below [`TIE_RATIO`]). Below 1.25 the pose is uncertain.
+//!    On the ground-truth benchmark's tuning split that marks device2-16 (a symmetric copy,
+//!    clean and noisy; device0-9, the other gross failure, is not marked) and no right pair;
+//!    held out over three seeds (`--seed 0,1,2`) 2 of the 4 clean and 5 of the 6 noisy gross
+//!    failures, and 2 of 356 and 7 of 354 right pairs; on the Momocs tuning pairs 3 of the 7
+//!    wrong hearts poses and 3 of 93 right ones (fishes: 1 of 7, and 14 of 93
 //!    right ones; their outlines barely fix the rotation).
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,

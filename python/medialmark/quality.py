@@ -437,8 +437,9 @@ def assess(
         Flag a shape whose pose margin is below this, unless the group's rotations agree
         (concentration at least ``pose_concentration``) and the shape is within
         ``pose_offset`` of them. 1.25 was chosen on the tuning split of the ground-truth
-        benchmark (``benches/correspondence_gt.py``): held out, it marks the near-symmetric
-        device whose turned copy was taken and 1 of 234 right pairs.
+        benchmark (``benches/correspondence_gt.py``): held out over three seeds it marks 2 of
+        the 4 clean and 5 of the 6 noisy pairs with a gross error (near-symmetric devices whose
+        turned copy was taken) and 2 of 356 clean and 7 of 354 noisy right pairs.
 
     Returns
     -------

@@ -457,7 +457,7 @@ pub const CONTENDER_RATIO: f64 = 1.5;
 const POSE_ENERGY_POINTS: usize = 256;
 
 /// Contenders whose energy is within this factor of the best are ranked again by their energy
-/// at [`TIE_POINTS`] (step 5 of "Pose" in the crate root's documentation).
+/// at 1024 points (step 5 of "Pose" in the crate root's documentation).
 pub const TIE_RATIO: f64 = 1.25;
 
 /// Grid points of the tie-break's energy (at most the dense contours' points; no tie-break
