@@ -326,52 +326,21 @@ pub(super) fn best_pose(
         let f = Framed::new(a, b, params, rotation, reflected)?;
         framed.push((key_of(&f.m, f.energy), f));
     }
-    // The tie-break: when contenders within TIE_RATIO of the best include distinct poses, those
-    // contenders are ranked by their energy at TIE_POINTS (a near-symmetric shape's copies
-    // differ in detail that the coarser grid smooths over).
-    let best_ranked = framed
-        .iter()
-        .map(|(k, _)| k.energy)
-        .fold(f64::INFINITY, f64::min);
-    let close: Vec<usize> = (0..framed.len())
-        .filter(|&i| best_ranked.is_finite() && framed[i].0.energy <= TIE_RATIO * best_ranked)
-        .collect();
-    // Only a tie between distinct poses (see MARGIN_SEPARATION) is broken: a near-duplicate of
-    // the best (its refined rotation) is the same pose.
-    let distinct = |i: usize, j: usize| {
-        let (x, y) = (&framed[i].1.m, &framed[j].1.m);
-        x.reflected != y.reflected || angle_between(x.rotation, y.rotation) >= MARGIN_SEPARATION
-    };
-    let tied = close
-        .iter()
-        .any(|&i| close.iter().any(|&j| i < j && distinct(i, j)));
-    let mut fine: Vec<(usize, Key)> = Vec::new();
-    let tie_points = TIE_POINTS.min(a.contour.len()).min(b.contour.len());
-    if tied && tie_points > POSE_ENERGY_POINTS {
-        for &i in &close {
-            let (key, f) = &framed[i];
-            if let Some(e) = refine::energy(a, &f.bt, &f.m, tie_points) {
-                fine.push((i, Key { energy: e, ..*key }));
-            }
-        }
-        if fine.len() < 2 {
-            fine.clear(); // nothing to break a tie between: the coarser ranking stands
-        }
-    }
-    let winner = if fine.is_empty() {
-        (0..framed.len()).fold(None, |w: Option<usize>, i| match w {
-            Some(j) if !framed[i].0.better_than(&framed[j].0) => Some(j),
-            _ => Some(i),
-        })
+    let fine = tie_break(a, &framed);
+    // The winner: the best of the tie-broken contenders if a tie was broken, else of all.
+    let keys: Vec<(usize, Key)> = if fine.is_empty() {
+        framed.iter().map(|(k, _)| *k).enumerate().collect()
     } else {
-        fine.iter()
-            .fold(None, |w: Option<(usize, Key)>, &(i, k)| match w {
-                Some((j, kj)) if !k.better_than(&kj) => Some((j, kj)),
-                _ => Some((i, k)),
-            })
-            .map(|(i, _)| i)
-    }
-    .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+        fine
+    };
+    let winner = keys
+        .iter()
+        .fold(None, |w: Option<(usize, Key)>, &(i, k)| match w {
+            Some((j, kj)) if !k.better_than(&kj) => Some((j, kj)),
+            _ => Some((i, k)),
+        })
+        .map(|(i, _)| i)
+        .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
     // The margin is taken from the contenders' energies at the ranking resolution (against the
     // chosen one's) and the screened-only poses' (against the best screened), so that its scale
     // does not depend on whether a tie was broken: when the winner is one of two distinct tied
@@ -395,6 +364,53 @@ pub(super) fn best_pose(
     Ok(m)
 }
 
+/// The tie-break (step 5 of "Pose"): when the contenders within [`TIE_RATIO`] of the best
+/// energy include two distinct poses, those contenders with their keys at [`TIE_POINTS`]
+/// (indices into `framed`); empty when no tie is broken. A near-duplicate of the best (its
+/// refined rotation) is the same pose; the copies of a near-symmetric shape differ in detail
+/// that the coarser grid smooths over.
+fn tie_break(a: &MatchInput, framed: &[(Key, Framed)]) -> Vec<(usize, Key)> {
+    let best = framed
+        .iter()
+        .map(|(k, _)| k.energy)
+        .fold(f64::INFINITY, f64::min);
+    if !best.is_finite() {
+        return Vec::new();
+    }
+    let close: Vec<usize> = (0..framed.len())
+        .filter(|&i| framed[i].0.energy <= TIE_RATIO * best)
+        .collect();
+    let pose = |i: usize| (framed[i].1.m.rotation, framed[i].1.m.reflected);
+    let tied = close
+        .iter()
+        .any(|&i| close.iter().any(|&j| i < j && distinct(pose(i), pose(j))));
+    let points = framed.first().map_or(0, |(_, f)| {
+        TIE_POINTS.min(a.contour.len()).min(f.bt.contour.len())
+    });
+    if !tied || points <= POSE_ENERGY_POINTS {
+        return Vec::new();
+    }
+    let fine: Vec<(usize, Key)> = close
+        .iter()
+        .filter_map(|&i| {
+            let (key, f) = &framed[i];
+            refine::energy(a, &f.bt, &f.m, points).map(|e| (i, Key { energy: e, ..*key }))
+        })
+        .collect();
+    // Fewer than two: nothing to break a tie between, the coarser ranking stands.
+    if fine.len() < 2 {
+        Vec::new()
+    } else {
+        fine
+    }
+}
+
+/// Two poses `(rotation, reflected)` are distinct when one is mirrored relative to the other or
+/// they are at least [`MARGIN_SEPARATION`] apart.
+fn distinct(x: (f64, bool), y: (f64, bool)) -> bool {
+    x.1 != y.1 || angle_between(x.0, y.0) >= MARGIN_SEPARATION
+}
+
 /// Poses at least this far (radians, 60°) from the chosen one, or mirrored relative to it, are
 /// the alternatives of [`Correspondence::pose_margin`].
 pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
@@ -405,9 +421,7 @@ pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
 /// resolution). `None` when the chosen energy is undefined or no distinct pose has one.
 fn pose_margin(m: &Correspondence, groups: &[(&[Tried], Option<f64>)]) -> Option<f64> {
     m.energy.filter(|e| e.is_finite())?;
-    let distinct = |&&(r, f, _): &&Tried| {
-        f != m.reflected || angle_between(r, m.rotation) >= MARGIN_SEPARATION
-    };
+    let alternative = |&&(r, f, _): &&Tried| distinct((r, f), (m.rotation, m.reflected));
     let ratio = |x: f64, of: f64| if of > 0.0 { x / of } else { f64::INFINITY };
     groups
         .iter()
@@ -415,7 +429,7 @@ fn pose_margin(m: &Correspondence, groups: &[(&[Tried], Option<f64>)]) -> Option
         .flat_map(|(entries, of)| {
             entries
                 .iter()
-                .filter(distinct)
+                .filter(alternative)
                 .filter(|(_, _, k)| k.energy.is_finite())
                 .map(move |(_, _, k)| ratio(k.energy, of))
         })
