@@ -175,7 +175,13 @@
 //!    (`refine::energy` at 256 points) wins, the mean χ² per pair breaking ties and standing in
 //!    where the energy is undefined. The shift scan alone is not trusted: it compares even
 //!    arc-length parametrisations, which a non-uniform stretch of the outline (a longer finger)
-//!    misaligns.
+//!    misaligns. The energy's band around the medial map is doubled until it holds a path: a
+//!    map steeper or flatter than the programme's steps over a stretch (a part compressed onto a
+//!    short arc, as matches between unlike outlines can give) left the band empty and the pose
+//!    without an energy, so it ranked behind every pose that had one, however well it fitted.
+//!    On the 100 Momocs tuning pairs of step 4 that had turned 7 fishes (8 had no pose margin);
+//!    with the widening 3 (all have one), the hearts staying at 7 and the ground-truth tuning
+//!    split unchanged bit for bit.
 //! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
 //!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
 //!    when it lowers the energy.
@@ -208,7 +214,7 @@
 //!    clean and noisy; device0-9, the other gross failure, is not marked) and no right pair;
 //!    held out over three seeds (`--seed 0,1,2`) 2 of the 4 clean and 5 of the 6 noisy gross
 //!    failures, and 2 of 356 and 7 of 354 right pairs; on the Momocs tuning pairs 3 of the 7
-//!    wrong hearts poses and 3 of 93 right ones (fishes: 1 of 7, and 14 of 93
+//!    wrong hearts poses and 3 of 93 right ones (fishes: 2 of 3, and 17 of 97
 //!    right ones; their outlines barely fix the rotation).
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,
@@ -238,7 +244,9 @@
 //!    the square-root-velocity distance of the two chords `A`, `B` it joins,
 //!    `|A| + |B| − 2 A·B / √(|A| |B|)` — zero exactly when the chords are equal, so stretching and
 //!    turning are both paid for (Srivastava et al.'s elastic metric on polygons). A dynamic
-//!    programme finds the cheapest closed path within `±`[`REFINE_BAND`] of the medial map.
+//!    programme finds the cheapest closed path within `±`[`REFINE_BAND`] of the medial map
+//!    (where that band holds no path, within twice, four times … that width, up to the whole
+//!    grid, where the diagonal always fits).
 //! 3. The cycle is closed at the medial map's partner of `a`'s grid point 0; a second pass
 //!    starts half-way round at the first pass's partner there, so no point keeps the error of
 //!    the arbitrary first start.

@@ -180,6 +180,31 @@ fn pass(
     cells.cheapest_path(&d, &from, start)
 }
 
+/// [`pass`], with the band doubled until it holds a path (at most to the whole grid, where the
+/// diagonal always fits). A medial map that is steeper or flatter than the steps allow over a
+/// stretch (a segment compressed onto a short arc of `b`, as the whole-contour fallback can
+/// give) leaves its band with no path; the energy of such a pose would otherwise be undefined
+/// and rank it last however well the outlines agree there.
+fn widening_pass(
+    ga: &[Point],
+    gb: &[Point],
+    start: usize,
+    center: &[f64],
+    band: usize,
+) -> Option<(f64, Vec<(usize, usize)>)> {
+    let r = ga.len();
+    let mut band = band.max(1);
+    loop {
+        if let Some(found) = pass(ga, gb, start, center, band) {
+            return Some(found);
+        }
+        if band >= r {
+            return None;
+        }
+        band = (2 * band).min(r);
+    }
+}
+
 /// The cells of a banded pass: row `i` (a's grid point) holds the columns `lo[i]..=hi[i]`
 /// (b's grid, unrolled), `center(i) ± band` cut to the slopes a path can take from `start`;
 /// the rows are stored one after another from `off[i]`. Shared by [`pass`] and its test oracle.
@@ -337,7 +362,7 @@ pub(crate) fn energy(
     let center: Vec<f64> = (0..=st.r)
         .map(|i| start as f64 + (map0(i as f64) - c0))
         .collect();
-    pass(&st.ga, &st.gb, start, &center, st.band).map(|(c, _)| c)
+    widening_pass(&st.ga, &st.gb, start, &center, st.band).map(|(c, _)| c)
 }
 
 /// The refined partner positions (continuous contour parameters of `bt`, the second input in
@@ -399,7 +424,7 @@ fn register(
     let center1: Vec<f64> = (0..=r)
         .map(|i| start1 as f64 + (map(i as f64) - c0))
         .collect();
-    let (_, path1) = pass(ga, gb, start1, &center1, band)?;
+    let (_, path1) = widening_pass(ga, gb, start1, &center1, band)?;
     let (xs1, ys1): (Vec<f64>, Vec<f64>) = path1[..path1.len() - 1]
         .iter()
         .map(|&(i, j)| (i as f64, j as f64))
@@ -412,7 +437,7 @@ fn register(
     let center2: Vec<f64> = (0..=r)
         .map(|i| start2 as f64 + (map1((i + h) as f64) - c1))
         .collect();
-    let (_, path2) = pass(&ga2, gb, start2, &center2, band)?;
+    let (_, path2) = widening_pass(&ga2, gb, start2, &center2, band)?;
     Some(
         path2[..path2.len() - 1]
             .iter()

@@ -205,13 +205,15 @@ def test_quality_flags_a_shape_turned_against_an_agreeing_group():
     assert not q.flagged.any()
 
 
-@pytest.mark.parametrize("name", ["hearts", "nsfishes"])
-def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str):
+@pytest.mark.parametrize(("name", "most"), [("hearts", 9), ("nsfishes", 5)])
+def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str, most: int):
     """The Momocs hearts and fishes are pre-aligned, so the true relative rotation of every pair
     is near 0: the default's estimated pose must be within 60° of it on nearly every pair. On
     these 100 pairs (seed 1, the tuning pairs of benches/landmark_transfer.py) the sparse pose
     screen alone turned 13 hearts and 12 fishes; with the close poses ranked again on all of
-    b's candidates, 7 and 7."""
+    b's candidates, 7 and 7; with the energy's band widened where the medial map leaves it no
+    path (before, such a pose had no energy and ranked last), 7 and 3. Every pair then has a
+    pose margin (8 fishes had none)."""
     from medialmark.datasets import load_momocs
     from medialmark.evaluate_transfer import sample_pairs
 
@@ -221,13 +223,17 @@ def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str):
     outlines, _, _ = load_momocs(name)
     shapes: dict[int, mm.Shape] = {}
     turned = 0
+    no_margin = []
     for i, j in sample_pairs(len(outlines), 100, seed=1):
         for k in (i, j):
             if k not in shapes:
                 shapes[k] = mm.Shape.from_points(np.asarray(outlines[k], np.float64))
         m = mm.match(shapes[i], shapes[j])
         turned += abs((np.degrees(m.rotation) + 180.0) % 360.0 - 180.0) > 60.0
-    assert turned <= 9
+        if m.pose_margin is None:
+            no_margin.append((i, j))
+    assert turned <= most
+    assert no_margin == []
 
 
 def test_near_symmetric_devices_rarely_take_a_symmetric_copy():

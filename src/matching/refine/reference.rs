@@ -2,7 +2,7 @@
 //! kept as a test oracle: the same band, start and path ([`Band`](super::Band)), each cell's
 //! steps tried one by one with the chord cost computed on the spot.
 
-use super::{pass, srv_cost, Band, STEPS};
+use super::{pass, srv_cost, widening_pass, Band, STEPS};
 use crate::geometry::Point;
 use crate::rng::SplitMix64;
 
@@ -109,4 +109,34 @@ fn pass_survives_a_row_with_an_empty_band() {
     let got = pass(&ga, &gb, 0, &center, 2);
     let want = pass_reference(&ga, &gb, 0, &center, 2);
     assert_eq!(got.map(|x| x.0.to_bits()), want.map(|x| x.0.to_bits()));
+}
+
+#[test]
+fn a_band_too_narrow_for_its_map_is_widened_until_a_path_fits() {
+    // Equal outlines, and a map that sends the first half of a onto a fortieth of b: flatter and
+    // steeper than the steps allow for most of the way, so the band around it holds no path.
+    let r = 40;
+    let g = wobbly(r, 0.5, 0.2);
+    let center: Vec<f64> = (0..=r)
+        .map(|i| {
+            let x = i as f64 / r as f64;
+            r as f64
+                * if x < 0.5 {
+                    0.05 * x
+                } else {
+                    0.025 + 1.95 * (x - 0.5)
+                }
+        })
+        .collect();
+    assert!(pass(&g, &g, 0, &center, 2).is_none());
+    let (cost, path) = widening_pass(&g, &g, 0, &center, 2).unwrap();
+    assert!(cost.is_finite() && cost >= 0.0, "{cost}");
+    assert_eq!(path.first(), Some(&(0, 0)));
+    assert_eq!(path.last(), Some(&(r, r)));
+    assert!(path
+        .windows(2)
+        .all(|w| STEPS.contains(&(w[1].0 - w[0].0, w[1].1 - w[0].1))));
+    // At the whole grid's width the diagonal fits, which costs nothing for equal outlines.
+    let (full, _) = widening_pass(&g, &g, 0, &center, r).unwrap();
+    assert!(full.abs() < 1e-12 && full <= cost, "{full}");
 }
