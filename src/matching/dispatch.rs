@@ -87,32 +87,34 @@ pub fn match_inputs(
             .map(|c| (c.rotation - frame, c.reflected))
             .collect(),
     };
-    let mut m = if poses == [(0.0, false)] {
-        match_in_frame(a, b, params)?
+    let (mut m, turned) = if poses == [(0.0, false)] {
+        (match_in_frame(a, b, params)?, None)
     } else {
-        pose::best_pose(af, b, params, &poses)?
+        let (m, turned) = pose::best_pose(af, b, params, &poses)?;
+        (m, Some(turned))
     };
     if params.method == Method::Medial && params.refine && !m.fallback {
         let n = b.contour.len();
-        let refined = if m.rotation == 0.0 && !m.reflected {
-            refine::refine(af, b, &m)
-        } else {
-            let (bt, map) = pose::transformed(b, m.rotation, m.reflected)?;
-            let mut inverse = vec![0; map.len()];
-            for (new, &old) in map.iter().enumerate() {
-                inverse[old] = new;
-            }
-            let mut local = m.clone();
-            local.pairs.iter_mut().for_each(|p| p[1] = inverse[p[1]]);
-            refine::refine(af, &bt, &local).map(|v| {
-                if m.reflected {
-                    v.into_iter()
-                        .map(|t| (n as f64 - t).rem_euclid(n as f64))
-                        .collect()
-                } else {
-                    v
+        let refined = match turned {
+            None => refine::refine(af, b, &m),
+            Some(t) => {
+                // The pairs in the turned b's sample positions.
+                let mut inverse = vec![0; t.map.len()];
+                for (new, &old) in t.map.iter().enumerate() {
+                    inverse[old] = new;
                 }
-            })
+                let mut local = m.clone();
+                local.pairs.iter_mut().for_each(|p| p[1] = inverse[p[1]]);
+                refine::refine(af, &t.input, &local).map(|v| {
+                    if m.reflected {
+                        v.into_iter()
+                            .map(|t| (n as f64 - t).rem_euclid(n as f64))
+                            .collect()
+                    } else {
+                        v
+                    }
+                })
+            }
         };
         if let Some(v) = refined {
             m.positions_b = v;

@@ -227,25 +227,25 @@ pub(crate) fn pairs_rotation(
     procrustes_rotation(&pa, &pb)
 }
 
-/// The best of the candidate poses (see [`pose`]), with its refinement.
+/// The best of the candidate poses (see [`pose`]), with its refinement: the match (pairs,
+/// anchors and segments in `b`'s own sample positions) and `b` turned into the chosen pose,
+/// which the elastic refinement of the match registers against `a`.
 pub(super) fn best_pose(
     a: &MatchInput,
     b: &MatchInput,
     params: &MatchParams,
     poses: &[(f64, bool)],
-) -> Result<Correspondence> {
+) -> Result<(Correspondence, Turned)> {
     // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
     // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
-    let mut best: Option<(Key, Correspondence)> = None;
+    let mut best: Option<(Key, Framed)> = None;
     // Every screened pose with its key, in the order tried.
     let mut screened: Vec<Tried> = Vec::new();
-    let consider = |(m, e): (Correspondence, Option<f64>),
-                    best: &mut Option<(Key, Correspondence)>,
-                    screened: &mut Vec<Tried>| {
-        let key = key_of(&m, e);
-        screened.push((m.rotation, m.reflected, key));
+    let consider = |f: Framed, best: &mut Option<(Key, Framed)>, screened: &mut Vec<Tried>| {
+        let key = key_of(&f.m, f.energy);
+        screened.push((f.m.rotation, f.m.reflected, key));
         if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
-            *best = Some((key, m));
+            *best = Some((key, f));
         }
     };
     // Screening on a sparser `b`: when it offers several times as many candidates as `a` has
@@ -269,45 +269,37 @@ pub(super) fn best_pose(
     };
     for &(rotation, reflected) in poses {
         consider(
-            posed(a, screen, params, rotation, reflected)?,
+            Framed::new(a, screen, params, rotation, reflected)?,
             &mut best,
             &mut screened,
         );
     }
     if matches!(params.pose, Pose::Auto | Pose::Near(_)) && params.pose_candidates > 1 {
-        if let Some((_, m)) = &best {
-            // Refinement: the rotation that superimposes the chosen pairs.
-            let (rotation, reflected) = (m.rotation, m.reflected);
-            let (bt, map) = transformed(screen, rotation, reflected)?;
-            let mut inverse = vec![0; map.len()];
-            for (new, &old) in map.iter().enumerate() {
-                inverse[old] = new;
-            }
-            if let Some(delta) = pairs_rotation(a, &bt, &m.pairs, |j| inverse[j]) {
-                if delta.abs() > REFINE_MIN_ANGLE {
-                    consider(
-                        posed(a, screen, params, rotation + delta, reflected)?,
-                        &mut best,
-                        &mut screened,
-                    );
-                }
+        // Refinement: the rotation that superimposes the chosen pairs (in the frame they were
+        // matched in).
+        let delta = best.as_ref().and_then(|(_, f)| {
+            pairs_rotation(a, &f.bt, &f.m.pairs, |j| j).map(|d| (f.m.rotation, f.m.reflected, d))
+        });
+        if let Some((rotation, reflected, delta)) = delta {
+            if delta.abs() > REFINE_MIN_ANGLE {
+                consider(
+                    Framed::new(a, screen, params, rotation + delta, reflected)?,
+                    &mut best,
+                    &mut screened,
+                );
             }
         }
     }
-    let (best_key, rotation, reflected) = best
-        .as_ref()
-        .map(|(key, m)| (*key, m.rotation, m.reflected))
-        .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+    let (best_key, best) =
+        best.ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+    let (rotation, reflected) = (best.m.rotation, best.m.reflected);
     if std::ptr::eq(screen, b) {
-        let mut m = best
-            .map(|(key, mut m)| {
-                m.energy = key.energy.is_finite().then_some(key.energy);
-                m
-            })
-            .ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+        let (mut m, _, bt) = best.into_posed(b);
+        m.energy = best_key.energy.is_finite().then_some(best_key.energy);
         m.pose_margin = pose_margin(&m, &[(&screened[..], Some(best_key.energy))]);
-        return Ok(m);
+        return Ok((m, bt));
     }
+    drop(best);
     // The contenders: the screened poses whose energy is within CONTENDER_RATIO of the best.
     // The sparse screen's energies are noisy (a coarser match), so when several poses are
     // close they are ranked again on all of `b`'s candidates (step 4 of "Pose").
@@ -354,14 +346,14 @@ pub(super) fn best_pose(
         .filter(|&(r, f, _)| !contenders.iter().any(|&(r0, f0)| r0 == r && f0 == f))
         .collect();
     let (_, f) = framed.swap_remove(winner);
-    let (mut m, e) = f.into_posed(b);
+    let (mut m, e, bt) = f.into_posed(b);
     m.energy = e;
     let groups = [
         (&ranked[..], m.energy),
         (&screened_only[..], Some(best_key.energy)),
     ];
     m.pose_margin = pose_margin(&m, &groups);
-    Ok(m)
+    Ok((m, bt))
 }
 
 /// The tie-break (step 5 of "Pose"): when the contenders within [`TIE_RATIO`] of the best
@@ -512,10 +504,14 @@ impl Framed {
         Ok(Framed { m, energy, bt, map })
     }
 
-    /// The match with its pairs, anchors and segments in `b`'s own sample positions.
-    fn into_posed(self, b: &MatchInput) -> (Correspondence, Option<f64>) {
+    /// The match with its pairs, anchors and segments in `b`'s own sample positions, its energy,
+    /// and `b` in the pose.
+    fn into_posed(self, b: &MatchInput) -> (Correspondence, Option<f64>, Turned) {
         let Framed {
-            mut m, energy, map, ..
+            mut m,
+            energy,
+            bt,
+            map,
         } = self;
         if m.reflected {
             for p in &mut m.pairs {
@@ -529,20 +525,15 @@ impl Framed {
                 g.b = [map[g.b[0]], map[g.b[1]]];
             }
         }
-        (m, energy)
+        (m, energy, Turned { input: bt, map })
     }
 }
 
-/// The match of `a` with `b` mirrored (if `reflected`) and rotated by `rotation`, with the pairs,
-/// anchors and segments expressed in `b`'s own sample positions.
-pub(super) fn posed(
-    a: &MatchInput,
-    b: &MatchInput,
-    params: &MatchParams,
-    rotation: f64,
-    reflected: bool,
-) -> Result<(Correspondence, Option<f64>)> {
-    Ok(Framed::new(a, b, params, rotation, reflected)?.into_posed(b))
+/// `b` in a pose (mirrored if asked, then rotated, with all of the candidates it was given),
+/// and for each of its sample positions the sample position of `b` it came from.
+pub(super) struct Turned {
+    pub input: MatchInput,
+    pub map: Vec<usize>,
 }
 
 #[cfg(test)]
