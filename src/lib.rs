@@ -252,7 +252,15 @@
 //!    the arbitrary first start.
 //!
 //! The partner of each pair is then `a`'s sample carried along the refined path (a continuous
-//! contour parameter of `b`, [`Correspondence::positions_b`]).
+//! contour parameter of `b`, [`Correspondence::positions_b`]). The whole-contour fallback's
+//! matches are refined the same way (they were left on the sample grid until the band could
+//! widen where it held no path; 13–46 % of the Momocs and IMM pairs take the fallback). Refining
+//! them lowered the human-landmark transfer error on the Momocs hearts (tuning pairs, median /
+//! p90 0.037 / 0.196 → 0.034 / 0.165 of √area; Table 1's hearts 1.24 → 1.17 % of the
+//! perimeter, 1.17 → 1.06 % in the given pose) and the fishes' median (0.063 → 0.056), with the
+//! fishes' p90 0.650 → 0.672 and, held out, the IMM contours in the given pose 0.050 → 0.056
+//! (Table 1: 1.81 → 1.87 %, within one standard error); the ground-truth benchmark has no
+//! fallback pair.
 //!
 //! Runtime:
 //! O(R · w · 7) per pass for R grid points and a band w wide: two passes at

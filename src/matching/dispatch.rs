@@ -93,7 +93,7 @@ pub fn match_inputs(
         let (m, turned) = pose::best_pose(af, b, params, &poses)?;
         (m, Some(turned))
     };
-    if params.method == Method::Medial && params.refine && !m.fallback {
+    if params.method == Method::Medial && params.refine {
         let n = b.contour.len();
         let refined = match turned {
             None => refine::refine(af, b, &m),
