@@ -275,6 +275,42 @@ def test_plot_all_landmarks_pages_and_marks(hands: list[mm.Shape], tmp_path: Pat
     assert [p.name for p in got] == ["p1.png"]
 
 
+def test_plot_all_landmarks_writes_the_group_advice_on_every_page(
+    hands: list[mm.Shape], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pytest.importorskip("matplotlib")
+    import medialmark.plot.landmarks as plot_landmarks
+
+    pts = clean_points(hands)
+    s = len(hands)
+    contours = [h.contour for h in hands]
+    spread = np.linspace(0.0, 2.0 * np.pi, s, endpoint=False)
+    margins = np.full(s, 1.05)
+    margins[0] = np.nan
+    texts: list[list[str]] = []
+    save = plot_landmarks._save
+
+    def capture(fig, path):  # the figure's texts but its title
+        title = fig._suptitle
+        texts.append([t.get_text() for t in fig.texts if t is not title])
+        save(fig, path)
+
+    monkeypatch.setattr(plot_landmarks, "_save", capture)
+    q = assess(contours, pts, rotations=spread, pose_margins=margins, reference=0)
+    (hint,) = q.advice
+    pages = plot_landmarks.plot_all_landmarks((contours, pts, q), tmp_path / "lm.png", per_page=4)
+    assert len(pages) == len(texts) == -(-s // 4) >= 2
+    for page in texts:
+        # wrapped to the page's width; the words are all there, in order
+        assert " ".join(" ".join(page).split()) == hint
+    texts.clear()
+    margins[2:] = 3.0  # one unsure shape: no advice, no text
+    q = assess(contours, pts, rotations=spread, pose_margins=margins, reference=0)
+    assert q.advice == []
+    plot_landmarks.plot_all_landmarks((contours, pts, q), tmp_path / "lm.png", per_page=4)
+    assert texts and all(page == [] for page in texts)
+
+
 def test_plot_label_step() -> None:
     from medialmark.plot import _label_step
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -166,7 +167,9 @@ def plot_all_landmarks(
     landmark are told apart; a colour bar gives the scale) and the numbers of every k-th
     landmark (every one when there are few; landmark 0 always, with a black ring). A flagged
     shape (:class:`~medialmark.quality.Quality`) has a red frame and its reasons in red in the
-    title; the reference has a blue frame. Panels are titled with the shape's index (from 0, as
+    title; the reference has a blue frame. The group's hints
+    (:attr:`~medialmark.quality.Quality.advice`) are written in red under the panels of every
+    page. Panels are titled with the shape's index (from 0, as
     in ``summary.json`` and the command line's warnings) and name.
 
     Parameters
@@ -220,6 +223,7 @@ def plot_all_landmarks(
     norm = mpl.colors.Normalize(vmin=0, vmax=max(l_count - 1, 1))
     colours = colour_map(norm(np.arange(l_count)))
     n_flagged = int(np.sum(quality.flagged)) if quality is not None else 0
+    advice = quality.advice if quality is not None else []
     pages = -(-s_count // per_page)
     cols = max(1, min(columns, per_page, s_count))
     written = []
@@ -265,7 +269,22 @@ def plot_all_landmarks(
             title += f"; landmarks 0, {step}, {2 * step}, … numbered"
         fig.suptitle(title, fontsize=11)
         width = 3.3 * cols + 0.9
-        fig.tight_layout(rect=(0.0, 0.0, 1.0 - 1.2 / width, 0.97))
+        height = 3.5 * rows + 0.6
+        bottom = 0.0
+        if advice:
+            # The group's hints (Quality.advice) under the panels, on every page.
+            lines = [ln for a in advice for ln in textwrap.wrap(a, width=int(15 * width))]
+            fig.text(
+                0.5,
+                0.01,
+                "\n".join(lines),
+                ha="center",
+                va="bottom",
+                fontsize=9,
+                color="tab:red",
+            )
+            bottom = (0.15 + 0.17 * len(lines)) / height
+        fig.tight_layout(rect=(0.0, bottom, 1.0 - 1.2 / width, 0.97))
         bar_ax = fig.add_axes((1.0 - 1.0 / width, 0.15, 0.012, 0.7))
         bar = fig.colorbar(mpl.cm.ScalarMappable(norm=norm, cmap=colour_map), cax=bar_ax)
         bar.set_label("landmark index")
