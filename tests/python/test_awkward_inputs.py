@@ -717,11 +717,15 @@ def test_sigint_leaves_no_partial_files(tmp_path: Path) -> None:
     # run finished before the signal).
     _write_masks(folder, 150, 150)
     out = tmp_path / "out"
+    # Ctrl-C's default disposition in the child: a test runner started in the background of a
+    # non-interactive shell has SIGINT ignored, the child inherits that, and Python then installs
+    # no KeyboardInterrupt handler (the CLI ran to the end, exit 0).
     proc = subprocess.Popen(
         _cli("landmark", str(folder), "--out", str(out)),
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
