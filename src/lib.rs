@@ -253,8 +253,9 @@
 //!
 //! The partner of each pair is then `a`'s sample carried along the refined path (a continuous
 //! contour parameter of `b`, [`Correspondence::positions_b`]). The whole-contour fallback's
-//! matches are refined the same way (they were left on the sample grid until the band could
-//! widen where it held no path; 13–46 % of the Momocs and IMM pairs take the fallback). Refining
+//! matches are refined the same way (they used to be left on the sample grid; with the band
+//! widened where it holds no path, the refinement runs on any map; 13–46 % of the Momocs and
+//! IMM pairs take the fallback). Refining
 //! them lowered the human-landmark transfer error on the Momocs hearts (tuning pairs, median /
 //! p90 0.037 / 0.196 → 0.034 / 0.165 of √area; Table 1's hearts 1.24 → 1.17 % of the
 //! perimeter, 1.17 → 1.06 % in the given pose) and the fishes' median (0.063 → 0.056), with the
