@@ -96,25 +96,17 @@ pub fn match_inputs(
     if params.method == Method::Medial && params.refine {
         let n = b.contour.len();
         let refined = match turned {
-            None => refine::refine(af, b, &m),
-            Some(t) => {
-                // The pairs in the turned b's sample positions.
-                let mut inverse = vec![0; t.map.len()];
-                for (new, &old) in t.map.iter().enumerate() {
-                    inverse[old] = new;
+            None => refine::refine(af, b, &m.pairs),
+            Some(t) => refine::refine(af, &t.input, &t.pairs).map(|v| {
+                if m.reflected {
+                    // Back from the mirrored b's contour parameters to b's own.
+                    v.into_iter()
+                        .map(|t| (n as f64 - t).rem_euclid(n as f64))
+                        .collect()
+                } else {
+                    v
                 }
-                let mut local = m.clone();
-                local.pairs.iter_mut().for_each(|p| p[1] = inverse[p[1]]);
-                refine::refine(af, &t.input, &local).map(|v| {
-                    if m.reflected {
-                        v.into_iter()
-                            .map(|t| (n as f64 - t).rem_euclid(n as f64))
-                            .collect()
-                    } else {
-                        v
-                    }
-                })
-            }
+            }),
         };
         if let Some(v) = refined {
             m.positions_b = v;

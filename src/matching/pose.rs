@@ -386,7 +386,7 @@ fn tie_break(a: &MatchInput, framed: &[(Key, Framed)]) -> Vec<(usize, Key)> {
         .iter()
         .filter_map(|&i| {
             let (key, f) = &framed[i];
-            refine::energy(a, &f.bt, &f.m, points).map(|e| (i, Key { energy: e, ..*key }))
+            refine::energy(a, &f.bt, &f.m.pairs, points).map(|e| (i, Key { energy: e, ..*key }))
         })
         .collect();
     // Fewer than two: nothing to break a tie between, the coarser ranking stands.
@@ -495,7 +495,7 @@ impl Framed {
         let mut m = match_in_frame(a, &bt, params)?;
         // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
         let energy = if params.pose_candidates > 1 {
-            refine::energy(a, &bt, &m, POSE_ENERGY_POINTS)
+            refine::energy(a, &bt, &m.pairs, POSE_ENERGY_POINTS)
         } else {
             None
         };
@@ -505,7 +505,7 @@ impl Framed {
     }
 
     /// The match with its pairs, anchors and segments in `b`'s own sample positions, its energy,
-    /// and `b` in the pose.
+    /// and `b` in the pose with the pairs in its sample positions.
     fn into_posed(self, b: &MatchInput) -> (Correspondence, Option<f64>, Turned) {
         let Framed {
             mut m,
@@ -513,6 +513,10 @@ impl Framed {
             bt,
             map,
         } = self;
+        let turned = Turned {
+            input: bt,
+            pairs: m.pairs.clone(),
+        };
         if m.reflected {
             for p in &mut m.pairs {
                 p[1] = map[p[1]];
@@ -525,15 +529,15 @@ impl Framed {
                 g.b = [map[g.b[0]], map[g.b[1]]];
             }
         }
-        (m, energy, Turned { input: bt, map })
+        (m, energy, turned)
     }
 }
 
 /// `b` in a pose (mirrored if asked, then rotated, with all of the candidates it was given),
-/// and for each of its sample positions the sample position of `b` it came from.
+/// and the match's pairs in its sample positions (the order of the match's own pairs).
 pub(super) struct Turned {
     pub input: MatchInput,
-    pub map: Vec<usize>,
+    pub pairs: Vec<[usize; 2]>,
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 //!
 //! Described in the crate root's documentation ("Elastic refinement").
 
-use super::{pose, Correspondence, MatchInput};
+use super::{pose, MatchInput};
 use crate::geometry::Point;
 
 /// Points per contour in the refinement grid (at most the dense contour's). Chosen on the
@@ -296,8 +296,8 @@ struct Setup {
 }
 
 impl Setup {
-    fn new(a: &MatchInput, bt: &MatchInput, m: &Correspondence, points: usize) -> Option<Setup> {
-        if m.pairs.len() < 3 {
+    fn new(a: &MatchInput, bt: &MatchInput, pairs: &[[usize; 2]], points: usize) -> Option<Setup> {
+        if pairs.len() < 3 {
             return None;
         }
         let (na, nb) = (a.contour.len(), bt.contour.len());
@@ -305,7 +305,7 @@ impl Setup {
         let ga = grid(&a.contour, r);
         let mut gb = grid(&bt.contour, r);
         // Correct the pose by the rotation that superimposes the matched pairs.
-        if let Some(delta) = pose::pairs_rotation(a, bt, &m.pairs, |j| j) {
+        if let Some(delta) = pose::pairs_rotation(a, bt, pairs, |j| j) {
             let (c, s) = (delta.cos(), delta.sin());
             for p in &mut gb {
                 *p = [c * p[0] - s * p[1], s * p[0] + c * p[1]];
@@ -314,13 +314,12 @@ impl Setup {
         // The medial map in grid units: knots (a grid position, b grid position unrolled).
         let scale_a = r as f64 / na as f64;
         let scale_b = r as f64 / nb as f64;
-        let xs: Vec<f64> = m
-            .pairs
+        let xs: Vec<f64> = pairs
             .iter()
             .map(|&[i, _]| a.samples[i] as f64 * scale_a)
             .collect();
         let mut ys: Vec<f64> = Vec::with_capacity(xs.len());
-        for &[_, j] in &m.pairs {
+        for &[_, j] in pairs {
             let y = bt.samples[j] as f64 * scale_b;
             let y = match ys.last() {
                 Some(&prev) => prev + (y - prev).rem_euclid(r as f64),
@@ -346,15 +345,16 @@ impl Setup {
 }
 
 /// The elastic energy (the cheapest path's cost of one pass at `points` grid points, closed at
-/// `a`'s grid point 0) of the correspondence `m` between `a` and `bt` — how far the two outlines
-/// are apart once registered near `m` (0 for equal outlines). `None` as for [`refine`].
+/// `a`'s grid point 0) of a correspondence's `pairs` (sample positions of `a` and `bt`) — how
+/// far the two outlines are apart once registered near them (0 for equal outlines). `None` as
+/// for [`refine`].
 pub(crate) fn energy(
     a: &MatchInput,
     bt: &MatchInput,
-    m: &Correspondence,
+    pairs: &[[usize; 2]],
     points: usize,
 ) -> Option<f64> {
-    let st = Setup::new(a, bt, m, points)?;
+    let st = Setup::new(a, bt, pairs, points)?;
     let rf = st.r as f64;
     let map0 = |q: f64| knot_map(&st.xs, &st.ys, rf, rf, q);
     let c0 = map0(0.0);
@@ -366,13 +366,14 @@ pub(crate) fn energy(
 }
 
 /// The refined partner positions (continuous contour parameters of `bt`, the second input in
-/// the pose of the match) of the pairs of `m`, or `None` when the refinement cannot run (the
-/// band holds no closed path, or too few pairs).
-pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Option<Vec<f64>> {
+/// the pose of the match) of a correspondence's `pairs` (sample positions of `a` and `bt`), or
+/// `None` when the refinement cannot run (too few pairs, or a map that goes round more than
+/// once).
+pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, pairs: &[[usize; 2]]) -> Option<Vec<f64>> {
     // Coarse to fine: the band around the medial map at COARSE_POINTS, then a narrow band
     // around the coarse path at the full resolution (the band's cost grows with its width times
     // the grid: 1024 points in a ±4 % band are ~20 times the work of this).
-    let coarse = Setup::new(a, bt, m, COARSE_POINTS)?;
+    let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
     let rc = coarse.r as f64;
     let (xs, ys) = (&coarse.xs, &coarse.ys);
     let (cx, cy) = register(
@@ -381,7 +382,7 @@ pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Opt
         |q| knot_map(xs, ys, rc, rc, q),
         coarse.band,
     )?;
-    let fine = Setup::new(a, bt, m, REFINE_POINTS)?;
+    let fine = Setup::new(a, bt, pairs, REFINE_POINTS)?;
     let rf = fine.r as f64;
     let up = rf / rc;
     let (fx, fy) = register(
@@ -392,7 +393,7 @@ pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, m: &Correspondence) -> Opt
     )?;
     let nb = bt.contour.len();
     Some(
-        m.pairs
+        pairs
             .iter()
             .map(|&[i, _]| {
                 let u = a.samples[i] as f64 * fine.scale_a;
