@@ -170,10 +170,14 @@
 //!    `candidates` of them at least [`MIN_SEPARATION`] radians apart. With `reflection`, the
 //!    mirrored `b` is scanned the same way.
 //! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
-//!    recomputed, and the match run (on every k-th of `b`'s dense candidates when it offers
+//!    taken there, and the match run (on every k-th of `b`'s dense candidates when it offers
 //!    several times as many as `a` has samples); the candidate of least elastic energy
-//!    (`refine::energy` at 256 points) wins, the mean χ² per pair breaking ties and standing in
-//!    where the energy is undefined. The shift scan alone is not trusted: it compares even
+//!    (`refine::energy` at 256 points, within ±[`REFINE_BAND`] of the perimeter around the
+//!    pose's medial map) wins, the mean χ² per pair breaking ties and standing in where the
+//!    energy is undefined. The band is wide (20 %) so that the energy says how well the outlines
+//!    register in that pose, not how well its medial map ran: at ±4 % the right pose of a heart
+//!    or fish often lost only because its medial map was poor (200 Momocs tuning pairs: hearts
+//!    16 → 11 turned by more than 60°, with the refinement's coarse band widened alike). The shift scan alone is not trusted: it compares even
 //!    arc-length parametrisations, which a non-uniform stretch of the outline (a longer finger)
 //!    misaligns. The energy's band around the medial map is doubled until it holds a path: a
 //!    map steeper or flatter than the programme's steps over a stretch (a part compressed onto a
@@ -204,7 +208,9 @@
 //!    clean, 29.3 → 17.0 % noisy). Taking every pose's energy at 1024 points instead gave
 //!    16.2 / 20.1 %, at about three times the time of a match (`examples/match_time`: 40 ms
 //!    against 14–17 ms). The ground-truth tuning split and the Momocs tuning pairs gave the
-//!    same figures as without.
+//!    same figures as without. Its band around each contender's medial map is ±4 % of the
+//!    perimeter (`TIE_BAND`), narrower than the ranking's: the copies are compared near their
+//!    own maps.
 //! 6. **Margin.** [`Correspondence::pose_margin`]: the least energy of a tried pose at least
 //!    [`MARGIN_SEPARATION`] (60°) away, or mirrored, over the winner's, each ratio at one
 //!    resolution: the contenders' energies on all of `b`'s candidates against the winner's, the
@@ -216,6 +222,15 @@
 //!    failures, and 2 of 356 and 7 of 354 right pairs; on the Momocs tuning pairs 3 of the 7
 //!    wrong hearts poses and 3 of 93 right ones (fishes: 2 of 3, and 17 of 97
 //!    right ones; their outlines barely fix the rotation).
+//!
+//! The descriptors of the turned `b` come from a table of `b` computed once per match: turning
+//! the whole figure moves no point to another ring and every direction by the same angle, so
+//! each pair's ring and direction are kept and a pose only bins the shifted directions
+//! (`descriptor::TurnableContexts`; the same histograms as computing the turned copy's, but for
+//! a point within about 1e-15 of a sector boundary). On the synthetic hands of
+//! `examples/match_time` (callgrind, 12 matches) the descriptors of the sparse screen, the
+//! turned copies and the canonical `a` took 310 M instructions against 490 M computed
+//! directly, the same matches bit for bit.
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,
 //! scale, translation or start point of either input (up to rounding).
@@ -243,10 +258,13 @@
 //! 2. A path through the grid `(i on a, j on b)` with steps `(di, dj)` in 1..=3 costs, per step,
 //!    the square-root-velocity distance of the two chords `A`, `B` it joins,
 //!    `|A| + |B| − 2 A·B / √(|A| |B|)` — zero exactly when the chords are equal, so stretching and
-//!    turning are both paid for (Srivastava et al.'s elastic metric on polygons). A dynamic
-//!    programme finds the cheapest closed path within `±`[`REFINE_BAND`] of the medial map
-//!    (where that band holds no path, within twice, four times … that width, up to the whole
-//!    grid, where the diagonal always fits).
+//!    turning are both paid for (Srivastava et al.'s elastic metric on polygons); it is computed
+//!    as `|A| + |B| − 2 q_A·q_B` from each chord's square-root velocity `q = v / √|v|`, taken
+//!    once per grid, so a cell costs no square root or division. A dynamic programme finds the
+//!    cheapest closed path at `COARSE_POINTS` (256) within `±`[`REFINE_BAND`] (20 %) of the
+//!    perimeter around the medial map (where that band holds no path, within twice, four times
+//!    … that width, up to the whole grid, where the diagonal always fits), then at
+//!    [`REFINE_POINTS`] within ±`FINE_BAND` (12) grid points of the coarse path.
 //! 3. The cycle is closed at the medial map's partner of `a`'s grid point 0; a second pass
 //!    starts half-way round at the first pass's partner there, so no point keeps the error of
 //!    the arbitrary first start.
@@ -268,7 +286,10 @@
 //! `COARSE_POINTS` in ±[`REFINE_BAND`] of the perimeter, two at [`REFINE_POINTS`] in
 //! ±`FINE_BAND` grid points, plus O(R) resampling. The chords are computed once per pass
 //! (`Chords`): 2.2× fewer instructions in the passes than chord by chord (callgrind on
-//! `cargo run --release --example match_time 1`), with the same paths bit for bit.
+//! `cargo run --release --example match_time 1`), with the same paths bit for bit; with their
+//! square-root velocities stored, a cell has no square root or division and no branch, and
+//! `examples/match_time` took 8.1–8.2 ms a match against 10.1–10.2 ms (alternating runs; the
+//! paths differ from the direct formula's only by rounding between near-equal steps).
 //!
 //! # Groupwise landmarking
 //!

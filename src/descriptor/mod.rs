@@ -163,6 +163,11 @@ impl ShapeContexts {
     pub fn as_slice(&self) -> &[f64] {
         &self.data
     }
+    /// `rows` histograms of `bins` values each, row-major in `data`.
+    pub(crate) fn from_rows(data: Vec<f64>, rows: usize, bins: usize) -> ShapeContexts {
+        debug_assert_eq!(data.len(), rows * bins);
+        ShapeContexts { data, rows, bins }
+    }
 }
 
 /// Mean Euclidean distance over all unordered pairs of distinct indices of `points`.
@@ -212,6 +217,96 @@ fn check_finite(points: &[Point], what: &str) -> Result<()> {
     Ok(())
 }
 
+/// The checks shared by [`shape_contexts_with_scale`] and [`TurnableContexts::new`]; returns the
+/// query angles when `params.rotation_invariant`.
+fn check_inputs<'q>(
+    points: &[Point],
+    queries: &[Point],
+    query_angles: Option<&'q [f64]>,
+    scale: f64,
+    params: &ShapeContextParams,
+) -> Result<Option<&'q [f64]>> {
+    params.validate()?;
+    check_finite(points, "point")?;
+    check_finite(queries, "query point")?;
+    if points.len() < 2 {
+        return Err(Error::InvalidInput(format!(
+            "shape contexts need at least 2 points, got {}",
+            points.len()
+        )));
+    }
+    if !scale.is_finite() || scale < 0.0 {
+        return Err(Error::param(
+            "scale",
+            format!("must be finite and > 0, got {scale}"),
+        ));
+    }
+    if scale <= f64::MIN_POSITIVE {
+        return Err(Error::Degenerate(
+            "all shape context points coincide".to_string(),
+        ));
+    }
+    if !params.rotation_invariant {
+        return Ok(None);
+    }
+    let a = query_angles.ok_or_else(|| {
+        Error::InvalidInput("rotation invariant shape contexts need query angles".to_string())
+    })?;
+    if a.len() != queries.len() {
+        return Err(Error::InvalidInput(format!(
+            "{} query angles for {} query points",
+            a.len(),
+            queries.len()
+        )));
+    }
+    if let Some(i) = a.iter().position(|t| !t.is_finite()) {
+        return Err(Error::InvalidInput(format!(
+            "query angle {i} is not finite"
+        )));
+    }
+    Ok(Some(a))
+}
+
+/// The radial bins: a point's offset `(dx, dy)` from the query falls in ring `k` (0 innermost)
+/// or is not counted (coincident with the query, or at `r_outer` or beyond).
+struct Rings {
+    /// Squared radial thresholds t_0 < ... < t_{nr-1}; the ring is the number of thresholds
+    /// <= d², and reaching the last one (r_outer) means "not counted".
+    thresholds: Vec<f64>,
+    coincident2: f64,
+}
+
+impl Rings {
+    fn new(params: &ShapeContextParams, scale: f64) -> Rings {
+        let nr = params.radial_bins;
+        let mut thresholds = Vec::with_capacity(nr);
+        if nr >= 2 {
+            let ratio = params.r_outer / params.r_inner;
+            for k in 0..nr - 1 {
+                let e = params.r_inner * ratio.powf(k as f64 / (nr - 1) as f64);
+                thresholds.push((e * scale) * (e * scale));
+            }
+        }
+        thresholds.push((params.r_outer * scale) * (params.r_outer * scale));
+        Rings {
+            thresholds,
+            coincident2: (1e-9 * scale) * (1e-9 * scale),
+        }
+    }
+
+    #[inline(always)]
+    fn of(&self, dx: f64, dy: f64) -> Option<usize> {
+        let d2 = dx * dx + dy * dy;
+        if d2 <= self.coincident2 {
+            return None;
+        }
+        // The thresholds increase, so counting all that d2 reaches equals counting the leading
+        // ones; the full count has no data-dependent branch.
+        let rb: usize = self.thresholds.iter().map(|&t| usize::from(d2 >= t)).sum();
+        (rb < self.thresholds.len()).then_some(rb)
+    }
+}
+
 /// Shape contexts of `queries` relative to `points` (see the module docs for the binning rules).
 ///
 /// `query_angles[i]` is query `i`'s reference direction in radians; it is required when
@@ -254,63 +349,11 @@ pub fn shape_contexts_with_scale(
     scale: f64,
     params: &ShapeContextParams,
 ) -> Result<ShapeContexts> {
-    params.validate()?;
-    check_finite(points, "point")?;
-    check_finite(queries, "query point")?;
-    if points.len() < 2 {
-        return Err(Error::InvalidInput(format!(
-            "shape contexts need at least 2 points, got {}",
-            points.len()
-        )));
-    }
-    if !scale.is_finite() || scale < 0.0 {
-        return Err(Error::param(
-            "scale",
-            format!("must be finite and > 0, got {scale}"),
-        ));
-    }
-    if scale <= f64::MIN_POSITIVE {
-        return Err(Error::Degenerate(
-            "all shape context points coincide".to_string(),
-        ));
-    }
-    let angles = if params.rotation_invariant {
-        let a = query_angles.ok_or_else(|| {
-            Error::InvalidInput("rotation invariant shape contexts need query angles".to_string())
-        })?;
-        if a.len() != queries.len() {
-            return Err(Error::InvalidInput(format!(
-                "{} query angles for {} query points",
-                a.len(),
-                queries.len()
-            )));
-        }
-        if let Some(i) = a.iter().position(|t| !t.is_finite()) {
-            return Err(Error::InvalidInput(format!(
-                "query angle {i} is not finite"
-            )));
-        }
-        Some(a)
-    } else {
-        None
-    };
-
+    let angles = check_inputs(points, queries, query_angles, scale, params)?;
     let nr = params.radial_bins;
     let na = params.angular_bins;
     let bins = nr * na;
-
-    // Squared radial thresholds t_0 < ... < t_{nr-1}; the bin is the number of thresholds <= d²,
-    // and reaching the last one (r_outer) means "not counted".
-    let mut thresholds = Vec::with_capacity(nr);
-    if nr >= 2 {
-        let ratio = params.r_outer / params.r_inner;
-        for k in 0..nr - 1 {
-            let e = params.r_inner * ratio.powf(k as f64 / (nr - 1) as f64);
-            thresholds.push((e * scale) * (e * scale));
-        }
-    }
-    thresholds.push((params.r_outer * scale) * (params.r_outer * scale));
-    let coincident2 = (1e-9 * scale) * (1e-9 * scale);
+    let rings = Rings::new(params, scale);
 
     // Sector boundaries u_k = (cos θ_k, sin θ_k), θ_k = 2πk/na, k = 1..na-1. For a direction v in the
     // upper half plane (θ ∈ [0, π)), sector = #{k : θ_k < π, cross(u_k, v) >= 0}; in the lower half
@@ -345,16 +388,9 @@ pub fn shape_contexts_with_scale(
         for p in points {
             let dx0 = p[0] - q[0];
             let dy0 = p[1] - q[1];
-            let d2 = dx0 * dx0 + dy0 * dy0;
-            if d2 <= coincident2 {
+            let Some(rb) = rings.of(dx0, dy0) else {
                 continue;
-            }
-            // The thresholds increase, so counting all that d2 reaches equals counting the
-            // leading ones; the full count has no data-dependent branch.
-            let rb: usize = thresholds.iter().map(|&t| usize::from(d2 >= t)).sum();
-            if rb >= nr {
-                continue;
-            }
+            };
             // Rotate by −angle so that the reference direction becomes +x.
             let dx = c * dx0 + s * dy0;
             let dy = c * dy0 - s * dx0;
@@ -438,6 +474,9 @@ pub fn chi2_matrix(a: &ShapeContexts, b: &ShapeContexts) -> Vec<f64> {
     }
     out
 }
+
+mod turnable;
+pub(crate) use turnable::TurnableContexts;
 
 #[cfg(test)]
 mod tests;

@@ -2,6 +2,7 @@
 //! which chooses the samples of two shapes.
 
 use super::baselines::{arc_length, shape_context};
+use super::input::Turnable;
 use super::medial::medial;
 use super::{pose, refine, Correspondence, MatchInput, MatchParams, Method, Pose};
 use crate::descriptor::chi2;
@@ -70,7 +71,7 @@ pub fn match_inputs(
             let canonical = match a.canonical.get() {
                 Some(c) => c,
                 None => {
-                    let c = Box::new(pose::transformed(a, -phi, false)?.0);
+                    let c = Box::new(a.turned(-phi, &Turnable::new(a)?)?);
                     a.canonical.get_or_init(|| c)
                 }
             };

@@ -3,6 +3,7 @@
 use crate::contour::Contour;
 use crate::descriptor::{
     mean_pairwise_distance, shape_contexts_with_scale, ShapeContextParams, ShapeContexts,
+    TurnableContexts,
 };
 use crate::error::{Error, Result};
 use crate::geometry::Point;
@@ -22,12 +23,13 @@ pub struct MatchInput {
     /// ordered so that walking the contour forward from the first to the second passes through
     /// the tip (as [`MedialAxis::tangents`](crate::medial::MedialAxis::tangents)).
     pub tangents: Vec<[usize; 2]>,
-    /// Shape contexts of the samples relative to all samples (row `i` = sample `i`).
+    /// Shape contexts of the samples (row `i` = sample `i`) relative to the
+    /// [`REFERENCE_POINTS`] reference points.
     pub descriptors: ShapeContexts,
-    /// Shape contexts of the endings relative to all samples.
+    /// Shape contexts of the endings relative to the reference points.
     pub ending_descriptors: ShapeContexts,
     /// Shape contexts of the tangent points (rows `2e` and `2e + 1` for ending `e`) relative to
-    /// all samples.
+    /// the reference points.
     pub tangent_descriptors: ShapeContexts,
     /// The parameters the descriptors were computed with.
     pub shape_context: ShapeContextParams,
@@ -87,53 +89,43 @@ impl MatchInput {
     ) -> Result<MatchInput> {
         params.validate()?;
         validate_parts(&contour, &samples, &endings, &tangents)?;
-        let n = contour.len();
-        let reference = reference_points(&contour);
-        let pts: Vec<Point> = samples.iter().map(|&i| contour[i]).collect();
-        let tangent_pts: Vec<Point> = tangents
-            .iter()
-            .flat_map(|t| [contour[t[0]], contour[t[1]]])
-            .collect();
+        let q = Queries::new(&contour, &samples, &endings, &tangents, params);
         let scale = match scale {
             Some(v) => v,
-            None => mean_pairwise_distance(&reference)?,
+            None => mean_pairwise_distance(&q.reference)?,
         };
-        let (sa, ea, ta) = if params.rotation_invariant {
-            let tangent_angle = |k: usize| {
-                let p = contour[(k + n - 1) % n];
-                let q = contour[(k + 1) % n];
-                (q[1] - p[1]).atan2(q[0] - p[0])
-            };
-            let sa: Vec<f64> = samples.iter().map(|&k| tangent_angle(k)).collect();
-            let ta: Vec<f64> = tangents
-                .iter()
-                .flat_map(|t| [tangent_angle(t[0]), tangent_angle(t[1])])
-                .collect();
-            let ea: Vec<f64> = endings
-                .iter()
-                .zip(&tangents)
-                .map(|(e, t)| {
-                    let g = (t[1] + n - t[0]) % n;
-                    let mid = if g <= n - g {
-                        (t[0] + g / 2) % n
-                    } else {
-                        (t[1] + (n - g) / 2) % n
-                    };
-                    let tip = contour[mid];
-                    (tip[1] - e[1]).atan2(tip[0] - e[0])
-                })
-                .collect();
-            (Some(sa), Some(ea), Some(ta))
-        } else {
-            (None, None, None)
+        let contexts = |points: &[Point], angles: &Option<Vec<f64>>| {
+            shape_contexts_with_scale(&q.reference, points, angles.as_deref(), scale, params)
         };
-        let descriptors =
-            shape_contexts_with_scale(&reference, &pts, sa.as_deref(), scale, params)?;
-        let ending_descriptors =
-            shape_contexts_with_scale(&reference, &endings, ea.as_deref(), scale, params)?;
-        let tangent_descriptors =
-            shape_contexts_with_scale(&reference, &tangent_pts, ta.as_deref(), scale, params)?;
-        Ok(MatchInput {
+        let descriptors = [
+            contexts(&q.points[0], &q.angles[0])?,
+            contexts(&q.points[1], &q.angles[1])?,
+            contexts(&q.points[2], &q.angles[2])?,
+        ];
+        Ok(MatchInput::assemble(
+            contour,
+            samples,
+            endings,
+            tangents,
+            params,
+            scale,
+            descriptors,
+        ))
+    }
+
+    /// An input from parts already checked ([`validate_parts`]) and their descriptors (samples,
+    /// endings, tangent points), in the unit `scale`.
+    fn assemble(
+        contour: Contour,
+        samples: Vec<usize>,
+        endings: Vec<Point>,
+        tangents: Vec<[usize; 2]>,
+        params: &ShapeContextParams,
+        scale: f64,
+        descriptors: [ShapeContexts; 3],
+    ) -> MatchInput {
+        let [descriptors, ending_descriptors, tangent_descriptors] = descriptors;
+        MatchInput {
             contour,
             samples,
             endings,
@@ -144,7 +136,56 @@ impl MatchInput {
             ending_descriptors,
             tangent_descriptors,
             shape_context: params.clone(),
-        })
+        }
+    }
+
+    /// This input with only the samples `rows` (increasing positions into `samples`), their
+    /// descriptors copied rather than computed again.
+    pub(crate) fn with_samples(&self, rows: &[usize]) -> Result<MatchInput> {
+        let samples: Vec<usize> = rows.iter().map(|&k| self.samples[k]).collect();
+        validate_parts(&self.contour, &samples, &self.endings, &self.tangents)?;
+        let bins = self.descriptors.bins();
+        let picked: Vec<f64> = rows
+            .iter()
+            .flat_map(|&k| self.descriptors.row(k).iter().copied())
+            .collect();
+        Ok(MatchInput::assemble(
+            self.contour.clone(),
+            samples,
+            self.endings.clone(),
+            self.tangents.clone(),
+            &self.shape_context,
+            self.scale,
+            [
+                ShapeContexts::from_rows(picked, rows.len(), bins),
+                self.ending_descriptors.clone(),
+                self.tangent_descriptors.clone(),
+            ],
+        ))
+    }
+
+    /// This input turned by `rotation` radians about the origin (counter-clockwise), its
+    /// descriptors taken from `table` (this input's, [`Turnable::new`]).
+    pub(crate) fn turned(&self, rotation: f64, table: &Turnable) -> Result<MatchInput> {
+        let (c, s) = (rotation.cos(), rotation.sin());
+        let rot = |p: &Point| [c * p[0] - s * p[1], s * p[0] + c * p[1]];
+        // A rotation can overflow a huge coordinate: the turned points are checked again.
+        let contour = Contour::new(self.contour.iter().map(rot).collect())?;
+        let endings: Vec<Point> = self.endings.iter().map(rot).collect();
+        validate_parts(&contour, &self.samples, &endings, &self.tangents)?;
+        Ok(MatchInput::assemble(
+            contour,
+            self.samples.clone(),
+            endings,
+            self.tangents.clone(),
+            &self.shape_context,
+            self.scale,
+            [
+                table.samples.at(rotation),
+                table.endings.at(rotation),
+                table.tangents.at(rotation),
+            ],
+        ))
     }
 
     /// Checks that the fields are mutually consistent (as [`MatchInput::new`] leaves them).
@@ -171,6 +212,111 @@ impl MatchInput {
             }
         }
         Ok(())
+    }
+}
+
+/// What an input's descriptors are computed from: the reference points, and the three query
+/// sets (samples, endings, tangent points) with their reference angles when rotation invariant.
+struct Queries {
+    reference: Vec<Point>,
+    points: [Vec<Point>; 3],
+    angles: [Option<Vec<f64>>; 3],
+}
+
+impl Queries {
+    /// The reference angles are those [`MatchInput::new`] describes.
+    fn new(
+        contour: &[Point],
+        samples: &[usize],
+        endings: &[Point],
+        tangents: &[[usize; 2]],
+        params: &ShapeContextParams,
+    ) -> Queries {
+        let n = contour.len();
+        let pts: Vec<Point> = samples.iter().map(|&i| contour[i]).collect();
+        let tangent_pts: Vec<Point> = tangents
+            .iter()
+            .flat_map(|t| [contour[t[0]], contour[t[1]]])
+            .collect();
+        let angles = if params.rotation_invariant {
+            let tangent_angle = |k: usize| {
+                let p = contour[(k + n - 1) % n];
+                let q = contour[(k + 1) % n];
+                (q[1] - p[1]).atan2(q[0] - p[0])
+            };
+            let sa: Vec<f64> = samples.iter().map(|&k| tangent_angle(k)).collect();
+            let ta: Vec<f64> = tangents
+                .iter()
+                .flat_map(|t| [tangent_angle(t[0]), tangent_angle(t[1])])
+                .collect();
+            let ea: Vec<f64> = endings
+                .iter()
+                .zip(tangents)
+                .map(|(e, t)| {
+                    let g = (t[1] + n - t[0]) % n;
+                    let mid = if g <= n - g {
+                        (t[0] + g / 2) % n
+                    } else {
+                        (t[1] + (n - g) / 2) % n
+                    };
+                    let tip = contour[mid];
+                    (tip[1] - e[1]).atan2(tip[0] - e[0])
+                })
+                .collect();
+            [Some(sa), Some(ea), Some(ta)]
+        } else {
+            [None, None, None]
+        };
+        Queries {
+            reference: reference_points(contour),
+            points: [pts, endings.to_vec(), tangent_pts],
+            angles,
+        }
+    }
+}
+
+/// An input's descriptors for any rotation of it ([`TurnableContexts`]): the pose search turns
+/// one input into several candidate poses.
+pub(crate) struct Turnable {
+    samples: TurnableContexts,
+    endings: TurnableContexts,
+    tangents: TurnableContexts,
+}
+
+impl Turnable {
+    /// # Errors
+    /// Those of [`TurnableContexts::new`] (not expected for a valid input).
+    pub(crate) fn new(input: &MatchInput) -> Result<Turnable> {
+        let q = Queries::new(
+            &input.contour,
+            &input.samples,
+            &input.endings,
+            &input.tangents,
+            &input.shape_context,
+        );
+        let table = |k: usize| {
+            TurnableContexts::new(
+                &q.reference,
+                &q.points[k],
+                q.angles[k].as_deref(),
+                input.scale,
+                &input.shape_context,
+            )
+        };
+        Ok(Turnable {
+            samples: table(0)?,
+            endings: table(1)?,
+            tangents: table(2)?,
+        })
+    }
+
+    /// The table of [`MatchInput::with_samples`]`(rows)`.
+    pub(crate) fn with_samples(&self, rows: &[usize]) -> Turnable {
+        Turnable {
+            samples: self.samples.select(rows),
+            endings: self.endings.clone(),
+            tangents: self.tangents.clone(),
+        }
     }
 }
 

@@ -4,6 +4,7 @@
 //! Described in the crate root's documentation ("Pose").
 
 use super::dispatch::match_in_frame;
+use super::input::Turnable;
 use super::{reference_points_n, refine, Correspondence, MatchInput, MatchParams, Method, Pose};
 use crate::contour::Contour;
 use crate::error::{Error, Result};
@@ -248,28 +249,29 @@ pub(super) fn best_pose(
             *best = Some((key, f));
         }
     };
+    // b's descriptors for any rotation (for the unmirrored poses): the table costs about a
+    // third of one pose's descriptors computed directly, each pose from it a tenth.
+    let table = if poses.iter().any(|&(_, reflected)| !reflected) {
+        Some(Turnable::new(b)?)
+    } else {
+        None
+    };
     // Screening on a sparser `b`: when it offers several times as many candidates as `a` has
     // samples (the dense candidates of [`Method::Medial`]), the poses are screened on every k-th
     // of them, and only the contenders are matched on all.
     let k = b.samples.len() / a.samples.len().max(1);
-    let sparse;
-    let screen = if k >= 2 && params.method == Method::Medial {
-        let samples: Vec<usize> = b.samples.iter().step_by(k).copied().collect();
-        sparse = MatchInput::build(
-            b.contour.clone(),
-            samples,
-            b.endings.clone(),
-            b.tangents.clone(),
-            &b.shape_context,
-            Some(b.scale),
-        )?;
-        &sparse
+    let (sparse, sparse_table);
+    let (screen, screen_table) = if k >= 2 && params.method == Method::Medial {
+        let rows: Vec<usize> = (0..b.samples.len()).step_by(k).collect();
+        sparse = b.with_samples(&rows)?;
+        sparse_table = table.as_ref().map(|t| t.with_samples(&rows));
+        (&sparse, sparse_table.as_ref())
     } else {
-        b
+        (b, table.as_ref())
     };
     for &(rotation, reflected) in poses {
         consider(
-            Framed::new(a, screen, params, rotation, reflected)?,
+            Framed::new(a, screen, screen_table, params, rotation, reflected)?,
             &mut best,
             &mut screened,
         );
@@ -283,7 +285,7 @@ pub(super) fn best_pose(
         if let Some((rotation, reflected, delta)) = delta {
             if delta.abs() > REFINE_MIN_ANGLE {
                 consider(
-                    Framed::new(a, screen, params, rotation + delta, reflected)?,
+                    Framed::new(a, screen, screen_table, params, rotation + delta, reflected)?,
                     &mut best,
                     &mut screened,
                 );
@@ -315,7 +317,7 @@ pub(super) fn best_pose(
     }
     let mut framed: Vec<(Key, Framed)> = Vec::new();
     for &(rotation, reflected) in &contenders {
-        let f = Framed::new(a, b, params, rotation, reflected)?;
+        let f = Framed::new(a, b, table.as_ref(), params, rotation, reflected)?;
         framed.push((key_of(&f.m, f.energy), f));
     }
     let fine = tie_break(a, &framed);
@@ -386,7 +388,8 @@ fn tie_break(a: &MatchInput, framed: &[(Key, Framed)]) -> Vec<(usize, Key)> {
         .iter()
         .filter_map(|&i| {
             let (key, f) = &framed[i];
-            refine::energy(a, &f.bt, &f.m.pairs, points).map(|e| (i, Key { energy: e, ..*key }))
+            refine::energy(a, &f.bt, &f.m.pairs, points, TIE_BAND)
+                .map(|e| (i, Key { energy: e, ..*key }))
         })
         .collect();
     // Fewer than two: nothing to break a tie between, the coarser ranking stands.
@@ -466,6 +469,13 @@ const POSE_ENERGY_POINTS: usize = 256;
 /// at 1024 points (step 5 of "Pose" in the crate root's documentation).
 pub const TIE_RATIO: f64 = 1.25;
 
+/// Half-width of the tie-break's band around each contender's medial map, as a fraction of the
+/// perimeter: narrower than the ranking's ([`refine::REFINE_BAND`], 20 %), so that it compares
+/// the copies of a near-symmetric shape near their own medial maps. (The wide band there, found
+/// coarse to fine, measured worse on the tuning devices: clean mean 16.7 against 16.2 % of
+/// √area, as many pairs wrong.)
+const TIE_BAND: f64 = 0.04;
+
 /// Grid points of the tie-break's energy (at most the dense contours' points; no tie-break
 /// when that is not more than [`POSE_ENERGY_POINTS`]).
 const TIE_POINTS: usize = 1024;
@@ -484,18 +494,23 @@ struct Framed {
 }
 
 impl Framed {
+    /// `table`: `b`'s descriptors for any rotation, used for an unmirrored pose.
     fn new(
         a: &MatchInput,
         b: &MatchInput,
+        table: Option<&Turnable>,
         params: &MatchParams,
         rotation: f64,
         reflected: bool,
     ) -> Result<Framed> {
-        let (bt, map) = transformed(b, rotation, reflected)?;
+        let (bt, map) = match table {
+            Some(t) if !reflected => (b.turned(rotation, t)?, (0..b.samples.len()).collect()),
+            _ => transformed(b, rotation, reflected)?,
+        };
         let mut m = match_in_frame(a, &bt, params)?;
         // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
         let energy = if params.pose_candidates > 1 {
-            refine::energy(a, &bt, &m.pairs, POSE_ENERGY_POINTS)
+            refine::energy(a, &bt, &m.pairs, POSE_ENERGY_POINTS, refine::REFINE_BAND)
         } else {
             None
         };

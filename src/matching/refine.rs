@@ -12,9 +12,18 @@ use crate::geometry::Point;
 /// 128 points 1.26 / 1.43, 256: 0.70 / 0.86, 512: 0.41 / 0.54, 1024: 0.29 / 0.43 — the grid
 /// spacing is the error floor, so the whole dense contour is used.
 pub const REFINE_POINTS: usize = 1024;
-/// Half-width of the band around the medial map, as a fraction of the perimeter (3 % to 8 %
-/// measured the same to within 0.01 % of √area at 256 points).
-pub const REFINE_BAND: f64 = 0.04;
+/// Half-width of the band around the medial map, as a fraction of the perimeter, for the pose
+/// ranking's energies and the refinement's coarse stage. Wide, so that a pose is ranked by how well the
+/// outlines register near it rather than by how well its medial map happens to run: at 0.04
+/// (the earlier value; 3–8 % had measured the same on the ground-truth tuning split) the
+/// energy of the right pose was often high only because its medial map was poor. On the 200
+/// Momocs tuning pairs (seed 1) of `benches/landmark_transfer.py`, 0.04 → 0.2 took the hearts'
+/// transfer error from 0.122 / 0.034 / 0.165 (mean / median / p90 of √area) to 0.097 / 0.032 /
+/// 0.122 and the fishes' from 0.230 / 0.056 / 0.672 to 0.225 / 0.054 / 0.679 (the ranking's
+/// band alone: 0.1 gave the hearts 0.108 mean, 0.2 0.099, 0.3 and wider the fishes 0.235), with
+/// the ground-truth tuning split unchanged but for one pair already wrong (a near-symmetric
+/// device taking another copy).
+pub const REFINE_BAND: f64 = 0.2;
 
 const STEPS: [(usize, usize); 7] = [(1, 1), (1, 2), (2, 1), (1, 3), (3, 1), (2, 3), (3, 2)];
 
@@ -69,21 +78,34 @@ fn knot_map_once(xs: &[f64], ys: &[f64], px: f64, py: f64, u: f64, k: usize) -> 
     ya + (u - xa) / (xb - xa) * (yb - ya)
 }
 
-/// The square-root-velocity distance of two chords `A`, `B` from their lengths and dot product:
-/// `|A| + |B| − 2 A·B / √(|A| |B|)` (0 when either is a point's chord).
+/// A chord `v`'s length and square-root velocity `q = v / √|v|` (zero for a point's chord).
 #[inline(always)]
-fn srv_cost(la: f64, lb: f64, dot: f64) -> f64 {
-    let d = (la * lb).sqrt();
-    let cross = if d > 0.0 { dot / d } else { 0.0 };
-    la + lb - 2.0 * cross
+fn srv(v: Point) -> (f64, f64, f64) {
+    let l = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    let s = l.sqrt();
+    if s > 0.0 {
+        (l, v[0] / s, v[1] / s)
+    } else {
+        (l, 0.0, 0.0)
+    }
 }
 
-/// The chords of a closed grid for the step lengths 1..=3: `v[d - 1][k]` runs from point `k` to
-/// point `k + d` (indices cyclic), `len[d - 1][k]` is its length; so that [`pass`] does not
-/// recompute them in every cell.
+/// The square-root-velocity distance of two chords `A`, `B` from their lengths and square-root
+/// velocities ([`srv`]): `|q_A − q_B|² = |A| + |B| − 2 q_A·q_B`, which is
+/// `|A| + |B| − 2 A·B / √(|A| |B|)` — no square root or division per cell of the programme.
+#[inline(always)]
+fn step_cost(la: f64, ax: f64, ay: f64, lb: f64, bx: f64, by: f64) -> f64 {
+    la + lb - 2.0 * (ax * bx + ay * by)
+}
+
+/// The chords of a closed grid for the step lengths 1..=3, so that [`pass`] does not recompute
+/// them in every cell: the chord `d` of point `k` runs from point `k` to point `k + d` (indices
+/// cyclic); `len[d - 1][k]` is its length and `qx`, `qy` its square-root velocity `v / √|v|`
+/// (zero for a point's chord), kept apart so that a row's loop reads them contiguously.
 struct Chords {
-    v: [Vec<Point>; 3],
     len: [Vec<f64>; 3],
+    qx: [Vec<f64>; 3],
+    qy: [Vec<f64>; 3],
 }
 
 impl Chords {
@@ -91,25 +113,26 @@ impl Chords {
     /// so `count` may exceed the grid: b's columns are unrolled).
     fn new(g: &[Point], count: usize) -> Chords {
         let n = g.len();
-        let make = |d: usize| -> (Vec<Point>, Vec<f64>) {
-            let v: Vec<Point> = (0..count)
-                .map(|k| {
-                    let (p, q) = (g[k % n], g[(k + d) % n]);
-                    [q[0] - p[0], q[1] - p[1]]
-                })
-                .collect();
-            let len = v
-                .iter()
-                .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
-                .collect();
-            (v, len)
+        let make = |d: usize| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+            let mut len = Vec::with_capacity(count);
+            let mut qx = Vec::with_capacity(count);
+            let mut qy = Vec::with_capacity(count);
+            for k in 0..count {
+                let (p, q) = (g[k % n], g[(k + d) % n]);
+                let (l, x, y) = srv([q[0] - p[0], q[1] - p[1]]);
+                len.push(l);
+                qx.push(x);
+                qy.push(y);
+            }
+            (len, qx, qy)
         };
-        let (v1, l1) = make(1);
-        let (v2, l2) = make(2);
-        let (v3, l3) = make(3);
+        let (l1, x1, y1) = make(1);
+        let (l2, x2, y2) = make(2);
+        let (l3, x3, y3) = make(3);
         Chords {
-            v: [v1, v2, v3],
             len: [l1, l2, l3],
+            qx: [x1, x2, x3],
+            qy: [y1, y2, y3],
         }
     }
 }
@@ -117,10 +140,10 @@ impl Chords {
 /// One pass: the cheapest path from `(0, start)` to `(r, start + r)` (b unrolled) within
 /// `center(i) ± band` (unrolled b grid units). Returns the path's nodes `(i, j)`, j unrolled.
 ///
-/// Each cell tries the [`STEPS`]; a step's cost is [`srv_cost`] of the two chords it joins,
+/// Each cell tries the [`STEPS`]; a step's cost is [`step_cost`] of the two chords it joins,
 /// from the chords precomputed per grid ([`Chords`]). The loop runs step by step over a row
-/// (not cell by cell), which keeps the inner loop free of index wrapping and band lookups;
-/// the comparisons per cell happen in the same order, so the path is the same.
+/// (not cell by cell), which keeps the inner loop free of index wrapping, band lookups and
+/// branches; the comparisons per cell happen in the same order, so the path is the same.
 fn pass(
     ga: &[Point],
     gb: &[Point],
@@ -157,20 +180,24 @@ fn pass(
                 continue;
             }
             let prev = &d[off[pi]..off[pi] + (phi + 1 - plo)];
-            let (av, al) = (ca.v[di - 1][pi], ca.len[di - 1][pi]);
-            let (bv, bl) = (&cb.v[dj - 1], &cb.len[dj - 1]);
+            let (al, ax, ay) = (ca.len[di - 1][pi], ca.qx[di - 1][pi], ca.qy[di - 1][pi]);
             let from_j = jlo.max(plo + dj);
             let to_j = jhi.min(phi + dj);
-            for j in from_j..=to_j {
-                let pj = j - dj;
-                let p = prev[pj - plo];
-                let b = bv[pj];
-                let c = p + srv_cost(al, bl[pj], av[0] * b[0] + av[1] * b[1]);
-                let k = j - jlo;
-                if c < best[k] {
-                    best[k] = c;
-                    how[k] = s as u8;
-                }
+            if from_j > to_j {
+                continue;
+            }
+            let count = to_j + 1 - from_j;
+            let prev = &prev[from_j - dj - plo..][..count];
+            let bl = &cb.len[dj - 1][from_j - dj..][..count];
+            let bx = &cb.qx[dj - 1][from_j - dj..][..count];
+            let by = &cb.qy[dj - 1][from_j - dj..][..count];
+            let best = &mut best[from_j - jlo..][..count];
+            let how = &mut how[from_j - jlo..][..count];
+            for k in 0..count {
+                let c = prev[k] + step_cost(al, ax, ay, bl[k], bx[k], by[k]);
+                let better = c < best[k];
+                best[k] = if better { c } else { best[k] };
+                how[k] = if better { s as u8 } else { how[k] };
             }
         }
         let row = off[i];
@@ -344,8 +371,9 @@ impl Setup {
     }
 }
 
-/// The elastic energy (the cheapest path's cost of one pass at `points` grid points, closed at
-/// `a`'s grid point 0) of a correspondence's `pairs` (sample positions of `a` and `bt`) — how
+/// The elastic energy of a correspondence's `pairs` (sample positions of `a` and `bt`) at
+/// `points` grid points: the cost of the cheapest closed path (closed at `a`'s grid point 0)
+/// within `band` (a fraction of the perimeter, at least 2 grid points) of the medial map — how
 /// far the two outlines are apart once registered near them (0 for equal outlines). `None` as
 /// for [`refine`].
 pub(crate) fn energy(
@@ -353,16 +381,18 @@ pub(crate) fn energy(
     bt: &MatchInput,
     pairs: &[[usize; 2]],
     points: usize,
+    band: f64,
 ) -> Option<f64> {
     let st = Setup::new(a, bt, pairs, points)?;
     let rf = st.r as f64;
-    let map0 = |q: f64| knot_map(&st.xs, &st.ys, rf, rf, q);
-    let c0 = map0(0.0);
-    let start = c0.round().rem_euclid(rf) as usize;
-    let center: Vec<f64> = (0..=st.r)
-        .map(|i| start as f64 + (map0(i as f64) - c0))
-        .collect();
-    widening_pass(&st.ga, &st.gb, start, &center, st.band).map(|(c, _)| c)
+    let band = ((band * rf).round() as usize).max(2);
+    closed_pass(
+        &st.ga,
+        &st.gb,
+        |q| knot_map(&st.xs, &st.ys, rf, rf, q),
+        band,
+    )
+    .map(|(c, _)| c)
 }
 
 /// The refined partner positions (continuous contour parameters of `bt`, the second input in
@@ -372,7 +402,7 @@ pub(crate) fn energy(
 pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, pairs: &[[usize; 2]]) -> Option<Vec<f64>> {
     // Coarse to fine: the band around the medial map at COARSE_POINTS, then a narrow band
     // around the coarse path at the full resolution (the band's cost grows with its width times
-    // the grid: 1024 points in a ±4 % band are ~20 times the work of this).
+    // the grid: 1024 points in a ±20 % band would be ~30 times the work of this).
     let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
     let rc = coarse.r as f64;
     let (xs, ys) = (&coarse.xs, &coarse.ys);
@@ -409,6 +439,34 @@ const COARSE_POINTS: usize = 256;
 /// Half-width (grid points) of the fine stage's band around the coarse path.
 const FINE_BAND: usize = 12;
 
+/// The cheapest closed path through grids `ga`, `gb` within `band` of `map` (a's grid position
+/// → b's, unrolled, increasing by one period per period), closed at a's point 0 and its partner
+/// under `map` (rounded): its cost and nodes (see [`widening_pass`]).
+fn closed_pass(
+    ga: &[Point],
+    gb: &[Point],
+    map: impl Fn(f64) -> f64,
+    band: usize,
+) -> Option<(f64, Vec<(usize, usize)>)> {
+    let r = ga.len();
+    let rf = r as f64;
+    let c0 = map(0.0);
+    let start = c0.round().rem_euclid(rf) as usize;
+    let center: Vec<f64> = (0..=r)
+        .map(|i| start as f64 + (map(i as f64) - c0))
+        .collect();
+    widening_pass(ga, gb, start, &center, band)
+}
+
+/// A closed path's nodes as the knots of a map (its last node, the first one period on,
+/// dropped), a's positions shifted by `shift`.
+fn knots(path: &[(usize, usize)], shift: usize) -> (Vec<f64>, Vec<f64>) {
+    path[..path.len() - 1]
+        .iter()
+        .map(|&(i, j)| ((i + shift) as f64, j as f64))
+        .unzip()
+}
+
 /// Two passes of the banded registration of grids `ga`, `gb` around `map` (a's grid position →
 /// b's, unrolled, increasing by one period per period): the first closed at a's point 0, the
 /// second half-way round at the first's partner there. Returns the second path's knots.
@@ -420,31 +478,17 @@ fn register(
 ) -> Option<(Vec<f64>, Vec<f64>)> {
     let r = ga.len();
     let rf = r as f64;
-    let c0 = map(0.0);
-    let start1 = c0.round().rem_euclid(rf) as usize;
-    let center1: Vec<f64> = (0..=r)
-        .map(|i| start1 as f64 + (map(i as f64) - c0))
-        .collect();
-    let (_, path1) = widening_pass(ga, gb, start1, &center1, band)?;
-    let (xs1, ys1): (Vec<f64>, Vec<f64>) = path1[..path1.len() - 1]
-        .iter()
-        .map(|&(i, j)| (i as f64, j as f64))
-        .unzip();
-    let map1 = |q: f64| knot_map(&xs1, &ys1, rf, rf, q);
+    let (_, path1) = closed_pass(ga, gb, map, band)?;
+    let (xs1, ys1) = knots(&path1, 0);
     let h = r / 2;
     let ga2: Vec<Point> = (0..r).map(|k| ga[(k + h) % r]).collect();
-    let c1 = map1(h as f64);
-    let start2 = c1.round().rem_euclid(rf) as usize;
-    let center2: Vec<f64> = (0..=r)
-        .map(|i| start2 as f64 + (map1((i + h) as f64) - c1))
-        .collect();
-    let (_, path2) = widening_pass(&ga2, gb, start2, &center2, band)?;
-    Some(
-        path2[..path2.len() - 1]
-            .iter()
-            .map(|&(i, j)| ((i + h) as f64, j as f64))
-            .unzip(),
-    )
+    let (_, path2) = closed_pass(
+        &ga2,
+        gb,
+        |q| knot_map(&xs1, &ys1, rf, rf, q + h as f64),
+        band,
+    )?;
+    Some(knots(&path2, h))
 }
 
 #[cfg(test)]

@@ -2,17 +2,15 @@
 //! kept as a test oracle: the same band, start and path ([`Band`](super::Band)), each cell's
 //! steps tried one by one with the chord cost computed on the spot.
 
-use super::{pass, srv_cost, widening_pass, Band, STEPS};
+use super::{pass, srv, step_cost, widening_pass, Band, STEPS};
 use crate::geometry::Point;
 use crate::rng::SplitMix64;
 
 /// The square-root-velocity cost of matching chord `a0 → a1` with chord `b0 → b1`.
 pub(super) fn chord_cost(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
-    let (ax, ay) = (a1[0] - a0[0], a1[1] - a0[1]);
-    let (bx, by) = (b1[0] - b0[0], b1[1] - b0[1]);
-    let la = (ax * ax + ay * ay).sqrt();
-    let lb = (bx * bx + by * by).sqrt();
-    srv_cost(la, lb, ax * bx + ay * by)
+    let (la, ax, ay) = srv([a1[0] - a0[0], a1[1] - a0[1]]);
+    let (lb, bx, by) = srv([b1[0] - b0[0], b1[1] - b0[1]]);
+    step_cost(la, ax, ay, lb, bx, by)
 }
 
 fn pass_reference(
@@ -139,4 +137,22 @@ fn a_band_too_narrow_for_its_map_is_widened_until_a_path_fits() {
     // At the whole grid's width the diagonal fits, which costs nothing for equal outlines.
     let (full, _) = widening_pass(&g, &g, 0, &center, r).unwrap();
     assert!(full.abs() < 1e-12 && full <= cost, "{full}");
+}
+
+#[test]
+fn the_step_cost_is_the_square_root_velocity_distance_of_the_chords() {
+    // |A| + |B| − 2 A·B / √(|A| |B|), computed the direct way, and 0 against a point's chord
+    // beyond the other's length.
+    let mut rng = SplitMix64::new(11);
+    for _ in 0..200 {
+        let a = [rng.next_f64() - 0.5, rng.next_f64() - 0.5];
+        let b = [rng.next_f64() - 0.5, rng.next_f64() - 0.5];
+        let (la, lb) = (a[0].hypot(a[1]), b[0].hypot(b[1]));
+        let direct = la + lb - 2.0 * (a[0] * b[0] + a[1] * b[1]) / (la * lb).sqrt();
+        let got = chord_cost([0.0, 0.0], a, [1.0, 2.0], [1.0 + b[0], 2.0 + b[1]]);
+        assert!((got - direct).abs() < 1e-12, "{got} against {direct}");
+        assert!(got >= -1e-15);
+    }
+    let point = chord_cost([0.0, 0.0], [0.3, 0.4], [1.0, 1.0], [1.0, 1.0]);
+    assert!((point - 0.5).abs() < 1e-15, "{point}");
 }
