@@ -189,7 +189,7 @@
 //! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
 //!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
 //!    when it lowers the energy.
-//! 4. **Contenders.** The screened poses whose energy is within [`CONTENDER_RATIO`] (1.5) of the
+//! 4. **Contenders.** The screened poses whose energy is within [`CONTENDER_RATIO`] (2) of the
 //!    best are matched again on all of `b`'s candidates and ranked by the same key; the winner's
 //!    match is the result (with a single contender, the winner alone is matched on all). The
 //!    sparse screen's match is coarser, and its energy picked a wrong pose where two are close:
@@ -197,7 +197,8 @@
 //!    hearts and 12 fishes by more than 60° (p90 of the human-landmark transfer 0.87 and 1.24 of
 //!    √area); with the contenders ranked on all candidates 7 and 7 (p90 0.19 and 0.74), at about
 //!    0.4 extra full matches a pair. Ranking every candidate on all of `b`'s candidates gave 6
-//!    and 8 wrong.
+//!    and 8 wrong. (Those figures were at a ratio of 1.5 and the ranking band's ±4 %; with the
+//!    band at ±20 % the ratio became 2, which turned 8 instead of 10 of the 200 tuning fishes.)
 //! 5. **Tie-break.** Contenders within [`TIE_RATIO`] (1.25) of the best contender's energy are
 //!    ranked again by their energy at 1024 grid points (at most the dense contours' points; no
 //!    tie-break when that is not more than 256). A near-symmetric shape's copies differ in small

@@ -459,8 +459,12 @@ fn key_of(m: &Correspondence, energy: Option<f64>) -> Key {
 }
 
 /// Screened poses whose energy is within this factor of the best are ranked again on all of
-/// `b`'s candidates (step 4 of "Pose" in the crate root's documentation).
-pub const CONTENDER_RATIO: f64 = 1.5;
+/// `b`'s candidates (step 4 of "Pose" in the crate root's documentation). 2 rather than the
+/// earlier 1.5 since the ranking's band is wide: on the 200 Momocs tuning pairs the fishes'
+/// transfer error fell from 0.225 / 0.054 / 0.679 (mean / median / p90 of √area) to 0.211 /
+/// 0.053 / 0.653 (3: the same as 2), the hearts, the ground-truth tuning split and the tuning
+/// devices the same or better, at no time measurable in `benches/compare_matching.py`.
+pub const CONTENDER_RATIO: f64 = 2.0;
 
 /// Grid points of the elastic energy that ranks pose candidates.
 const POSE_ENERGY_POINTS: usize = 256;
