@@ -217,12 +217,14 @@
 //!    resolution: the contenders' energies on all of `b`'s candidates against the winner's, the
 //!    screened-only poses' against the best screened one (the tie-break's energies are not used,
 //!    so a broken tie leaves a margin below [`TIE_RATIO`]). Below 1.25 the pose is uncertain.
-//!    On the ground-truth benchmark's tuning split that marks device2-16 (a symmetric copy,
-//!    clean and noisy; device0-9, the other gross failure, is not marked) and no right pair;
-//!    held out over three seeds (`--seed 0,1,2`) 2 of the 4 clean and 5 of the 6 noisy gross
-//!    failures, and 2 of 356 and 7 of 354 right pairs; on the Momocs tuning pairs 3 of the 7
-//!    wrong hearts poses and 3 of 93 right ones (fishes: 2 of 3, and 17 of 97
-//!    right ones; their outlines barely fix the rotation).
+//!    On the ground-truth benchmark's tuning split that marks both gross failures (device2-16
+//!    and device0-9, symmetric copies, clean and noisy) and one right pair clean (device0-6),
+//!    two noisy; held out over three seeds (`--seed 0,1,2`) 2 of the 4 clean and 4 of the 6
+//!    noisy gross failures, and 2 of 356 and 7 of 354 right pairs; on the Momocs tuning pairs
+//!    all 5 wrong hearts poses and 1 of 95 right ones (fishes: all 3, and 12 of 97 right ones;
+//!    their outlines barely fix the rotation). (Measured with the ranking band at ±20 % and
+//!    the contender ratio at 2; with ±4 % and 1.5 the split's device0-9 was not marked, nor
+//!    4 of the 7 wrong hearts.)
 //!
 //! The descriptors of the turned `b` come from a table of `b` computed once per match: turning
 //! the whole figure moves no point to another ring and every direction by the same angle, so
