@@ -292,7 +292,11 @@
 //! `cargo run --release --example match_time 1`), with the same paths bit for bit; with their
 //! square-root velocities stored, a cell has no square root or division and no branch, and
 //! `examples/match_time` took 8.1–8.2 ms a match against 10.1–10.2 ms (alternating runs; the
-//! paths differ from the direct formula's only by rounding between near-equal steps).
+//! paths differ from the direct formula's only by rounding between near-equal steps). The
+//! programme keeps only each cell's least cost (vector minima over a row) and finds the path's
+//! steps again when following it back — the same paths bit for bit as storing each cell's
+//! choice (the test oracle still does), with `examples/match_time` at 7.6–8.0 ms against
+//! 11.1–11.3 ms at the wide band (alternating runs, with another job on the second core).
 //!
 //! # Groupwise landmarking
 //!

@@ -294,15 +294,23 @@ impl Rings {
         }
     }
 
+    /// The ring of offset `(dx, dy)`, or the ring count when the point is not counted; no
+    /// branch.
+    #[inline(always)]
+    fn index(&self, dx: f64, dy: f64) -> usize {
+        let d2 = dx * dx + dy * dy;
+        let rb: usize = self.thresholds.iter().map(|&t| usize::from(d2 >= t)).sum();
+        if d2 <= self.coincident2 {
+            self.thresholds.len()
+        } else {
+            rb
+        }
+    }
+
+    /// The ring of offset `(dx, dy)`, if the point is counted.
     #[inline(always)]
     fn of(&self, dx: f64, dy: f64) -> Option<usize> {
-        let d2 = dx * dx + dy * dy;
-        if d2 <= self.coincident2 {
-            return None;
-        }
-        // The thresholds increase, so counting all that d2 reaches equals counting the leading
-        // ones; the full count has no data-dependent branch.
-        let rb: usize = self.thresholds.iter().map(|&t| usize::from(d2 >= t)).sum();
+        let rb = self.index(dx, dy);
         (rb < self.thresholds.len()).then_some(rb)
     }
 }

@@ -142,8 +142,11 @@ impl Chords {
 ///
 /// Each cell tries the [`STEPS`]; a step's cost is [`step_cost`] of the two chords it joins,
 /// from the chords precomputed per grid ([`Chords`]). The loop runs step by step over a row
-/// (not cell by cell), which keeps the inner loop free of index wrapping, band lookups and
-/// branches; the comparisons per cell happen in the same order, so the path is the same.
+/// (not cell by cell) and keeps only each cell's least cost, which leaves its inner loop free
+/// of index wrapping, band lookups and branches, so that it compiles to vector minima; the
+/// path is then followed back by finding, at each of its cells, the first step (in [`STEPS`]
+/// order) whose cost, computed again the same way, gives the cell's — the step a strict `<`
+/// over the steps in order would have kept.
 fn pass(
     ga: &[Point],
     gb: &[Point],
@@ -154,57 +157,52 @@ fn pass(
     let r = ga.len();
     let cells = Band::new(r, start, center, band)?;
     let (lo, hi, off) = (&cells.lo, &cells.hi, &cells.off);
-    let (mut d, mut from) = cells.start_at(start);
+    let mut d = cells.start_costs(start);
     // b's chords unrolled over every column the band can reach, so no index wraps below.
     let ca = Chords::new(ga, r);
     let cb = Chords::new(gb, hi.iter().copied().max().unwrap_or(0) + 1);
-    let mut best: Vec<f64> = Vec::new();
-    let mut how: Vec<u8> = Vec::new();
     for i in 1..=r {
         let (jlo, jhi) = (lo[i], hi[i]);
         if jhi < jlo {
             continue; // the band holds no cell in this row: it stays unreachable
         }
-        best.clear();
-        best.resize(jhi + 1 - jlo, f64::INFINITY);
-        how.clear();
-        how.resize(jhi + 1 - jlo, u8::MAX);
-        // Steps in order, each over the row (a strict `<` keeps the first cheapest step).
-        for (s, &(di, dj)) in STEPS.iter().enumerate() {
+        let (done, rest) = d.split_at_mut(off[i]);
+        let row = &mut rest[..jhi + 1 - jlo];
+        for &(di, dj) in &STEPS {
             if di > i {
                 continue;
             }
             let pi = i - di;
             let (plo, phi) = (lo[pi], hi[pi]);
-            if phi < plo {
-                continue;
-            }
-            let prev = &d[off[pi]..off[pi] + (phi + 1 - plo)];
-            let (al, ax, ay) = (ca.len[di - 1][pi], ca.qx[di - 1][pi], ca.qy[di - 1][pi]);
             let from_j = jlo.max(plo + dj);
             let to_j = jhi.min(phi + dj);
-            if from_j > to_j {
+            if phi < plo || from_j > to_j {
                 continue;
             }
             let count = to_j + 1 - from_j;
-            let prev = &prev[from_j - dj - plo..][..count];
+            let prev = &done[off[pi] + (from_j - dj - plo)..][..count];
+            let (al, ax, ay) = (ca.len[di - 1][pi], ca.qx[di - 1][pi], ca.qy[di - 1][pi]);
             let bl = &cb.len[dj - 1][from_j - dj..][..count];
             let bx = &cb.qx[dj - 1][from_j - dj..][..count];
             let by = &cb.qy[dj - 1][from_j - dj..][..count];
-            let best = &mut best[from_j - jlo..][..count];
-            let how = &mut how[from_j - jlo..][..count];
+            let row = &mut row[from_j - jlo..][..count];
             for k in 0..count {
                 let c = prev[k] + step_cost(al, ax, ay, bl[k], bx[k], by[k]);
-                let better = c < best[k];
-                best[k] = if better { c } else { best[k] };
-                how[k] = if better { s as u8 } else { how[k] };
+                row[k] = if c < row[k] { c } else { row[k] };
             }
         }
-        let row = off[i];
-        d[row..row + best.len()].copy_from_slice(&best);
-        from[row..row + how.len()].copy_from_slice(&how);
     }
-    cells.cheapest_path(&d, &from, start)
+    cells.cheapest_path(&d, start, |(i, j), (di, dj), from| {
+        let (pi, pj) = (i - di, j - dj);
+        from + step_cost(
+            ca.len[di - 1][pi],
+            ca.qx[di - 1][pi],
+            ca.qy[di - 1][pi],
+            cb.len[dj - 1][pj],
+            cb.qx[dj - 1][pj],
+            cb.qy[dj - 1][pj],
+        )
+    })
 }
 
 /// [`pass`], with the band doubled until it holds a path (at most to the whole grid, where the
@@ -274,22 +272,23 @@ impl Band {
         (j >= self.lo[i] && j <= self.hi[i]).then(|| self.off[i] + j - self.lo[i])
     }
 
-    /// The path costs (0 at the start cell, infinite elsewhere) and step choices (none yet).
-    fn start_at(&self, start: usize) -> (Vec<f64>, Vec<u8>) {
+    /// The path costs: 0 at the start cell, infinite elsewhere.
+    fn start_costs(&self, start: usize) -> Vec<f64> {
         let mut d = vec![f64::INFINITY; self.size];
         if let Some(k) = self.idx(0, start) {
             d[k] = 0.0;
         }
-        (d, vec![u8::MAX; self.size])
+        d
     }
 
-    /// The cost of the cheapest path to `(r, start + r)` and its nodes, followed back through
-    /// the step choices `from`; `None` when that cell was not reached.
+    /// The cost of the cheapest path to `(r, start + r)` and its nodes, followed back from the
+    /// path costs `d`: at each cell the first of the [`STEPS`] whose `cost(cell, step, cost of
+    /// the cell it comes from)` equals the cell's; `None` when the end was not reached.
     fn cheapest_path(
         &self,
         d: &[f64],
-        from: &[u8],
         start: usize,
+        cost: impl Fn((usize, usize), (usize, usize), f64) -> f64,
     ) -> Option<(f64, Vec<(usize, usize)>)> {
         let r = self.lo.len() - 1;
         let end = self.idx(r, start + r)?;
@@ -299,8 +298,14 @@ impl Band {
         let mut path = vec![(r, start + r)];
         let (mut i, mut j) = (r, start + r);
         while i > 0 {
-            let k = self.idx(i, j)?;
-            let (di, dj) = *STEPS.get(from[k] as usize)?;
+            let here = d[self.idx(i, j)?];
+            let &(di, dj) = STEPS.iter().find(|&&(di, dj)| {
+                di <= i
+                    && dj <= j
+                    && self
+                        .idx(i - di, j - dj)
+                        .is_some_and(|p| cost((i, j), (di, dj), d[p]) == here)
+            })?;
             i -= di;
             j -= dj;
             path.push((i, j));

@@ -22,7 +22,8 @@ fn pass_reference(
 ) -> Option<(f64, Vec<(usize, usize)>)> {
     let r = ga.len();
     let cells = Band::new(r, start, center, band)?;
-    let (mut d, mut from) = cells.start_at(start);
+    let mut d = cells.start_costs(start);
+    let mut from = vec![u8::MAX; d.len()];
     let at = |g: &[Point], j: usize| g[j % g.len()];
     for i in 1..=r {
         for j in cells.lo[i]..=cells.hi[i] {
@@ -50,7 +51,33 @@ fn pass_reference(
             from[k] = how;
         }
     }
-    cells.cheapest_path(&d, &from, start)
+    path_from_choices(&cells, &d, &from, start)
+}
+
+/// The cheapest path followed back through the step chosen at each cell (`from`), as the
+/// programme stored it before it found the steps again instead.
+fn path_from_choices(
+    cells: &Band,
+    d: &[f64],
+    from: &[u8],
+    start: usize,
+) -> Option<(f64, Vec<(usize, usize)>)> {
+    let r = cells.lo.len() - 1;
+    let end = cells.idx(r, start + r)?;
+    if !d[end].is_finite() {
+        return None;
+    }
+    let mut path = vec![(r, start + r)];
+    let (mut i, mut j) = (r, start + r);
+    while i > 0 {
+        let k = cells.idx(i, j)?;
+        let (di, dj) = *STEPS.get(from[k] as usize)?;
+        i -= di;
+        j -= dj;
+        path.push((i, j));
+    }
+    path.reverse();
+    Some((d[end], path))
 }
 
 fn wobbly(n: usize, phase: f64, amp: f64) -> Vec<Point> {
