@@ -3,9 +3,9 @@
 //! The pose search turns a shape into several candidate poses and needs its descriptors in each.
 //! Turning the whole figure (points and queries together) moves no point from one ring to
 //! another, and moves every direction by the same angle; so a pair's ring and direction are
-//! computed once ([`TurnableContexts::new`], one `atan2` per pair) and each pose only re-bins the
-//! directions, shifted ([`TurnableContexts::at`]), instead of computing every offset, ring and
-//! sector again for a turned copy.
+//! computed once ([`TurnableContexts::new`], an arctangent per pair) and each pose only re-bins
+//! the directions, shifted ([`TurnableContexts::at`]), instead of computing every offset, ring
+//! and sector again for a turned copy.
 
 use super::{check_inputs, Rings, ShapeContextParams, ShapeContexts};
 use crate::error::{Error, Result};
@@ -36,7 +36,8 @@ impl TurnableContexts {
     /// [`Error::InvalidParameter`] (`radial_bins`) for more bins than a `u32` counts.
     ///
     /// # Runtime
-    /// O(n·q) for n points and q queries, one `atan2` per pair within `r_outer`.
+    /// O(n·q) for n points and q queries, a polynomial arctangent ([`direction`]) per pair
+    /// within `r_outer`.
     pub(crate) fn new(
         points: &[Point],
         queries: &[Point],
@@ -157,10 +158,11 @@ const ATAN: [f64; 10] = [
     -0.025_345_837_532_011_414,
 ];
 
-/// `dy.atan2(dx)` in `(−π, π]` to within a few 1e-15 rad, several times faster than the
-/// library's (whose wrapper and special cases dominated [`TurnableContexts::new`]): the octant's
-/// ratio in `[0, 1]`, reduced to `|t| ≤ tan(π/8)` by `atan(x) = π/4 + atan((x − 1) / (x + 1))`,
-/// then [`ATAN`]. Exact at 0 and at the axes; 0 for the zero vector, as `atan2`.
+/// `dy.atan2(dx)` in `(−π, π]` to within a few 1e-15 rad, in several times fewer instructions
+/// than the library's (about 290 a call through its wrapper, callgrind; it dominated
+/// [`TurnableContexts::new`]): the octant's ratio in `[0, 1]`, reduced to `|t| ≤ tan(π/8)` by
+/// `atan(x) = π/4 + atan((x − 1) / (x + 1))`, then [`ATAN`]. Exact at 0 and at the axes; 0 for
+/// the zero vector, as `atan2`.
 #[inline(always)]
 fn direction(dy: f64, dx: f64) -> f64 {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};

@@ -249,8 +249,8 @@ pub(super) fn best_pose(
             *best = Some((key, f));
         }
     };
-    // b's descriptors for any rotation (for the unmirrored poses): the table costs about a
-    // third of one pose's descriptors computed directly, each pose from it a tenth.
+    // b's descriptors for any rotation (for the unmirrored poses): the table costs about as
+    // many instructions as one pose's descriptors computed directly, each pose from it a tenth.
     let table = if poses.iter().any(|&(_, reflected)| !reflected) {
         Some(Turnable::new(b)?)
     } else {
