@@ -282,13 +282,13 @@ impl Band {
     }
 
     /// The cost of the cheapest path to `(r, start + r)` and its nodes, followed back from the
-    /// path costs `d`: at each cell the first of the [`STEPS`] whose `cost(cell, step, cost of
-    /// the cell it comes from)` equals the cell's; `None` when the end was not reached.
-    fn cheapest_path(
+    /// end through `step(cell, its storage index)`, the step the path took into that cell;
+    /// `None` when the end was not reached.
+    fn follow_back(
         &self,
         d: &[f64],
         start: usize,
-        cost: impl Fn((usize, usize), (usize, usize), f64) -> f64,
+        step: impl Fn((usize, usize), usize) -> Option<(usize, usize)>,
     ) -> Option<(f64, Vec<(usize, usize)>)> {
         let r = self.lo.len() - 1;
         let end = self.idx(r, start + r)?;
@@ -298,20 +298,32 @@ impl Band {
         let mut path = vec![(r, start + r)];
         let (mut i, mut j) = (r, start + r);
         while i > 0 {
-            let here = d[self.idx(i, j)?];
-            let &(di, dj) = STEPS.iter().find(|&&(di, dj)| {
-                di <= i
-                    && dj <= j
-                    && self
-                        .idx(i - di, j - dj)
-                        .is_some_and(|p| cost((i, j), (di, dj), d[p]) == here)
-            })?;
+            let (di, dj) = step((i, j), self.idx(i, j)?)?;
             i -= di;
             j -= dj;
             path.push((i, j));
         }
         path.reverse();
         Some((d[end], path))
+    }
+
+    /// [`Band::follow_back`] finding each step again from the path costs `d`: the first of the
+    /// [`STEPS`] whose `cost(cell, step, cost of the cell it comes from)` equals the cell's.
+    fn cheapest_path(
+        &self,
+        d: &[f64],
+        start: usize,
+        cost: impl Fn((usize, usize), (usize, usize), f64) -> f64,
+    ) -> Option<(f64, Vec<(usize, usize)>)> {
+        self.follow_back(d, start, |(i, j), k| {
+            STEPS.iter().copied().find(|&(di, dj)| {
+                di <= i
+                    && dj <= j
+                    && self
+                        .idx(i - di, j - dj)
+                        .is_some_and(|p| cost((i, j), (di, dj), d[p]) == d[k])
+            })
+        })
     }
 }
 

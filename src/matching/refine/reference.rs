@@ -51,33 +51,9 @@ fn pass_reference(
             from[k] = how;
         }
     }
-    path_from_choices(&cells, &d, &from, start)
-}
-
-/// The cheapest path followed back through the step chosen at each cell (`from`), as the
-/// programme stored it before it found the steps again instead.
-fn path_from_choices(
-    cells: &Band,
-    d: &[f64],
-    from: &[u8],
-    start: usize,
-) -> Option<(f64, Vec<(usize, usize)>)> {
-    let r = cells.lo.len() - 1;
-    let end = cells.idx(r, start + r)?;
-    if !d[end].is_finite() {
-        return None;
-    }
-    let mut path = vec![(r, start + r)];
-    let (mut i, mut j) = (r, start + r);
-    while i > 0 {
-        let k = cells.idx(i, j)?;
-        let (di, dj) = *STEPS.get(from[k] as usize)?;
-        i -= di;
-        j -= dj;
-        path.push((i, j));
-    }
-    path.reverse();
-    Some((d[end], path))
+    // Followed back through the step stored at each cell, as the programme did before it found
+    // the steps again instead.
+    cells.follow_back(&d, start, |_, k| STEPS.get(from[k] as usize).copied())
 }
 
 fn wobbly(n: usize, phase: f64, amp: f64) -> Vec<Point> {
