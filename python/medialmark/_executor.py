@@ -14,6 +14,12 @@ block size and the number of workers. A failure is never silent: a block whose w
 retried by Dask (its own rule, ``distributed.scheduler.allowed-failures``); when the executor
 gives up (a broken process pool, Dask's ``KilledWorker``), the run stops with a
 :class:`~medialmark.MedialmarkError` naming the block, and no partial result is returned.
+A block whose future fails is submitted once more before that: an executor can fail a block it
+did compute (distributed 2026.11's ``ClientExecutor``, when a worker dies while a finished
+block's result is being gathered, re-reads the task's state, finds it pending again and reports
+the result itself as an error: ``ValueError: not enough values to unpack``, seen once in a
+dozen runs of the killed-worker test). A block's own error (a bad shape) comes back the same
+the second time and is raised as it is.
 
 No home-made protocol: the executor is the transport. Written here rather than with
 ``dask.bag``/``dask.delayed`` so that any executor works and Dask stays an optional extra.
@@ -86,15 +92,27 @@ class ExecutorRunner:
                 raise _failed(kind, i, len(blocks), exc) from exc
             futures.append(f)
             sizes.append(size)
+        n = len(futures)
         index = {id(f): i for i, f in enumerate(futures)}
-        results: list[Any] = [None] * len(futures)
+        retried = [False] * n
+        results: list[Any] = [None] * n
         pending = set(futures)
         try:
             while pending:
                 done, pending = cf.wait(pending, timeout=0.1, return_when=cf.FIRST_COMPLETED)
                 for f in done:
                     i = index[id(f)]
-                    results[i] = self._result(f, kind, i, len(futures))
+                    if not retried[i] and not f.cancelled() and f.exception() is not None:
+                        # Once more (see the module docs); a second failure is reported below.
+                        retried[i] = True
+                        try:
+                            g, _ = self._submit(kind, blocks[i], samples)
+                        except Exception as exc:
+                            raise _failed(kind, i, n, exc) from exc
+                        index[id(g)] = i
+                        pending.add(g)
+                        continue
+                    results[i] = self._result(f, kind, i, n)
                     ctx.advance(sizes[i])
                 if ctx.cancelled():
                     raise KeyboardInterrupt

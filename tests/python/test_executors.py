@@ -185,6 +185,43 @@ def test_dead_process_pool_worker_is_a_clear_error(shapes: list[mm.Shape]) -> No
             mm.landmark(shapes, progress=False, executor=killing, block_size=10)
 
 
+class _FailFirst(cf.ThreadPoolExecutor):
+    """A thread pool whose first `n` futures fail as an executor's own error would."""
+
+    def __init__(self, n: int) -> None:
+        super().__init__(2)
+        self.left = n
+
+    def submit(self, fn: Any, /, *args: Any, **kwargs: Any) -> Any:
+        if self.left > 0:
+            self.left -= 1
+            f: cf.Future[Any] = cf.Future()
+            f.set_exception(ValueError("not enough values to unpack (expected 3, got 2)"))
+            return f
+        return super().submit(fn, *args, **kwargs)
+
+
+def test_a_block_the_executor_failed_once_is_computed_again(
+    shapes: list[mm.Shape], serial: mm.Landmarks
+) -> None:
+    # Each of the first three blocks' futures fails once (as distributed's ClientExecutor can
+    # fail a block it did compute); each is submitted again and the result is the serial one.
+    with _FailFirst(3) as ex:
+        lm = mm.landmark(shapes, progress=False, executor=ex, block_size=10)
+    assert_same(lm, serial)
+
+
+def test_a_block_that_fails_twice_is_an_error(shapes: list[mm.Shape]) -> None:
+    class _Broken(cf.ThreadPoolExecutor):
+        def submit(self, fn: Any, /, *args: Any, **kwargs: Any) -> Any:
+            f: cf.Future[Any] = cf.Future()
+            f.set_exception(RuntimeError("the executor lost it"))
+            return f
+
+    with _Broken(1) as ex, pytest.raises(mm.MedialmarkError, match=r"failed on the executor"):
+        mm.landmark(shapes, progress=False, executor=ex, block_size=10)
+
+
 def test_a_bad_shape_in_a_block_keeps_its_own_error() -> None:
     # A baseline with more samples than a shape has contour points fails inside the block; the
     # executor passes the core's ValueError through unchanged.
