@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use super::{CostBlock, GroupwiseParams, Job, PairCost, Progress, Runner};
 use crate::error::{Error, Result};
-use crate::matching::{match_inputs, MatchInput};
+use crate::matching::{match_inputs_with, turnable_for, MatchInput};
 use crate::shape::Shape;
 
 /// The samples `method` puts in correspondence on one shape.
@@ -72,7 +72,8 @@ pub fn resolve(shapes: &[Shape], params: &GroupwiseParams) -> Result<GroupwisePa
 /// [`Error::Cancelled`] when `progress` was cancelled.
 ///
 /// # Runtime
-/// |rows| · |cols| matches on rayon's threads; memory O((|rows| + |cols|) · n · bins).
+/// |rows| · |cols| matches on rayon's threads; memory O((|rows| + |cols|) · n · bins), and
+/// O(n · r) per column in flight for its table (r [`REFERENCE_POINTS`](crate::REFERENCE_POINTS)).
 pub fn cost_block(
     rows: &[(usize, &Shape)],
     cols: &[(usize, &Shape)],
@@ -95,25 +96,40 @@ pub fn cost_block(
         .clone()
         .with_refine(false)
         .with_pose_candidates(1);
-    let nc = cols.len();
-    (0..rows.len() * nc)
+    // Column by column: a column's descriptors for any rotation ([`turnable_for`]) are most of
+    // a one-candidate match, so they are built once for all its rows, and dropped with the
+    // column (a table is a few times its descriptors' memory).
+    let by_column: Vec<Vec<PairCost>> = (0..cols.len())
         .into_par_iter()
-        .map(|k| {
-            let (a, b) = (k / nc, k % nc);
-            if rows[a].0 == cols[b].0 {
-                return Ok((0.0, 0));
-            }
+        .map(|b| {
             if progress.is_some_and(Progress::cancelled) {
                 return Err(Error::Cancelled);
             }
-            let m = match_inputs(&ri[a], &ci[b], &cost_params)
-                .map_err(|e| e.in_shape(cols[b].0, None))?;
-            if let Some(p) = progress {
-                p.advance(1);
-            }
-            Ok((m.cost, m.pairs.len()))
+            let column = cols[b].0;
+            let table = turnable_for(&ci[b], &cost_params).map_err(|e| e.in_shape(column, None))?;
+            (0..rows.len())
+                .into_par_iter()
+                .map(|a| {
+                    if rows[a].0 == column {
+                        return Ok((0.0, 0));
+                    }
+                    if progress.is_some_and(Progress::cancelled) {
+                        return Err(Error::Cancelled);
+                    }
+                    let m = match_inputs_with(&ri[a], &ci[b], table.as_ref(), &cost_params)
+                        .map_err(|e| e.in_shape(column, None))?;
+                    if let Some(p) = progress {
+                        p.advance(1);
+                    }
+                    Ok((m.cost, m.pairs.len()))
+                })
+                .collect()
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    // Row-major, as the block's result is laid out.
+    Ok((0..rows.len() * cols.len())
+        .map(|k| by_column[k % cols.len()][k / cols.len()])
+        .collect())
 }
 
 /// The cost rows computed so far, in the order they were computed.

@@ -52,6 +52,31 @@ pub fn match_inputs(
     b: &MatchInput,
     params: &MatchParams,
 ) -> Result<Correspondence> {
+    match_inputs_with(a, b, None, params)
+}
+
+/// `b`'s descriptors for any rotation ([`Turnable`]) when `params` may turn it, for a caller that
+/// matches one `b` against many `a` with [`match_inputs_with`]: building them is most of a
+/// one-candidate match (the groupwise cost table's).
+///
+/// # Errors
+/// Those of [`Turnable::new`] (not expected for a valid input).
+pub(crate) fn turnable_for(b: &MatchInput, params: &MatchParams) -> Result<Option<Turnable>> {
+    if matches!(params.pose, Pose::Fixed) && !params.reflection {
+        Ok(None)
+    } else {
+        Turnable::new(b).map(Some)
+    }
+}
+
+/// [`match_inputs`] with `b`'s table ([`turnable_for`]) given; `None` builds it where needed.
+/// The result is the same either way.
+pub(crate) fn match_inputs_with(
+    a: &MatchInput,
+    b: &MatchInput,
+    b_table: Option<&Turnable>,
+    params: &MatchParams,
+) -> Result<Correspondence> {
     params.validate()?;
     a.validate()?;
     b.validate()?;
@@ -91,7 +116,7 @@ pub fn match_inputs(
     let (mut m, turned) = if poses == [(0.0, false)] {
         (match_in_frame(a, b, params)?, None)
     } else {
-        let (m, turned) = pose::best_pose(af, b, params, &poses)?;
+        let (m, turned) = pose::best_pose(af, b, b_table, params, &poses)?;
         (m, Some(turned))
     };
     if params.method == Method::Medial && params.refine {

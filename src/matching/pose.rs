@@ -231,9 +231,13 @@ pub(crate) fn pairs_rotation(
 /// The best of the candidate poses (see [`pose`]), with its refinement: the match (pairs,
 /// anchors and segments in `b`'s own sample positions) and `b` turned into the chosen pose,
 /// which the elastic refinement of the match registers against `a`.
+///
+/// `b_table`: `b`'s [`Turnable`] when the caller already has it (one `b` matched against many
+/// `a`); else it is built here if an unmirrored pose needs it.
 pub(super) fn best_pose(
     a: &MatchInput,
     b: &MatchInput,
+    b_table: Option<&Turnable>,
     params: &MatchParams,
     poses: &[(f64, bool)],
 ) -> Result<(Correspondence, Turned)> {
@@ -251,23 +255,30 @@ pub(super) fn best_pose(
     };
     // b's descriptors for any rotation (for the unmirrored poses): the table costs about as
     // many instructions as one pose's descriptors computed directly, each pose from it a tenth.
-    let table = if poses.iter().any(|&(_, reflected)| !reflected) {
-        Some(Turnable::new(b)?)
-    } else {
-        None
+    let own;
+    let table = match b_table {
+        _ if poses.iter().all(|&(_, reflected)| reflected) => None,
+        Some(t) => Some(t),
+        None => {
+            own = Turnable::new(b)?;
+            Some(&own)
+        }
     };
     // Screening on a sparser `b`: when it offers several times as many candidates as `a` has
     // samples (the dense candidates of [`Method::Medial`]), the poses are screened on every k-th
     // of them, and only the contenders are matched on all.
+    // One pose and no refinement of it (one candidate: the groupwise cost table) leave nothing
+    // to screen: the sparse match would only be followed by the full one.
     let k = b.samples.len() / a.samples.len().max(1);
+    let single = poses.len() == 1 && params.pose_candidates <= 1;
     let (sparse, sparse_table);
-    let (screen, screen_table) = if k >= 2 && params.method == Method::Medial {
+    let (screen, screen_table) = if k >= 2 && params.method == Method::Medial && !single {
         let rows: Vec<usize> = (0..b.samples.len()).step_by(k).collect();
         sparse = b.with_samples(&rows)?;
-        sparse_table = table.as_ref().map(|t| t.with_samples(&rows));
+        sparse_table = table.map(|t| t.with_samples(&rows));
         (&sparse, sparse_table.as_ref())
     } else {
-        (b, table.as_ref())
+        (b, table)
     };
     for &(rotation, reflected) in poses {
         consider(
@@ -317,7 +328,7 @@ pub(super) fn best_pose(
     }
     let mut framed: Vec<(Key, Framed)> = Vec::new();
     for &(rotation, reflected) in &contenders {
-        let f = Framed::new(a, b, table.as_ref(), params, rotation, reflected)?;
+        let f = Framed::new(a, b, table, params, rotation, reflected)?;
         framed.push((key_of(&f.m, f.energy), f));
     }
     let fine = tie_break(a, &framed);

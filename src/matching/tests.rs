@@ -514,3 +514,42 @@ fn invalid_inputs_are_rejected() {
     ));
     assert!(match_inputs(&a, &a, &MatchParams::default().with_dummy_cost(f64::NAN)).is_err());
 }
+
+/// A `b` table built once and given to every match of that `b` (the groupwise cost table)
+/// gives the match built without it, field for field, in every pose setting that turns `b`.
+#[test]
+fn a_given_turnable_table_gives_the_same_match() {
+    let p = ShapeContextParams::default();
+    let a = input_from(shape_a(), 4, 0, &p);
+    // b turned by 100° and offering more candidates than a has samples (the sparse screen).
+    let turned: Vec<Point> = shape_b()
+        .iter()
+        .map(|q| {
+            let (s, c) = 100f64.to_radians().sin_cos();
+            [c * q[0] - s * q[1], s * q[0] + c * q[1]]
+        })
+        .collect();
+    let b = input_from(turned, 2, 1, &p);
+    for params in [
+        MatchParams::default(),
+        MatchParams::default().with_pose_candidates(1),
+        MatchParams::default()
+            .with_refine(false)
+            .with_pose_candidates(1),
+        MatchParams::default().with_reflection(true),
+        MatchParams::default().with_pose(Pose::Near(1.7)),
+        MatchParams::default()
+            .with_pose(Pose::Fixed)
+            .with_reflection(true),
+        MatchParams::default().with_pose(Pose::Fixed),
+    ] {
+        let table = turnable_for(&b, &params).unwrap();
+        assert_eq!(
+            table.is_some(),
+            params.pose != Pose::Fixed || params.reflection
+        );
+        let given = match_inputs_with(&a, &b, table.as_ref(), &params).unwrap();
+        let built = match_inputs(&a, &b, &params).unwrap();
+        assert_eq!(given, built, "{params:?}");
+    }
+}
