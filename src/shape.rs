@@ -400,13 +400,43 @@ impl Shape {
         params: &ShapeContextParams,
     ) -> Result<MatchInput> {
         let axis = &self.0.skeleton.interior;
-        let endings: Vec<Point> = axis.endings.iter().map(|&v| axis.vertices[v]).collect();
         MatchInput::new(
             self.0.contour.points.clone(),
             samples,
-            endings,
+            self.endings(),
             axis.tangents.clone(),
             params,
         )
+    }
+
+    /// [`Shape::match_input`], and with `table` its table of descriptors for any rotation, the
+    /// input's own descriptors binned from it ([`MatchInput::with_turnable`]): for a match that
+    /// turns the input.
+    ///
+    /// # Errors
+    /// As [`MatchInput::new`].
+    pub(crate) fn match_input_with_table(
+        &self,
+        samples: Vec<usize>,
+        params: &ShapeContextParams,
+        table: bool,
+    ) -> Result<(MatchInput, Option<crate::matching::Turnable>)> {
+        if !table {
+            return self.match_input(samples, params).map(|input| (input, None));
+        }
+        let (input, table) = MatchInput::with_turnable(
+            self.0.contour.points.clone(),
+            samples,
+            self.endings(),
+            self.0.skeleton.interior.tangents.clone(),
+            params,
+        )?;
+        Ok((input, Some(table)))
+    }
+
+    /// The positions of the medial axis's endings.
+    fn endings(&self) -> Vec<Point> {
+        let axis = &self.0.skeleton.interior;
+        axis.endings.iter().map(|&v| axis.vertices[v]).collect()
     }
 }

@@ -116,7 +116,7 @@ pub fn cost_block(
                     if progress.is_some_and(Progress::cancelled) {
                         return Err(Error::Cancelled);
                     }
-                    let m = match_inputs_with(&ri[a], &ci[b], table.as_ref(), &cost_params)
+                    let m = match_inputs_with(&ri[a], &ci[b], [None, table.as_ref()], &cost_params)
                         .map_err(|e| e.in_shape(column, None))?;
                     if let Some(p) = progress {
                         p.advance(1);

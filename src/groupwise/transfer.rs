@@ -7,7 +7,7 @@ use super::{GroupwiseParams, Progress, Transferred};
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::matching::refine::point_at;
-use crate::matching::{match_inputs, Correspondence, MatchInput, Method};
+use crate::matching::{match_inputs_with, Correspondence, MatchInput, Method};
 use crate::shape::Shape;
 
 /// The final transfers of one [`TransferBlock`](super::TransferBlock): the reference's samples
@@ -34,16 +34,24 @@ pub fn transfer_block(
             if progress.is_some_and(Progress::cancelled) {
                 return Err(Error::Cancelled);
             }
-            let target = if dense {
+            // A turned target's own descriptors are binned from the table its pose search
+            // turns it with (as in `match_shapes`).
+            let (target, table) = if dense {
                 let n = (params.density * l).min(shape.contour().len());
                 shape
                     .even_samples(n)
-                    .and_then(|c| shape.match_input(c, &params.matching.shape_context))
+                    .and_then(|c| {
+                        shape.match_input_with_table(
+                            c,
+                            &params.matching.shape_context,
+                            params.matching.turns_b(),
+                        )
+                    })
                     .map_err(|e| e.in_shape(k, None))?
             } else {
-                match_input_for(k, shape, params)?
+                (match_input_for(k, shape, params)?, None)
             };
-            let m = match_inputs(&ref_in, &target, &params.matching)
+            let m = match_inputs_with(&ref_in, &target, [None, table.as_ref()], &params.matching)
                 .map_err(|e| e.in_shape(k, None))?;
             if let Some(p) = progress {
                 p.advance(1);

@@ -52,7 +52,7 @@ pub fn match_inputs(
     b: &MatchInput,
     params: &MatchParams,
 ) -> Result<Correspondence> {
-    match_inputs_with(a, b, None, params)
+    match_inputs_with(a, b, [None, None], params)
 }
 
 /// `b`'s descriptors for any rotation ([`Turnable`]) when `params` may turn it, for a caller that
@@ -62,19 +62,20 @@ pub fn match_inputs(
 /// # Errors
 /// Those of [`Turnable::new`] (not expected for a valid input).
 pub(crate) fn turnable_for(b: &MatchInput, params: &MatchParams) -> Result<Option<Turnable>> {
-    if matches!(params.pose, Pose::Fixed) && !params.reflection {
-        Ok(None)
-    } else {
+    if params.turns_b() {
         Turnable::new(b).map(Some)
+    } else {
+        Ok(None)
     }
 }
 
-/// [`match_inputs`] with `b`'s table ([`turnable_for`]) given; `None` builds it where needed.
-/// The result is the same either way.
+/// [`match_inputs`] with the inputs' tables given where the caller has them (`[a, b]`, each
+/// that input's [`Turnable`]); a missing one is built where needed. The result is the same
+/// either way.
 pub(crate) fn match_inputs_with(
     a: &MatchInput,
     b: &MatchInput,
-    b_table: Option<&Turnable>,
+    [a_table, b_table]: [Option<&Turnable>; 2],
     params: &MatchParams,
 ) -> Result<Correspondence> {
     params.validate()?;
@@ -91,17 +92,7 @@ pub(crate) fn match_inputs_with(
     // so that rotating `a` does not move its histograms' bin boundaries either: the result is
     // then invariant to the rotation of both inputs, not only to their relative rotation.
     let (frame, af) = match params.pose {
-        Pose::Auto | Pose::Near(_) => {
-            let phi = pose::canonical_angle(&a.contour);
-            let canonical = match a.canonical.get() {
-                Some(c) => c,
-                None => {
-                    let c = Box::new(a.turned(-phi, &Turnable::new(a)?)?);
-                    a.canonical.get_or_init(|| c)
-                }
-            };
-            (phi, canonical.as_ref())
-        }
+        Pose::Auto | Pose::Near(_) => (pose::canonical_angle(&a.contour), a.canonical(a_table)?),
         Pose::Fixed => (0.0, a),
     };
     let poses: Vec<(f64, bool)> = match params.pose {
@@ -152,6 +143,11 @@ pub(crate) fn match_inputs_with(
 ///   evenly spaced candidate points (at most the dense contour), so that a sample's partner may
 ///   lie between `b`'s γ-samples (`density = 1`: `b`'s γ-samples).
 /// - Baselines: `samples` evenly spaced samples on both (default: as many as `a` has γ-samples).
+///
+/// When the pose is estimated (or a reflection tried) the inputs' descriptors are binned from
+/// the tables the pose search turns them with, instead of computed a second time; they equal
+/// [`Shape::match_input`](crate::Shape::match_input)'s but for a point within about 1e-15 of a
+/// turn of a sector boundary, and the match is the same.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] (`samples`) for a sample count below 3 or above the dense contour,
@@ -204,9 +200,12 @@ pub fn match_shapes(
             (a.even_samples(n)?, b.even_samples(n)?)
         }
     };
-    let ia = a.match_input(sa, &params.shape_context)?;
-    let ib = b.match_input(sb, &params.shape_context)?;
-    let m = match_inputs(&ia, &ib, params)?;
+    // The pose search takes `a` in its canonical frame and turns `b`, both from their tables:
+    // the inputs' own descriptors are binned from those (see [`MatchInput::with_turnable`]).
+    let sc = &params.shape_context;
+    let (ia, ta) = a.match_input_with_table(sa, sc, params.estimates_pose())?;
+    let (ib, tb) = b.match_input_with_table(sb, sc, params.turns_b())?;
+    let m = match_inputs_with(&ia, &ib, [ta.as_ref(), tb.as_ref()], params)?;
     Ok((ia, ib, m))
 }
 

@@ -87,6 +87,57 @@ impl MatchInput {
         params: &ShapeContextParams,
         scale: Option<f64>,
     ) -> Result<MatchInput> {
+        let direct = |q: &Queries, scale: f64| {
+            let contexts = |k: usize| {
+                shape_contexts_with_scale(
+                    &q.reference,
+                    &q.points[k],
+                    q.angles[k].as_deref(),
+                    scale,
+                    params,
+                )
+            };
+            Ok(([contexts(0)?, contexts(1)?, contexts(2)?], ()))
+        };
+        let parts = (contour, samples, endings, tangents);
+        MatchInput::described(parts, params, scale, direct).map(|(input, ())| input)
+    }
+
+    /// [`MatchInput::new`] with this input's [`Turnable`] table, its descriptors taken from the
+    /// table unturned rather than computed directly: a match that estimates the pose needs the
+    /// table, and the direct descriptors would cost about as much again. They equal
+    /// [`MatchInput::new`]'s but for a point within about 1e-15 of a turn of a sector boundary
+    /// ([`TurnableContexts::at`]).
+    ///
+    /// # Errors
+    /// As [`MatchInput::new`].
+    pub(crate) fn with_turnable(
+        contour: Contour,
+        samples: Vec<usize>,
+        endings: Vec<Point>,
+        tangents: Vec<[usize; 2]>,
+        params: &ShapeContextParams,
+    ) -> Result<(MatchInput, Turnable)> {
+        let binned = |q: &Queries, scale: f64| {
+            let t = Turnable::from_queries(q, scale, params)?;
+            Ok((
+                [t.samples.at(0.0), t.endings.at(0.0), t.tangents.at(0.0)],
+                t,
+            ))
+        };
+        let parts = (contour, samples, endings, tangents);
+        MatchInput::described(parts, params, None, binned)
+    }
+
+    /// An input from its parts (checked here) and the descriptors `describe` gives for its
+    /// queries in the unit `scale` (the reference points' mean pairwise distance when `None`),
+    /// with whatever else `describe` returns.
+    fn described<T>(
+        (contour, samples, endings, tangents): Parts,
+        params: &ShapeContextParams,
+        scale: Option<f64>,
+        describe: impl FnOnce(&Queries, f64) -> Result<([ShapeContexts; 3], T)>,
+    ) -> Result<(MatchInput, T)> {
         params.validate()?;
         validate_parts(&contour, &samples, &endings, &tangents)?;
         let q = Queries::new(&contour, &samples, &endings, &tangents, params);
@@ -94,15 +145,8 @@ impl MatchInput {
             Some(v) => v,
             None => mean_pairwise_distance(&q.reference)?,
         };
-        let contexts = |points: &[Point], angles: &Option<Vec<f64>>| {
-            shape_contexts_with_scale(&q.reference, points, angles.as_deref(), scale, params)
-        };
-        let descriptors = [
-            contexts(&q.points[0], &q.angles[0])?,
-            contexts(&q.points[1], &q.angles[1])?,
-            contexts(&q.points[2], &q.angles[2])?,
-        ];
-        Ok(MatchInput::assemble(
+        let (descriptors, extra) = describe(&q, scale)?;
+        let input = MatchInput::assemble(
             contour,
             samples,
             endings,
@@ -110,7 +154,25 @@ impl MatchInput {
             params,
             scale,
             descriptors,
-        ))
+        );
+        Ok((input, extra))
+    }
+
+    /// This input in its canonical frame (turned by −[`canonical_angle`](super::pose::canonical_angle)),
+    /// computed on first use from `table` (this input's) or, without one, from a table built here.
+    ///
+    /// # Errors
+    /// Those of [`MatchInput::turned`] and [`Turnable::new`] (not expected for a valid input).
+    pub(super) fn canonical(&self, table: Option<&Turnable>) -> Result<&MatchInput> {
+        if let Some(c) = self.canonical.get() {
+            return Ok(c);
+        }
+        let phi = super::pose::canonical_angle(&self.contour);
+        let c = Box::new(match table {
+            Some(t) => self.turned(-phi, t)?,
+            None => self.turned(-phi, &Turnable::new(self)?)?,
+        });
+        Ok(self.canonical.get_or_init(|| c))
     }
 
     /// An input from parts already checked ([`validate_parts`]) and their descriptors (samples,
@@ -215,6 +277,9 @@ impl MatchInput {
     }
 }
 
+/// An input's parts: the dense contour, the samples, the endings and their tangent points.
+type Parts = (Contour, Vec<usize>, Vec<Point>, Vec<[usize; 2]>);
+
 /// What an input's descriptors are computed from: the reference points, and the three query
 /// sets (samples, endings, tangent points) with their reference angles when rotation invariant.
 struct Queries {
@@ -294,13 +359,18 @@ impl Turnable {
             &input.tangents,
             &input.shape_context,
         );
+        Turnable::from_queries(&q, input.scale, &input.shape_context)
+    }
+
+    /// The tables of the three query sets of `q`, in the unit `scale`.
+    fn from_queries(q: &Queries, scale: f64, params: &ShapeContextParams) -> Result<Turnable> {
         let table = |k: usize| {
             TurnableContexts::new(
                 &q.reference,
                 &q.points[k],
                 q.angles[k].as_deref(),
-                input.scale,
-                &input.shape_context,
+                scale,
+                params,
             )
         };
         Ok(Turnable {

@@ -22,6 +22,7 @@ mod tests;
 pub use correspondence::{Anchor, Correspondence, Segment};
 pub use dispatch::{match_inputs, match_shapes};
 pub(crate) use dispatch::{match_inputs_with, turnable_for};
+pub(crate) use input::Turnable;
 pub use input::{MatchInput, REFERENCE_POINTS};
 pub use params::{
     MatchParams, Method, Pose, DEFAULT_DENSITY, DEFAULT_GAMMA, DEFAULT_REGULARIZATION,

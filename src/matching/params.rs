@@ -158,6 +158,17 @@ impl Default for MatchParams {
 }
 
 impl MatchParams {
+    /// Whether the match estimates a pose (`a` is then taken in its canonical frame).
+    pub(crate) fn estimates_pose(&self) -> bool {
+        !matches!(self.pose, Pose::Fixed)
+    }
+
+    /// Whether the match turns `b` (a pose to estimate, or a reflection to try); it then takes
+    /// `b`'s descriptors from its table for any rotation.
+    pub(crate) fn turns_b(&self) -> bool {
+        self.estimates_pose() || self.reflection
+    }
+
     /// Sets [`method`](Self::method).
     pub fn with_method(mut self, v: Method) -> Self {
         self.method = v;

@@ -548,8 +548,51 @@ fn a_given_turnable_table_gives_the_same_match() {
             table.is_some(),
             params.pose != Pose::Fixed || params.reflection
         );
-        let given = match_inputs_with(&a, &b, table.as_ref(), &params).unwrap();
+        let given = match_inputs_with(&a, &b, [None, table.as_ref()], &params).unwrap();
         let built = match_inputs(&a, &b, &params).unwrap();
         assert_eq!(given, built, "{params:?}");
+    }
+}
+
+/// [`match_shapes`] bins its inputs' own descriptors from the tables the pose search turns
+/// them with: they equal [`Shape::match_input`](crate::Shape::match_input)'s, and so does the
+/// match, with and without a pose to estimate.
+#[test]
+fn match_shapes_takes_the_descriptors_from_the_tables_and_matches_alike() {
+    use crate::{Shape, ShapeParams};
+    let shapes: Vec<Shape> = crate::synthetic::hand_family(3, 5)
+        .iter()
+        .map(|h| Shape::from_points(h, &ShapeParams::default()).unwrap())
+        .collect();
+    for params in [
+        MatchParams::default(),
+        MatchParams::default().with_reflection(true),
+        MatchParams::default().with_pose(Pose::Fixed),
+        MatchParams::default().with_method(Method::ShapeContext),
+    ] {
+        for (i, j) in [(0, 1), (2, 0)] {
+            let (ia, ib, m) =
+                match_shapes(&shapes[i], &shapes[j], 1.0 / 3.0, None, 4, &params).unwrap();
+            let sc = &params.shape_context;
+            let a = shapes[i].match_input(ia.samples.clone(), sc).unwrap();
+            let b = shapes[j].match_input(ib.samples.clone(), sc).unwrap();
+            for (x, y) in [(&ia, &a), (&ib, &b)] {
+                assert_eq!(x.descriptors.as_slice(), y.descriptors.as_slice());
+                assert_eq!(
+                    x.ending_descriptors.as_slice(),
+                    y.ending_descriptors.as_slice()
+                );
+                assert_eq!(
+                    x.tangent_descriptors.as_slice(),
+                    y.tangent_descriptors.as_slice()
+                );
+                assert_eq!(x.scale.to_bits(), y.scale.to_bits());
+            }
+            assert_eq!(
+                m,
+                match_inputs(&a, &b, &params).unwrap(),
+                "{params:?} {i}-{j}"
+            );
+        }
     }
 }
