@@ -182,7 +182,8 @@ def groupwise_transfer(
     ]
     errs = []
     for a, b in pairs:
-        corr = SimpleNamespace(indices_a=params[a], indices_b=params[b])
+        # The groupwise landmarks run the same way round on every shape (no reflection here).
+        corr = SimpleNamespace(indices_a=params[a], positions_b=params[b], reflected=False)
         errs.append(transfer_error(cast(Any, corr), lm.shapes[a], lm.shapes[b], human[a], human[b]))
     return np.asarray(np.concatenate(errs), dtype=np.float64)
 

@@ -38,9 +38,10 @@ SMALLEST: dict[str, tuple[list[str], tuple[str, ...], tuple[str, ...]]] = {
         ("momocs_outlines",),
         ("fdasrsf",),
     ),
+    # Hearts: the one set with human landmarks, so the transfer measures run too.
     "reference_choice.py": (
-        ["--sets", "kimia_hands", "--seeds", "1"],
-        ("kimia99_rotnorm",),
+        ["--sets", "hearts", "--seeds", "1"],
+        ("momocs_outlines",),
         (),
     ),
     "scale.py": (
