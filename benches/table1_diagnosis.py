@@ -1,7 +1,7 @@
 """Table 1 diagnosis: landmark placement vs correspondence quality (medial vs even arc length).
 
     python benches/table1_diagnosis.py [--out FILE] [--k K | --k-grid 0,1,2,3,5]
-        [--reference auto|exact|sampled] [--gamma 0.3333]
+        [--reference auto|exact|sampled] [--pose auto|fixed] [--gamma 0.3333]
 
 Why do medialmark's groupwise landmarks give a less compact shape model than even arc-length
 samples on IMM cardiac (LV endocardium) and Momocs hearts? A landmark set is two things:
@@ -89,6 +89,7 @@ class Setup:
     med: mm.Landmarks
     arc: mm.Landmarks
     g: FloatArray  # (L,) reference gamma-sample parameters, fractions of the perimeter
+    pose: str = "auto"  # the pose of every match (mm.landmark's and the χ² shift's)
 
     @property
     def r(self) -> int:
@@ -133,7 +134,7 @@ def prepare(label: str, name: str, gamma: float, lm_kwargs: dict[str, Any]) -> S
     if len(idx) != med.n_landmarks or not np.allclose(contour[idx], med.points[med.reference]):
         raise RuntimeError(f"{name}: the reference's landmarks are not its gamma-samples")
     g = idx.astype(np.float64) / len(contour)
-    return Setup(label, shapes, human, med, arc, g)
+    return Setup(label, shapes, human, med, arc, g, lm_kwargs.get("pose", "auto"))
 
 
 # ---------------------------------------------------------------- contour parameters and maps
@@ -184,7 +185,14 @@ def chi2_map(setup: Setup) -> Map:
         if k == setup.r:
             knots.append(None)
             continue
-        m = mm.match(ref, s, gamma=setup.med.gamma, method="arclength", samples=setup.n_landmarks)
+        m = mm.match(
+            ref,
+            s,
+            gamma=setup.med.gamma,
+            method="arclength",
+            samples=setup.n_landmarks,
+            pose=setup.pose,
+        )
         knots.append(
             (
                 np.asarray(m.indices_a, dtype=np.float64) / len(ref.contour),
@@ -427,8 +435,9 @@ def decomposition(res: DatasetResult) -> list[str]:
 def markdown(results: Sequence[DatasetResult], k_text: str, lm_kwargs: dict[str, Any]) -> str:
     out = ["## Table 1 diagnosis: placement × correspondence", ""]
     ref = lm_kwargs.get("reference", "default")
+    pose = lm_kwargs.get("pose", "auto")
     out.append(
-        f"Cells: λ1+λ2+λ3 / G(3). mm.landmark reference choice: {ref}. "
+        f"Cells: λ1+λ2+λ3 / G(3). mm.landmark reference choice: {ref}; pose: {pose}. "
         "Human err: % of the perimeter; tang.: tangential share of the residual variance (γ)."
     )
     out.append("")
@@ -521,6 +530,12 @@ def main(argv: list[str] | None = None) -> int:
         help="mm.landmark reference choice (default: mm.landmark's own default)",
     )
     p.add_argument(
+        "--pose",
+        choices=("auto", "fixed"),
+        default="auto",
+        help="pose of every match: auto (the default) or fixed (the shapes as given)",
+    )
+    p.add_argument(
         "--datasets",
         default=",".join(name for name, _, _ in DATASETS),
         help="comma-separated data sets to diagnose (default: %(default)s)",
@@ -528,6 +543,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     chosen = args.datasets.split(",")
     lm_kwargs: dict[str, Any] = {} if args.reference is None else {"reference": args.reference}
+    lm_kwargs["pose"] = args.pose
     t_start = time.monotonic()
     todo = []
     for name, folder, label in DATASETS:
