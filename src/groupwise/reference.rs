@@ -28,9 +28,10 @@ pub enum Reference {
 }
 
 /// Above this many shapes [`Reference::Auto`] uses [`Reference::SAMPLED`]. At 500 shapes the
-/// exact choice takes 249 500 matches and a 500 × 500 cost table — about 40 s on two cores at
-/// the 0.16 ms per match measured on 100 synthetic hands, 2.3 min at the 0.55 ms of 1000 mixed
-/// MPEG-7 shapes (BENCHMARKS.md, with the pose search); the sampled one at most 31 936 matches. Below it the exact choice is
+/// exact choice takes 249 500 matches and a 500 × 500 cost table — 30–40 s on two cores at the
+/// 0.11–0.16 ms per match measured on 1000 and 100 synthetic hands, 2.3 min at the 0.55 ms of
+/// 1000 mixed MPEG-7 shapes (BENCHMARKS.md, with the pose search); the sampled one at most
+/// 31 936 matches. Below it the exact choice is
 /// affordable, is the paper's, and gives the better model when the search would miss
 /// (`benches/reference_choice.py`), so it is kept.
 pub const AUTO_EXACT_LIMIT: usize = 500;
