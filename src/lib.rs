@@ -233,9 +233,10 @@
 //! a point within about 1e-15 of a sector boundary). On the synthetic hands of
 //! `examples/match_time` (callgrind, 12 matches) the descriptors of the sparse screen, the
 //! turned copies and the canonical `a` took 310 M instructions against 490 M computed
-//! directly, the same matches bit for bit. [`match_shapes`] takes the two inputs' own
-//! descriptors from their tables too (the pose search never reads them), and the groupwise
-//! cost table builds each column shape's table once for all the rows matched against it.
+//! directly, the same matches bit for bit. [`match_shapes`] and the groupwise final
+//! transfers bin their inputs' own descriptors from those tables too (the pose search never
+//! reads them), and the groupwise cost table builds each column shape's table once for all the
+//! rows matched against it.
 //!
 //! Every step depends only on relative positions, so the result is the same for any rotation,
 //! scale, translation or start point of either input (up to rounding).
