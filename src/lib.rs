@@ -166,9 +166,20 @@
 //!    points of even arc length, centred, as complex numbers. For every cyclic shift `s` the best
 //!    similarity fit of `b` (shifted by `s`) onto `a` has rotation `arg c_s` and quality
 //!    `|c_s| / (‖a‖ ‖b‖)` with `c_s = Σ_k a_k · conj(b_{k+s})` (complex Procrustes). The local
-//!    maxima of the quality over `s` are the candidate poses, best first, at most
-//!    `candidates` of them at least [`MIN_SEPARATION`] radians apart. With `reflection`, the
-//!    mirrored `b` is scanned the same way.
+//!    maxima of the quality over `s` are the candidate poses, best first, at least
+//!    [`MIN_SEPARATION`] radians apart: the best `pose_candidates` (4), then every further peak
+//!    whose misfit `1 − quality` is at most [`COPY_MISFIT_RATIO`] (5) times the best one's, up to
+//!    [`MAX_CANDIDATES`] (12) in all. Those are the copies of a near-symmetric shape: a k-armed
+//!    device has k near-equal peaks, and the right one may rank anywhere among them (a warp or
+//!    the scan's sampling moves their order more than the copies differ). With four candidates
+//!    the right copy of a six-armed device (MPEG-7 device1-2) and of a five-armed one (device7-1,
+//!    with specks and notches) was not tried at all; with the copies, on the ground-truth
+//!    benchmark's rotating devices of the tuning split (`benches/correspondence_gt.py --classes
+//!    device0,device2,device4,device6,device8 --pairs 100`) the mean error fell from 16.2 to
+//!    11.8 % of √area clean and 17.0 to 11.4 % noisy (pairs wrong 7 → 5, 8 → 6), the tuning
+//!    split's noisy mean from 4.86 to 4.65 %, at 21.3 against 21.5 ms a device match; the Momocs
+//!    tuning pairs were the same. A ratio of 3 gave 13.4 / 11.4 %, 10 the same as 5 at 24 ms.
+//!    With `reflection`, the mirrored `b` is scanned the same way.
 //! 2. **Match per candidate.** `b` is rotated (and mirrored) into `a`'s frame, its descriptors
 //!    taken there, and the match run (on every k-th of `b`'s dense candidates when it offers
 //!    several times as many as `a` has samples); the candidate of least elastic energy
@@ -398,9 +409,9 @@ pub use lfs::local_feature_size;
 pub use mask::{binarize, largest_component, read_mask, Component, Mask, MaskParams, Pixels};
 pub use matching::{
     angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
-    MatchParams, Method, Pose, Segment, CONTENDER_RATIO, DEFAULT_DENSITY, DEFAULT_GAMMA,
-    DEFAULT_REGULARIZATION, MARGIN_SEPARATION, MIN_SEPARATION, REFERENCE_POINTS, REFINE_BAND,
-    REFINE_POINTS, TIE_RATIO,
+    MatchParams, Method, Pose, Segment, CONTENDER_RATIO, COPY_MISFIT_RATIO, DEFAULT_DENSITY,
+    DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MARGIN_SEPARATION, MAX_CANDIDATES, MIN_SEPARATION,
+    REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS, TIE_RATIO,
 };
 pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};
 pub use rng::{splitmix64, SplitMix64};

@@ -27,7 +27,10 @@ pub use input::{MatchInput, REFERENCE_POINTS};
 pub use params::{
     MatchParams, Method, Pose, DEFAULT_DENSITY, DEFAULT_GAMMA, DEFAULT_REGULARIZATION,
 };
-pub use pose::{angle_between, CONTENDER_RATIO, MARGIN_SEPARATION, MIN_SEPARATION, TIE_RATIO};
+pub use pose::{
+    angle_between, CONTENDER_RATIO, COPY_MISFIT_RATIO, MARGIN_SEPARATION, MAX_CANDIDATES,
+    MIN_SEPARATION, TIE_RATIO,
+};
 pub use refine::{point_at, REFINE_BAND, REFINE_POINTS};
 
 use input::reference_points_n;

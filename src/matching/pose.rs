@@ -13,6 +13,15 @@ use crate::geometry::Point;
 /// Candidate poses closer than this (radians, 20°) to a better one are not tried.
 pub const MIN_SEPARATION: f64 = 20.0 * std::f64::consts::PI / 180.0;
 
+/// Past the best `pose_candidates`, the shift scan's peaks whose misfit (1 − quality) is at
+/// most this multiple of the best peak's are candidates too: the copies of a near-symmetric
+/// shape (step 1 of "Pose" in the crate root's documentation).
+pub const COPY_MISFIT_RATIO: f64 = 5.0;
+
+/// At most this many candidate poses, copies included (a near-circle's scan has many shallow,
+/// near-equal peaks).
+pub const MAX_CANDIDATES: usize = 12;
+
 /// A pose of `b` relative to `a`: mirror `b` (x → −x) if `reflected`, then rotate it by
 /// `rotation` radians (counter-clockwise in x, y) about the origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -123,8 +132,17 @@ pub(crate) fn candidates(
             .then(x.rotation.total_cmp(&y.rotation))
     });
     let mut out: Vec<PoseCandidate> = Vec::new();
+    // The best `count`; then, past them, the peaks that fit about as well as the best: the
+    // copies of a near-symmetric shape (a k-armed device or star has k near-equal peaks, and the
+    // right copy may rank anywhere among them). One candidate (the groupwise cost table's fast
+    // estimate) takes no copies.
+    let best_misfit = found.first().map_or(0.0, |c| 1.0 - c.score);
     for c in found {
-        if out.len() >= count {
+        if out.len() >= count
+            && (count <= 1
+                || out.len() >= MAX_CANDIDATES
+                || 1.0 - c.score > COPY_MISFIT_RATIO * best_misfit)
+        {
             break;
         }
         let near = out.iter().any(|o| {

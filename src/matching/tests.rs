@@ -596,3 +596,34 @@ fn match_shapes_takes_the_descriptors_from_the_tables_and_matches_alike() {
         }
     }
 }
+
+/// The shift scan's candidates: past the best `count`, every peak that fits about as well as
+/// the best (a near-symmetric shape's copies, any of which may be the right one); an
+/// asymmetric shape's weaker peaks are not taken, nor anything past one candidate.
+#[test]
+fn every_copy_of_a_near_symmetric_shape_is_a_pose_candidate() {
+    let p = ShapeContextParams::default();
+    let turn = |c: Vec<Point>, deg: f64| -> Vec<Point> {
+        let (s, co) = deg.to_radians().sin_cos();
+        c.iter()
+            .map(|q| [co * q[0] - s * q[1], s * q[0] + co * q[1]])
+            .collect()
+    };
+    // Eight lobes (the scan's 128 points fall alike on every copy), a faint lopsidedness, and
+    // b's lobes a little deeper: the copies' fits differ in the sixth digit, and the best fit's
+    // misfit is larger than that.
+    let a = input_from(star(480, 8.0, [0.3, 0.001], 50.0, [0.0, 0.0]), 4, 0, &p);
+    let deeper = star(480, 8.0, [0.31, 0.001], 50.0, [0.0, 0.0]);
+    let b = input_from(turn(deeper, 100.0), 4, 0, &p);
+    let found = pose::candidates(&a, &b, false, 4);
+    assert_eq!(found.len(), 8, "{found:?}");
+    assert_eq!(pose::candidates(&a, &b, false, 1).len(), 1);
+    // With the mirror image too, its copies fit as well as the unmirrored ones: as many as
+    // are allowed.
+    let both = pose::candidates(&a, &b, true, 4);
+    assert_eq!(both.len(), pose::MAX_CANDIDATES);
+    let hand: Vec<Point> = crate::synthetic::hand_family(2, 7)[1].clone();
+    let a = input_from(crate::synthetic::hand_family(2, 7)[0].clone(), 4, 0, &p);
+    let b = input_from(turn(hand, 100.0), 4, 0, &p);
+    assert!(pose::candidates(&a, &b, false, 4).len() <= 4);
+}

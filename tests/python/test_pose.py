@@ -244,7 +244,9 @@ def test_near_symmetric_devices_rarely_take_a_symmetric_copy():
     the ground-truth bench's warps at any rotation, clean and noisy): near-symmetric outlines
     whose copies differ in small details. Ranking tied poses by the elastic energy at 1024
     points brought the pairs with a gross mean error (a symmetric copy) here from 22 to 16 of
-    80 (10 → 8 clean, 12 → 8 noisy; see "Pose" in the crate docs, step 5)."""
+    80 (10 → 8 clean, 12 → 8 noisy; see "Pose" in the crate docs, step 5); taking every copy
+    that the shift scan fits about as well as its best as a candidate (step 1), to 12 (7 clean,
+    5 noisy)."""
     pytest.importorskip("scipy")  # the ground truth's noise filters
     import _ground_truth as gt
 
@@ -261,7 +263,7 @@ def test_near_symmetric_devices_rarely_take_a_symmetric_copy():
             ka = gt.fraction_of_points(case.ca, np.asarray(m.points_a))
             kb = gt.fraction_of_points(case.cb, np.asarray(m.points_b))
             wrong += float(np.mean(gt.case_errors(case, ka, kb))) > gt.GROSS
-    assert wrong <= 18
+    assert wrong <= 13
 
 
 def _star(arms: int, n: int = 720, wobble: float = 0.0) -> np.ndarray:
