@@ -115,9 +115,8 @@ pub struct MatchParams {
     pub reflection: bool,
     /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [Pose](crate#pose)), besides
     /// the copies of a near-symmetric shape, which are tried too (up to
-    /// [`MAX_CANDIDATES`](super::MAX_CANDIDATES) in all). With 1,
-    /// the best shift of the Procrustes scan gives the rotation, with no ranking by elastic energy
-    /// and no
+    /// [`MAX_CANDIDATES`](super::MAX_CANDIDATES) in all). With 1, the best shift of the
+    /// Procrustes scan gives the rotation, with no copies, no ranking by elastic energy and no
     /// refinement: the fast estimate that groupwise landmarking uses for the cost table that
     /// chooses the reference ([`landmark`](crate::landmark)).
     pub pose_candidates: usize,
