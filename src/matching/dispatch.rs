@@ -113,8 +113,8 @@ pub(crate) fn match_inputs_with(
     if params.method == Method::Medial && params.refine {
         let n = b.contour.len();
         let refined = match turned {
-            None => refine::refine(af, b, &m.pairs),
-            Some(t) => refine::refine(af, &t.input, &t.pairs).map(|v| {
+            None => refine::refine(af, b, &m.pairs, None),
+            Some(t) => refine::refine(af, &t.input, &t.pairs, t.coarse.as_ref()).map(|v| {
                 if m.reflected {
                     // Back from the mirrored b's contour parameters to b's own.
                     v.into_iter()

@@ -522,6 +522,8 @@ const REFINE_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
 struct Framed {
     m: Correspondence,
     energy: Option<f64>,
+    /// The path of that energy, which the refinement's coarse stage starts from.
+    coarse: Option<refine::CoarsePath>,
     bt: MatchInput,
     map: Vec<usize>,
 }
@@ -542,14 +544,21 @@ impl Framed {
         };
         let mut m = match_in_frame(a, &bt, params)?;
         // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
-        let energy = if params.pose_candidates > 1 {
-            refine::energy(a, &bt, &m.pairs, POSE_ENERGY_POINTS, refine::REFINE_BAND)
+        let (energy, coarse) = if params.pose_candidates > 1 {
+            refine::energy_and_path(a, &bt, &m.pairs, POSE_ENERGY_POINTS, refine::REFINE_BAND)
+                .unzip()
         } else {
-            None
+            (None, None)
         };
         m.rotation = rotation;
         m.reflected = reflected;
-        Ok(Framed { m, energy, bt, map })
+        Ok(Framed {
+            m,
+            energy,
+            coarse,
+            bt,
+            map,
+        })
     }
 
     /// The match with its pairs, anchors and segments in `b`'s own sample positions, its energy,
@@ -558,12 +567,14 @@ impl Framed {
         let Framed {
             mut m,
             energy,
+            coarse,
             bt,
             map,
         } = self;
         let turned = Turned {
             input: bt,
             pairs: m.pairs.clone(),
+            coarse,
         };
         if m.reflected {
             for p in &mut m.pairs {
@@ -586,6 +597,9 @@ impl Framed {
 pub(super) struct Turned {
     pub input: MatchInput,
     pub pairs: Vec<[usize; 2]>,
+    /// The path of the pose's ranking energy ([`refine::energy_and_path`]) on `input` and
+    /// `pairs`, if it was taken.
+    pub coarse: Option<refine::CoarsePath>,
 }
 
 #[cfg(test)]

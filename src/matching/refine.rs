@@ -400,6 +400,19 @@ pub(crate) fn energy(
     points: usize,
     band: f64,
 ) -> Option<f64> {
+    energy_and_path(a, bt, pairs, points, band).map(|(c, _)| c)
+}
+
+/// [`energy`] with the path whose cost it is. At [`COARSE_POINTS`] and [`REFINE_BAND`] that
+/// path is the first pass of [`refine`]'s coarse stage for the same inputs
+/// ([`CoarsePath`]), which the pose ranking's energy of the chosen pose has already run.
+pub(crate) fn energy_and_path(
+    a: &MatchInput,
+    bt: &MatchInput,
+    pairs: &[[usize; 2]],
+    points: usize,
+    band: f64,
+) -> Option<(f64, CoarsePath)> {
     let st = Setup::new(a, bt, pairs, points)?;
     let rf = st.r as f64;
     let band = ((band * rf).round() as usize).max(2);
@@ -409,25 +422,48 @@ pub(crate) fn energy(
         |q| knot_map(&st.xs, &st.ys, rf, rf, q),
         band,
     )
-    .map(|(c, _)| c)
+    .map(|(c, path)| (c, CoarsePath { points, band, path }))
+}
+
+/// The path of an [`energy_and_path`] pass, with the grid and band it was found at: handed
+/// to [`refine`] for the same inputs, it stands for the coarse stage's first pass when those
+/// are the coarse stage's own ([`COARSE_POINTS`], [`REFINE_BAND`]); the same path, not
+/// recomputed.
+#[derive(Clone, Debug)]
+pub(crate) struct CoarsePath {
+    points: usize,
+    band: usize,
+    path: Vec<(usize, usize)>,
 }
 
 /// The refined partner positions (continuous contour parameters of `bt`, the second input in
 /// the pose of the match) of a correspondence's `pairs` (sample positions of `a` and `bt`), or
 /// `None` when the refinement cannot run (too few pairs, or a map that goes round more than
 /// once).
-pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, pairs: &[[usize; 2]]) -> Option<Vec<f64>> {
+///
+/// `first`: the path of [`energy_and_path`] on the same `a`, `bt` and `pairs` if the caller has
+/// it; used as the coarse stage's first pass when it was found at that stage's grid and band.
+pub(crate) fn refine(
+    a: &MatchInput,
+    bt: &MatchInput,
+    pairs: &[[usize; 2]],
+    first: Option<&CoarsePath>,
+) -> Option<Vec<f64>> {
     // Coarse to fine: the band around the medial map at COARSE_POINTS, then a narrow band
     // around the coarse path at the full resolution (the band's cost grows with its width times
     // the grid: 1024 points in a ±20 % band would be ~30 times the work of this).
     let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
     let rc = coarse.r as f64;
     let (xs, ys) = (&coarse.xs, &coarse.ys);
+    let first = first
+        .filter(|f| f.points == COARSE_POINTS && f.band == coarse.band)
+        .map(|f| f.path.as_slice());
     let (cx, cy) = register(
         &coarse.ga,
         &coarse.gb,
         |q| knot_map(xs, ys, rc, rc, q),
         coarse.band,
+        first,
     )?;
     let fine = Setup::new(a, bt, pairs, REFINE_POINTS)?;
     let rf = fine.r as f64;
@@ -437,6 +473,7 @@ pub(crate) fn refine(a: &MatchInput, bt: &MatchInput, pairs: &[[usize; 2]]) -> O
         &fine.gb,
         |q| up * knot_map(&cx, &cy, rc, rc, q / up),
         FINE_BAND,
+        None,
     )?;
     let nb = bt.contour.len();
     Some(
@@ -487,16 +524,20 @@ fn knots(path: &[(usize, usize)], shift: usize) -> (Vec<f64>, Vec<f64>) {
 /// Two passes of the banded registration of grids `ga`, `gb` around `map` (a's grid position →
 /// b's, unrolled, increasing by one period per period): the first closed at a's point 0, the
 /// second half-way round at the first's partner there. Returns the second path's knots.
+/// `first`: the first pass's path, when the caller already has it.
 fn register(
     ga: &[Point],
     gb: &[Point],
     map: impl Fn(f64) -> f64,
     band: usize,
+    first: Option<&[(usize, usize)]>,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
     let r = ga.len();
     let rf = r as f64;
-    let (_, path1) = closed_pass(ga, gb, map, band)?;
-    let (xs1, ys1) = knots(&path1, 0);
+    let (xs1, ys1) = match first {
+        Some(path1) => knots(path1, 0),
+        None => knots(&closed_pass(ga, gb, map, band)?.1, 0),
+    };
     let h = r / 2;
     let ga2: Vec<Point> = (0..r).map(|k| ga[(k + h) % r]).collect();
     let (_, path2) = closed_pass(
