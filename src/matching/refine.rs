@@ -488,6 +488,32 @@ pub(crate) fn refine(
     )
 }
 
+/// The path of the first pass of [`refine`]'s coarse stage, as it runs that pass from scratch
+/// (what [`energy_and_path`] must give at the stage's grid and band).
+#[cfg(test)]
+pub(crate) fn coarse_first_pass(
+    a: &MatchInput,
+    bt: &MatchInput,
+    pairs: &[[usize; 2]],
+) -> Option<Vec<(usize, usize)>> {
+    let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
+    let rc = coarse.r as f64;
+    closed_pass(
+        &coarse.ga,
+        &coarse.gb,
+        |q| knot_map(&coarse.xs, &coarse.ys, rc, rc, q),
+        coarse.band,
+    )
+    .map(|(_, path)| path)
+}
+
+#[cfg(test)]
+impl CoarsePath {
+    pub(crate) fn path(&self) -> &[(usize, usize)] {
+        &self.path
+    }
+}
+
 /// Grid of the coarse stage of [`refine`].
 const COARSE_POINTS: usize = 256;
 /// Half-width (grid points) of the fine stage's band around the coarse path.

@@ -627,3 +627,36 @@ fn every_copy_of_a_near_symmetric_shape_is_a_pose_candidate() {
     let b = input_from(turn(hand, 100.0), 4, 0, &p);
     assert!(pose::candidates(&a, &b, false, 4).len() <= 4);
 }
+
+/// The refinement started from the ranking energy's path (what a pose-searching match hands
+/// it) places every partner where the refinement run from scratch does.
+#[test]
+fn the_refinement_from_the_ranking_pass_equals_the_one_from_scratch() {
+    let p = ShapeContextParams::default();
+    let a = input_from(shape_a(), 4, 0, &p);
+    // Unlike outlines (five lobes against a lopsided seven), so that the registration's path
+    // strays from the medial map.
+    let b = input_from(star(440, 7.0, [0.25, 0.3], 45.0, [10.0, -5.0]), 4, 2, &p);
+    let fixed = MatchParams::default().with_pose(Pose::Fixed);
+    let m = match_inputs(&a, &b, &fixed).unwrap();
+    let pairs = m.pairs.clone();
+    let (_, path) =
+        refine::energy_and_path(&a, &b, &pairs, 256, refine::REFINE_BAND).expect("an energy");
+    // The ranking pass is the coarse stage's first pass, node for node ...
+    assert_eq!(
+        Some(path.path().to_vec()),
+        refine::coarse_first_pass(&a, &b, &pairs)
+    );
+    // ... so the refinement started from it is the one from scratch.
+    let scratch = refine::refine(&a, &b, &pairs, None).expect("refined");
+    let reused = refine::refine(&a, &b, &pairs, Some(&path)).expect("refined");
+    assert_eq!(scratch, reused);
+    // A path from another grid is not that pass (and is not taken for it).
+    let (_, other) =
+        refine::energy_and_path(&a, &b, &pairs, 128, refine::REFINE_BAND).expect("an energy");
+    assert_ne!(
+        Some(other.path().to_vec()),
+        refine::coarse_first_pass(&a, &b, &pairs)
+    );
+    assert_eq!(refine::refine(&a, &b, &pairs, Some(&other)), Some(scratch));
+}
