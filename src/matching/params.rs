@@ -113,9 +113,9 @@ pub struct MatchParams {
     /// Also try the mirror image of the second shape (left and right hands, leaves); default
     /// `false`. The mirrored pose is kept when it matches more cheaply.
     pub reflection: bool,
-    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [Pose](crate#pose)), besides
-    /// the copies of a near-symmetric shape, which are tried too (up to
-    /// [`MAX_CANDIDATES`](super::MAX_CANDIDATES) in all). With 1, the best shift of the
+    /// Candidate rotations tried by [`Pose::Auto`] (default 4; see [Pose](crate#pose)); past
+    /// them the copies of a near-symmetric shape are tried too, while fewer than
+    /// [`MAX_CANDIDATES`](super::MAX_CANDIDATES) are. With 1, the best shift of the
     /// Procrustes scan gives the rotation, with no copies, no ranking by elastic energy and no
     /// refinement: the fast estimate that groupwise landmarking uses for the cost table that
     /// chooses the reference ([`landmark`](crate::landmark)).

@@ -622,9 +622,9 @@ fn every_copy_of_a_near_symmetric_shape_is_a_pose_candidate() {
     // are allowed.
     let both = pose::candidates(&a, &b, true, 4);
     assert_eq!(both.len(), pose::MAX_CANDIDATES);
-    let hand: Vec<Point> = crate::synthetic::hand_family(2, 7)[1].clone();
-    let a = input_from(crate::synthetic::hand_family(2, 7)[0].clone(), 4, 0, &p);
-    let b = input_from(turn(hand, 100.0), 4, 0, &p);
+    let mut hands = crate::synthetic::hand_family(2, 7);
+    let b = input_from(turn(hands.pop().expect("two hands"), 100.0), 4, 0, &p);
+    let a = input_from(hands.pop().expect("two hands"), 4, 0, &p);
     assert!(pose::candidates(&a, &b, false, 4).len() <= 4);
 }
 
