@@ -157,8 +157,8 @@ def match(
     pose_candidates
         ``pose="auto"``: the number of candidate rotations matched in full; past them, the
         rotations that fit about as well as the best (the copies of a near-symmetric shape: a
-        six-armed device has six) are matched too, while fewer than 12 are. 1: the best rotation of the
-        outlines' shift scan alone, no copies, no ranking.
+        six-armed device has six) are matched too, while fewer than 12 are. 1: the best
+        rotation of the outlines' shift scan alone, no copies, no ranking.
     radial_bins, angular_bins, r_inner, r_outer
         Shape-context binning (Belongie's defaults).
 
