@@ -62,17 +62,21 @@ impl TurnableContexts {
             rotation_invariant: angles.is_some(),
         };
         out.start.push(0);
+        // Per query, the directions of all points first, in a loop of arithmetic and selects
+        // only (which the compiler runs two points at a time), then the binning.
+        let (xs, ys): (Vec<f64>, Vec<f64>) = points.iter().map(|p| (p[0], p[1])).unzip();
+        let mut dir = vec![0.0; points.len()];
         for (qi, q) in queries.iter().enumerate() {
             let reference = angles.and_then(|a| a.get(qi)).copied().unwrap_or(0.0);
-            for p in points {
-                let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
-                let Some(rb) = rings.of(dx, dy) else {
+            for ((d, &x), &y) in dir.iter_mut().zip(&xs).zip(&ys) {
+                *d = direction(y - q[1], x - q[0]);
+            }
+            for ((&d, &x), &y) in dir.iter().zip(&xs).zip(&ys) {
+                let Some(rb) = rings.of(x - q[0], y - q[1]) else {
                     continue;
                 };
-                out.sector.push(in_turn(
-                    (direction(dy, dx) - reference) * per_turn,
-                    na as f64,
-                ));
+                out.sector
+                    .push(in_turn((d - reference) * per_turn, na as f64));
                 out.ring.push((rb * na) as u32);
             }
             out.start.push(out.ring.len());
@@ -112,9 +116,10 @@ impl TurnableContexts {
             in_turn(rotation * na / std::f64::consts::TAU, na)
         };
         let rows = self.start.len() - 1;
-        let mut data = vec![0.0; rows * self.bins];
-        let mut counts = vec![0u32; self.bins];
-        for (i, hist) in data.chunks_exact_mut(self.bins.max(1)).enumerate() {
+        let (bins, nb) = (self.bins, self.angular_bins);
+        let mut data = vec![0.0; rows * bins];
+        let mut counts = vec![0u32; bins];
+        for (i, hist) in data.chunks_exact_mut(bins.max(1)).enumerate() {
             let span = self.start[i]..self.start[i + 1];
             if span.is_empty() {
                 continue;
@@ -124,10 +129,13 @@ impl TurnableContexts {
                 .iter()
                 .zip(&self.sector[span.clone()])
             {
-                let t = u + shift;
-                let t = if t >= na { t - na } else { t };
-                let sector = (t as usize).min(self.angular_bins - 1);
-                counts[ring as usize + sector] += 1;
+                // `u + shift` lies in [0, 2 na]. Its floor is taken first and na subtracted
+                // from the integer past na: the same sector as subtracting first, since the
+                // difference is exact there (Sterbenz). Converted through i64, which x86-64
+                // does in one instruction (usize takes several), the value being in range.
+                let s = (u + shift) as i64 as usize;
+                let s = if s >= nb { s - nb } else { s };
+                counts[ring as usize + s.min(nb - 1)] += 1;
             }
             let inv = 1.0 / span.len() as f64;
             for (h, &c) in hist.iter_mut().zip(&counts) {
@@ -167,16 +175,18 @@ const ATAN: [f64; 10] = [
 fn direction(dy: f64, dx: f64) -> f64 {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
     let (ax, ay) = (dx.abs(), dy.abs());
-    let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
-    if hi == 0.0 {
-        return 0.0;
-    }
+    let steep = ay > ax;
+    let (lo, hi) = (if steep { ax } else { ay }, if steep { ay } else { ax });
+    // Both branches are computed and one is selected (here and below), so that the function
+    // has no branch and a loop over it runs two points at a time. For the zero vector `x` is
+    // NaN and the result is replaced by 0 at the end.
     let x = lo / hi;
-    let (base, t) = if x > std::f64::consts::SQRT_2 - 1.0 {
-        (FRAC_PI_4, (x - 1.0) / (x + 1.0))
-    } else {
-        (0.0, x)
-    };
+    let wide = x > std::f64::consts::SQRT_2 - 1.0;
+    let reduced = (x - 1.0) / (x + 1.0);
+    let (base, t) = (
+        if wide { FRAC_PI_4 } else { 0.0 },
+        if wide { reduced } else { x },
+    );
     // Estrin's scheme: the pairs of terms are independent, so the polynomial's latency is about
     // a third of Horner's (which bounded the table's loop).
     let s = t * t;
@@ -189,15 +199,12 @@ fn direction(dy: f64, dx: f64) -> f64 {
     let p67 = c[6] + c[7] * s;
     let p89 = c[8] + c[9] * s;
     let poly = (p01 + p23 * s2) + (p45 + p67 * s2) * s4 + p89 * (s4 * s4);
-    let mut a = base + t * poly;
-    if ay > ax {
-        a = FRAC_PI_2 - a;
-    }
-    if dx < 0.0 {
-        a = PI - a;
-    }
-    if dy < 0.0 {
-        -a
+    let a = base + t * poly;
+    let a = if steep { FRAC_PI_2 - a } else { a };
+    let a = if dx < 0.0 { PI - a } else { a };
+    let a = if dy < 0.0 { -a } else { a };
+    if hi == 0.0 {
+        0.0
     } else {
         a
     }
