@@ -24,16 +24,21 @@ pub fn dist2(a: Point, b: Point) -> f64 {
 
 /// Signed area of a closed polygon by the shoelace formula on `(x, y)`; the closing edge is
 /// implied. Positive for the orientation medialmark uses throughout.
+///
+/// Computed about the first vertex rather than the origin, so that its rounding is relative to
+/// the polygon's size, not to its distance from the origin: about the origin, the shoelace terms
+/// of a shape 0.02 across at (700, 700) are ~10⁹ times its area, and their sum keeps about six
+/// of its digits.
 pub fn signed_area(points: &[Point]) -> f64 {
     let n = points.len();
     if n < 3 {
         return 0.0;
     }
+    let o = points[0];
     let mut s = 0.0;
     for i in 0..n {
-        let p = points[i];
-        let q = points[(i + 1) % n];
-        s += p[0] * q[1] - q[0] * p[1];
+        let (p, q) = (points[i], points[(i + 1) % n]);
+        s += (p[0] - o[0]) * (q[1] - o[1]) - (q[0] - o[0]) * (p[1] - o[1]);
     }
     0.5 * s
 }
@@ -47,26 +52,32 @@ pub fn perimeter(points: &[Point]) -> f64 {
     (0..n).map(|i| dist(points[i], points[(i + 1) % n])).sum()
 }
 
-/// Centroid of the polygon's area (not of its vertices). Falls back to the vertex mean when the
-/// area is zero.
+/// Centroid of the polygon's area (not of its vertices), computed about the first vertex (as
+/// [`signed_area`], so that it is as precise far from the origin as near it). Falls back to the
+/// vertex mean when the area is zero, or too small against the bounding box (1e-12 of its
+/// squared diagonal) to divide by: a degenerate polygon, its points nearly collinear.
 pub fn area_centroid(points: &[Point]) -> Point {
     let n = points.len();
     let a = signed_area(points);
-    if n < 3 || a.abs() < f64::EPSILON {
+    let (lo, hi) = bounding_box(points);
+    // (`a` NaN, from non-finite points, also takes the mean.)
+    let tiny = a.is_nan() || a.abs() <= 1e-12 * dist2(lo, hi);
+    if n < 3 || tiny {
         let k = n.max(1) as f64;
         let sx: f64 = points.iter().map(|p| p[0]).sum();
         let sy: f64 = points.iter().map(|p| p[1]).sum();
         return [sx / k, sy / k];
     }
+    let o = points[0];
     let (mut cx, mut cy) = (0.0, 0.0);
     for i in 0..n {
-        let p = points[i];
-        let q = points[(i + 1) % n];
+        let (p, q) = (points[i], points[(i + 1) % n]);
+        let (p, q) = ([p[0] - o[0], p[1] - o[1]], [q[0] - o[0], q[1] - o[1]]);
         let c = p[0] * q[1] - q[0] * p[1];
         cx += (p[0] + q[0]) * c;
         cy += (p[1] + q[1]) * c;
     }
-    [cx / (6.0 * a), cy / (6.0 * a)]
+    [o[0] + cx / (6.0 * a), o[1] + cy / (6.0 * a)]
 }
 
 /// Cumulative arc length at each vertex of a closed polygon: `s[0] = 0`, `s[i]` the length of the
@@ -260,6 +271,22 @@ mod tests {
         assert!((perimeter(&sq) - 4.0).abs() < 1e-12);
         let c = area_centroid(&sq);
         assert!((c[0] - 0.5).abs() < 1e-12 && (c[1] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn area_and_centroid_are_as_precise_far_from_the_origin() {
+        // A triangle 0.02 across at (700, 700): about the origin its shoelace terms are ~10⁹
+        // times its area, and the centroid came out off by several times the triangle's size.
+        let small = [[0.0, 0.0], [0.02, 0.0], [0.0, 0.01]];
+        let far: Vec<Point> = small.iter().map(|p| [p[0] + 700.3, p[1] + 699.7]).collect();
+        let (a0, a1) = (signed_area(&small), signed_area(&far));
+        assert!((a1 / a0 - 1.0).abs() < 1e-9, "{a0} {a1}");
+        let (c0, c1) = (area_centroid(&small), area_centroid(&far));
+        assert!((c1[0] - 700.3 - c0[0]).abs() < 1e-9 * 0.02, "{c0:?} {c1:?}");
+        assert!((c1[1] - 699.7 - c0[1]).abs() < 1e-9 * 0.02, "{c0:?} {c1:?}");
+        // Collinear points have no area: the vertex mean.
+        let line = [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]];
+        assert_eq!(area_centroid(&line), [1.0, 1.0]);
     }
 
     #[test]

@@ -602,3 +602,35 @@ fn convex_polygons_have_no_exterior_axis() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// Regression (found by `invariance_on_stars`): a star 0.02 across at (700, 680). Its area
+/// centroid was computed about the origin, where the shoelace terms are ~10⁹ times the area, and
+/// came out far enough off to pick a vertex on the other side as the canonical start; the
+/// start-dependent γ-sample cover then differed from the untransformed shape's (by 7 % of the
+/// diagonal).
+#[test]
+fn a_small_shape_far_from_the_origin_keeps_its_start_and_samples() {
+    let s = Star {
+        n: 83,
+        r0: 0.683_160_876_125_371_4,
+        terms: vec![
+            (2, 0.0, 0.0),
+            (1, 0.087_875_199_514_552_12, 0.0),
+            (1, 0.083_142_666_361_979_41, 3.699_261_831_437_104),
+            (2, 0.045_997_376_552_690_94, 0.0),
+        ],
+    };
+    let t = Similarity {
+        angle: 1.643_354_504_334_539_2,
+        scale: 0.018_223_091_520_787_445,
+        shift: [702.517_091_504_413_7, 683.856_338_214_421_3],
+    };
+    let pts = s.points();
+    let diag = bbox_diag(&pts);
+    let (n0, g0, e0) = observe(&pts, Variant::Restart(0), &t);
+    let (n1, g1, e1) = observe(&pts, Variant::Transform, &t);
+    assert_eq!(n0, n1);
+    assert_eq!(g0.len(), g1.len());
+    assert!(hausdorff(&g0, &g1) <= POSITION_TOL * diag);
+    assert!(hausdorff(&e0, &e1) <= POSITION_TOL * diag);
+}

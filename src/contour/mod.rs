@@ -213,7 +213,7 @@ pub fn validate_polygon(points: &[Point]) -> Result<Vec<Point>> {
             pts.len()
         )));
     }
-    let area = signed_area_rel(&pts);
+    let area = signed_area(&pts);
     let per = perimeter(&pts);
     if area.abs() < 1e-9 * per * per {
         return Err(Error::Degenerate(format!(
@@ -296,7 +296,7 @@ pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Resampled> 
             ));
         }
         poly = smooth(&poly, params.smoothing, params.samples);
-        let a = signed_area_rel(&poly);
+        let a = signed_area(&poly);
         let p = perimeter(&poly);
         if a.is_nan() || a <= 1e-9 * p * p {
             return Err(Error::Degenerate(format!(
@@ -308,7 +308,7 @@ pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Resampled> 
         poly = start_at_canonical(poly);
     }
     let per = perimeter(&poly);
-    let area = signed_area_rel(&poly);
+    let area = signed_area(&poly);
     let points = uniform(&poly, params.samples, per);
     if let Some((a, b)) = find_self_intersection(&points) {
         return Err(Error::Degenerate(format!(
@@ -322,21 +322,6 @@ pub fn resample(polygon: &[Point], params: &ContourParams) -> Result<Resampled> 
         perimeter: per,
         area,
     })
-}
-
-/// Shoelace area relative to the first point (less cancellation far from the origin).
-fn signed_area_rel(points: &[Point]) -> f64 {
-    let Some(&o) = points.first() else {
-        return 0.0;
-    };
-    let n = points.len();
-    let mut s = 0.0;
-    for i in 0..n {
-        let p = points[i];
-        let q = points[(i + 1) % n];
-        s += (p[0] - o[0]) * (q[1] - o[1]) - (q[0] - o[0]) * (p[1] - o[1]);
-    }
-    0.5 * s
 }
 
 /// Rotates the polygon so that it starts at its canonical vertex.
