@@ -52,32 +52,45 @@ pub fn perimeter(points: &[Point]) -> f64 {
     (0..n).map(|i| dist(points[i], points[(i + 1) % n])).sum()
 }
 
-/// Centroid of the polygon's area (not of its vertices), computed about the first vertex (as
-/// [`signed_area`], so that it is as precise far from the origin as near it). Falls back to the
-/// vertex mean when the area is zero, or too small against the bounding box (1e-12 of its
-/// squared diagonal) to divide by: a degenerate polygon, its points nearly collinear.
+/// Centroid of the polygon's area (not of its vertices). Falls back to the vertex mean when the
+/// area is zero, or too small against the bounding box (1e-12 of its squared diagonal) to divide
+/// by: a degenerate polygon, its points nearly collinear.
+///
+/// The same to the bit whichever vertex the polygon starts at: the sums run about the bounding
+/// box's centre (as precise far from the origin as near it: about the origin, the terms of a
+/// shape 0.02 across at (700, 700) are ~10⁹ times its area) and from the lexicographically
+/// least vertex. A regular polygon's vertices all tie for the canonical start, which the
+/// angle about this centroid then decides; a start-dependent rounding of it moved that start.
 pub fn area_centroid(points: &[Point]) -> Point {
     let n = points.len();
-    let a = signed_area(points);
     let (lo, hi) = bounding_box(points);
-    // (`a` NaN, from non-finite points, also takes the mean.)
-    let tiny = a.is_nan() || a.abs() <= 1e-12 * dist2(lo, hi);
-    if n < 3 || tiny {
-        let k = n.max(1) as f64;
-        let sx: f64 = points.iter().map(|p| p[0]).sum();
-        let sy: f64 = points.iter().map(|p| p[1]).sum();
-        return [sx / k, sy / k];
-    }
-    let o = points[0];
-    let (mut cx, mut cy) = (0.0, 0.0);
-    for i in 0..n {
-        let (p, q) = (points[i], points[(i + 1) % n]);
-        let (p, q) = ([p[0] - o[0], p[1] - o[1]], [q[0] - o[0], q[1] - o[1]]);
+    let o = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+    let first = (0..n)
+        .min_by(|&i, &j| {
+            let (p, q) = (points[i], points[j]);
+            p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1]))
+        })
+        .unwrap_or(0);
+    let at = |k: usize| {
+        let p = points[(first + k) % n];
+        [p[0] - o[0], p[1] - o[1]]
+    };
+    let (mut a2, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for k in 0..n {
+        let (p, q) = (at(k), at(k + 1));
         let c = p[0] * q[1] - q[0] * p[1];
+        a2 += c;
         cx += (p[0] + q[0]) * c;
         cy += (p[1] + q[1]) * c;
     }
-    [o[0] + cx / (6.0 * a), o[1] + cy / (6.0 * a)]
+    // (`a2` NaN, from non-finite points, also takes the mean.)
+    let tiny = a2.is_nan() || 0.5 * a2.abs() <= 1e-12 * dist2(lo, hi);
+    if n < 3 || tiny {
+        let k = n.max(1) as f64;
+        let (sx, sy) = (0..n).fold((0.0, 0.0), |(x, y), i| (x + at(i)[0], y + at(i)[1]));
+        return [o[0] + sx / k, o[1] + sy / k];
+    }
+    [o[0] + cx / (3.0 * a2), o[1] + cy / (3.0 * a2)]
 }
 
 /// Cumulative arc length at each vertex of a closed polygon: `s[0] = 0`, `s[i]` the length of the
@@ -287,6 +300,33 @@ mod tests {
         // Collinear points have no area: the vertex mean.
         let line = [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]];
         assert_eq!(area_centroid(&line), [1.0, 1.0]);
+    }
+
+    #[test]
+    fn the_centroid_does_not_depend_on_the_start_vertex() {
+        // A regular 40-gon (every vertex ties for the canonical start) and a lopsided polygon,
+        // far from the origin and near it: bit for bit the same centroid from every start.
+        let gon: Vec<Point> = (0..40)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / 40.0;
+                [t.cos(), t.sin()]
+            })
+            .collect();
+        let odd: Vec<Point> = (0..23)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / 23.0;
+                let r = 1.0 + 0.3 * (2.0 * t).cos() + 0.1 * (3.0 * t + 0.4).sin();
+                [5e3 + 0.01 * r * t.cos(), -7e2 + 0.01 * r * t.sin()]
+            })
+            .collect();
+        for poly in [gon, odd] {
+            let want = area_centroid(&poly);
+            for shift in 1..poly.len() {
+                let mut p = poly.clone();
+                p.rotate_left(shift);
+                assert_eq!(area_centroid(&p), want, "start {shift}");
+            }
+        }
     }
 
     #[test]
