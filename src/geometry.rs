@@ -63,6 +63,9 @@ pub fn perimeter(points: &[Point]) -> f64 {
 /// angle about this centroid then decides; a start-dependent rounding of it moved that start.
 pub fn area_centroid(points: &[Point]) -> Point {
     let n = points.len();
+    if n == 0 {
+        return [0.0, 0.0]; // (no bounding box to centre on)
+    }
     let (lo, hi) = bounding_box(points);
     let o = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
     let first = (0..n)
@@ -300,6 +303,7 @@ mod tests {
         // Collinear points have no area: the vertex mean.
         let line = [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]];
         assert_eq!(area_centroid(&line), [1.0, 1.0]);
+        assert_eq!(area_centroid(&[]), [0.0, 0.0]);
     }
 
     #[test]
