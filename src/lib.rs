@@ -124,6 +124,11 @@
 //!    result is kept ([`Correspondence::fallback`] is then `true`). Optimal paths of different
 //!    starts do not cross, so a divide and conquer over the starts (Maes 1990) confines each
 //!    start's programme to the strip between two solved ones: O(n·m·log n), not O(n·m·(n − m)).
+//!    In a pose candidate's frame ([`Method::Medial`]) the pose's shift scan says where each
+//!    sample goes: the starts and every match are kept within ±20 % of the perimeter of that
+//!    (`FALLBACK_BAND`, the band of the elastic stages the match only seeds), and only those
+//!    χ² costs are computed. On the 400 Momocs tuning pairs of `benches/landmark_transfer.py`
+//!    this changed one pair's match; the paper's method keeps every start.
 //!
 //! 6. **Refinement** ([`Method::Medial`], [`MatchParams::refine`], [below](#elastic-refinement)): the
 //!    partners on `b` are moved to where an elastic (square-root-velocity) registration of the

@@ -11,6 +11,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use std::f64::consts::TAU;
 use std::io::Cursor;
 use std::path::PathBuf;
@@ -27,7 +29,7 @@ use medialmark::{Error, Shape, ShapeParams};
 use proptest::prelude::*;
 use proptest::test_runner::Config as ProptestConfig;
 
-/// `MEDIALMARK_FUZZ_CASES`, else `default`.
+/// `MEDIALMARK_FUZZ_CASES`, else `default`; the cases drawn from a fixed seed (see [`common::proptest_seed`]).
 fn config(default: u32) -> ProptestConfig {
     let cases = std::env::var("MEDIALMARK_FUZZ_CASES")
         .ok()
@@ -38,6 +40,7 @@ fn config(default: u32) -> ProptestConfig {
         failure_persistence: None,
         // Shrinking a slow case can take long; keep it bounded.
         max_shrink_iters: 512,
+        rng_seed: common::proptest_seed(),
         ..ProptestConfig::default()
     }
 }

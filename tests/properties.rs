@@ -10,6 +10,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use std::f64::consts::TAU;
 
 use medialmark::geometry::{bounding_box, dist, Point};
@@ -23,7 +25,8 @@ use medialmark::{Error, Shape, ShapeParams};
 use proptest::prelude::*;
 use proptest::test_runner::Config as ProptestConfig;
 
-/// Case count `default`, unless `PROPTEST_CASES` is set.
+/// Case count `default`, unless `PROPTEST_CASES` is set; the cases drawn from a fixed seed
+/// (see [`common::proptest_seed`]).
 fn config(default: u32) -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES")
         .ok()
@@ -32,6 +35,7 @@ fn config(default: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
         failure_persistence: None,
+        rng_seed: common::proptest_seed(),
         ..ProptestConfig::default()
     }
 }

@@ -21,49 +21,90 @@ pub(super) fn cyclic_assignment(
     ns: usize,
     nl: usize,
 ) -> Option<(usize, f64, Vec<usize>)> {
-    if ns == 0 || ns > nl {
+    cyclic_assignment_within(m, ns, nl, 0, nl, None)
+}
+
+/// [`cyclic_assignment`] over the starts `lo..=hi` only (unrolled long positions, `lo < hi`; a
+/// span of `nl` or more is every start), each short `i >= 1` restricted to the unrolled
+/// positions `band[i - 1]` (inclusive) as well: the whole-contour fallback in a pose candidate's
+/// frame, where the pose says roughly where each short goes. The start is returned modulo `nl`;
+/// `None` when no start in the range has a finite cost (the band holds no path). The cells
+/// outside the band are never read.
+///
+/// The divide and conquer is the same: a band is a range per row, the same for every start, so
+/// swapping the tails of two crossing paths keeps both inside it.
+pub(super) fn cyclic_assignment_within(
+    m: &[f64],
+    ns: usize,
+    nl: usize,
+    lo: usize,
+    hi: usize,
+    band: Option<&[(usize, usize)]>,
+) -> Option<(usize, f64, Vec<usize>)> {
+    if ns == 0 || ns > nl || hi <= lo {
         return None;
     }
-    // Paths in unrolled long coordinates: path[s][i - 1] = position of short i (i >= 1), in
-    // (s, s + nl).
-    let mut paths: Vec<Option<Vec<usize>>> = vec![None; nl + 1];
-    let mut totals = vec![f64::INFINITY; nl];
-    let mut costs = vec![0.0; nl];
+    // Every start: the last is the first one turn on, its path the first's shifted.
+    let whole = hi - lo >= nl;
+    let hi = if whole { lo + nl } else { hi };
+    let span = hi - lo;
+    let band_of = |i: usize| band.map_or((0, usize::MAX), |b| b[i]);
+    // Paths in unrolled long coordinates: path[s - lo][i - 1] = position of short i (i >= 1),
+    // in (s, s + nl).
+    let mut paths: Vec<Option<Vec<usize>>> = vec![None; span + 1];
+    let mut totals = vec![f64::INFINITY; span + 1];
+    let mut costs = vec![0.0; span + 1];
     let mut dp = BoundedDp::default();
-    let free = vec![(0, usize::MAX); ns.saturating_sub(1)];
-    let (c0, p0) = dp.solve(m, ns, nl, 0, &free);
-    totals[0] = m[0] + c0;
-    costs[0] = c0;
-    paths[nl] = Some(p0.iter().map(|&p| p + nl).collect());
+    let mut bounds: Vec<(usize, usize)> = (0..ns - 1).map(band_of).collect();
+    let run = |s: usize, bounds: &[(usize, usize)], dp: &mut BoundedDp| {
+        let (c, p) = dp.solve(m, ns, nl, s, bounds);
+        (m[s % nl] + c, c, p)
+    };
+    let (t0, c0, p0) = run(lo, &bounds, &mut dp);
+    (totals[0], costs[0]) = (t0, c0);
+    if whole {
+        paths[span] = Some(p0.iter().map(|&p| p + nl).collect());
+    } else {
+        let (t, c, p) = run(hi, &bounds, &mut dp);
+        (totals[span], costs[span]) = (t, c);
+        paths[span] = Some(p);
+    }
     paths[0] = Some(p0);
-    // Explicit stack of (lo, hi) start intervals whose ends are solved.
-    let mut stack = vec![(0usize, nl)];
-    let mut bounds = Vec::with_capacity(ns);
-    while let Some((lo, hi)) = stack.pop() {
-        if hi - lo < 2 {
+    // Explicit stack of (lo, hi) start intervals (offsets from `lo`) whose ends are solved.
+    let mut stack = vec![(0usize, span)];
+    while let Some((l, h)) = stack.pop() {
+        if h - l < 2 {
             continue;
         }
-        let mid = lo + (hi - lo) / 2;
+        let mid = l + (h - l) / 2;
         bounds.clear();
-        if let (Some(pl), Some(ph)) = (&paths[lo], &paths[hi]) {
-            bounds.extend(pl.iter().zip(ph).map(|(&l, &h)| (l, h)));
+        if let (Some(pl), Some(ph)) = (&paths[l], &paths[h]) {
+            bounds.extend(pl.iter().zip(ph).enumerate().map(|(i, (&x, &y))| {
+                let (bl, bh) = band_of(i);
+                (x.max(bl), y.min(bh))
+            }));
         }
-        let (c, p) = dp.solve(m, ns, nl, mid, &bounds);
-        totals[mid] = m[mid] + c;
-        costs[mid] = c;
+        let (t, c, p) = run(lo + mid, &bounds, &mut dp);
+        (totals[mid], costs[mid]) = (t, c);
         paths[mid] = Some(p);
-        stack.push((mid, hi));
-        stack.push((lo, mid));
+        stack.push((mid, h));
+        stack.push((l, mid));
     }
+    // The first start of least total (the last, when it is the first one turn on, is not another).
+    let last = if whole { span - 1 } else { span };
     let mut best = 0;
-    for s in 1..nl {
+    for s in 1..=last {
         if totals[s] < totals[best] {
             best = s;
         }
     }
+    if !totals[best].is_finite() {
+        return None;
+    }
     let path = paths[best].take()?;
-    let chosen = path.iter().map(|&p| p - (best + 1)).collect();
-    Some((best, costs[best], chosen))
+    let start = lo + best;
+    let chosen = path.iter().map(|&p| p - (start + 1)).collect();
+    Some((start % nl, costs[best], chosen))
 }
 
 /// Buffers of [`BoundedDp::solve`].

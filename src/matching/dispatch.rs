@@ -45,7 +45,8 @@ use crate::error::{Error, Result};
 /// # Runtime
 /// Medial: O(e_a·e_b·bins) for the endings, O(k² log k) for k anchors and O(Σ m·(n−m+1)·bins) over
 /// the segments — near-linear in the sample count when the anchors are well spread; the fallback
-/// is O(n_a·n_b·(bins + log(max(n_a, n_b)))). ShapeContext: O(n_a·n_b·bins + n³) (assignment).
+/// is O(n_a·n_b·(bins + log(max(n_a, n_b)))), on 40 % of that grid in a pose candidate's
+/// frame. ShapeContext: O(n_a·n_b·bins + n³) (assignment).
 /// ArcLength: O(n_a·n_b·bins).
 pub fn match_inputs(
     a: &MatchInput,
@@ -95,17 +96,22 @@ pub(crate) fn match_inputs_with(
         Pose::Auto | Pose::Near(_) => (pose::canonical_angle(&a.contour), a.canonical(a_table)?),
         Pose::Fixed => (0.0, a),
     };
-    let poses: Vec<(f64, bool)> = match params.pose {
-        Pose::Fixed if params.reflection => vec![(0.0, false), (0.0, true)],
-        Pose::Fixed => vec![(0.0, false)],
-        Pose::Near(r) => vec![(r - frame, false)],
+    let trial = |rotation: f64, reflected: bool, start: Option<f64>| pose::Trial {
+        rotation,
+        reflected,
+        start,
+    };
+    let poses: Vec<pose::Trial> = match params.pose {
+        Pose::Fixed if params.reflection => vec![trial(0.0, false, None), trial(0.0, true, None)],
+        Pose::Fixed => vec![trial(0.0, false, None)],
+        Pose::Near(r) => vec![trial(r - frame, false, None)],
         Pose::Auto => pose::candidates(a, b, params.reflection, params.pose_candidates)
             .into_iter()
-            .map(|c| (c.rotation - frame, c.reflected))
+            .map(|c| trial(c.rotation - frame, c.reflected, Some(c.start)))
             .collect(),
     };
-    let (mut m, turned) = if poses == [(0.0, false)] {
-        (match_in_frame(a, b, params)?, None)
+    let (mut m, turned) = if poses == [trial(0.0, false, None)] {
+        (match_in_frame(a, b, params, None)?, None)
     } else {
         let (m, turned) = pose::best_pose(af, b, b_table, params, &poses)?;
         (m, Some(turned))
@@ -209,11 +215,13 @@ pub fn match_shapes(
     Ok((ia, ib, m))
 }
 
-/// [`match_inputs`] for two inputs already in a common frame.
+/// [`match_inputs`] for two inputs already in a common frame; `start`, from a pose candidate,
+/// bounds the whole-contour fallback (see [`medial::fallback`](super::medial::fallback)).
 pub(super) fn match_in_frame(
     a: &MatchInput,
     b: &MatchInput,
     params: &MatchParams,
+    start: Option<f64>,
 ) -> Result<Correspondence> {
     let mut out = Correspondence {
         method: params.method,
@@ -233,7 +241,7 @@ pub(super) fn match_in_frame(
         reflected: false,
     };
     match params.method {
-        Method::Medial | Method::XieHeng => medial(a, b, params, &mut out)?,
+        Method::Medial | Method::XieHeng => medial(a, b, params, start, &mut out)?,
         Method::ShapeContext => shape_context(a, b, &mut out)?,
         Method::ArcLength => arc_length(a, b, &mut out),
     }

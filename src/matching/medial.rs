@@ -3,7 +3,7 @@
 
 use super::baselines::short_long_matrix;
 use super::consecutive::{consecutive_assignment, DpBuffers};
-use super::cyclic::cyclic_assignment;
+use super::cyclic::{cyclic_assignment, cyclic_assignment_within};
 use super::subset::cyclic_consistent_subset;
 use super::{endings, Anchor, Correspondence, MatchInput, MatchParams, Method, Segment};
 use crate::assign::lapjv;
@@ -30,11 +30,12 @@ pub(super) fn snap(input: &MatchInput, t: usize) -> usize {
 }
 
 /// [`Method::Medial`] and [`Method::XieHeng`] in a common frame: fills `out`'s endings,
-/// anchors, segments and pairs.
+/// anchors, segments and pairs. `start`: see [`fallback`].
 pub(super) fn medial(
     a: &MatchInput,
     b: &MatchInput,
     params: &MatchParams,
+    start: Option<f64>,
     out: &mut Correspondence,
 ) -> Result<()> {
     let (ea, eb) = (a.endings.len(), b.endings.len());
@@ -96,7 +97,9 @@ pub(super) fn medial(
 
     if out.anchors.is_empty() {
         out.fallback = true;
-        fallback(a, b, out);
+        // The paper's method keeps every start: its fallback's match is its answer, where the
+        // default's only seeds the elastic stages (see [`fallback`]).
+        fallback(a, b, if paper { None } else { start }, out);
         return Ok(());
     }
 
@@ -166,15 +169,36 @@ pub(super) fn medial(
 }
 
 /// Whole-contour order-preserving matching for every cyclic start (see the module docs).
-pub(super) fn fallback(a: &MatchInput, b: &MatchInput, out: &mut Correspondence) {
-    let (m, a_short) = short_long_matrix(a, b);
-    let (ns, nl) = if a_short {
-        (a.samples.len(), b.samples.len())
-    } else {
-        (b.samples.len(), a.samples.len())
-    };
-    let Some((s, c, chosen)) = cyclic_assignment(&m, ns, nl) else {
-        return;
+///
+/// `start` ([`Method::Medial`] in a pose candidate's frame): where the pose's shift scan put
+/// `a`'s contour point 0 on `b`'s contour, as a fraction of `b`'s contour points. The starts and
+/// every match are then kept within ±[`FALLBACK_BAND`] of the perimeter of where that shift puts
+/// them. The match only seeds the elastic energy that ranks the pose and the refinement, which
+/// search within ±[`REFINE_BAND`](super::REFINE_BAND) of it anyway; only the band's χ² costs
+/// are computed. Where the band holds no path, or spans the whole contour, every start is tried.
+pub(super) fn fallback(
+    a: &MatchInput,
+    b: &MatchInput,
+    start: Option<f64>,
+    out: &mut Correspondence,
+) {
+    let a_short = a.samples.len() <= b.samples.len();
+    let (short, long) = if a_short { (a, b) } else { (b, a) };
+    let (ns, nl) = (short.samples.len(), long.samples.len());
+    let banded = start.and_then(|f| {
+        let shift = if a_short { f } else { -f };
+        let h = (FALLBACK_BAND * nl as f64).ceil() as usize;
+        (2 * h + 1 < nl && ns >= 2).then(|| banded_fallback(short, long, shift, h))?
+    });
+    let (s, c, chosen) = match banded {
+        Some(found) => found,
+        None => {
+            let (m, _) = short_long_matrix(a, b);
+            let Some(found) = cyclic_assignment(&m, ns, nl) else {
+                return;
+            };
+            found
+        }
     };
     let mut pairs = vec![[0, s]];
     pairs.extend(
@@ -193,4 +217,47 @@ pub(super) fn fallback(a: &MatchInput, b: &MatchInput, out: &mut Correspondence)
         cost: c,
     });
     out.pairs = pairs;
+}
+
+/// Half-width of the whole-contour fallback's band in a pose candidate's frame, as a fraction
+/// of the perimeter: the elastic energy's ([`REFINE_BAND`](super::REFINE_BAND)).
+pub const FALLBACK_BAND: f64 = super::REFINE_BAND;
+
+/// The fallback's programme within `±h` long samples of where the contour fraction `shift`
+/// puts each short sample (`long = short + shift`); only the band's χ² costs are computed.
+/// `None` when the band holds no path.
+fn banded_fallback(
+    short: &MatchInput,
+    long: &MatchInput,
+    shift: f64,
+    h: usize,
+) -> Option<(usize, f64, Vec<usize>)> {
+    let (ns, nl) = (short.samples.len(), long.samples.len());
+    let (cs, cl) = (short.contour.len() as f64, long.contour.len() as f64);
+    // Each short sample's predicted long sample (nearest along the contour), unrolled so that
+    // they increase from short 0's, one turn on (so that `u - h` stays positive).
+    let mut unrolled = Vec::with_capacity(ns);
+    let mut prev = 0;
+    for (i, &t) in short.samples.iter().enumerate() {
+        let at = ((t as f64 / cs + shift).rem_euclid(1.0) * cl) as usize % long.contour.len();
+        let p = snap(long, at);
+        let u = if i == 0 {
+            p + nl
+        } else {
+            unrolled[i - 1] + (p + nl - prev) % nl
+        };
+        unrolled.push(u);
+        prev = p;
+    }
+    let mut m = vec![f64::INFINITY; ns * nl];
+    for (i, &u) in unrolled.iter().enumerate() {
+        let row = short.descriptors.row(i);
+        for p in u - h..=u + h {
+            let q = p % nl;
+            m[i * nl + q] = chi2(row, long.descriptors.row(q));
+        }
+    }
+    let band: Vec<(usize, usize)> = unrolled[1..].iter().map(|&u| (u - h, u + h)).collect();
+    let u0 = unrolled[0];
+    cyclic_assignment_within(&m, ns, nl, u0 - h, u0 + h, Some(&band))
 }

@@ -30,6 +30,9 @@ pub(crate) struct PoseCandidate {
     pub reflected: bool,
     /// Similarity-fit quality in [0, 1] of the best cyclic shift at this pose.
     pub score: f64,
+    /// Where that shift puts `a`'s contour point 0 on `b`'s (mirrored, if `reflected`) contour,
+    /// as a fraction of its points.
+    pub start: f64,
 }
 
 /// The contour mirrored (x → −x) and traversed backwards from the same start point, so that it
@@ -112,6 +115,7 @@ pub(crate) fn candidates(
                     rotation: angle[s],
                     reflected,
                     score: score[s],
+                    start: s as f64 / r as f64,
                 });
             }
         }
@@ -122,6 +126,7 @@ pub(crate) fn candidates(
                 rotation: angle[s],
                 reflected,
                 score: score[s],
+                start: s as f64 / r as f64,
             });
         }
     }
@@ -257,25 +262,26 @@ pub(super) fn best_pose(
     b: &MatchInput,
     b_table: Option<&Turnable>,
     params: &MatchParams,
-    poses: &[(f64, bool)],
+    poses: &[Trial],
 ) -> Result<(Correspondence, Turned)> {
     // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
     // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
     let mut best: Option<(Key, Framed)> = None;
-    // Every screened pose with its key, in the order tried.
-    let mut screened: Vec<Tried> = Vec::new();
-    let consider = |f: Framed, best: &mut Option<(Key, Framed)>, screened: &mut Vec<Tried>| {
-        let key = key_of(&f.m, f.energy);
-        screened.push((f.m.rotation, f.m.reflected, key));
-        if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
-            *best = Some((key, f));
-        }
-    };
+    // Every screened pose with its key, in the order tried, and its start.
+    let mut screened: Vec<(Tried, Option<f64>)> = Vec::new();
+    let consider =
+        |f: Framed, best: &mut Option<(Key, Framed)>, screened: &mut Vec<(Tried, Option<f64>)>| {
+            let key = key_of(&f.m, f.energy);
+            screened.push(((f.m.rotation, f.m.reflected, key), f.start));
+            if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
+                *best = Some((key, f));
+            }
+        };
     // b's descriptors for any rotation (for the unmirrored poses): the table costs about as
     // many instructions as one pose's descriptors computed directly, each pose from it a tenth.
     let own;
     let table = match b_table {
-        _ if poses.iter().all(|&(_, reflected)| reflected) => None,
+        _ if poses.iter().all(|t| t.reflected) => None,
         Some(t) => Some(t),
         None => {
             own = Turnable::new(b)?;
@@ -298,9 +304,9 @@ pub(super) fn best_pose(
     } else {
         (b, table)
     };
-    for &(rotation, reflected) in poses {
+    for &trial in poses {
         consider(
-            Framed::new(a, screen, screen_table, params, rotation, reflected)?,
+            Framed::new(a, screen, screen_table, params, trial)?,
             &mut best,
             &mut screened,
         );
@@ -308,13 +314,17 @@ pub(super) fn best_pose(
     if matches!(params.pose, Pose::Auto | Pose::Near(_)) && params.pose_candidates > 1 {
         // Refinement: the rotation that superimposes the chosen pairs (in the frame they were
         // matched in).
-        let delta = best.as_ref().and_then(|(_, f)| {
-            pairs_rotation(a, &f.bt, &f.m.pairs, |j| j).map(|d| (f.m.rotation, f.m.reflected, d))
-        });
-        if let Some((rotation, reflected, delta)) = delta {
+        let delta = best
+            .as_ref()
+            .and_then(|(_, f)| pairs_rotation(a, &f.bt, &f.m.pairs, |j| j).map(|d| (f.trial(), d)));
+        if let Some((trial, delta)) = delta {
             if delta.abs() > REFINE_MIN_ANGLE {
+                let turned = Trial {
+                    rotation: trial.rotation + delta,
+                    ..trial
+                };
                 consider(
-                    Framed::new(a, screen, screen_table, params, rotation + delta, reflected)?,
+                    Framed::new(a, screen, screen_table, params, turned)?,
                     &mut best,
                     &mut screened,
                 );
@@ -323,30 +333,36 @@ pub(super) fn best_pose(
     }
     let (best_key, best) =
         best.ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
-    let (rotation, reflected) = (best.m.rotation, best.m.reflected);
+    let chosen = best.trial();
+    let screened_keys: Vec<Tried> = screened.iter().map(|&(t, _)| t).collect();
     if std::ptr::eq(screen, b) {
         let (mut m, _, bt) = best.into_posed(b);
         m.energy = best_key.energy.is_finite().then_some(best_key.energy);
-        m.pose_margin = pose_margin(&m, &[(&screened[..], Some(best_key.energy))]);
+        m.pose_margin = pose_margin(&m, &[(&screened_keys[..], Some(best_key.energy))]);
         return Ok((m, bt));
     }
     drop(best);
     // The contenders: the screened poses whose energy is within CONTENDER_RATIO of the best.
     // The sparse screen's energies are noisy (a coarser match), so when several poses are
     // close they are ranked again on all of `b`'s candidates (step 4 of "Pose").
-    let mut contenders: Vec<(f64, bool)> = vec![(rotation, reflected)];
+    let same = |t: &Trial, r: f64, f: bool| t.rotation == r && t.reflected == f;
+    let mut contenders: Vec<Trial> = vec![chosen];
     if best_key.energy.is_finite() {
-        for &(r, f, key) in &screened {
+        for &((r, f, key), start) in &screened {
             if key.energy <= CONTENDER_RATIO * best_key.energy
-                && !contenders.iter().any(|&(r0, f0)| r0 == r && f0 == f)
+                && !contenders.iter().any(|t| same(t, r, f))
             {
-                contenders.push((r, f));
+                contenders.push(Trial {
+                    rotation: r,
+                    reflected: f,
+                    start,
+                });
             }
         }
     }
     let mut framed: Vec<(Key, Framed)> = Vec::new();
-    for &(rotation, reflected) in &contenders {
-        let f = Framed::new(a, b, table, params, rotation, reflected)?;
+    for &trial in &contenders {
+        let f = Framed::new(a, b, table, params, trial)?;
         framed.push((key_of(&f.m, f.energy), f));
     }
     let fine = tie_break(a, &framed);
@@ -372,9 +388,9 @@ pub(super) fn best_pose(
         .iter()
         .map(|(k, f)| (f.m.rotation, f.m.reflected, *k))
         .collect();
-    let screened_only: Vec<Tried> = screened
+    let screened_only: Vec<Tried> = screened_keys
         .into_iter()
-        .filter(|&(r, f, _)| !contenders.iter().any(|&(r0, f0)| r0 == r && f0 == f))
+        .filter(|&(r, f, _)| !contenders.iter().any(|t| same(t, r, f)))
         .collect();
     let (_, f) = framed.swap_remove(winner);
     let (mut m, e, bt) = f.into_posed(b);
@@ -465,6 +481,16 @@ fn pose_margin(m: &Correspondence, groups: &[(&[Tried], Option<f64>)]) -> Option
 /// A tried pose: its rotation, whether it was mirrored, and how its match ranks.
 type Tried = (f64, bool, Key);
 
+/// A pose to try: mirror `b` if `reflected`, then turn it by `rotation`; `start`, when the pose
+/// comes from the shift scan, is where that shift puts `a`'s contour point 0 on the posed `b`'s
+/// contour (a fraction of its points), which bounds the whole-contour fallback in that frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Trial {
+    pub rotation: f64,
+    pub reflected: bool,
+    pub start: Option<f64>,
+}
+
 /// How a pose candidate's match ranks: by elastic energy (infinite where undefined), then by
 /// the mean χ² per pair.
 #[derive(Clone, Copy, Debug)]
@@ -526,6 +552,8 @@ struct Framed {
     coarse: Option<refine::CoarsePath>,
     bt: MatchInput,
     map: Vec<usize>,
+    /// The start the fallback was bounded by (see [`Trial`]).
+    start: Option<f64>,
 }
 
 impl Framed {
@@ -535,14 +563,17 @@ impl Framed {
         b: &MatchInput,
         table: Option<&Turnable>,
         params: &MatchParams,
-        rotation: f64,
-        reflected: bool,
+        Trial {
+            rotation,
+            reflected,
+            start,
+        }: Trial,
     ) -> Result<Framed> {
         let (bt, map) = match table {
             Some(t) if !reflected => (b.turned(rotation, t)?, (0..b.samples.len()).collect()),
             _ => transformed(b, rotation, reflected)?,
         };
-        let mut m = match_in_frame(a, &bt, params)?;
+        let mut m = match_in_frame(a, &bt, params, start)?;
         // One candidate has nothing to be ranked against (see MatchParams::pose_candidates).
         let (energy, coarse) = if params.pose_candidates > 1 {
             refine::energy_and_path(a, &bt, &m.pairs, POSE_ENERGY_POINTS, refine::REFINE_BAND)
@@ -558,7 +589,17 @@ impl Framed {
             coarse,
             bt,
             map,
+            start,
         })
+    }
+
+    /// The pose this match was made in.
+    fn trial(&self) -> Trial {
+        Trial {
+            rotation: self.m.rotation,
+            reflected: self.m.reflected,
+            start: self.start,
+        }
     }
 
     /// The match with its pairs, anchors and segments in `b`'s own sample positions, its energy,
@@ -570,6 +611,7 @@ impl Framed {
             coarse,
             bt,
             map,
+            ..
         } = self;
         let turned = Turned {
             input: bt,

@@ -2,7 +2,7 @@
 //! matches on synthetic shapes built here.
 
 use super::consecutive::{consecutive_assignment, DpBuffers};
-use super::cyclic::cyclic_assignment;
+use super::cyclic::{cyclic_assignment, cyclic_assignment_within};
 use super::subset::cyclic_consistent_subset;
 use super::*;
 use crate::descriptor::ShapeContextParams;
@@ -32,6 +32,19 @@ fn cyclic_by_every_start(m: &[f64], ns: usize, nl: usize) -> (usize, f64, Vec<us
     (s, c, chosen)
 }
 
+/// `n` costs uniform in [0, 1), or (`ties`) in {0, 1, 2, 3}, with many exact ties.
+fn random_costs(rng: &mut SplitMix64, n: usize, ties: bool) -> Vec<f64> {
+    (0..n)
+        .map(|_| {
+            if ties {
+                rng.below(4) as f64
+            } else {
+                rng.next_f64()
+            }
+        })
+        .collect()
+}
+
 #[test]
 fn cyclic_divide_and_conquer_equals_every_start() {
     let mut rng = SplitMix64::new(11);
@@ -42,15 +55,7 @@ fn cyclic_divide_and_conquer_equals_every_start() {
                 continue;
             }
             for trial in 0..6 {
-                let m: Vec<f64> = (0..ns * nl)
-                    .map(|_| {
-                        if trial % 2 == 0 {
-                            rng.next_f64()
-                        } else {
-                            rng.below(4) as f64 // many exact ties
-                        }
-                    })
-                    .collect();
+                let m = random_costs(&mut rng, ns * nl, trial % 2 == 1);
                 let want = cyclic_by_every_start(&m, ns, nl);
                 let got = cyclic_assignment(&m, ns, nl).unwrap();
                 assert_eq!(got.0, want.0, "start, ns {ns} nl {nl} trial {trial}");
@@ -74,6 +79,108 @@ fn cyclic_divide_and_conquer_equals_every_start() {
         let got = cyclic_assignment(&m, ns, nl).unwrap();
         assert_eq!((got.0, &got.2), (want.0, &want.2), "ns {ns} nl {nl}");
     }
+}
+
+/// The banded programme by brute force over the starts `lo..=hi` (unrolled; a span of `nl` or
+/// more is every start once), each short `i >= 1` kept to `band[i - 1]`: the oracle of
+/// `cyclic_assignment_within`.
+fn banded_by_every_start(
+    m: &[f64],
+    ns: usize,
+    nl: usize,
+    lo: usize,
+    hi: usize,
+    band: &[(usize, usize)],
+) -> Option<(usize, f64, Vec<usize>)> {
+    let hi = if hi - lo >= nl { lo + nl - 1 } else { hi };
+    let mut dp = DpBuffers::default();
+    let mut best: Option<(f64, usize, f64, Vec<usize>)> = None;
+    for s in lo..=hi {
+        let cost = |i: usize, j: usize| {
+            let p = s + 1 + j;
+            let (bl, bh) = band[i];
+            if (bl..=bh).contains(&p) {
+                m[(i + 1) * nl + p % nl]
+            } else {
+                f64::INFINITY
+            }
+        };
+        let (c, chosen) = consecutive_assignment(ns - 1, nl - 1, cost, &mut dp);
+        let total = m[s % nl] + c;
+        if best.as_ref().is_none_or(|b| total < b.0) {
+            best = Some((total, s, c, chosen));
+        }
+    }
+    let (total, s, c, chosen) = best?;
+    total.is_finite().then_some((s % nl, c, chosen))
+}
+
+#[test]
+fn the_banded_programme_equals_every_start_within_its_band() {
+    let mut rng = SplitMix64::new(29);
+    let mut cases = 0;
+    for nl in 4usize..=36 {
+        for ns in [2, 3, nl / 3, nl / 2, nl - 1, nl] {
+            if ns < 2 || ns > nl {
+                continue;
+            }
+            for trial in 0..8 {
+                let m = random_costs(&mut rng, ns * nl, trial % 2 == 1);
+                // A band of half-width h around a proportional map shifted by u0 (one turn on).
+                let h = 1 + rng.below(nl as u64 / 2) as usize;
+                let u0 = nl + rng.below(nl as u64) as usize;
+                let band: Vec<(usize, usize)> = (1..ns)
+                    .map(|i| {
+                        let u = u0 + i * nl / ns;
+                        (u - h, u + h)
+                    })
+                    .collect();
+                let (lo, hi) = (u0 - h, u0 + h);
+                let want = banded_by_every_start(&m, ns, nl, lo, hi, &band);
+                let got = cyclic_assignment_within(&m, ns, nl, lo, hi, Some(&band));
+                assert_eq!(
+                    got.as_ref().map(|g| (g.0, &g.2)),
+                    want.as_ref().map(|w| (w.0, &w.2)),
+                    "ns {ns} nl {nl} h {h} trial {trial}"
+                );
+                if let (Some(g), Some(w)) = (&got, &want) {
+                    assert_eq!(g.1.to_bits(), w.1.to_bits());
+                    cases += 1;
+                }
+            }
+        }
+    }
+    assert!(cases > 500, "{cases}");
+}
+
+#[test]
+fn the_fallback_near_a_pose_shift_finds_the_whole_contour_match() {
+    // A restarted circle with a bump: the shift scan's start (the true one, 30 of 240 points
+    // on) bounds the programme, and the match is the one every start gives.
+    let p = ShapeContextParams::default();
+    let curve: Vec<Point> = (0..240)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 240.0;
+            let r = 10.0 + 2.0 * (-(t - 1.0).powi(2) * 8.0).exp();
+            [r * t.cos(), r * t.sin()]
+        })
+        .collect();
+    let a = without_endings(curve.clone(), 3, &p);
+    let b = without_endings(restart(&curve, 30), 2, &p);
+    let every = |x: &MatchInput, y: &MatchInput, start: Option<f64>| {
+        let mut out =
+            super::dispatch::match_in_frame(x, y, &MatchParams::default(), start).unwrap();
+        out.pairs.sort_unstable();
+        (out.fallback, out.pairs)
+    };
+    let whole = every(&a, &b, None);
+    assert!(whole.0);
+    // b's point 210 is a's point 0.
+    assert_eq!(every(&a, &b, Some(210.0 / 240.0)), whole);
+    let back = every(&b, &a, None);
+    assert_eq!(every(&b, &a, Some(30.0 / 240.0)), back);
+    // A start far from the truth keeps the programme near it: another match.
+    assert_ne!(every(&a, &b, Some(0.5 + 210.0 / 240.0)).1, whole.1);
 }
 
 #[test]
@@ -260,6 +367,13 @@ fn input_from(
     MatchInput::new(closed(contour), samples, e, t, p).unwrap()
 }
 
+/// An input with every `step`-th contour point a sample and no medial endings (so its matches
+/// take the whole-contour fallback).
+fn without_endings(contour: Vec<Point>, step: usize, p: &ShapeContextParams) -> MatchInput {
+    let samples = (0..contour.len()).step_by(step).collect();
+    MatchInput::new(closed(contour), samples, vec![], vec![], p).unwrap()
+}
+
 fn restart(c: &[Point], r: usize) -> Vec<Point> {
     (0..c.len()).map(|k| c[(k + r) % c.len()]).collect()
 }
@@ -421,22 +535,8 @@ fn circle_falls_back_to_cyclic_dp() {
             [10.0 * t.cos(), 10.0 * t.sin()]
         })
         .collect();
-    let a = MatchInput::new(
-        closed(circle.clone()),
-        (0..240).step_by(3).collect(),
-        vec![],
-        vec![],
-        &p,
-    )
-    .unwrap();
-    let b = MatchInput::new(
-        closed(restart(&circle, 30)),
-        (0..240).step_by(4).collect(),
-        vec![],
-        vec![],
-        &p,
-    )
-    .unwrap();
+    let a = without_endings(circle.clone(), 3, &p);
+    let b = without_endings(restart(&circle, 30), 4, &p);
     let m = match_inputs(&a, &b, &MatchParams::default()).unwrap();
     assert!(m.fallback);
     assert_eq!(m.pairs.len(), 60);

@@ -32,3 +32,14 @@ pub fn files_in(dir: &std::path::Path, ext: &str) -> Vec<PathBuf> {
     v.sort();
     v
 }
+
+/// The seed the property tests draw their cases from: `PROPTEST_RNG_SEED` when set (a number,
+/// e.g. `PROPTEST_RNG_SEED=$RANDOM` to explore new cases), else a fixed one, so that a run, CI's
+/// included, tests the same cases every time and passes or fails on the code alone.
+pub fn proptest_seed() -> proptest::test_runner::RngSeed {
+    use proptest::test_runner::{Config, RngSeed};
+    match Config::default().rng_seed {
+        RngSeed::Random => RngSeed::Fixed(20_261_222),
+        fixed => fixed,
+    }
+}
