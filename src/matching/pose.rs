@@ -94,25 +94,18 @@ pub(crate) fn candidates(
         if norm.is_nan() || norm <= 0.0 {
             continue;
         }
-        let mut score = vec![0.0; r];
-        let mut angle = vec![0.0; r];
-        for s in 0..r {
-            let (mut re, mut im) = (0.0, 0.0);
-            for (k, p) in za.iter().enumerate() {
-                let q = zb[(k + s) % r];
-                // p · conj(q)
-                re += p[0] * q[0] + p[1] * q[1];
-                im += p[1] * q[0] - p[0] * q[1];
-            }
-            score[s] = re.hypot(im) / norm;
-            angle[s] = im.atan2(re);
-        }
+        let sums = shift_scan(&za, &zb);
+        let score: Vec<f64> = sums
+            .iter()
+            .map(|&(re, im)| f64::hypot(re, im) / norm)
+            .collect();
+        let angle = |s: usize| sums[s].1.atan2(sums[s].0);
         let before = found.len();
         for s in 0..r {
             let (prev, next) = (score[(s + r - 1) % r], score[(s + 1) % r]);
             if score[s] >= prev && score[s] > next {
                 found.push(PoseCandidate {
-                    rotation: angle[s],
+                    rotation: angle(s),
                     reflected,
                     score: score[s],
                     start: s as f64 / r as f64,
@@ -123,7 +116,7 @@ pub(crate) fn candidates(
             // A flat scan (a circle): the first best shift.
             let s = (0..r).fold(0, |b, s| if score[s] > score[b] { s } else { b });
             found.push(PoseCandidate {
-                rotation: angle[s],
+                rotation: angle(s),
                 reflected,
                 score: score[s],
                 start: s as f64 / r as f64,
@@ -158,6 +151,30 @@ pub(crate) fn candidates(
         }
     }
     out
+}
+
+/// For every cyclic shift `s` of `zb`, `Σ_k za[k] · conj(zb[(k + s) mod r])` as `(re, im)`,
+/// summed in the order of `k`.
+///
+/// The scan is most of a one-candidate match (the groupwise cost table's): `b`'s points are
+/// laid out twice over, so that a shift reads a plain slice with no index modulo (the same sums
+/// in the same order; on the 240 Momocs hearts `mm.landmark` took 3.1 s instead of 5.4 s).
+/// Summing four shifts side by side, so that their chains of additions overlap, measured no
+/// faster.
+fn shift_scan(za: &[Point], zb: &[Point]) -> Vec<(f64, f64)> {
+    let r = zb.len();
+    let zb2: Vec<Point> = zb.iter().chain(zb).copied().collect();
+    (0..r)
+        .map(|s| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (p, q) in za.iter().zip(&zb2[s..s + r]) {
+                // p · conj(q)
+                re += p[0] * q[0] + p[1] * q[1];
+                im += p[1] * q[0] - p[0] * q[1];
+            }
+            (re, im)
+        })
+        .collect()
 }
 
 /// Absolute difference of two angles, in [0, π].
@@ -661,6 +678,33 @@ mod tests {
         assert!(crate::geometry::signed_area(&m) > 0.0);
         assert_eq!(m[0], [-c[0][0], c[0][1]]);
         assert_eq!(mirrored(&m), c);
+    }
+
+    #[test]
+    fn the_shift_scan_sums_as_one_shift_at_a_time() {
+        let mut rng = crate::rng::SplitMix64::new(5);
+        for r in [1usize, 2, 7, 128] {
+            let mut pts = || -> Vec<Point> {
+                (0..r)
+                    .map(|_| [rng.next_f64() - 0.5, 3.0 * rng.next_f64()])
+                    .collect()
+            };
+            let (za, zb) = (pts(), pts());
+            let got = shift_scan(&za, &zb);
+            for (s, &(re, im)) in got.iter().enumerate() {
+                let (mut x, mut y) = (0.0f64, 0.0f64);
+                for (k, p) in za.iter().enumerate() {
+                    let q = zb[(k + s) % r];
+                    x += p[0] * q[0] + p[1] * q[1];
+                    y += p[1] * q[0] - p[0] * q[1];
+                }
+                assert_eq!(
+                    (re.to_bits(), im.to_bits()),
+                    (x.to_bits(), y.to_bits()),
+                    "r {r} s {s}"
+                );
+            }
+        }
     }
 
     #[test]
