@@ -156,25 +156,40 @@ pub(crate) fn candidates(
 /// For every cyclic shift `s` of `zb`, `Σ_k za[k] · conj(zb[(k + s) mod r])` as `(re, im)`,
 /// summed in the order of `k`.
 ///
-/// The scan is most of a one-candidate match (the groupwise cost table's): `b`'s points are
-/// laid out twice over, so that a shift reads a plain slice with no index modulo (the same sums
-/// in the same order; on the 240 Momocs hearts `mm.landmark` took 3.1 s instead of 5.4 s).
-/// Summing four shifts side by side, so that their chains of additions overlap, measured no
-/// faster.
+/// The scan is most of a one-candidate match (the groupwise cost table's). `b`'s coordinates
+/// are laid out twice over, so that a shift reads a plain slice with no index modulo, and in
+/// two arrays, x and y, so that eight neighbouring shifts are summed side by side from
+/// neighbouring values (vector arithmetic; their chains of additions overlap). Every lane's sum
+/// is one shift's, in the order of `k`: the same bit for bit as one shift at a time. On the 240
+/// Momocs hearts `mm.landmark` took 2.3 s, against 2.6 s with one shift at a time from the
+/// doubled slice and 4.4 s with the modulo.
 fn shift_scan(za: &[Point], zb: &[Point]) -> Vec<(f64, f64)> {
+    const L: usize = 8;
     let r = zb.len();
-    let zb2: Vec<Point> = zb.iter().chain(zb).copied().collect();
-    (0..r)
-        .map(|s| {
-            let (mut re, mut im) = (0.0, 0.0);
-            for (p, q) in za.iter().zip(&zb2[s..s + r]) {
+    if r == 0 {
+        return Vec::new();
+    }
+    // Twice over and L more, so that the last lanes' reads stay in bounds.
+    let (bx, by): (Vec<f64>, Vec<f64>) = (0..2 * r + L)
+        .map(|k| zb[k % r])
+        .map(|q| (q[0], q[1]))
+        .unzip();
+    let mut sums = vec![(0.0, 0.0); r];
+    for s0 in (0..r).step_by(L) {
+        let (mut re, mut im) = ([0.0; L], [0.0; L]);
+        for (k, p) in za.iter().enumerate() {
+            let (qx, qy) = (&bx[s0 + k..s0 + k + L], &by[s0 + k..s0 + k + L]);
+            for l in 0..L {
                 // p · conj(q)
-                re += p[0] * q[0] + p[1] * q[1];
-                im += p[1] * q[0] - p[0] * q[1];
+                re[l] += p[0] * qx[l] + p[1] * qy[l];
+                im[l] += p[1] * qx[l] - p[0] * qy[l];
             }
-            (re, im)
-        })
-        .collect()
+        }
+        for l in 0..L.min(r - s0) {
+            sums[s0 + l] = (re[l], im[l]);
+        }
+    }
+    sums
 }
 
 /// Absolute difference of two angles, in [0, π].
