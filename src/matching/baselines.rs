@@ -18,14 +18,23 @@ pub(super) fn shape_context(
     Ok(())
 }
 
-/// Full χ² matrix between the descriptors of the shape with fewer samples (rows) and the other;
-/// returns `(matrix, a_is_short)`.
-pub(super) fn short_long_matrix(a: &MatchInput, b: &MatchInput) -> (Vec<f64>, bool) {
+/// The input with fewer samples (`a` on a tie), the other, and whether the first is `a`.
+pub(super) fn short_long<'a>(
+    a: &'a MatchInput,
+    b: &'a MatchInput,
+) -> (&'a MatchInput, &'a MatchInput, bool) {
     if a.samples.len() <= b.samples.len() {
-        (chi2_matrix(&a.descriptors, &b.descriptors), true)
+        (a, b, true)
     } else {
-        (chi2_matrix(&b.descriptors, &a.descriptors), false)
+        (b, a, false)
     }
+}
+
+/// Full χ² matrix between the descriptors of the shape with fewer samples (rows) and the other
+/// ([`short_long`]); returns `(matrix, a_is_short)`.
+pub(super) fn short_long_matrix(a: &MatchInput, b: &MatchInput) -> (Vec<f64>, bool) {
+    let (short, long, a_short) = short_long(a, b);
+    (chi2_matrix(&short.descriptors, &long.descriptors), a_short)
 }
 
 /// [`Method::ArcLength`]: the samples of the shape with fewer samples at their proportional

@@ -1,7 +1,7 @@
 //! The medial methods (stages 1–5 of the module docs): endings, anchors from their tangent
 //! points, the order-consistent subset, the segment programmes, and the whole-contour fallback.
 
-use super::baselines::short_long_matrix;
+use super::baselines::short_long;
 use super::consecutive::{consecutive_assignment, DpBuffers};
 use super::cyclic::{cyclic_assignment, cyclic_assignment_within};
 use super::subset::cyclic_consistent_subset;
@@ -182,8 +182,7 @@ pub(super) fn fallback(
     start: Option<f64>,
     out: &mut Correspondence,
 ) {
-    let a_short = a.samples.len() <= b.samples.len();
-    let (short, long) = if a_short { (a, b) } else { (b, a) };
+    let (short, long, a_short) = short_long(a, b);
     let (ns, nl) = (short.samples.len(), long.samples.len());
     let banded = start.and_then(|f| {
         let shift = if a_short { f } else { -f };
@@ -193,7 +192,7 @@ pub(super) fn fallback(
     let (s, c, chosen) = match banded {
         Some(found) => found,
         None => {
-            let (m, _) = short_long_matrix(a, b);
+            let m = chi2_matrix(&short.descriptors, &long.descriptors);
             let Some(found) = cyclic_assignment(&m, ns, nl) else {
                 return;
             };

@@ -299,16 +299,15 @@ pub(super) fn best_pose(
     // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
     // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
     let mut best: Option<(Key, Framed)> = None;
-    // Every screened pose with its key, in the order tried, and its start.
-    let mut screened: Vec<(Tried, Option<f64>)> = Vec::new();
-    let consider =
-        |f: Framed, best: &mut Option<(Key, Framed)>, screened: &mut Vec<(Tried, Option<f64>)>| {
-            let key = key_of(&f.m, f.energy);
-            screened.push(((f.m.rotation, f.m.reflected, key), f.start));
-            if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
-                *best = Some((key, f));
-            }
-        };
+    // Every screened pose with its key, in the order tried.
+    let mut screened: Vec<Tried> = Vec::new();
+    let consider = |f: Framed, best: &mut Option<(Key, Framed)>, screened: &mut Vec<Tried>| {
+        let key = key_of(&f.m, f.energy);
+        screened.push((f.trial(), key));
+        if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
+            *best = Some((key, f));
+        }
+    };
     // b's descriptors for any rotation (for the unmirrored poses): the table costs about as
     // many instructions as one pose's descriptors computed directly, each pose from it a tenth.
     let own;
@@ -366,29 +365,23 @@ pub(super) fn best_pose(
     let (best_key, best) =
         best.ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
     let chosen = best.trial();
-    let screened_keys: Vec<Tried> = screened.iter().map(|&(t, _)| t).collect();
     if std::ptr::eq(screen, b) {
         let (mut m, _, bt) = best.into_posed(b);
         m.energy = best_key.energy.is_finite().then_some(best_key.energy);
-        m.pose_margin = pose_margin(&m, &[(&screened_keys[..], Some(best_key.energy))]);
+        m.pose_margin = pose_margin(&m, &[(&screened[..], Some(best_key.energy))]);
         return Ok((m, bt));
     }
     drop(best);
     // The contenders: the screened poses whose energy is within CONTENDER_RATIO of the best.
     // The sparse screen's energies are noisy (a coarser match), so when several poses are
     // close they are ranked again on all of `b`'s candidates (step 4 of "Pose").
-    let same = |t: &Trial, r: f64, f: bool| t.rotation == r && t.reflected == f;
     let mut contenders: Vec<Trial> = vec![chosen];
     if best_key.energy.is_finite() {
-        for &((r, f, key), start) in &screened {
+        for &(trial, key) in &screened {
             if key.energy <= CONTENDER_RATIO * best_key.energy
-                && !contenders.iter().any(|t| same(t, r, f))
+                && !contenders.iter().any(|c| c.same_pose(&trial))
             {
-                contenders.push(Trial {
-                    rotation: r,
-                    reflected: f,
-                    start,
-                });
+                contenders.push(trial);
             }
         }
     }
@@ -416,13 +409,10 @@ pub(super) fn best_pose(
     // chosen one's) and the screened-only poses' (against the best screened), so that its scale
     // does not depend on whether a tie was broken: when the winner is one of two distinct tied
     // poses, the other is within TIE_RATIO there, so the margin stays below it.
-    let ranked: Vec<Tried> = framed
-        .iter()
-        .map(|(k, f)| (f.m.rotation, f.m.reflected, *k))
-        .collect();
-    let screened_only: Vec<Tried> = screened_keys
+    let ranked: Vec<Tried> = framed.iter().map(|(k, f)| (f.trial(), *k)).collect();
+    let screened_only: Vec<Tried> = screened
         .into_iter()
-        .filter(|&(r, f, _)| !contenders.iter().any(|t| same(t, r, f)))
+        .filter(|(t, _)| !contenders.iter().any(|c| c.same_pose(t)))
         .collect();
     let (_, f) = framed.swap_remove(winner);
     let (mut m, e, bt) = f.into_posed(b);
@@ -493,7 +483,8 @@ pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
 /// resolution). `None` when the chosen energy is undefined or no distinct pose has one.
 fn pose_margin(m: &Correspondence, groups: &[(&[Tried], Option<f64>)]) -> Option<f64> {
     m.energy.filter(|e| e.is_finite())?;
-    let alternative = |&&(r, f, _): &&Tried| distinct((r, f), (m.rotation, m.reflected));
+    let alternative =
+        |&&(t, _): &&Tried| distinct((t.rotation, t.reflected), (m.rotation, m.reflected));
     let ratio = |x: f64, of: f64| if of > 0.0 { x / of } else { f64::INFINITY };
     groups
         .iter()
@@ -502,16 +493,16 @@ fn pose_margin(m: &Correspondence, groups: &[(&[Tried], Option<f64>)]) -> Option
             entries
                 .iter()
                 .filter(alternative)
-                .filter(|(_, _, k)| k.energy.is_finite())
-                .map(move |(_, _, k)| ratio(k.energy, of))
+                .filter(|(_, k)| k.energy.is_finite())
+                .map(move |(_, k)| ratio(k.energy, of))
         })
         .fold(None, |acc: Option<f64>, x| {
             Some(acc.map_or(x, |a| a.min(x)))
         })
 }
 
-/// A tried pose: its rotation, whether it was mirrored, and how its match ranks.
-type Tried = (f64, bool, Key);
+/// A tried pose and how its match ranks.
+type Tried = (Trial, Key);
 
 /// A pose to try: mirror `b` if `reflected`, then turn it by `rotation`; `start`, when the pose
 /// comes from the shift scan, is where that shift puts `a`'s contour point 0 on the posed `b`'s
@@ -521,6 +512,13 @@ pub(super) struct Trial {
     pub rotation: f64,
     pub reflected: bool,
     pub start: Option<f64>,
+}
+
+impl Trial {
+    /// The same rotation and mirroring (whatever the start).
+    fn same_pose(&self, other: &Trial) -> bool {
+        self.rotation == other.rotation && self.reflected == other.reflected
+    }
 }
 
 /// How a pose candidate's match ranks: by elastic energy (infinite where undefined), then by
