@@ -401,17 +401,32 @@ def _split_key(split: str) -> int:
 
 
 def make_pair(
-    path: Path, set_name: str, split: str, i: int, n: int, seed: int, source_size: float
+    path: Path,
+    set_name: str,
+    split: str,
+    i: int,
+    n: int,
+    seed: int,
+    source_size: float,
+    turn: int = 0,
+    turns: int = 1,
 ) -> Pair:
+    """Pair ``i`` of ``n``. With ``turns`` > 1, turn ``k`` of it is the same source, deformation,
+    scale and noise seed, rotated ``k * 360 / turns`` degrees further (id suffix ``~k``): the
+    rotation is all that differs between a pair's turns, up to the re-rasterisation (and the
+    specks and notches, placed on the rasterised outline)."""
     si, sp = SETS.index(set_name), _split_key(split)
     rng = np.random.default_rng([seed, si, sp, i])
     a = normalise_source(_load_mask(path), source_size)
     ca = contour_of(a)
     rot = (i + rng.uniform()) * 360.0 / n
+    if turn:
+        rot += turn * 360.0 / turns
     warp, canvas = make_warp(ca, rng, rotation_deg=rot, margin=8.0)
     b = render(a, warp, canvas)
     b_noisy = add_noise(b, np.random.default_rng([seed, si, sp, i, 1]))
-    return Pair(f"{set_name}:{split}:{i}:{path.stem}", a, b, b_noisy, warp)
+    suffix = f"~{turn}" if turns > 1 else ""
+    return Pair(f"{set_name}:{split}:{i}:{path.stem}{suffix}", a, b, b_noisy, warp)
 
 
 def make_pairs(
@@ -421,9 +436,12 @@ def make_pairs(
     seed: int,
     source_size: float,
     classes: Sequence[str] = (),
+    turns: int = 1,
 ) -> list[Pair]:
     """The seeded pairs of a split; with ``classes`` (MPEG-7 class names), instead every shape of
-    those classes in turn (a stress set such as the near-symmetric devices; ids ``mpeg7:classes:i``)."""
+    those classes in turn (a stress set such as the near-symmetric devices; ids ``mpeg7:classes:i``).
+    With ``turns`` > 1 each pair comes ``turns`` times, turned evenly round the circle
+    (``make_pair``): every rotation bin then holds the same pairs."""
     if classes:
         if set_name != "mpeg7":
             raise ValueError("classes select MPEG-7 shapes")
@@ -432,14 +450,17 @@ def make_pairs(
         if not paths:
             raise ValueError(f"no MPEG-7 shapes of the classes {sorted(chosen)}")
         return [
-            make_pair(paths[i % len(paths)], set_name, CLASSES, i, n, seed, source_size)
+            make_pair(paths[i % len(paths)], set_name, CLASSES, i, n, seed, source_size, k, turns)
             for i in range(n)
+            for k in range(turns)
         ]
     paths = shape_paths(set_name, split)
     si, sp = SETS.index(set_name), _split_key(split)
     pick = np.random.default_rng([seed, si, sp]).integers(len(paths), size=n)
     return [
-        make_pair(paths[k], set_name, split, i, n, seed, source_size) for i, k in enumerate(pick)
+        make_pair(paths[k], set_name, split, i, n, seed, source_size, t, turns)
+        for i, k in enumerate(pick)
+        for t in range(turns)
     ]
 
 

@@ -2,7 +2,7 @@
 
     python benches/correspondence_gt.py [--set mpeg7|kimia|both] [--split tune|heldout]
         [--pairs 60] [--seed 0[,1,...]] [--methods LABEL,LABEL,...] [--json OUT] [--dump DIR]
-        [--classes CLASS,CLASS,...]
+        [--classes CLASS,CLASS,...] [--turns 8]
 
 For a source mask A (a real silhouette, re-rasterised to sqrt(area) = ``--source-size`` pixels so
 that Kimia-99's 128-pixel shapes and MPEG-7's larger ones are comparable) a warp W = S o D is drawn:
@@ -66,7 +66,11 @@ Splits: MPEG-7 classes alternately in alphabetical order (lists below), Kimia-99
 (tune) and 2, 4, 6, 8, 9 (held out); pair i of a set draws its source shape, its warp and its noise
 from ``numpy.random.default_rng([seed, set, split, i, ...])``. Pair ids are
 ``set:split:i:file-stem`` (``@seed`` appended when ``--seed`` lists several seeds, whose pairs
-are pooled: each seed's rotations are stratified over the circle). ``--classes device1,device3`` replaces the split by every shape of
+are pooled: each seed's rotations are stratified over the circle). ``--turns 8`` draws each
+pair 8 times, the same source, deformation, scale and noise seed turned 0, 45, ... 315 degrees
+further (ids end in ``~k``): every rotation bin then holds the same pairs, so that the bin ratio
+measures the rotation alone and not which pairs fell in which bin, and a table counts the pairs
+right at every turn, wrong at every turn, or mixed (the rotation decided). ``--classes device1,device3`` replaces the split by every shape of
 those MPEG-7 classes in turn (ids ``mpeg7:classes:i:file-stem``, seeded apart from the splits): a
 stress set such as the rotating devices, whose near-symmetric copies the splits meet only a few
 times. Default run (both sets, held out, 60 pairs each, all default methods):
@@ -87,6 +91,7 @@ from typing import Any
 
 import numpy as np
 from _ground_truth import (
+    GROSS,
     N_BINS,
     N_QUERY,
     SETS,
@@ -117,6 +122,10 @@ Method = Callable[[Case], tuple[FloatArray, FloatArray]]
 # A pose margin below this marks a match whose pose medialmark itself is unsure of: the default
 # of ``lm.quality`` (``medialmark.quality.assess``), one home for the threshold.
 POSE_MARGIN_MIN: float = inspect.signature(assess).parameters["pose_margin_min"].default
+
+# A pair whose 40 points are off by more than this on average (% of sqrt(area(B))) is a wrong
+# pair in ``--turns``' report: the gross threshold of a point, applied to the pair's mean.
+GROSS_PAIR: float = GROSS
 
 
 def medialmark_method(kw: dict[str, Any]) -> Method:
@@ -264,6 +273,42 @@ def print_tables(results: dict[str, Any], labels: Sequence[str], title: str) -> 
             print(f"| {label} | {v} | {cells} |")
 
 
+def print_turns(pairs: Sequence[Pair], per_pair: dict[str, Any], turns: int) -> None:
+    """How each pair's turns agree: pairs right (mean error <= GROSS_PAIR) at every turn, wrong
+    at every turn, or right at some turns and wrong at others (the rotation decided), and the
+    largest spread of a pair's mean error over its turns."""
+    base = [p.pid.rsplit("~", 1)[0] for p in pairs]
+    groups: dict[str, list[int]] = {}
+    for i, b in enumerate(base):
+        groups.setdefault(b, []).append(i)
+    print(f"\n### Each pair at {turns} turns (wrong: mean error above {GROSS_PAIR} %)\n")
+    print("| method | variant | pairs | right at every turn | wrong at every turn | mixed "
+          "| median / largest spread (max - min mean over the turns) |")  # fmt: skip
+    print("|---|---|---:|---:|---:|---:|---|")
+    mixed_lines = []
+    for label, pp in per_pair.items():
+        for variant, means in pp.items():
+            m = np.asarray(means)
+            right = wrong = 0
+            spreads = []
+            for b, idx in groups.items():
+                wrongs = m[idx] > GROSS_PAIR
+                spreads.append(float(m[idx].max() - m[idx].min()))
+                if wrongs.all():
+                    wrong += 1
+                elif not wrongs.any():
+                    right += 1
+                else:
+                    turns_text = " ".join(f"{x:.1f}" for x in m[idx])
+                    mixed_lines.append(f"- {label}, {variant}: {b}: {turns_text}")
+            mixed = len(groups) - right - wrong
+            print(f"| {label} | {variant} | {len(groups)} | {right} | {wrong} | {mixed} "
+                  f"| {np.median(spreads):.2f} / {max(spreads):.2f} |")  # fmt: skip
+    if mixed_lines:
+        print("\nMixed pairs, mean error (% of sqrt(area(B))) at turn 0, 1, ...:\n")
+        print("\n".join(mixed_lines))
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -282,6 +327,13 @@ def main(argv: Sequence[str] | None = None) -> None:
         "--seed",
         default="0",
         help="seed, or comma-separated seeds whose pairs are pooled (ids then end in @seed)",
+    )
+    ap.add_argument(
+        "--turns",
+        type=int,
+        default=1,
+        help="each pair this many times, turned evenly round the circle (8: every rotation "
+        "bin holds the same pairs, so the bin ratio measures the rotation alone)",
     )
     ap.add_argument("--methods", default=",".join(DEFAULT_METHODS), help="comma-separated labels")
     ap.add_argument(
@@ -316,7 +368,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     seeds = [int(x) for x in str(args.seed).split(",") if x.strip()]
     for seed in seeds:
         for s in sets:
-            drawn = make_pairs(s, args.split, args.pairs, seed, args.source_size, classes)
+            drawn = make_pairs(
+                s, args.split, args.pairs, seed, args.source_size, classes, args.turns
+            )
             if len(seeds) > 1:
                 for p in drawn:
                     p.pid = f"{p.pid}@{seed}"
@@ -429,6 +483,8 @@ def main(argv: Sequence[str] | None = None) -> None:
                 for k, v in results.items()
             }
             print_tables(sub, labels, f"{s} only")
+    if args.turns > 1:
+        print_turns(pairs, per_pair, args.turns)
     if args.worst > 0:
         print("\nWorst pairs (mean error of the 40 points, % of sqrt(area(B))):\n")
         for label, pp in per_pair.items():

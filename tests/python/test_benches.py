@@ -29,7 +29,10 @@ SMALLEST: dict[str, tuple[list[str], tuple[str, ...], tuple[str, ...]]] = {
     # No size options: its sizes are the comparison itself (about half a minute).
     "compare_shape_core.py": ([], (), ("scipy", "skimage", "shapely", "triangle")),
     "correspondence_gt.py": (
-        ["--set", "kimia", "--pairs", "2", "--methods", "medialmark,even arc length"],
+        [
+            *("--set", "kimia", "--pairs", "2", "--turns", "2"),
+            *("--methods", "medialmark,even arc length"),
+        ],
         ("kimia99_rotnorm",),
         ("scipy",),
     ),

@@ -149,6 +149,32 @@ def test_real_pair_truth_is_consistent():
 
 
 @pytest.mark.skipif(
+    not datasets.available("kimia99_rotnorm"),
+    reason=f"Kimia-99 data not found under {datasets.data_root()} (set MEDIALMARK_DATA)",
+)
+def test_turns_differ_by_the_rotation_alone_and_fill_every_bin():
+    one = gt.make_pairs("kimia", "tune", 2, 0, 100.0)
+    turned = gt.make_pairs("kimia", "tune", 2, 0, 100.0, turns=8)
+    assert [p.pid for p in turned[:8]] == [f"{one[0].pid}~{k}" for k in range(8)]
+    for i, p in enumerate(one):
+        turns = turned[8 * i : 8 * i + 8]
+        # turn 0 is the pair drawn without turns
+        assert np.array_equal(turns[0].a, p.a) and np.array_equal(turns[0].b, p.b)
+        assert turns[0].warp.theta == p.warp.theta
+        for k, t in enumerate(turns):
+            assert np.array_equal(t.a, p.a)
+            assert np.array_equal(t.warp.amps, p.warp.amps) and t.warp.scale == p.warp.scale
+            step = np.degrees(t.warp.theta - p.warp.theta)
+            assert step == pytest.approx(45.0 * k)
+        # one turn in each 45-degree bin
+        bins = np.mod(np.degrees([t.warp.theta for t in turns]), 360.0) // 45.0
+        assert sorted(bins.astype(int).tolist()) == list(range(8))
+        # the turned truth is still consistent: even arc length carries the points close
+        case = gt.make_case(turns[3].a, turns[3].b, turns[3].warp)
+        assert np.mean(gt.case_errors(case, *gt.even_arclength(case))) < 5.0
+
+
+@pytest.mark.skipif(
     not datasets.available("mpeg7_ce1_partb"),
     reason=f"MPEG-7 data not found under {datasets.data_root()} (set MEDIALMARK_DATA)",
 )
@@ -182,3 +208,18 @@ def test_flags_symmetric_sources_and_changed_outlines(source):
     b[:, : a.shape[1] // 4] = False
     cut = gt.make_case(a, b, ident)
     assert cut.gap > gt.GAP_MAX and gt.flagged(cut, cut).startswith("outline changed")
+
+
+def test_the_turns_report_counts_pairs_right_wrong_and_mixed(capsys):
+    import correspondence_gt as bench
+
+    a = np.zeros((4, 4), dtype=bool)
+    pairs = [
+        gt.Pair(f"kimia:tune:{i}:x~{k}", a, a, a, gt.Warp()) for i in range(3) for k in range(2)
+    ]
+    # pair 0 right at both turns, pair 1 wrong at both, pair 2 right at one turn only
+    means = [0.2, 0.4, 9.0, 12.0, 0.3, 40.0]
+    bench.print_turns(pairs, {"m": {"clean": means}}, 2)
+    out = capsys.readouterr().out
+    assert "| m | clean | 3 | 1 | 1 | 1 | 3.00 / 39.70 |" in out
+    assert "- m, clean: kimia:tune:2:x: 0.3 40.0" in out
