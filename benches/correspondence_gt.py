@@ -82,6 +82,7 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
+import re
 import sys
 import time
 import warnings
@@ -273,14 +274,14 @@ def print_tables(results: dict[str, Any], labels: Sequence[str], title: str) -> 
             print(f"| {label} | {v} | {cells} |")
 
 
-def print_turns(pairs: Sequence[Pair], per_pair: dict[str, Any], turns: int) -> None:
-    """How each pair's turns agree: pairs right (mean error <= GROSS_PAIR) at every turn, wrong
-    at every turn, or right at some turns and wrong at others (the rotation decided), and the
-    largest spread of a pair's mean error over its turns."""
-    base = [p.pid.rsplit("~", 1)[0] for p in pairs]
+def print_turns(pids: Sequence[str], per_pair: dict[str, Any], turns: int) -> None:
+    """How each pair's turns agree (``pids``: the turned pairs' ids, ``~k`` marking the turn):
+    pairs right (mean error <= GROSS_PAIR) at every turn, wrong at every turn, or right at
+    some turns and wrong at others (the rotation decided), and the largest spread of a pair's
+    mean error over its turns."""
     groups: dict[str, list[int]] = {}
-    for i, b in enumerate(base):
-        groups.setdefault(b, []).append(i)
+    for i, pid in enumerate(pids):
+        groups.setdefault(re.sub(r"~\d+", "", pid), []).append(i)
     print(f"\n### Each pair at {turns} turns (wrong: mean error above {GROSS_PAIR} %)\n")
     print("| method | variant | pairs | right at every turn | wrong at every turn | mixed "
           "| median / largest spread (max - min mean over the turns) |")  # fmt: skip
@@ -484,7 +485,7 @@ def main(argv: Sequence[str] | None = None) -> None:
             }
             print_tables(sub, labels, f"{s} only")
     if args.turns > 1:
-        print_turns(pairs, per_pair, args.turns)
+        print_turns([p.pid for p in pairs], per_pair, args.turns)
     if args.worst > 0:
         print("\nWorst pairs (mean error of the 40 points, % of sqrt(area(B))):\n")
         for label, pp in per_pair.items():

@@ -202,6 +202,21 @@
 //!    On the 100 Momocs tuning pairs of step 4 that had turned 7 fishes (8 had no pose margin);
 //!    with the widening 3 (all have one), the hearts staying at 7 and the ground-truth tuning
 //!    split unchanged bit for bit.
+//!    The energy is the cost of the registration's second pass, closed half-way round at the
+//!    first pass's partner there (as the refinement's coarse stage runs it, and reuses it), not
+//!    of the first pass, which is closed where the medial map puts `a`'s point 0: where the map
+//!    is off there (a speck beside a pencil's tip, a device's arm end matched a little aside),
+//!    the first pass is a registration forced through a wrong point, and its cost said so
+//!    rather than how well the outlines fit. On a held-out pencil with specks and notches the
+//!    right pose's first-pass energy was 0.073 against 0.040 for the pose turned end to end,
+//!    and the second pass's 0.014. On the ground-truth tuning split (`--split tune`, 120
+//!    pairs) this fixed the two gross clean pairs (device2-16, device0-9: 254 and 134 → 0.5
+//!    and 0.4 %) and one gross noisy pair (device0-6, 246 → 0.3 %), and moved no other pair
+//!    by more than 0.05 % but one noisy jar (1.84 → 0.90 %): clean mean 3.51 → 0.29 % of
+//!    √area, noisy 4.65 → 2.59 %. On the 200 Momocs tuning pairs of each set the hearts'
+//!    transfer error went from 0.0970 / 0.0324 / 0.1215 to 0.0877 / 0.0324 / 0.1116 (mean /
+//!    median / p90 of √area) and the fishes' from 0.2111 / 0.0532 / 0.6533 to 0.2001 / 0.0534
+//!    / 0.6260, for one more pass per pose tried.
 //! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
 //!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
 //!    when it lowers the energy.
@@ -289,7 +304,9 @@
 //!    [`REFINE_POINTS`] within ±`FINE_BAND` (12) grid points of the coarse path.
 //! 3. The cycle is closed at the medial map's partner of `a`'s grid point 0; a second pass
 //!    starts half-way round at the first pass's partner there, so no point keeps the error of
-//!    the arbitrary first start.
+//!    the arbitrary first start. The pose ranking's energy is that second pass's cost, so the
+//!    chosen pose's ranking has already run both coarse passes, and the refinement takes them
+//!    from it.
 //!
 //! The partner of each pair is then `a`'s sample carried along the refined path (a continuous
 //! contour parameter of `b`, [`Correspondence::positions_b`]). The whole-contour fallback's
@@ -415,8 +432,8 @@ pub use mask::{binarize, largest_component, read_mask, Component, Mask, MaskPara
 pub use matching::{
     angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
     MatchParams, Method, Pose, Segment, CONTENDER_RATIO, COPY_MISFIT_RATIO, DEFAULT_DENSITY,
-    DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MARGIN_SEPARATION, MAX_CANDIDATES, MIN_SEPARATION,
-    REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS, TIE_RATIO,
+    DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MARGIN_FLOOR, MARGIN_SEPARATION, MAX_CANDIDATES,
+    MIN_SEPARATION, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS, TIE_RATIO,
 };
 pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};
 pub use rng::{splitmix64, SplitMix64};

@@ -63,12 +63,14 @@ pub struct Correspondence {
     /// agree better in this pose.
     pub energy: Option<f64>,
     /// How sure the pose is: the least [`energy`](Self::energy) of a pose candidate at least 60°
-    /// from this one (or mirrored relative to it) over this one's (`+inf` when this one's is 0).
+    /// from this one (or mirrored relative to it) over this one's, [`MARGIN_FLOOR`](crate::MARGIN_FLOOR)
+    /// added to both (so that two registrations at the grid's resolution compare as equal).
     /// Each ratio is taken at one resolution: a pose matched on all of `b`'s candidates against
     /// this one's energy (at least 1, unless the tie-break at a finer grid chose this pose
     /// over a better one there: see [`TIE_RATIO`](crate::TIE_RATIO)), a pose only screened on
     /// the sparser `b` (see [`CONTENDER_RATIO`](crate::CONTENDER_RATIO)) against the best
-    /// screened energy (at least 1.5 by construction). Near 1 (or below), a clearly different
+    /// screened energy (above 1 by construction: its energy is over `CONTENDER_RATIO` times the
+    /// best's). Near 1 (or below), a clearly different
     /// pose fits about as well — a near-symmetric shape, or an outline that does not fix its
     /// own rotation — and the pose may be wrong. `None` with
     /// [`Pose::Fixed`](super::Pose::Fixed), a single pose candidate, or no distinct candidate

@@ -477,15 +477,27 @@ fn distinct(x: (f64, bool), y: (f64, bool)) -> bool {
 /// the alternatives of [`Correspondence::pose_margin`].
 pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
 
+/// Added to both energies of a [`Correspondence::pose_margin`] ratio: energy differences below
+/// this are at the resolution of the 256-point registration, and a ratio of two such energies
+/// says nothing about the pose. A shape's exact symmetric copies (a four-armed star polygon,
+/// turned and restarted) register at 1e-5 to 1.5e-5 through different medial maps, a ratio of
+/// 1.5 with no floor; a star lopsided by 0.4 % at 1e-5 for the copy that lines up the
+/// lopsidedness and 1.7e-4 to 2.4e-4 for the others, a ratio of 17. Before the ranking took the
+/// registration's second pass, the first pass's fixed closing point added about 1e-3 to every
+/// such energy, which served as this floor. A mask's own rasterisation costs more than the
+/// floor: eight held-out MPEG-7 shapes against themselves turned 37° and rasterised again
+/// register at 2.5e-3 to 1e-2 in the right pose.
+pub const MARGIN_FLOOR: f64 = 1e-3;
+
 /// The least energy of a distinct pose (see [`MARGIN_SEPARATION`]) over the chosen one's, each
 /// ratio taken at one resolution: every group holds poses whose energies were taken alike, with
 /// the energy they are measured against (the chosen match's, or the best of that group's
-/// resolution). `None` when the chosen energy is undefined or no distinct pose has one.
+/// resolution); [`MARGIN_FLOOR`] is added to both energies of a ratio. `None` when the chosen energy is undefined or no distinct pose has one.
 fn pose_margin(m: &Correspondence, groups: &[(&[Tried], Option<f64>)]) -> Option<f64> {
     m.energy.filter(|e| e.is_finite())?;
     let alternative =
         |&&(t, _): &&Tried| distinct((t.rotation, t.reflected), (m.rotation, m.reflected));
-    let ratio = |x: f64, of: f64| if of > 0.0 { x / of } else { f64::INFINITY };
+    let ratio = |x: f64, of: f64| (x + MARGIN_FLOOR) / (of + MARGIN_FLOOR);
     groups
         .iter()
         .filter_map(|&(entries, of)| of.filter(|e| e.is_finite()).map(|of| (entries, of)))

@@ -389,10 +389,14 @@ impl Setup {
 }
 
 /// The elastic energy of a correspondence's `pairs` (sample positions of `a` and `bt`) at
-/// `points` grid points: the cost of the cheapest closed path (closed at `a`'s grid point 0)
-/// within `band` (a fraction of the perimeter, at least 2 grid points) of the medial map — how
-/// far the two outlines are apart once registered near them (0 for equal outlines). `None` as
-/// for [`refine`].
+/// `points` grid points: how far the two outlines are apart once registered near them (0 for
+/// equal outlines), the cost of the cheapest closed path within `band` (a fraction of the
+/// perimeter, at least 2 grid points) of the medial map. That path is the second of
+/// [`register`]'s two passes: closed half-way round, at the first pass's partner there. The
+/// first pass is closed at the medial map's partner of `a`'s grid point 0, and where the map is
+/// off there (a speck or notch near that point, or a part's end matched a little aside) its
+/// cost is that of a registration forced through a wrong point, not of the pose. `None` as for
+/// [`refine`].
 pub(crate) fn energy(
     a: &MatchInput,
     bt: &MatchInput,
@@ -404,8 +408,8 @@ pub(crate) fn energy(
 }
 
 /// [`energy`] with the path whose cost it is. At [`COARSE_POINTS`] and [`REFINE_BAND`] that
-/// path is the first pass of [`refine`]'s coarse stage for the same inputs
-/// ([`CoarsePath`]), which the pose ranking's energy of the chosen pose has already run.
+/// path is the second pass of [`refine`]'s coarse stage for the same inputs ([`CoarsePath`]),
+/// which the pose ranking's energy of the chosen pose has already run.
 pub(crate) fn energy_and_path(
     a: &MatchInput,
     bt: &MatchInput,
@@ -416,23 +420,34 @@ pub(crate) fn energy_and_path(
     let st = Setup::new(a, bt, pairs, points)?;
     let rf = st.r as f64;
     let band = ((band * rf).round() as usize).max(2);
-    closed_pass(
+    let (cost, path) = two_passes(
         &st.ga,
         &st.gb,
         |q| knot_map(&st.xs, &st.ys, rf, rf, q),
         band,
-    )
-    .map(|(c, path)| (c, CoarsePath { points, band, path }))
+    )?;
+    Some((
+        cost,
+        CoarsePath {
+            points,
+            r: st.r,
+            band,
+            path,
+        },
+    ))
 }
 
-/// The path of an [`energy_and_path`] pass, with the grid and band it was found at: handed
-/// to [`refine`] for the same inputs, it stands for the coarse stage's first pass when those
-/// are the coarse stage's own ([`COARSE_POINTS`], [`REFINE_BAND`]); the same path, not
+/// The path of an [`energy_and_path`]'s second pass, with the grid and band it was found at:
+/// handed to [`refine`] for the same inputs, it stands for the coarse stage's two passes when
+/// those are the coarse stage's own ([`COARSE_POINTS`], [`REFINE_BAND`]); the same path, not
 /// recomputed.
 #[derive(Clone, Debug)]
 pub(crate) struct CoarsePath {
     points: usize,
+    /// The grid's size (`points`, or fewer for shorter contours).
+    r: usize,
     band: usize,
+    /// The second pass's nodes, `a`'s positions counted from the half-way point.
     path: Vec<(usize, usize)>,
 }
 
@@ -441,13 +456,14 @@ pub(crate) struct CoarsePath {
 /// `None` when the refinement cannot run (too few pairs, or a map that goes round more than
 /// once).
 ///
-/// `first`: the path of [`energy_and_path`] on the same `a`, `bt` and `pairs` if the caller has
-/// it; used as the coarse stage's first pass when it was found at that stage's grid and band.
+/// `ranked`: the path of [`energy_and_path`] on the same `a`, `bt` and `pairs` if the caller has
+/// it; it stands for the coarse stage's two passes when it was found at that stage's grid and
+/// band.
 pub(crate) fn refine(
     a: &MatchInput,
     bt: &MatchInput,
     pairs: &[[usize; 2]],
-    first: Option<&CoarsePath>,
+    ranked: Option<&CoarsePath>,
 ) -> Option<Vec<f64>> {
     // Coarse to fine: the band around the medial map at COARSE_POINTS, then a narrow band
     // around the coarse path at the full resolution (the band's cost grows with its width times
@@ -455,16 +471,17 @@ pub(crate) fn refine(
     let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
     let rc = coarse.r as f64;
     let (xs, ys) = (&coarse.xs, &coarse.ys);
-    let first = first
-        .filter(|f| f.points == COARSE_POINTS && f.band == coarse.band)
-        .map(|f| f.path.as_slice());
-    let (cx, cy) = register(
-        &coarse.ga,
-        &coarse.gb,
-        |q| knot_map(xs, ys, rc, rc, q),
-        coarse.band,
-        first,
-    )?;
+    let reuse =
+        ranked.filter(|f| f.points == COARSE_POINTS && f.r == coarse.r && f.band == coarse.band);
+    let (cx, cy) = match reuse {
+        Some(f) => knots(&f.path, f.r / 2),
+        None => register(
+            &coarse.ga,
+            &coarse.gb,
+            |q| knot_map(xs, ys, rc, rc, q),
+            coarse.band,
+        )?,
+    };
     let fine = Setup::new(a, bt, pairs, REFINE_POINTS)?;
     let rf = fine.r as f64;
     let up = rf / rc;
@@ -473,7 +490,6 @@ pub(crate) fn refine(
         &fine.gb,
         |q| up * knot_map(&cx, &cy, rc, rc, q / up),
         FINE_BAND,
-        None,
     )?;
     let nb = bt.contour.len();
     Some(
@@ -488,29 +504,51 @@ pub(crate) fn refine(
     )
 }
 
-/// The path of the first pass of [`refine`]'s coarse stage, as it runs that pass from scratch
-/// (what [`energy_and_path`] must give at the stage's grid and band).
+/// The knots of [`refine`]'s coarse stage as it runs its two passes from scratch (what
+/// [`energy_and_path`]'s second path must give at the stage's grid and band).
 #[cfg(test)]
-pub(crate) fn coarse_first_pass(
+pub(crate) fn coarse_knots(
     a: &MatchInput,
     bt: &MatchInput,
     pairs: &[[usize; 2]],
-) -> Option<Vec<(usize, usize)>> {
+) -> Option<(Vec<f64>, Vec<f64>)> {
     let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
     let rc = coarse.r as f64;
-    closed_pass(
+    register(
         &coarse.ga,
         &coarse.gb,
         |q| knot_map(&coarse.xs, &coarse.ys, rc, rc, q),
         coarse.band,
     )
-    .map(|(_, path)| path)
+}
+
+/// The cost of the first of [`energy_and_path`]'s two passes alone (closed where the medial
+/// map puts `a`'s grid point 0), which the energy was before it took the second pass's.
+#[cfg(test)]
+pub(crate) fn first_pass_cost(
+    a: &MatchInput,
+    bt: &MatchInput,
+    pairs: &[[usize; 2]],
+    points: usize,
+    band: f64,
+) -> Option<f64> {
+    let st = Setup::new(a, bt, pairs, points)?;
+    let rf = st.r as f64;
+    let band = ((band * rf).round() as usize).max(2);
+    closed_pass(
+        &st.ga,
+        &st.gb,
+        |q| knot_map(&st.xs, &st.ys, rf, rf, q),
+        band,
+    )
+    .map(|(c, _)| c)
 }
 
 #[cfg(test)]
 impl CoarsePath {
-    pub(crate) fn path(&self) -> &[(usize, usize)] {
-        &self.path
+    /// The coarse stage's knots these paths give (the second pass's).
+    pub(crate) fn knots(&self) -> (Vec<f64>, Vec<f64>) {
+        knots(&self.path, self.r / 2)
     }
 }
 
@@ -549,30 +587,38 @@ fn knots(path: &[(usize, usize)], shift: usize) -> (Vec<f64>, Vec<f64>) {
 
 /// Two passes of the banded registration of grids `ga`, `gb` around `map` (a's grid position →
 /// b's, unrolled, increasing by one period per period): the first closed at a's point 0, the
-/// second half-way round at the first's partner there. Returns the second path's knots.
-/// `first`: the first pass's path, when the caller already has it.
+/// second half-way round at the first's partner there. Returns the second's cost and path (its
+/// nodes' a positions counted from the half-way point).
+fn two_passes(
+    ga: &[Point],
+    gb: &[Point],
+    map: impl Fn(f64) -> f64,
+    band: usize,
+) -> Option<(f64, Vec<(usize, usize)>)> {
+    let r = ga.len();
+    let rf = r as f64;
+    let (_, path1) = closed_pass(ga, gb, map, band)?;
+    let (xs1, ys1) = knots(&path1, 0);
+    let h = r / 2;
+    let ga2: Vec<Point> = (0..r).map(|k| ga[(k + h) % r]).collect();
+    closed_pass(
+        &ga2,
+        gb,
+        |q| knot_map(&xs1, &ys1, rf, rf, q + h as f64),
+        band,
+    )
+}
+
+/// The knots of [`two_passes`]' second path: the registration of `ga`, `gb` around `map`, no
+/// point keeping the error of the first pass's arbitrary start.
 fn register(
     ga: &[Point],
     gb: &[Point],
     map: impl Fn(f64) -> f64,
     band: usize,
-    first: Option<&[(usize, usize)]>,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
-    let r = ga.len();
-    let rf = r as f64;
-    let (xs1, ys1) = match first {
-        Some(path1) => knots(path1, 0),
-        None => knots(&closed_pass(ga, gb, map, band)?.1, 0),
-    };
-    let h = r / 2;
-    let ga2: Vec<Point> = (0..r).map(|k| ga[(k + h) % r]).collect();
-    let (_, path2) = closed_pass(
-        &ga2,
-        gb,
-        |q| knot_map(&xs1, &ys1, rf, rf, q + h as f64),
-        band,
-    )?;
-    Some(knots(&path2, h))
+    let (_, path2) = two_passes(ga, gb, map, band)?;
+    Some(knots(&path2, ga.len() / 2))
 }
 
 #[cfg(test)]

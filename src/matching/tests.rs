@@ -742,21 +742,40 @@ fn the_refinement_from_the_ranking_pass_equals_the_one_from_scratch() {
     let pairs = m.pairs.clone();
     let (_, path) =
         refine::energy_and_path(&a, &b, &pairs, 256, refine::REFINE_BAND).expect("an energy");
-    // The ranking pass is the coarse stage's first pass, node for node ...
-    assert_eq!(
-        Some(path.path().to_vec()),
-        refine::coarse_first_pass(&a, &b, &pairs)
-    );
-    // ... so the refinement started from it is the one from scratch.
+    // The ranking's passes are the coarse stage's, node for node ...
+    assert_eq!(Some(path.knots()), refine::coarse_knots(&a, &b, &pairs));
+    // ... so the refinement started from them is the one from scratch.
     let scratch = refine::refine(&a, &b, &pairs, None).expect("refined");
     let reused = refine::refine(&a, &b, &pairs, Some(&path)).expect("refined");
     assert_eq!(scratch, reused);
-    // A path from another grid is not that pass (and is not taken for it).
+    // A path from another grid is not those passes (and is not taken for them).
     let (_, other) =
         refine::energy_and_path(&a, &b, &pairs, 128, refine::REFINE_BAND).expect("an energy");
-    assert_ne!(
-        Some(other.path().to_vec()),
-        refine::coarse_first_pass(&a, &b, &pairs)
-    );
+    assert_ne!(Some(other.knots()), refine::coarse_knots(&a, &b, &pairs));
     assert_eq!(refine::refine(&a, &b, &pairs, Some(&other)), Some(scratch));
+}
+
+/// The ranking energy is the registration's cost, not that of the point the first pass is
+/// closed at: with the medial map off near `a`'s point 0 by 8 % of the perimeter (and right
+/// elsewhere), the energy of a shape against itself stays near 0, where the first pass alone,
+/// forced through the wrong partner, costs many times as much (0.148 against 0.00035 when
+/// written).
+#[test]
+fn the_pose_energy_does_not_keep_the_error_of_the_map_at_the_first_point() {
+    let p = ShapeContextParams::default();
+    let contour = shape_a();
+    let shift = (0.08 * contour.len() as f64).round() as usize;
+    let a = input_from(contour, 4, 0, &p);
+    let ns = a.samples.len();
+    // The identity, but the samples before contour point `shift` all matched to the first
+    // sample at or past it (the map stays non-decreasing).
+    let past = a.samples.iter().position(|&q| q >= shift).unwrap();
+    let pairs: Vec<[usize; 2]> = (0..ns).map(|i| [i, i.max(past)]).collect();
+    let identity: Vec<[usize; 2]> = (0..ns).map(|i| [i, i]).collect();
+    let band = refine::REFINE_BAND;
+    let exact = refine::energy(&a, &a, &identity, 256, band).unwrap();
+    assert!(exact.abs() < 1e-12, "{exact}");
+    let off = refine::first_pass_cost(&a, &a, &pairs, 256, band).unwrap();
+    let energy = refine::energy(&a, &a, &pairs, 256, band).unwrap();
+    assert!(energy < 0.01 * off, "energy {energy}, first pass {off}");
 }

@@ -213,13 +213,12 @@ def test_flags_symmetric_sources_and_changed_outlines(source):
 def test_the_turns_report_counts_pairs_right_wrong_and_mixed(capsys):
     import correspondence_gt as bench
 
-    a = np.zeros((4, 4), dtype=bool)
-    pairs = [
-        gt.Pair(f"kimia:tune:{i}:x~{k}", a, a, a, gt.Warp()) for i in range(3) for k in range(2)
-    ]
-    # pair 0 right at both turns, pair 1 wrong at both, pair 2 right at one turn only
-    means = [0.2, 0.4, 9.0, 12.0, 0.3, 40.0]
-    bench.print_turns(pairs, {"m": {"clean": means}}, 2)
+    # pooled seeds: the seed follows the turn, and the same pair of two seeds stays two pairs
+    pids = [f"kimia:tune:{i}:x~{k}@{s}" for s in (0, 1) for i in range(3) for k in range(2)]
+    # seed 0: pair 0 right at both turns, pair 1 wrong at both, pair 2 right at one turn only;
+    # seed 1: all right
+    means = [0.2, 0.4, 9.0, 12.0, 0.3, 40.0] + [0.1] * 6
+    bench.print_turns(pids, {"m": {"clean": means}}, 2)
     out = capsys.readouterr().out
-    assert "| m | clean | 3 | 1 | 1 | 1 | 3.00 / 39.70 |" in out
-    assert "- m, clean: kimia:tune:2:x: 0.3 40.0" in out
+    assert "| m | clean | 6 | 4 | 1 | 1 | 0.10 / 39.70 |" in out
+    assert "- m, clean: kimia:tune:2:x@0: 0.3 40.0" in out
