@@ -247,15 +247,18 @@
 //!    [`MARGIN_SEPARATION`] (60°) away, or mirrored, over the winner's, each ratio at one
 //!    resolution: the contenders' energies on all of `b`'s candidates against the winner's, the
 //!    screened-only poses' against the best screened one (the tie-break's energies are not used,
-//!    so a broken tie leaves a margin below [`TIE_RATIO`]). Below 1.25 the pose is uncertain.
-//!    On the ground-truth benchmark's tuning split that marks both gross failures (device2-16
-//!    and device0-9, symmetric copies, clean and noisy) and one right pair clean (device0-6),
-//!    two noisy; held out over three seeds (`--seed 0,1,2`) 2 of the 4 clean and 4 of the 6
-//!    noisy gross failures, and 2 of 356 and 7 of 354 right pairs; on the Momocs tuning pairs
-//!    all 5 wrong hearts poses and 1 of 95 right ones (fishes: all 3, and 12 of 97 right ones;
-//!    their outlines barely fix the rotation). (Measured with the ranking band at ±20 % and
-//!    the contender ratio at 2; with ±4 % and 1.5 the split's device0-9 was not marked, nor
-//!    4 of the 7 wrong hearts.)
+//!    so a broken tie leaves a margin below [`TIE_RATIO`]). [`MARGIN_FLOOR`] is added to both
+//!    energies of a ratio, so that registrations at the grid's resolution (exact symmetric
+//!    copies of a polygon: 1e-5 against 1.5e-5) compare as equal. Below 1.25 the pose is
+//!    uncertain. On the ground-truth benchmark's tuning split that marks its one gross failure
+//!    (device2-16 noisy, a symmetric copy) and three right pairs clean (rotating devices), two
+//!    noisy; held out over three seeds (`--seed 0,1,2`) 4 of 357 right pairs clean and 10 of
+//!    357 noisy, and none of the 3 + 3 gross failures, which are not pose ambiguities (a disc
+//!    whose slits close, springs whose coils touch); on the 100 Momocs tuning pairs of
+//!    `test_pose.py` the one heart turned and 5 of 99 right ones (fishes: all 3 turned, and 11
+//!    of 97 right ones; their outlines barely fix the rotation). (Measured with the pose
+//!    ranked by the registration's second pass; with the first pass's energy and no floor,
+//!    held out, 1 of 3 clean and 2 of 4 noisy gross failures and 4 / 9 right pairs.)
 //!
 //! The descriptors of the turned `b` come from a table of `b` computed once per match: turning
 //! the whole figure moves no point to another ring and every direction by the same angle, so

@@ -205,7 +205,7 @@ def test_quality_flags_a_shape_turned_against_an_agreeing_group():
     assert not q.flagged.any()
 
 
-@pytest.mark.parametrize(("name", "most"), [("hearts", 5), ("nsfishes", 5)])
+@pytest.mark.parametrize(("name", "most"), [("hearts", 2), ("nsfishes", 4)])
 def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str, most: int):
     """The Momocs hearts and fishes are pre-aligned, so the true relative rotation of every pair
     is near 0: the default's estimated pose must be within 60° of it on nearly every pair. On
@@ -216,7 +216,9 @@ def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str, most: int)
     pose margin (8 fishes had none). With the ranking energy's band around the medial map
     widened from 4 to 20 % of the perimeter (refine::REFINE_BAND), 4 and 3; with the contender
     ratio then raised from 1.5 to 2, 5 and 3 (on the bench's 200 tuning pairs the fishes 10 -> 8,
-    the hearts 11 -> 11)."""
+    the hearts 11 -> 11); with the poses ranked by the registration's second pass (closed
+    half-way round, not where the medial map puts a's first point), 1 and 3. The bounds leave
+    one pair to spare."""
     from medialmark.datasets import load_momocs
     from medialmark.evaluate_transfer import sample_pairs
 
