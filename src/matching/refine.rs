@@ -546,7 +546,7 @@ pub(crate) fn first_pass_cost(
 
 #[cfg(test)]
 impl CoarsePath {
-    /// The coarse stage's knots these paths give (the second pass's).
+    /// The coarse stage's knots that this path gives.
     pub(crate) fn knots(&self) -> (Vec<f64>, Vec<f64>) {
         knots(&self.path, self.r / 2)
     }
