@@ -483,8 +483,9 @@ pub const MARGIN_SEPARATION: f64 = std::f64::consts::FRAC_PI_3;
 /// turned and restarted) register at 1e-5 to 1.5e-5 through different medial maps, a ratio of
 /// 1.5 with no floor; a star lopsided by 0.4 % at 1e-5 for the copy that lines up the
 /// lopsidedness and 1.7e-4 to 2.4e-4 for the others, a ratio of 17. Before the ranking took the
-/// registration's second pass, the first pass's fixed closing point added about 1e-3 to every
-/// such energy, which served as this floor. A mask's own rasterisation costs more than the
+/// registration's second pass, the first pass's fixed closing point had raised such energies
+/// to 1.4e-4 to 3e-4 on all of `b`'s candidates and 1.0e-3 to 1.2e-3 on the sparse screen (a
+/// lopsided star's poses), which kept their ratios near 1. A mask's own rasterisation costs more than the
 /// floor: eight held-out MPEG-7 shapes against themselves turned 37° and rasterised again
 /// register at 2.5e-3 to 1e-2 in the right pose.
 pub const MARGIN_FLOOR: f64 = 1e-3;
