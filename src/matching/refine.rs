@@ -374,7 +374,7 @@ impl Setup {
         if ys[ys.len() - 1] - ys[0] >= r as f64 {
             return None; // the medial map goes round more than once: not a reparametrisation
         }
-        let band = ((REFINE_BAND * r as f64).round() as usize).max(2);
+        let band = grid_band(REFINE_BAND, r);
         Some(Setup {
             r,
             ga,
@@ -385,6 +385,19 @@ impl Setup {
             scale_a,
             scale_b,
         })
+    }
+}
+
+/// A band of `fraction` of the perimeter in grid units of a grid of `r` points (at least 2).
+fn grid_band(fraction: f64, r: usize) -> usize {
+    ((fraction * r as f64).round() as usize).max(2)
+}
+
+impl Setup {
+    /// The medial map in grid units (a's grid position → b's, unrolled).
+    fn medial_map(&self) -> impl Fn(f64) -> f64 + '_ {
+        let rf = self.r as f64;
+        move |q| knot_map(&self.xs, &self.ys, rf, rf, q)
     }
 }
 
@@ -418,14 +431,8 @@ pub(crate) fn energy_and_path(
     band: f64,
 ) -> Option<(f64, CoarsePath)> {
     let st = Setup::new(a, bt, pairs, points)?;
-    let rf = st.r as f64;
-    let band = ((band * rf).round() as usize).max(2);
-    let (cost, path) = two_passes(
-        &st.ga,
-        &st.gb,
-        |q| knot_map(&st.xs, &st.ys, rf, rf, q),
-        band,
-    )?;
+    let band = grid_band(band, st.r);
+    let (cost, path) = two_passes(&st.ga, &st.gb, st.medial_map(), band)?;
     Some((
         cost,
         CoarsePath {
@@ -470,17 +477,11 @@ pub(crate) fn refine(
     // the grid: 1024 points in a ±20 % band would be ~30 times the work of this).
     let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
     let rc = coarse.r as f64;
-    let (xs, ys) = (&coarse.xs, &coarse.ys);
     let reuse =
         ranked.filter(|f| f.points == COARSE_POINTS && f.r == coarse.r && f.band == coarse.band);
     let (cx, cy) = match reuse {
         Some(f) => knots(&f.path, f.r / 2),
-        None => register(
-            &coarse.ga,
-            &coarse.gb,
-            |q| knot_map(xs, ys, rc, rc, q),
-            coarse.band,
-        )?,
+        None => register(&coarse.ga, &coarse.gb, coarse.medial_map(), coarse.band)?,
     };
     let fine = Setup::new(a, bt, pairs, REFINE_POINTS)?;
     let rf = fine.r as f64;
@@ -513,13 +514,7 @@ pub(crate) fn coarse_knots(
     pairs: &[[usize; 2]],
 ) -> Option<(Vec<f64>, Vec<f64>)> {
     let coarse = Setup::new(a, bt, pairs, COARSE_POINTS)?;
-    let rc = coarse.r as f64;
-    register(
-        &coarse.ga,
-        &coarse.gb,
-        |q| knot_map(&coarse.xs, &coarse.ys, rc, rc, q),
-        coarse.band,
-    )
+    register(&coarse.ga, &coarse.gb, coarse.medial_map(), coarse.band)
 }
 
 /// The cost of the first of [`energy_and_path`]'s two passes alone (closed where the medial
@@ -533,15 +528,7 @@ pub(crate) fn first_pass_cost(
     band: f64,
 ) -> Option<f64> {
     let st = Setup::new(a, bt, pairs, points)?;
-    let rf = st.r as f64;
-    let band = ((band * rf).round() as usize).max(2);
-    closed_pass(
-        &st.ga,
-        &st.gb,
-        |q| knot_map(&st.xs, &st.ys, rf, rf, q),
-        band,
-    )
-    .map(|(c, _)| c)
+    closed_pass(&st.ga, &st.gb, st.medial_map(), grid_band(band, st.r)).map(|(c, _)| c)
 }
 
 #[cfg(test)]
