@@ -262,6 +262,10 @@ class Landmarks(_PointSet):
         energy of the best other pose 60 degrees or more away over the chosen one's; below 1.25
         another pose fits about as well). NaN on the reference, on a shape the pose consensus
         re-matched at the group's rotation, and where the match has none (``pose="fixed"``).
+    energies
+        (S,) the elastic energy of each shape's match (``Correspondence.energy``: how far its
+        outline is from the reference's once registered, perimeters scaled to 1; 0 for equal
+        outlines). NaN on the reference and where the match has none (``pose="fixed"``).
     """
 
     points: npt.NDArray[np.float64]
@@ -282,6 +286,7 @@ class Landmarks(_PointSet):
     rotations: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     reflected: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
     pose_margins: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    energies: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
 
     @property
     def quality(self) -> Quality:
@@ -540,6 +545,7 @@ def landmark(
         rotations=raw.rotations,
         reflected=raw.reflected,
         pose_margins=raw.pose_margins,
+        energies=raw.energies,
     )
     return lm if n_landmarks is None else fit_landmark_count(lm, int(n_landmarks))
 

@@ -19,6 +19,14 @@ change and flags the shapes where one of them is out of line:
     group, ``(c - median) / (1.4826 MAD)``; a shape is a cost outlier when that exceeds 3.5
     *and* its cost is more than 4 times the median (``cost_ratio``).
 
+``energy_score``
+    The same robust z-score of the elastic energy of the shape's match (``Landmarks.energies``,
+    ``Correspondence.energy``: how far its outline stays from the reference's once the two are
+    registered); a shape is a fit outlier when that exceeds 3.5 *and* its energy is more than 4
+    times the median (``energy_ratio``). It catches what leaves every landmark in order and
+    the cost ordinary: the landmarks slid round a featureless stretch of outline (a disc), or a
+    part missing on one outline (a slit closed, coils touching).
+
 ``pose_offset``
     How far (degrees) the rotation that brought the shape into the reference's frame
     (``Landmarks.rotations``) is from the group's circular mean. In a group whose rotations
@@ -101,6 +109,9 @@ class Quality:
         everywhere when no (or too few) costs were given.
     cost_ratio
         (S,) the transfer cost divided by the group's median (NaN where ``cost_score`` is).
+    energy_score, energy_ratio
+        (S,) the same of the matches' elastic energies (NaN where no energies were given, on
+        the reference, and where a match has none).
     pose_offset
         (S,) degrees between the shape's rotation and the group's circular mean rotation (NaN
         when no rotations were given).
@@ -112,7 +123,7 @@ class Quality:
         shape re-matched at the group's pose, ``pose="fixed"``); None when none were given.
     flagged
         (S,) bool: any of the flags below fired.
-    flag_fallback, flag_gap, flag_order, flag_cost, flag_pose, flag_pose_unsure
+    flag_fallback, flag_gap, flag_order, flag_cost, flag_energy, flag_pose, flag_pose_unsure
         (S,) bool: which test fired.
     reference
         The reference shape's index, or None.
@@ -139,6 +150,14 @@ class Quality:
     flag_pose: npt.NDArray[np.bool_] | None = None
     pose_margin: FloatArray | None = None
     flag_pose_unsure: npt.NDArray[np.bool_] | None = None
+    energy_score: FloatArray | None = None
+    energy_ratio: FloatArray | None = None
+    flag_energy: npt.NDArray[np.bool_] | None = None
+
+    def _energy_flags(self) -> npt.NDArray[np.bool_]:
+        if self.flag_energy is None:
+            return np.zeros(len(self.max_gap), dtype=bool)
+        return self.flag_energy
 
     def _pose_flags(self) -> npt.NDArray[np.bool_]:
         if self.flag_pose is None:
@@ -154,15 +173,17 @@ class Quality:
     def flag_kinds(self) -> dict[str, npt.NDArray[np.bool_]]:
         """Each test's (S,) bool flags by short name.
 
-        ``fallback``, ``gap``, ``order``, ``cost``, ``turned`` (against an agreeing group,
-        ``flag_pose``) and ``unsure`` (``flag_pose_unsure``); the pose ones are all False when
-        no rotations or margins were given.
+        ``fallback``, ``gap``, ``order``, ``cost``, ``fit`` (an energy outlier,
+        ``flag_energy``), ``turned`` (against an agreeing group, ``flag_pose``) and ``unsure``
+        (``flag_pose_unsure``); the fit and pose ones are all False when no energies, rotations
+        or margins were given.
         """
         return {
             "fallback": self.flag_fallback,
             "gap": self.flag_gap,
             "order": self.flag_order,
             "cost": self.flag_cost,
+            "fit": self._energy_flags(),
             "turned": self._pose_flags(),
             "unsure": self._unsure_flags(),
         }
@@ -214,7 +235,7 @@ class Quality:
         """Why shape ``k`` is flagged, one short phrase per flag (empty when it is not).
 
         Examples: ``"fallback"``, ``"gap 23.4 % of perimeter"``, ``"3 order breaks"``,
-        ``"cost outlier z=5.1 (6.2x median)"``.
+        ``"cost outlier z=5.1 (6.2x median)"``, ``"fit outlier: energy z=12.0 (5.3x median)"``.
         """
         if not -self.n_shapes <= k < self.n_shapes:
             raise IndexError(f"shape {k} out of range for {self.n_shapes} shapes")
@@ -230,6 +251,9 @@ class Quality:
             out.append(
                 f"cost outlier z={self.cost_score[k]:.1f} ({self.cost_ratio[k]:.1f}x median)"
             )
+        if self._energy_flags()[k] and self.energy_score is not None:
+            ratio = np.nan if self.energy_ratio is None else self.energy_ratio[k]
+            out.append(f"fit outlier: energy z={self.energy_score[k]:.1f} ({ratio:.1f}x median)")
         if self._pose_flags()[k] and self.pose_offset is not None:
             out.append(
                 f"turned {self.pose_offset[k]:.0f} deg against the group "
@@ -264,6 +288,12 @@ class Quality:
                     "winding": int(self.winding[k]),
                     "cost_score": num(self.cost_score[k]),
                     "cost_ratio": num(self.cost_ratio[k]),
+                    "energy_score": None
+                    if self.energy_score is None
+                    else num(self.energy_score[k]),
+                    "energy_ratio": None
+                    if self.energy_ratio is None
+                    else num(self.energy_ratio[k]),
                     "pose_offset": None if self.pose_offset is None else num(self.pose_offset[k]),
                     "pose_margin": None if self.pose_margin is None else num(self.pose_margin[k]),
                 }
@@ -372,6 +402,9 @@ def assess(
     pose_concentration: float = 0.5,
     pose_margins: npt.ArrayLike | None = None,
     pose_margin_min: float = 1.25,
+    energies: npt.ArrayLike | None = None,
+    energy_z: float = 3.5,
+    min_energy_ratio: float = 4.0,
 ) -> Quality:
     """Measure and flag, per shape, the usual failures of a groupwise landmark result.
 
@@ -413,11 +446,11 @@ def assess(
         seen (a kidney among hands, a hand or a bell matched upside down) cost 6-10 times the
         median. 4 sits between. Only high costs are flagged; a low cost is not a failure.
     cost_floor
-        Lower bound of the z-score's scale, as a fraction of the median cost, so that a group of
-        almost identical costs does not turn a small difference into a large z.
+        Lower bound of the z-score's scale, as a fraction of the median cost (or energy), so
+        that a group of almost identical costs does not turn a small difference into a large z.
     min_cost_group
-        Fewest shapes with a cost (the reference excluded) for a median and MAD to mean
-        anything; fewer gives NaN scores and no cost flags.
+        Fewest shapes with a cost (or energy; the reference excluded) for a median and MAD to
+        mean anything; fewer gives NaN scores and no cost (or fit) flags.
     flag_fallback
         Flag shapes matched by the fallback (the fallback is a weaker match: it has no ending
         anchors, so protrusions can slide).
@@ -440,6 +473,17 @@ def assess(
         benchmark (``benches/correspondence_gt.py``): held out over three seeds it marks 2 of
         the 4 clean and 5 of the 6 noisy pairs with a gross error (near-symmetric devices whose
         turned copy was taken) and 2 of 356 clean and 7 of 354 noisy right pairs.
+    energies
+        (S,) the elastic energy of each shape's match (``Landmarks.energies``; NaN where none).
+        None: no fit flags.
+    energy_z, min_energy_ratio
+        Flag a shape whose energy's robust z-score exceeds ``energy_z`` **and** whose energy is
+        more than ``min_energy_ratio`` times the group's median: a fit outlier. Chosen on the
+        tuning split of the groupwise ground truth (``benches/group_gt.py``): there the right
+        members reached 1.9 times the median clean and 2.7 times noisy (specks and notches),
+        and 4 leaves room above that, as for the cost. Held out, the wrong members it flagged
+        were at 4.3-8.9 times; no right member of those groups, and no shape of the Momocs
+        hearts and fishes, the IMM contours or 40 synthetic hands, was above 3.5 times.
 
     Returns
     -------
@@ -484,21 +528,35 @@ def assess(
     if reference is not None:
         flag_fb[reference] = False  # the reference is not matched to itself
 
-    score = np.full(s_count, np.nan)
-    cost_ratio = np.full(s_count, np.nan)
-    if transfer_costs is not None:
-        c = np.asarray(transfer_costs, dtype=np.float64).reshape(-1)
-        if c.shape != (s_count,):
-            raise ValueError(f"transfer_costs: expected shape ({s_count},), got {c.shape}")
-        use = np.isfinite(c)
+    def outliers(
+        values: npt.ArrayLike, name: str, z_cut: float, ratio_cut: float
+    ) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]:
+        """Return the robust z-scores, ratios to the median and flags of one per-shape value."""
+        v = np.asarray(values, dtype=np.float64).reshape(-1)
+        if v.shape != (s_count,):
+            raise ValueError(f"{name}: expected shape ({s_count},), got {v.shape}")
+        score, ratio = np.full(s_count, np.nan), np.full(s_count, np.nan)
+        use = np.isfinite(v)
         if reference is not None:
             use[reference] = False
         if int(np.sum(use)) >= min_cost_group:
-            score = _robust_z(c, use, cost_floor)
-            cost_ratio[use] = c[use] / max(float(np.median(c[use])), 1e-300)
-    flag_cost = (np.nan_to_num(score, nan=-np.inf) > cost_z) & (
-        np.nan_to_num(cost_ratio, nan=-np.inf) > min_cost_ratio
-    )
+            score = _robust_z(v, use, cost_floor)
+            ratio[use] = v[use] / max(float(np.median(v[use])), 1e-300)
+        flag = (np.nan_to_num(score, nan=-np.inf) > z_cut) & (
+            np.nan_to_num(ratio, nan=-np.inf) > ratio_cut
+        )
+        return score, ratio, np.asarray(flag, dtype=bool)
+
+    score = np.full(s_count, np.nan)
+    cost_ratio = np.full(s_count, np.nan)
+    flag_cost = np.zeros(s_count, dtype=bool)
+    if transfer_costs is not None:
+        score, cost_ratio, flag_cost = outliers(
+            transfer_costs, "transfer_costs", cost_z, min_cost_ratio
+        )
+    energy = None
+    if energies is not None:
+        energy = outliers(energies, "energies", energy_z, min_energy_ratio)
 
     offsets: FloatArray | None = None
     conc = float("nan")
@@ -525,6 +583,9 @@ def assess(
         flag_unsure = np.asarray(unsure, dtype=bool)
 
     return Quality(
+        energy_score=None if energy is None else energy[0],
+        energy_ratio=None if energy is None else energy[1],
+        flag_energy=None if energy is None else energy[2],
         pose_offset=offsets,
         pose_concentration=conc,
         flag_pose=flag_pose,
@@ -555,6 +616,8 @@ def assess(
             "pose_offset": pose_offset,
             "pose_concentration": pose_concentration,
             "pose_margin_min": pose_margin_min,
+            "energy_z": energy_z,
+            "min_energy_ratio": min_energy_ratio,
         },
     )
 
@@ -579,7 +642,8 @@ def assess_landmarks(
     Parameters
     ----------
     lm
-        The result: its shapes' contours, ``fallback``, ``transfer_costs`` and reference.
+        The result: its shapes' contours, ``fallback``, ``transfer_costs``, ``rotations``,
+        ``pose_margins``, ``energies`` and reference.
     points
         Landmarks to assess instead of ``lm.points`` (e.g. slid along the outlines).
     **thresholds
@@ -596,6 +660,7 @@ def assess_landmarks(
         transfer_costs=per_shape(lm, "transfer_costs"),
         rotations=per_shape(lm, "rotations"),
         pose_margins=per_shape(lm, "pose_margins"),
+        energies=per_shape(lm, "energies"),
         reference=lm.reference,
         **thresholds,
     )

@@ -474,8 +474,12 @@ def write_report(
         f"landmarks exceeds {th['gap_ratio']:g}× the reference's largest gap "
         f"({quality.gap_baseline:.1f} %) and {th['min_gap']:g} % of the perimeter, when its "
         "landmarks leave the contour order, or when its transfer cost is a robust outlier "
-        f"(z &gt; {th['cost_z']:g} and over {th['min_cost_ratio']:g}× the median), when it "
-        f"was turned more than {th['pose_offset']:g}° against a group whose rotations agree, "
+        f"(z &gt; {th['cost_z']:g} and over {th['min_cost_ratio']:g}× the median), when the "
+        "elastic energy of its match is such an outlier (z &gt; "
+        f"{th.get('energy_z', float('nan')):g} and over "
+        f"{th.get('min_energy_ratio', float('nan')):g}× the median: its outline does not "
+        "register with the reference's as the others do), when it was turned more than "
+        f"{th['pose_offset']:g}° against a group whose rotations agree, "
         f"or when its pose is unsure (another pose fits within {th['pose_margin_min']:g}×, "
         "unless an agreeing group confirms it). "
         "Click a column to sort; open this page as "
@@ -486,6 +490,7 @@ def write_report(
         '<label>flag <select id="flag-kind"><option value="">any</option>'
         '<option value="fallback">fallback</option><option value="gap">gap</option>'
         '<option value="order">order break</option><option value="cost">cost outlier</option>'
+        '<option value="fit">fit outlier</option>'
         '<option value="turned">turned against the group</option>'
         '<option value="unsure">unsure pose</option>'
         "</select></label>"

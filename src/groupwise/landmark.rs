@@ -40,6 +40,10 @@ pub struct Landmarks {
     /// the reference, for a shape the pose consensus re-matched near the group's rotation, and
     /// where the match has none.
     pub pose_margins: Vec<Option<f64>>,
+    /// Per shape: the elastic energy of its transfer match
+    /// ([`Correspondence::energy`](crate::matching::Correspondence::energy)); `None` on the
+    /// reference and where the match has none.
+    pub energies: Vec<Option<f64>>,
     /// Row-major C × S number of corresponding pairs of each match.
     pub pair_counts: Vec<usize>,
 }
@@ -154,6 +158,7 @@ pub fn landmark_with(
     let transfer_costs = per_shape(&done, |t| t.cost, 0.0);
     let fallback = per_shape(&done, |t| t.fallback, false);
     let pose_margins = per_shape(&done, |t| t.pose_margin, None);
+    let energies = per_shape(&done, |t| t.energy, None);
     let contour = shapes[r].contour();
     let (mut points, mut matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) = done
         .into_iter()
@@ -178,6 +183,7 @@ pub fn landmark_with(
         rotations,
         reflected,
         pose_margins,
+        energies,
     })
 }
 

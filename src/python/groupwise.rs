@@ -340,13 +340,13 @@ impl PyGroupwiseResult {
     /// (S,); NaN on the reference, a shape re-matched at the group's pose, or without one.
     #[getter]
     fn pose_margins<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let m: Vec<f64> = self
-            .lm
-            .pose_margins
-            .iter()
-            .map(|x| x.unwrap_or(f64::NAN))
-            .collect();
-        m.into_pyarray(py)
+        nan_where_none(&self.lm.pose_margins).into_pyarray(py)
+    }
+    /// Per shape: the elastic energy of its transfer match (`Correspondence.energy`), (S,); NaN
+    /// on the reference and where the match has none.
+    #[getter]
+    fn energies<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        nan_where_none(&self.lm.energies).into_pyarray(py)
     }
     fn __repr__(&self) -> String {
         let (s, l, c) = self.sizes();
@@ -355,6 +355,11 @@ impl PyGroupwiseResult {
             self.lm.reference
         )
     }
+}
+
+/// Per-shape optional values as floats, NaN where a shape has none (numpy's missing value).
+fn nan_where_none(values: &[Option<f64>]) -> Vec<f64> {
+    values.iter().map(|x| x.unwrap_or(f64::NAN)).collect()
 }
 
 /// Groupwise landmarks of a list of shapes; see `medialmark.landmark`.

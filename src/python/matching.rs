@@ -134,6 +134,14 @@ impl PyCorrespondence {
     fn pose_margin(&self) -> Option<f64> {
         self.m.pose_margin
     }
+    /// The elastic energy of the chosen pose (the square-root-velocity distance of the two
+    /// outlines registered near this correspondence, perimeters scaled to 1; 0 for equal
+    /// outlines) that ranked the pose candidates: lower means the outlines agree better. None
+    /// with `pose="fixed"` or where it is undefined.
+    #[getter]
+    fn energy(&self) -> Option<f64> {
+        self.m.energy
+    }
     /// Positions on `a` of the corresponding pairs, (k, 2), in curve order of `a`.
     #[getter]
     fn points_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

@@ -36,6 +36,11 @@ SMALLEST: dict[str, tuple[list[str], tuple[str, ...], tuple[str, ...]]] = {
         ("kimia99_rotnorm",),
         ("scipy",),
     ),
+    "group_gt.py": (
+        ["--set", "kimia", "--groups", "1", "--size", "6", "--variants", "noisy"],
+        ("kimia99_rotnorm",),
+        ("scipy",),
+    ),
     "landmark_transfer.py": (
         ["--sets", "hearts", "--pairs", "3"],
         ("momocs_outlines",),

@@ -290,3 +290,18 @@ def test_pose_margin_says_when_another_pose_fits_about_as_well(arms: int):
     assert m.pose_margin is not None and m.pose_margin > 2.0
     assert mm.match(hands[0], hands[1], pose="fixed").pose_margin is None
     assert mm.match(hands[0], hands[1], pose_candidates=1).pose_margin is None
+
+
+def test_the_energy_measures_how_far_the_outlines_stay_apart_once_registered():
+    """``Correspondence.energy`` (the energy that ranked the poses) is 0 for an outline against
+    its own turned, scaled and shifted copy, small for two hands, and larger for a hand
+    against a kidney; ``pose="fixed"`` ranks no poses and has none."""
+    hands = [mm.Shape.from_points(p) for p in mm.synthetic.hands(2, seed=3)]
+    kidney = mm.Shape.from_points(mm.synthetic.kidneys(1, seed=0)[0])
+    moved, _ = _similarity(hands[0].contour, 123.0, 0.6, (40.0, 5.0), 300)
+    same = mm.match(hands[0], mm.Shape.from_points(moved)).energy
+    pair = mm.match(hands[0], hands[1]).energy
+    other = mm.match(hands[0], kidney).energy
+    assert same is not None and pair is not None and other is not None
+    assert 0.0 <= same < 1e-3 and same < pair < other
+    assert mm.match(hands[0], hands[1], pose="fixed").energy is None

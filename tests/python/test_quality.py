@@ -172,6 +172,63 @@ def test_c_wrong_end_of_a_rotated_shape_is_a_cost_outlier(hands: list[mm.Shape])
     assert float(reason.split("=")[1].split()[0]) == pytest.approx(q.cost_score[bad], abs=0.05)
 
 
+def cut_middle_finger(shape: mm.Shape) -> np.ndarray:
+    """The shape's outline with its middle finger cut off along the chord between its valleys."""
+    c = shape.contour
+    f = contour_fractions(c, c)
+    v0, v1, _ = middle_finger(shape)
+    return c[~(np.mod(f - v0, 1.0) < np.mod(v1 - v0, 1.0))]
+
+
+def test_f_a_part_missing_on_one_outline_is_a_fit_outlier(hands: list[mm.Shape]) -> None:
+    # A four-fingered hand among five-fingered ones: the reference's middle-finger landmarks
+    # have no partner on it. They are squeezed onto the chord in order, so no gap or order
+    # break shows it, and its cost stays under 4 times the median; its outline does not
+    # register with the reference's, which the energy of its match measures.
+    shapes = list(hands)
+    bad = 6
+    shapes[bad] = mm.Shape.from_points(cut_middle_finger(hands[bad]))
+    lm = mm.landmark(shapes)
+    q = lm.quality
+    assert np.isnan(lm.energies[lm.reference])
+    assert np.isfinite(np.delete(lm.energies, lm.reference)).all()
+    assert q.flagged.tolist() == [k == bad for k in range(len(shapes))]
+    assert q.flag_energy is not None and q.flag_energy[bad]
+    assert not q.flag_gap[bad] and not q.flag_order[bad] and not q.flag_cost[bad]
+    assert q.energy_ratio is not None and q.energy_ratio[bad] > 4.0
+    (reason,) = q.reasons(bad)
+    assert reason == (
+        f"fit outlier: energy z={q.energy_score[bad]:.1f} ({q.energy_ratio[bad]:.1f}x median)"
+    )
+    # the same shapes with the finger kept: nothing is flagged
+    assert not mm.landmark(hands).quality.flagged.any()
+
+
+def test_fit_outliers_need_a_group_and_four_times_the_median() -> None:
+    t = np.linspace(0, 2 * np.pi, 100, endpoint=False)
+    circle = np.c_[np.cos(t), np.sin(t)]
+    pts = np.stack([even(circle, 8)] * 8)
+    few = assess([circle] * 4, pts[:4], energies=[np.nan, 0.01, 0.01, 0.9], reference=0)
+    assert few.energy_score is not None and np.isnan(few.energy_score).all()
+    assert not few.flagged.any()
+    energies = [np.nan, 0.010, 0.0101, 0.0102, 0.0103, 0.0104, 0.0105, 0.035]
+    q = assess([circle] * 8, pts, energies=energies, reference=0)
+    assert q.energy_score is not None and q.energy_score[-1] > 20
+    assert not q.flagged.any()  # a high z alone: 3.4 times the median
+    q = assess([circle] * 8, pts, energies=[*energies[:-1], 0.05], reference=0)
+    assert q.flagged.tolist() == [False] * 7 + [True]
+    assert q.flag_kinds["fit"].tolist() == [False] * 7 + [True]
+    assert q.reasons(7) == [f"fit outlier: energy z={q.energy_score[7]:.1f} (4.9x median)"]
+    doc = json.loads(json.dumps(q.to_dict(), allow_nan=False))
+    assert doc["shapes"][7]["energy_ratio"] == pytest.approx(0.05 / 0.0103, abs=1e-4)
+    assert doc["shapes"][0]["energy_score"] is None
+    assert doc["thresholds"]["min_energy_ratio"] == 4.0
+    # without energies there is no fit flag, and the JSON says so
+    none = assess([circle] * 8, pts, reference=0)
+    assert none.energy_score is None and not none.flag_kinds["fit"].any()
+    assert json.loads(json.dumps(none.to_dict()))["shapes"][1]["energy_score"] is None
+
+
 def test_d_fallback_is_flagged_but_not_on_the_reference(hands: list[mm.Shape]) -> None:
     fb = np.zeros(len(hands), dtype=bool)
     fb[[0, 8]] = True
@@ -231,6 +288,8 @@ def test_bad_arguments(hands: list[mm.Shape]) -> None:
         assess(contours, pts, fallback=[True])
     with pytest.raises(ValueError, match="transfer_costs"):
         assess(contours, pts, transfer_costs=[0.0, 1.0])
+    with pytest.raises(ValueError, match="energies"):
+        assess(contours, pts, energies=[0.0, 1.0])
     with pytest.raises(ValueError, match="reference"):
         assess(contours, pts, reference=len(hands))
     with pytest.raises(ValueError, match="shape 1: contour"):
