@@ -2,8 +2,8 @@
 
 A landmark result can look fine on average while a few shapes went wrong: the landmarks of a
 finger piled onto its neighbour, a sequence that runs backwards or folds over, a shape matched
-the wrong way round. :func:`assess` measures, for every shape, four things that such failures
-change and flags the shapes where one of them is out of line:
+the wrong way round, a part missing on one outline. :func:`assess` measures, for every shape,
+what such failures change and flags the shapes where one of the measures is out of line:
 
 ``fallback``
     The reference-to-shape match found no usable ending anchor and fell back to matching the
