@@ -410,16 +410,19 @@ def make_pair(
     source_size: float,
     turn: int = 0,
     turns: int = 1,
+    span: float = 360.0,
 ) -> Pair:
     """Pair ``i`` of ``n``. With ``turns`` > 1, turn ``k`` of it is the same source, deformation,
     scale and noise seed, rotated ``k * 360 / turns`` degrees further (id suffix ``~k``): the
     rotation is all that differs between a pair's turns, up to the re-rasterisation (and the
-    specks and notches, placed on the rasterised outline)."""
+    specks and notches, placed on the rasterised outline). The rotations of the ``n`` pairs are
+    stratified over ``[0, span)`` degrees (the full circle by default; a small span makes a
+    pre-aligned set)."""
     si, sp = SETS.index(set_name), _split_key(split)
     rng = np.random.default_rng([seed, si, sp, i])
     a = normalise_source(_load_mask(path), source_size)
     ca = contour_of(a)
-    rot = (i + rng.uniform()) * 360.0 / n
+    rot = (i + rng.uniform()) * span / n
     if turn:
         rot += turn * 360.0 / turns
     warp, canvas = make_warp(ca, rng, rotation_deg=rot, margin=8.0)

@@ -19,6 +19,10 @@ ones. A member whose re-rasterised outline is not W_k(A's outline) to within 3 p
 closed or opened: the truth is then ill-posed) is *ill-posed*, and so is every member of a group
 whose reference is: they are counted apart.
 
+``--span 20`` draws the members' rotations over 20 degrees instead of the full circle: a
+pre-aligned group, where the pose consensus (``consensus=True``, the default) can use the
+group's agreeing rotations (``--kw consensus=False`` to compare).
+
 Group seeds are 10 000 + 1000 * seed + group (the pairwise bench draws seeds 0-5), so no group
 shares a warp with a pairwise pair.
 """
@@ -82,11 +86,12 @@ def group_seed(seed: int, g: int) -> int:
 
 
 def make_group(path: Path, set_name: str, split: str, seed: int, size: int, noisy: bool,
-               source_size: float = 100.0) -> list[Member]:  # fmt: skip
-    """``size`` warped copies of the source at ``path`` (``make_pair``'s B masks)."""
+               source_size: float = 100.0, span: float = 360.0) -> list[Member]:  # fmt: skip
+    """``size`` warped copies of the source at ``path`` (``make_pair``'s B masks), their
+    rotations stratified over ``span`` degrees."""
     out = []
     for i in range(size):
-        p = make_pair(path, set_name, split, i, size, seed, source_size)
+        p = make_pair(path, set_name, split, i, size, seed, source_size, span=span)
         mask = p.b_noisy if noisy else p.b
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -228,6 +233,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     ap.add_argument("--size", type=int, default=12, help="members per group")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--variants", default="clean,noisy")
+    ap.add_argument("--span", type=float, default=360.0,
+                    help="the members' rotations are stratified over this many degrees "
+                         "(360: any pose; 20: a pre-aligned group)")  # fmt: skip
     ap.add_argument("--classes", default="",
                     help="MPEG-7 classes instead of a split (a stress set): every shape of them")
     ap.add_argument("--kw", default="", help="mm.landmark keywords, key=value,...")
@@ -245,7 +253,7 @@ def main(argv: Sequence[str] | None = None) -> None:
                 seed = group_seed(args.seed, g)
                 gid = f"{set_name}:{split}:{paths[k].stem}#{seed}"
                 members = make_group(paths[k], set_name, split, seed, args.size,
-                                     variant == "noisy")  # fmt: skip
+                                     variant == "noisy", span=args.span)  # fmt: skip
                 results.append(run_group(gid, members, kw))
         rows = summary_rows(results)
         print_summary(variant, rows)

@@ -64,3 +64,15 @@ def test_a_group_of_warps_is_landmarked_and_counted(members: list[bench.Member])
     assert row["subset"] == "all" and row["members"] == 5
     assert (row["wrong"], row["wrong_flagged"], row["right_flagged"]) == (1, 1, 0)
     assert row["by_flag"]["fit"] == [1, 0]
+
+
+def test_a_small_span_makes_a_pre_aligned_group() -> None:
+    path = gt.shape_paths("kimia", "tune")[0]
+    seed = bench.group_seed(0, 0)
+    aligned = bench.make_group(path, "kimia", "tune", seed, 4, noisy=False, span=20.0)
+    thetas = np.degrees([m.warp.theta for m in aligned])
+    assert sorted((thetas // 5).astype(int).tolist()) == [0, 1, 2, 3]  # 5 degrees apart
+    # the same draws otherwise: the default span turns the same warps over the circle
+    anywhere = bench.make_group(path, "kimia", "tune", seed, 4, noisy=False)
+    assert np.allclose(np.degrees([m.warp.theta for m in anywhere]), 18.0 * thetas)
+    assert [m.warp.scale for m in anywhere] == [m.warp.scale for m in aligned]
