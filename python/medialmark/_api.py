@@ -265,7 +265,8 @@ class Landmarks(_PointSet):
     energies
         (S,) the elastic energy of each shape's match (``Correspondence.energy``: how far its
         outline is from the reference's once registered, perimeters scaled to 1; 0 for equal
-        outlines). NaN on the reference and where the match has none (``pose="fixed"``).
+        outlines). NaN on the reference and where the match has none (``refine=False`` with
+        ``pose="fixed"``, methods other than ``"medial"``).
     """
 
     points: npt.NDArray[np.float64]

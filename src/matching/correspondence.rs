@@ -58,9 +58,13 @@ pub struct Correspondence {
     /// [`Pose::Fixed`](super::Pose::Fixed).
     pub rotation: f64,
     /// The elastic energy (the elastic refinement's square-root-velocity distance at 256
-    /// points, near this correspondence) that ranked the pose candidates; `None` with
-    /// [`Pose::Fixed`](super::Pose::Fixed) or where it is undefined. Lower means the outlines
-    /// agree better in this pose.
+    /// points, near this correspondence) that ranked the pose candidates; with
+    /// [`Pose::Fixed`](super::Pose::Fixed), where no pose is ranked, the same energy of this
+    /// correspondence, from the refinement's coarse stage. `None` where it is undefined or not
+    /// computed (in a fixed pose: [`Method::Medial`](super::Method::Medial) with `refine` off,
+    /// the other methods). Lower means the outlines agree better in this pose.
+    /// It is for comparing the matches of a group (the Python layer's fit flag): what counts
+    /// as high depends on how alike the shapes are.
     pub energy: Option<f64>,
     /// How sure the pose is: the least [`energy`](Self::energy) of a pose candidate at least 60°
     /// from this one (or mirrored relative to it) over this one's, [`MARGIN_FLOOR`](crate::MARGIN_FLOOR)

@@ -120,19 +120,24 @@ pub(crate) fn match_inputs_with(
         let n = b.contour.len();
         let refined = match turned {
             None => refine::refine(af, b, &m.pairs, None),
-            Some(t) => refine::refine(af, &t.input, &t.pairs, t.coarse.as_ref()).map(|v| {
-                if m.reflected {
-                    // Back from the mirrored b's contour parameters to b's own.
-                    v.into_iter()
-                        .map(|t| (n as f64 - t).rem_euclid(n as f64))
-                        .collect()
+            Some(t) => refine::refine(af, &t.input, &t.pairs, t.coarse.as_ref()).map(|(v, e)| {
+                // Back from the mirrored b's contour parameters to b's own.
+                let back = |t: f64| (n as f64 - t).rem_euclid(n as f64);
+                let v = if m.reflected {
+                    v.into_iter().map(back).collect()
                 } else {
                     v
-                }
+                };
+                (v, e)
             }),
         };
-        if let Some(v) = refined {
+        if let Some((v, e)) = refined {
             m.positions_b = v;
+            // No pose was ranked (a fixed pose): the energy is that of the refinement's coarse
+            // stage, the same registration the ranking's energy is.
+            if m.energy.is_none() && e.is_finite() {
+                m.energy = Some(e);
+            }
         }
     }
     // Report the rotation between the inputs as given.

@@ -440,6 +440,7 @@ pub(crate) fn energy_and_path(
             r: st.r,
             band,
             path,
+            cost,
         },
     ))
 }
@@ -456,12 +457,15 @@ pub(crate) struct CoarsePath {
     band: usize,
     /// The second pass's nodes, `a`'s positions counted from the half-way point.
     path: Vec<(usize, usize)>,
+    /// The second pass's cost (the energy).
+    cost: f64,
 }
 
 /// The refined partner positions (continuous contour parameters of `bt`, the second input in
-/// the pose of the match) of a correspondence's `pairs` (sample positions of `a` and `bt`), or
-/// `None` when the refinement cannot run (too few pairs, or a map that goes round more than
-/// once).
+/// the pose of the match) of a correspondence's `pairs` (sample positions of `a` and `bt`), with
+/// the cost of the coarse stage's registration (the [`energy`] of the pairs at
+/// [`COARSE_POINTS`] and [`REFINE_BAND`]); `None` when the refinement cannot run (too few pairs,
+/// or a map that goes round more than once).
 ///
 /// `ranked`: the path of [`energy_and_path`] on the same `a`, `bt` and `pairs` if the caller has
 /// it; it stands for the coarse stage's two passes when it was found at that stage's grid and
@@ -471,7 +475,7 @@ pub(crate) fn refine(
     bt: &MatchInput,
     pairs: &[[usize; 2]],
     ranked: Option<&CoarsePath>,
-) -> Option<Vec<f64>> {
+) -> Option<(Vec<f64>, f64)> {
     // Coarse to fine: the band around the medial map at COARSE_POINTS, then a narrow band
     // around the coarse path at the full resolution (the band's cost grows with its width times
     // the grid: 1024 points in a ±20 % band would be ~30 times the work of this).
@@ -479,9 +483,13 @@ pub(crate) fn refine(
     let rc = coarse.r as f64;
     let reuse =
         ranked.filter(|f| f.points == COARSE_POINTS && f.r == coarse.r && f.band == coarse.band);
-    let (cx, cy) = match reuse {
-        Some(f) => knots(&f.path, f.r / 2),
-        None => register(&coarse.ga, &coarse.gb, coarse.medial_map(), coarse.band)?,
+    let (cost, (cx, cy)) = match reuse {
+        Some(f) => (f.cost, knots(&f.path, f.r / 2)),
+        None => {
+            let (cost, path) =
+                two_passes(&coarse.ga, &coarse.gb, coarse.medial_map(), coarse.band)?;
+            (cost, knots(&path, coarse.r / 2))
+        }
     };
     let fine = Setup::new(a, bt, pairs, REFINE_POINTS)?;
     let rf = fine.r as f64;
@@ -493,16 +501,15 @@ pub(crate) fn refine(
         FINE_BAND,
     )?;
     let nb = bt.contour.len();
-    Some(
-        pairs
-            .iter()
-            .map(|&[i, _]| {
-                let u = a.samples[i] as f64 * fine.scale_a;
-                let v = knot_map(&fx, &fy, rf, rf, u);
-                (v / fine.scale_b).rem_euclid(nb as f64)
-            })
-            .collect(),
-    )
+    let positions = pairs
+        .iter()
+        .map(|&[i, _]| {
+            let u = a.samples[i] as f64 * fine.scale_a;
+            let v = knot_map(&fx, &fy, rf, rf, u);
+            (v / fine.scale_b).rem_euclid(nb as f64)
+        })
+        .collect();
+    Some((positions, cost))
 }
 
 /// The knots of [`refine`]'s coarse stage as it runs its two passes from scratch (what

@@ -748,6 +748,10 @@ fn the_refinement_from_the_ranking_pass_equals_the_one_from_scratch() {
     let scratch = refine::refine(&a, &b, &pairs, None).expect("refined");
     let reused = refine::refine(&a, &b, &pairs, Some(&path)).expect("refined");
     assert_eq!(scratch, reused);
+    // and its cost is the ranking's energy, which a fixed-pose match reports
+    let energy = refine::energy(&a, &b, &pairs, 256, refine::REFINE_BAND).expect("an energy");
+    assert_eq!(scratch.1, energy);
+    assert_eq!(m.energy, Some(energy));
     // A path from another grid is not those passes (and is not taken for them).
     let (_, other) =
         refine::energy_and_path(&a, &b, &pairs, 128, refine::REFINE_BAND).expect("an energy");

@@ -134,10 +134,11 @@ impl PyCorrespondence {
     fn pose_margin(&self) -> Option<f64> {
         self.m.pose_margin
     }
-    /// The elastic energy of the chosen pose (the square-root-velocity distance of the two
-    /// outlines registered near this correspondence, perimeters scaled to 1; 0 for equal
-    /// outlines) that ranked the pose candidates: lower means the outlines agree better. None
-    /// with `pose="fixed"` or where it is undefined.
+    /// The elastic energy of this correspondence (the square-root-velocity distance of the two
+    /// outlines registered near it, perimeters scaled to 1; 0 for equal outlines), which ranked
+    /// the pose candidates; with `pose="fixed"` the same energy, from the elastic refinement.
+    /// Lower means the outlines agree better. None where it is undefined or not computed
+    /// (`refine=False` with `pose="fixed"`, methods other than "medial").
     #[getter]
     fn energy(&self) -> Option<f64> {
         self.m.energy

@@ -295,7 +295,9 @@ def test_pose_margin_says_when_another_pose_fits_about_as_well(arms: int):
 def test_the_energy_measures_how_far_the_outlines_stay_apart_once_registered():
     """``Correspondence.energy`` (the energy that ranked the poses) is 0 for an outline against
     its own turned, scaled and shifted copy, small for two hands, and larger for a hand
-    against a kidney; ``pose="fixed"`` ranks no poses and has none."""
+    against a kidney. ``pose="fixed"`` ranks no poses: its energy is that of its refinement,
+    the same registration (upright hands: the same pose); without the refinement there is
+    none."""
     hands = [mm.Shape.from_points(p) for p in mm.synthetic.hands(2, seed=3)]
     kidney = mm.Shape.from_points(mm.synthetic.kidneys(1, seed=0)[0])
     moved, _ = _similarity(hands[0].contour, 123.0, 0.6, (40.0, 5.0), 300)
@@ -304,4 +306,8 @@ def test_the_energy_measures_how_far_the_outlines_stay_apart_once_registered():
     other = mm.match(hands[0], kidney).energy
     assert same is not None and pair is not None and other is not None
     assert 0.0 <= same < 1e-3 and same < pair < other
-    assert mm.match(hands[0], hands[1], pose="fixed").energy is None
+    fixed = mm.match(hands[0], hands[1], pose="fixed").energy
+    assert fixed is not None and fixed == pytest.approx(pair, rel=0.2)
+    assert mm.match(hands[0], hands[1], pose="fixed", refine=False).energy is None
+    assert mm.match(hands[0], hands[1], method="xie_heng").energy is not None  # its poses
+    assert mm.match(hands[0], hands[1], method="xie_heng", pose="fixed").energy is None
