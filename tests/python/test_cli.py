@@ -329,6 +329,34 @@ def test_match_prints_the_estimated_rotation(
     assert fixed_cost > 10 * max(cost, 1e-3)
 
 
+def test_match_prints_the_pose_margin_and_warns_when_the_pose_is_unsure(
+    tmp_path: Path, hand: np.ndarray, capsys: pytest.CaptureFixture[str]
+) -> None:
+    a = write_outline(tmp_path / "a.csv", hand)
+    b = write_outline(tmp_path / "b.csv", _rotated(hand, 70.0))
+    code, out, err = run_main(capsys, "match", str(a), str(b))
+    assert code == cli.EXIT_OK and "pose unsure" not in err
+    direct = mm.match(a, b)
+    assert direct.pose_margin is not None and direct.energy is not None
+    assert f"pose margin: {direct.pose_margin:.2f}" in out
+    assert f"energy: {direct.energy:.4g}" in out
+    # a four-armed star against itself turned by 90 degrees: every arm's pose fits as well
+    t = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
+    r = 100.0 * (1.0 + 0.35 * np.cos(4 * t))
+    star = np.stack([r * np.cos(t), r * np.sin(t)], axis=1) + 300.0
+    sa = write_outline(tmp_path / "s.csv", star)
+    sb = write_outline(tmp_path / "t.csv", _rotated(star - 300.0, 90.0) + 300.0)
+    code, out, err = run_main(capsys, "match", str(sa), str(sb))
+    assert code == cli.EXIT_OK
+    margin = mm.match(sa, sb).pose_margin
+    assert margin is not None and margin < 1.25
+    assert "medialmark: warning: pose unsure: another pose fits within" in err
+    assert "--pose fixed" in err
+    # a fixed pose has no margin to print
+    code, out, err = run_main(capsys, "match", str(sa), str(sb), "--pose", "fixed")
+    assert "pose margin" not in out and "pose unsure" not in err
+
+
 def test_match_reflection_reports_a_mirror_image(
     tmp_path: Path, hand: np.ndarray, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import argparse
+import inspect
 import math
 from pathlib import Path
 
 import numpy as np
 
 import medialmark as mm
-from medialmark.cli._common import EXIT_OK, _load_shapes, _shape_options
+from medialmark.cli._common import EXIT_OK, _eprint, _load_shapes, _shape_options
 from medialmark.cli._output import _csv_text, _figure, _plot_module, _write_text
+from medialmark.quality import assess
+
+# A pose margin below this marks the match's pose as unsure, as ``lm.quality`` does by default.
+POSE_MARGIN_MIN: float = inspect.signature(assess).parameters["pose_margin_min"].default
 
 
 def _degrees(radians: float) -> float:
@@ -33,10 +38,20 @@ def _cmd_match(args: argparse.Namespace) -> int:
         reflection=args.reflection,
     )
     pa, pb = np.asarray(m.points_a), np.asarray(m.points_b)
+    margin, energy = m.pose_margin, m.energy
     print(
         f"pairs: {len(pa)}  cost: {m.cost:.6g}  rotation: {_degrees(m.rotation):.1f} deg"
         + ("  mirrored" if m.reflected else "")
+        + ("" if margin is None else f"  pose margin: {margin:.2f}")
+        + ("" if energy is None else f"  energy: {energy:.4g}")
     )
+    if margin is not None and margin < POSE_MARGIN_MIN:
+        _eprint(
+            "warning",
+            f"pose unsure: another pose fits within {margin:.2f}x (a near-symmetric outline, "
+            "or one that does not fix its own rotation); if the shapes are pre-aligned, "
+            "try --pose fixed",
+        )
     if args.out:
         rows: list[list[object]] = [["pair", "index_a", "index_b", "xa", "ya", "xb", "yb"]]
         ia, ib = np.asarray(m.indices_a), np.asarray(m.indices_b)
