@@ -76,3 +76,25 @@ def test_a_small_span_makes_a_pre_aligned_group() -> None:
     anywhere = bench.make_group(path, "kimia", "tune", seed, 4, noisy=False)
     assert np.allclose(np.degrees([m.warp.theta for m in anywhere]), 18.0 * thetas)
     assert [m.warp.scale for m in anywhere] == [m.warp.scale for m in aligned]
+
+
+@pytest.mark.skipif(
+    not datasets.available("mpeg7_ce1_partb"),
+    reason=f"MPEG-7 data not found under {datasets.data_root()} (set MEDIALMARK_DATA)",
+)
+@pytest.mark.parametrize(
+    ("stem", "seed", "noisy"),
+    [("pocket-6", 11002, False), ("device5-6", 10005, True)],
+    ids=["a watch whose landmarks slide", "a device taking turned copies"],
+)
+def test_every_wrong_member_of_a_held_out_group_is_flagged(stem: str, seed: int, noisy: bool):
+    """Two held-out groups of ``benches/group_gt.py`` whose default landmarks had wrong members
+    (mean error above 5 % of sqrt(area)): every wrong member is flagged, and a right member is
+    flagged only as pose-unsure (a near-symmetric shape)."""
+    path = next(p for p in gt.shape_paths("mpeg7", "heldout") if p.stem == stem)
+    res = bench.run_group(stem, bench.make_group(path, "mpeg7", "heldout", seed, 12, noisy), {})
+    flagged = np.any(list(res.flags.values()), axis=0)
+    wrong = res.error > gt.GROSS
+    assert not np.any(wrong & ~flagged), res.error[wrong & ~flagged]
+    others = np.any([v for k, v in res.flags.items() if k != "unsure"], axis=0)
+    assert not np.any(~wrong & others)
