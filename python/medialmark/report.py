@@ -329,6 +329,8 @@ def _shape_rows(
             reasons += " <b>reference</b>"
         cost = float(transfer_costs[k]) if transfer_costs is not None else float("nan")
         z = float(quality.cost_score[k])
+        ratios = quality.energy_ratio
+        fit = float(ratios[k]) if ratios is not None else float("nan")
         cls = "flagged" if quality.flagged[k] else ("ref" if k == reference else "")
 
         def num(v: float, shown: str) -> str:
@@ -348,6 +350,7 @@ def _shape_rows(
             + num(float(quality.order_breaks[k]), str(int(quality.order_breaks[k])))
             + num(z, "–" if not math.isfinite(z) else f"{z:.1f}")
             + num(cost, "–" if not math.isfinite(cost) else f"{cost:.4g}")
+            + num(fit, "–" if not math.isfinite(fit) else f"{fit:.2f}")
             + num(float(quality.fallback[k]), "yes" if quality.fallback[k] else "")
             + "</tr>"
         )
@@ -502,6 +505,7 @@ def write_report(
         '<th data-type="num">largest gap (% of perimeter)</th>'
         '<th data-type="num">order breaks</th><th data-type="num">cost z</th>'
         '<th data-type="num">transfer cost (χ² per pair)</th>'
+        '<th data-type="num">energy (× median)</th>'
         '<th data-type="num">fallback</th></tr></thead><tbody>',
         _shape_rows(names, thumbs, quality, costs, reference),
         "</tbody></table></section>",
