@@ -256,7 +256,11 @@ class Landmarks(_PointSet):
         (S,) the rotation (radians, counter-clockwise in x, y) that brought each shape into the
         reference's frame (``pose="auto"``; 0 with ``pose="fixed"``).
     reflected
-        (S,) bool: the shape's mirror image matched (``reflection=True`` only).
+        (S,) bool: the shape's mirror image matched (``reflection=True`` only). Its landmarks
+        then run round it backwards, which ``quality`` expects, and a model must mirror its
+        set back first (``medialmark.model.unreflect(lm.points, lm.reflected)``, which
+        ``medialmark model``, the report and ``evaluate`` do); ``npz`` and ``json`` files keep
+        these flags.
     pose_margins
         (S,) how sure the pose of each shape's match is (``Correspondence.pose_margin``: the
         energy of the best other pose 60 degrees or more away over the chosen one's; below 1.25

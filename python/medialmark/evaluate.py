@@ -54,7 +54,8 @@ from medialmark._core import MedialmarkError, Shape
 from medialmark._inputs import build_shapes
 from medialmark.evaluate_transfer import groupwise_transfer_error
 from medialmark.io import package_version
-from medialmark.model import ShapeModel, compactness, generalization, specificity
+from medialmark.model import ShapeModel, compactness, generalization, specificity, unreflect
+from medialmark.quality import per_shape
 from medialmark.semilandmarks import CRITERIA, slide_semilandmarks
 
 __all__ = ["UNITS", "ModelResult", "Table1", "compare_models"]
@@ -88,7 +89,11 @@ class ModelResult(_PointSet):
         ``compare_models(slide=...)`` ``"medial_slid"`` and ``"arclength_slid"`` (the same
         landmarks after :func:`~medialmark.slide_semilandmarks`).
     points
-        (S, L, 2) landmarks the model was fitted to.
+        (S, L, 2) landmarks the model was fitted to, in each shape's own coordinates.
+    reflected
+        (S,) bool: the shapes matched as mirror images (``reflection=True``), whose landmark
+        sets were mirrored back before the model and its measures
+        (:func:`~medialmark.model.unreflect`); None for none.
     model
         The fitted :class:`ShapeModel` (all modes).
     variances
@@ -124,6 +129,7 @@ class ModelResult(_PointSet):
     reference: int = -1
     note: str = ""
     human_error: tuple[float, float] | None = None
+    reflected: npt.NDArray[np.bool_] | None = field(default=None, repr=False)
 
     @property
     def label(self) -> str:
@@ -344,11 +350,13 @@ def _evaluate(
     reference: int = -1,
     note: str = "",
     human_error: tuple[float, float] | None = None,
+    reflected: npt.NDArray[np.bool_] | None = None,
 ) -> ModelResult:
-    model = ShapeModel.fit(points)
+    sets = unreflect(points, reflected)
+    model = ShapeModel.fit(sets)
     s_count = points.shape[0]
-    gen = generalization(points, max_modes) if s_count >= 3 else (np.zeros(0), np.zeros(0))
-    spec = specificity(points, max_modes, n_samples=n_samples, seed=seed)
+    gen = generalization(sets, max_modes) if s_count >= 3 else (np.zeros(0), np.zeros(0))
+    spec = specificity(sets, max_modes, n_samples=n_samples, seed=seed)
     m_max = model.n_modes if max_modes is None else min(max_modes, model.n_modes)
     c, cse = compactness(model)
     cl, clse = compactness(model, per_landmark=True)
@@ -366,6 +374,7 @@ def _evaluate(
         reference=reference,
         note=note,
         human_error=human_error,
+        reflected=None if reflected is None else np.asarray(reflected, dtype=bool),
     )
 
 
@@ -482,6 +491,7 @@ def compare_models(
             reference=lms.reference,
             human_error=human_error(pts, lms.reference),
             note=note,
+            reflected=per_shape(lms, "reflected"),
             **common,
         )
 

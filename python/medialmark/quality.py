@@ -13,7 +13,8 @@ what such failures change and flags the shapes where one of the measures is out 
     order), in % of the perimeter. A skipped protrusion shows up as one gap that spans it.
 ``order_breaks``
     How many landmarks are out of cyclic order along the contour: the landmark sequence should
-    go once around the contour in the positive direction.
+    go once around the contour in the positive direction, or in the negative one on a shape
+    matched as a mirror image (``reflected``, ``Landmarks.reflected``: ``reflection=True``).
 ``cost_score``
     A robust z-score of the shape's transfer cost (``Landmarks.transfer_costs``) against the
     group, ``(c - median) / (1.4826 MAD)``; a shape is a cost outlier when that exceeds 3.5
@@ -103,7 +104,11 @@ class Quality:
     winding
         (S,) int: how many times the landmark sequence winds forward around the contour, the
         sum of its forward steps (1 when right; a reversed sequence of L landmarks makes
-        ``L - 1``; see :func:`assess`).
+        ``L - 1``; see :func:`assess`). On a mirrored shape (``reflected``) it is counted
+        backwards and negated: -1 when right.
+    reflected
+        (S,) bool: the shape was matched as a mirror image, so its landmarks are expected to
+        run round it backwards (all False when no flags were given).
     cost_score
         (S,) robust z-score of the transfer cost against the group; NaN for the reference and
         everywhere when no (or too few) costs were given.
@@ -153,6 +158,7 @@ class Quality:
     energy_score: FloatArray | None = None
     energy_ratio: FloatArray | None = None
     flag_energy: npt.NDArray[np.bool_] | None = None
+    reflected: npt.NDArray[np.bool_] | None = None
 
     def _energy_flags(self) -> npt.NDArray[np.bool_]:
         if self.flag_energy is None:
@@ -286,6 +292,7 @@ class Quality:
                     "gap_ratio": num(self.gap_ratio[k]),
                     "order_breaks": int(self.order_breaks[k]),
                     "winding": int(self.winding[k]),
+                    "reflected": self.reflected is not None and bool(self.reflected[k]),
                     "cost_score": num(self.cost_score[k]),
                     "cost_ratio": num(self.cost_ratio[k]),
                     "energy_score": None
@@ -405,6 +412,7 @@ def assess(
     energies: npt.ArrayLike | None = None,
     energy_z: float = 3.5,
     min_energy_ratio: float = 4.0,
+    reflected: npt.ArrayLike | None = None,
 ) -> Quality:
     """Measure and flag, per shape, the usual failures of a groupwise landmark result.
 
@@ -484,6 +492,10 @@ def assess(
         and 4 leaves room above that, as for the cost. Held out, the wrong members it flagged
         were at 4.3-8.9 times; no right member of those groups, and no shape of the Momocs
         hearts and fishes, the IMM contours or 40 synthetic hands, was above 3.5 times.
+    reflected
+        (S,) bool: the shape was matched as a mirror image (``Landmarks.reflected``), so its
+        landmarks go round it in the negative direction, and its order and gaps are measured
+        that way. None: no shape is mirrored.
 
     Returns
     -------
@@ -501,6 +513,11 @@ def assess(
     if reference is not None and not 0 <= reference < s_count:
         raise ValueError(f"reference {reference} out of range for {s_count} shapes")
 
+    mirrored = np.zeros(s_count, dtype=bool)
+    if reflected is not None:
+        mirrored = np.asarray(reflected, dtype=bool).reshape(-1)
+        if mirrored.shape != (s_count,):
+            raise ValueError(f"reflected: expected shape ({s_count},), got {mirrored.shape}")
     max_gap = np.zeros(s_count)
     winding = np.zeros(s_count, dtype=np.int64)
     breaks = np.zeros(s_count, dtype=np.int64)
@@ -509,9 +526,11 @@ def assess(
             s = contour_fractions(contours[k], pts[k])
         except ValueError as exc:
             raise ValueError(f"shape {k}: {exc}") from exc
-        gaps, w, b = _steps(s)
+        # A mirror image's landmarks run round it backwards: measured along -s, that is once
+        # round forwards, and its winding is reported negated (-1 when right).
+        gaps, w, b = _steps(np.mod(-s, 1.0) if mirrored[k] else s)
         max_gap[k] = 100.0 * float(np.max(gaps))
-        winding[k] = w
+        winding[k] = -w if mirrored[k] else w
         breaks[k] = b
 
     baseline = float(max_gap[reference]) if reference is not None else float(np.median(max_gap))
@@ -583,6 +602,7 @@ def assess(
         flag_unsure = np.asarray(unsure, dtype=bool)
 
     return Quality(
+        reflected=mirrored,
         energy_score=None if energy is None else energy[0],
         energy_ratio=None if energy is None else energy[1],
         flag_energy=None if energy is None else energy[2],
@@ -643,7 +663,7 @@ def assess_landmarks(
     ----------
     lm
         The result: its shapes' contours, ``fallback``, ``transfer_costs``, ``rotations``,
-        ``pose_margins``, ``energies`` and reference.
+        ``pose_margins``, ``energies``, ``reflected`` and reference.
     points
         Landmarks to assess instead of ``lm.points`` (e.g. slid along the outlines).
     **thresholds
@@ -661,6 +681,7 @@ def assess_landmarks(
         rotations=per_shape(lm, "rotations"),
         pose_margins=per_shape(lm, "pose_margins"),
         energies=per_shape(lm, "energies"),
+        reflected=per_shape(lm, "reflected"),
         reference=lm.reference,
         **thresholds,
     )

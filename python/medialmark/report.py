@@ -31,8 +31,8 @@ import numpy as np
 import numpy.typing as npt
 
 from medialmark.io import atomic_write, package_version
-from medialmark.model import ShapeModel
-from medialmark.quality import Quality, _landmark_sets, assess, per_shape
+from medialmark.model import ShapeModel, unreflect
+from medialmark.quality import Quality, _landmark_sets, assess, assess_landmarks, per_shape
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -366,6 +366,7 @@ def write_report(
     quality: Quality | None = None,
     reference: int | None = None,
     transfer_costs: npt.ArrayLike | None = None,
+    reflected: npt.ArrayLike | None = None,
     model: ShapeModel | None = None,
     table: Table1 | None = None,
     inputs: Mapping[str, Any] | None = None,
@@ -394,8 +395,12 @@ def write_report(
         Index of the reference shape.
     transfer_costs
         (S,) reference-to-shape costs, shown in the table when given.
+    reflected
+        (S,) bool: the shapes matched as mirror images (``Landmarks.reflected``), for the flags
+        computed here when ``quality`` is None (``quality.reflected`` otherwise).
     model
-        The shape model whose mean and modes are drawn (default: fitted to ``points``).
+        The shape model whose mean and modes are drawn (default: fitted to ``points``, mirror
+        images mirrored back, :func:`~medialmark.model.unreflect`).
     table
         A :class:`~medialmark.evaluate.Table1` (``evaluate``): its curves and numbers are shown.
     inputs
@@ -427,9 +432,11 @@ def write_report(
         raise ValueError(f"{len(cons)} contours and {len(names)} names for {s_count} shapes")
     costs = None if transfer_costs is None else np.asarray(transfer_costs, dtype=np.float64)
     if quality is None:
-        quality = assess(cons, pts, transfer_costs=costs, reference=reference)
+        quality = assess(cons, pts, transfer_costs=costs, reference=reference, reflected=reflected)
     if model is None:
-        model = ShapeModel.fit(pts)
+        # Mirror images (reflection=True) are mirrored back, or the model's first mode is the
+        # mirror.
+        model = ShapeModel.fit(unreflect(pts, quality.reflected))
     thumbs = _thumbnails(cons, pts, thumbnail_px, quality.flagged.tolist())
     n_flagged = int(np.sum(quality.flagged))
 
@@ -578,14 +585,11 @@ def landmarks_report(
     The path written.
     """
     pts = np.asarray(lm.points if points is None else points, dtype=np.float64)
-    fallback = kwargs.pop("fallback", per_shape(lm, "fallback"))
     costs = kwargs.pop("transfer_costs", per_shape(lm, "transfer_costs"))
     contours = [s.contour for s in lm.shapes]
     quality = kwargs.pop("quality", None)
     if quality is None:
-        quality = assess(
-            contours, pts, fallback=fallback, transfer_costs=costs, reference=lm.reference
-        )
+        quality = assess_landmarks(lm, pts)
     kwargs.setdefault("names", [Path(s).name for s in lm.sources])
     kwargs.setdefault("failed", lm.failed)
     return write_report(

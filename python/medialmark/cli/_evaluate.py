@@ -83,6 +83,7 @@ def _evaluate_report(
         path,
         contours=[s.contour for s in table.shapes],  # the shapes compare_models kept
         points=med.points,
+        reflected=med.reflected,
         names=_short_names(table.sources),
         reference=med.reference,
         model=med.model,

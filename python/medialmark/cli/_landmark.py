@@ -36,7 +36,7 @@ from medialmark.cli._output import (
     _write_text,
 )
 from medialmark.io import package_version
-from medialmark.quality import Quality, assess_landmarks
+from medialmark.quality import Quality, assess_landmarks, per_shape
 
 
 def _executor(scheduler: str | None) -> tuple[Any, Any]:
@@ -136,7 +136,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
         rec["name"] = short[rec["index"]]
     plot = _plot_module() if args.plot else None
     with _staging(out) as stage:
-        written = _write_all_formats(stage, points, short)
+        written = _write_all_formats(stage, points, short, per_shape(lm, "reflected"))
         _write_text(stage / "costs.csv", _costs_csv(lm.costs, short, lm.cost_rows))
         written.append("costs.csv")
         if plot is not None:

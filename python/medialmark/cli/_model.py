@@ -11,7 +11,8 @@ import numpy as np
 import medialmark as mm
 from medialmark.cli._common import EXIT_OK, CliError, _read_landmark_file
 from medialmark.cli._output import _csv_text, _figure, _json, _plot_module, _staging, _write_text
-from medialmark.io import package_version
+from medialmark.io import package_version, read_reflected
+from medialmark.model import unreflect
 
 
 def _measures(model: mm.ShapeModel, points: np.ndarray, args: argparse.Namespace) -> dict[str, Any]:
@@ -54,6 +55,9 @@ def _cmd_model(args: argparse.Namespace) -> int:
     points, _names = _read_landmark_file(args.landmarks, args.format, "--format")
     if points.shape[0] < 2:
         raise CliError(f"{args.landmarks}: a model needs at least 2 shapes, got {points.shape[0]}")
+    # Mirror images (landmark --reflection) are mirrored back first, or mode 1 is the mirror.
+    reflected = read_reflected(args.landmarks, args.format)
+    points = unreflect(points, reflected)
     model = mm.ShapeModel.fit(points, n_modes=args.modes)
     meas = _measures(model, points, args)
     plot = None if args.no_plot else _plot_module()
@@ -65,6 +69,7 @@ def _cmd_model(args: argparse.Namespace) -> int:
             "source": str(args.landmarks),
             "n_shapes": model.n_shapes,
             "n_landmarks": model.n_landmarks,
+            "mirrored_back": [] if reflected is None else np.flatnonzero(reflected).tolist(),
             "n_modes": model.n_modes,
             "variances": model.variances.tolist(),
             "total_variance": model.total_variance,
@@ -85,7 +90,8 @@ def _cmd_model(args: argparse.Namespace) -> int:
             _figure(plot, "plot_measures", curves, save=stage / "measures.png")
     print(
         f"medialmark model: {model.n_shapes} shapes x {model.n_landmarks} landmarks, "
-        f"{model.n_modes} modes (first: {model.explained_variance_ratio[0]:.1%} of the variance); "
-        f"wrote {out}/"
+        f"{model.n_modes} modes (first: {model.explained_variance_ratio[0]:.1%} of the variance"
+        + ("" if reflected is None else f"; {int(reflected.sum())} mirror images mirrored back")
+        + f"); wrote {out}/"
     )
     return EXIT_OK

@@ -55,9 +55,11 @@ def _staging(out: Path) -> Iterator[Path]:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _write_all_formats(stage: Path, points: np.ndarray, names: Sequence[str]) -> list[str]:
+def _write_all_formats(
+    stage: Path, points: np.ndarray, names: Sequence[str], reflected: np.ndarray | None = None
+) -> list[str]:
     for f in LANDMARK_FILES:
-        mm.write_landmarks(stage / f, points, list(names))
+        mm.write_landmarks(stage / f, points, list(names), reflected=reflected)
     mm.write_landmarks(stage / "pts", points, _pts_names(names), fmt="pts")
     return [*LANDMARK_FILES, "pts/"]
 

@@ -9,11 +9,15 @@ Formats (chosen by the file suffix, or ``fmt=``):
     Long format, one row per landmark, header ``shape,landmark,x,y``; ``shape`` is the name or,
     without names, the 0-based shape index; ``landmark`` is the 0-based landmark index.
 ``npz``
-    NumPy archive with ``points`` ``(S, L, 2)``, optionally ``names`` (a unicode array) and
-    ``medialmark_version``.
+    NumPy archive with ``points`` ``(S, L, 2)``, optionally ``names`` (a unicode array),
+    ``reflected`` (``S`` booleans) and ``medialmark_version``.
 ``json``
     ``{"medialmark_version": ..., "shapes": [{"name": ..., "landmarks": [[x, y], ...]}, ...]}``;
-    ``name`` is ``null`` when there are no names.
+    ``name`` is ``null`` when there are no names; each shape also has ``"reflected"`` when some
+    shape is flagged.
+
+Only these two formats keep which shapes were matched as mirror images (``Landmarks.reflected``,
+:func:`read_reflected`): the others hold coordinates only.
 ``tps``
     F. J. Rohlf's tpsDig format (Rohlf 2015, "The tps series of software", Hystrix 26(1): 9-12;
     read by geomorph ``readland.tps``, MorphoJ, Momocs ``import_tps``). See :func:`read_tps`.
@@ -37,7 +41,7 @@ import numpy.typing as npt
 
 from medialmark.io._common import FloatArray, PathLike, atomic_write, package_version
 from medialmark.io._csv import read_csv, write_csv
-from medialmark.io._npz_json import read_json, read_npz, write_json, write_npz
+from medialmark.io._npz_json import read_json, read_npz, read_reflected, write_json, write_npz
 from medialmark.io._pts import read_pts, write_pts
 from medialmark.io._tps import read_tps, write_tps
 
@@ -55,6 +59,7 @@ __all__ = [
     "read_landmarks",
     "read_npz",
     "read_pts",
+    "read_reflected",
     "read_tps",
     "write_csv",
     "write_json",
@@ -86,6 +91,7 @@ def write_landmarks(
     points: npt.ArrayLike | Landmarks,
     names: Sequence[str] | None = None,
     fmt: str | None = None,
+    reflected: npt.ArrayLike | None = None,
 ) -> None:
     """Write landmark sets, choosing the format from ``fmt`` or the suffix of ``path``.
 
@@ -94,29 +100,34 @@ def write_landmarks(
     path : str or PathLike
         Destination file, or a directory for ``pts`` (an existing directory implies ``pts``).
     points : array_like, shape (S, L, 2), or Landmarks
-        Landmark sets, or the result of :func:`medialmark.landmark` (its ``points``, and its
-        ``sources`` as the names unless ``names`` is given).
+        Landmark sets, or the result of :func:`medialmark.landmark` (its ``points``, its
+        ``sources`` as the names unless ``names`` is given, and its ``reflected`` unless
+        ``reflected`` is given).
     names : sequence of str, optional
         Shape names.
     fmt : {"csv", "npz", "json", "tps", "pts"}, optional
         Format; by default the suffix of ``path``.
+    reflected : array_like of bool, shape (S,), optional
+        The shapes matched as mirror images, kept by ``npz`` and ``json`` (ignored by the
+        other formats, which hold coordinates only).
 
     """
     from medialmark._api import Landmarks
+    from medialmark.quality import per_shape
 
     if isinstance(points, Landmarks):
         if names is None:
             names = list(points.sources)
+        if reflected is None:
+            reflected = per_shape(points, "reflected")
         points = points.points
     p = Path(path)
-    writers = {
-        "csv": write_csv,
-        "npz": write_npz,
-        "json": write_json,
-        "tps": write_tps,
-        "pts": write_pts,
-    }
-    writers[_infer_format(p, fmt)](p, points, names)
+    f = _infer_format(p, fmt)
+    if f in ("npz", "json"):
+        (write_npz if f == "npz" else write_json)(p, points, names, reflected)
+        return
+    writers = {"csv": write_csv, "tps": write_tps, "pts": write_pts}
+    writers[f](p, points, names)
 
 
 def read_landmarks(path: PathLike, fmt: str | None = None) -> tuple[FloatArray, list[str] | None]:

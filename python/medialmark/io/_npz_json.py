@@ -24,7 +24,7 @@ from medialmark.io._common import (
     package_version,
 )
 
-__all__ = ["read_json", "read_npz", "write_json", "write_npz"]
+__all__ = ["read_json", "read_npz", "read_reflected", "write_json", "write_npz"]
 
 
 _JSON_MAX_DEPTH = 64
@@ -60,7 +60,22 @@ def _json_too_deep(text: str) -> tuple[int, int] | None:
     return None
 
 
-def write_npz(path: PathLike, points: npt.ArrayLike, names: Sequence[str] | None = None) -> None:
+def _check_reflected(reflected: npt.ArrayLike | None, s_count: int) -> npt.NDArray[np.bool_] | None:
+    """``reflected`` as (S,) bools, or None when it is None or flags no shape."""
+    if reflected is None:
+        return None
+    flags = np.asarray(reflected, dtype=bool).reshape(-1)
+    if flags.shape != (s_count,):
+        raise ValueError(f"reflected: expected {s_count} flags, got {flags.shape[0]}")
+    return flags if flags.any() else None
+
+
+def write_npz(
+    path: PathLike,
+    points: npt.ArrayLike,
+    names: Sequence[str] | None = None,
+    reflected: npt.ArrayLike | None = None,
+) -> None:
     """Write landmarks as ``.npz`` with ``points``, optional ``names`` and ``medialmark_version``.
 
     Parameters
@@ -71,12 +86,18 @@ def write_npz(path: PathLike, points: npt.ArrayLike, names: Sequence[str] | None
         Landmark sets.
     names : sequence of str, optional
         Shape names.
+    reflected : array_like of bool, shape (S,), optional
+        The shapes matched as mirror images (``Landmarks.reflected``); stored as a
+        ``reflected`` array when any is (:func:`read_reflected`).
 
     """
     arr = _check_points(points, names)
+    flags = _check_reflected(reflected, arr.shape[0])
     arrays: dict[str, Any] = {"points": arr, "medialmark_version": np.str_(package_version())}
     if names is not None:
         arrays["names"] = np.asarray(list(names), dtype=np.str_)
+    if flags is not None:
+        arrays["reflected"] = flags
     buf = io.BytesIO()
     np.savez(buf, **arrays)
     atomic_write(path, buf.getvalue())
@@ -126,7 +147,12 @@ def read_npz(path: PathLike) -> tuple[FloatArray, list[str] | None]:
         raise ValueError(f"{where}: not a readable .npz landmark file ({exc})") from exc
 
 
-def write_json(path: PathLike, points: npt.ArrayLike, names: Sequence[str] | None = None) -> None:
+def write_json(
+    path: PathLike,
+    points: npt.ArrayLike,
+    names: Sequence[str] | None = None,
+    reflected: npt.ArrayLike | None = None,
+) -> None:
     """Write landmarks as JSON (see the module docstring for the layout).
 
     Parameters
@@ -137,19 +163,21 @@ def write_json(path: PathLike, points: npt.ArrayLike, names: Sequence[str] | Non
         Landmark sets.
     names : sequence of str, optional
         Shape names (``null`` when absent).
+    reflected : array_like of bool, shape (S,), optional
+        The shapes matched as mirror images; when any is, every shape's object has a
+        ``"reflected"`` true or false (:func:`read_reflected`).
 
     """
     arr = _check_points(points, names)
-    doc = {
-        "medialmark_version": package_version(),
-        "shapes": [
-            {
-                "name": names[s] if names is not None else None,
-                "landmarks": [[float(x), float(y)] for x, y in arr[s]],
-            }
-            for s in range(arr.shape[0])
-        ],
-    }
+    flags = _check_reflected(reflected, arr.shape[0])
+    shapes: list[dict[str, Any]] = []
+    for s in range(arr.shape[0]):
+        item: dict[str, Any] = {"name": names[s] if names is not None else None}
+        if flags is not None:
+            item["reflected"] = bool(flags[s])
+        item["landmarks"] = [[float(x), float(y)] for x, y in arr[s]]
+        shapes.append(item)
+    doc = {"medialmark_version": package_version(), "shapes": shapes}
     atomic_write(path, json.dumps(doc, indent=1) + "\n")
 
 
@@ -203,3 +231,50 @@ def read_json(path: PathLike) -> tuple[FloatArray, list[str] | None]:
     if all(n is None for n in raw_names):
         return arr, None
     return arr, [n if n is not None else str(i) for i, n in enumerate(raw_names)]
+
+
+def read_reflected(path: PathLike, fmt: str | None = None) -> npt.NDArray[np.bool_] | None:
+    """Read which shapes of an ``.npz`` or ``.json`` landmark file are mirror images.
+
+    Written by :func:`write_npz` / :func:`write_json` (and so by ``medialmark landmark
+    --reflection``) when some shape was matched as a mirror image; ``medialmark model``
+    mirrors those landmark sets back before the model (:func:`medialmark.model.unreflect`).
+
+    Parameters
+    ----------
+    path : str or PathLike
+        An ``.npz`` or ``.json`` landmark file (any other format: None).
+    fmt : str, optional
+        The format, when the suffix does not say it.
+
+    Returns
+    -------
+    ndarray of bool, shape (S,), or None
+        None when the file flags no shape (or its format cannot hold flags).
+
+    Raises
+    ------
+    ValueError
+        When the file is not a readable landmark file, or its flags are malformed.
+    """
+    p = Path(path)
+    kind = (fmt if fmt is not None else p.suffix).lower().lstrip(".")
+    if kind == "npz":
+        s_count = read_npz(p)[0].shape[0]
+        with p.open("rb") as fh, np.load(fh, allow_pickle=False) as data:
+            if "reflected" not in data:
+                return None
+            flags = np.asarray(data["reflected"])
+        if flags.dtype != np.bool_ or flags.shape != (s_count,):
+            raise _err(p, None, f"'reflected': expected {s_count} booleans, got {flags.shape}")
+        return flags
+    if kind == "json":
+        s_count = read_json(p)[0].shape[0]
+        doc = json.loads(_decode(p))
+        raw = [item.get("reflected", False) for item in doc["shapes"]]
+        for i, v in enumerate(raw):
+            if not isinstance(v, bool):
+                raise _err(p, None, f"shapes[{i}].reflected: expected true or false")
+        flags = np.asarray(raw, dtype=bool).reshape(s_count)
+        return flags if flags.any() else None
+    return None

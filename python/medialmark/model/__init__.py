@@ -44,6 +44,7 @@ from medialmark.model.procrustes import (
     align_similarity,
     generalized_procrustes,
     mean_point_distance,
+    unreflect,
 )
 
 __all__ = [
@@ -55,4 +56,5 @@ __all__ = [
     "generalized_procrustes",
     "mean_point_distance",
     "specificity",
+    "unreflect",
 ]

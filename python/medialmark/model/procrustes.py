@@ -2,7 +2,8 @@
 
 Least-squares similarity alignment of landmark sets (no reflection), the iterated groupwise
 alignment onto their mean with an optional tangent-space projection, and the mean point-to-point
-distance used for every shape-to-shape distance in :mod:`medialmark.model`.
+distance used for every shape-to-shape distance in :mod:`medialmark.model`. Mirror images
+(``landmark(..., reflection=True)``) are mirrored back first (:func:`unreflect`).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ __all__ = [
     "align_similarity",
     "generalized_procrustes",
     "mean_point_distance",
+    "unreflect",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -32,6 +34,48 @@ def _as_shapes(points: npt.ArrayLike, what: str = "points") -> FloatArray:
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{what}: coordinates must be finite (found NaN or inf)")
     return arr
+
+
+def unreflect(points: npt.ArrayLike, reflected: npt.ArrayLike | None) -> FloatArray:
+    """Mirror back (x -> -x) the landmark sets of the shapes matched as mirror images.
+
+    With ``reflection=True`` a shape's landmarks may correspond to the reference's through a
+    reflection (a left hand to a right one: ``Landmarks.reflected``). The alignment here, as
+    in geometric morphometrics, uses proper rotations only, so such a set cannot be brought
+    onto the others, and a model of the raw sets would spend its first mode on the mirror.
+    Mirroring those sets first (about any axis: the alignment removes the rest) is the usual
+    remedy for left and right structures; it is what ``medialmark model``, the report and
+    :func:`~medialmark.evaluate.evaluate` do with the flags they are given.
+
+    Parameters
+    ----------
+    points : array_like, shape (S, L, 2)
+        Landmark sets.
+    reflected : array_like of bool, shape (S,), or None
+        Which sets to mirror; None or all False returns the sets unchanged (as a copy).
+
+    Returns
+    -------
+    ndarray, shape (S, L, 2)
+
+    Raises
+    ------
+    ValueError
+        When ``reflected`` does not hold one flag per set.
+
+    >>> unreflect([[[1.0, 2.0], [3.0, 4.0]], [[1.0, 2.0], [3.0, 4.0]]], [False, True])[1].tolist()
+    [[-1.0, 2.0], [-3.0, 4.0]]
+    """
+    out = np.array(points, dtype=np.float64)
+    if out.ndim != 3 or out.shape[2] != 2:
+        raise ValueError(f"points: expected an array of shape (S, L, 2), got {out.shape}")
+    if reflected is None:
+        return out
+    flags = np.asarray(reflected, dtype=bool).reshape(-1)
+    if flags.shape != (out.shape[0],):
+        raise ValueError(f"reflected: expected {out.shape[0]} flags, got {flags.shape[0]}")
+    out[flags, :, 0] *= -1.0
+    return out
 
 
 def _centroid_size(centred: FloatArray) -> FloatArray:
