@@ -2,6 +2,7 @@
 
     python benches/group_gt.py [--set mpeg7|kimia|both] [--split heldout|tune] [--groups 10]
         [--size 12] [--seed 0] [--variants clean,noisy] [--json OUT] [--kw key=value,...]
+        [--span DEG] [--classes C1,C2] [--mirror]
 
 Each group is one source silhouette A (a seeded pick of the split's shapes, as in
 ``correspondence_gt.py``) warped ``--size`` times by that script's warps (``make_pair``: a few
@@ -22,6 +23,11 @@ whose reference is: they are counted apart.
 ``--span 20`` draws the members' rotations over 20 degrees instead of the full circle: a
 pre-aligned group, where the pose consensus (``consensus=True``, the default) can use the
 group's agreeing rotations (``--kw consensus=False`` to compare).
+
+``--mirror`` flips every second member's mask left to right before landmarking: those members
+are mirror images of the others, which no correspondence without ``reflection=True`` can get
+right. It reports instead how many of the members that are mirror images of the reference the
+mirror flag (``lm.quality``, ``Landmarks.mirror_margins``) marks, and how many of the others.
 
 Group seeds are 10 000 + 1000 * seed + group (the pairwise bench draws seeds 0-5), so no group
 shares a warp with a pairwise pair.
@@ -86,13 +92,17 @@ def group_seed(seed: int, g: int) -> int:
 
 
 def make_group(path: Path, set_name: str, split: str, seed: int, size: int, noisy: bool,
-               source_size: float = 100.0, span: float = 360.0) -> list[Member]:  # fmt: skip
+               source_size: float = 100.0, span: float = 360.0,
+               mirror: bool = False) -> list[Member]:  # fmt: skip
     """``size`` warped copies of the source at ``path`` (``make_pair``'s B masks), their
-    rotations stratified over ``span`` degrees."""
+    rotations stratified over ``span`` degrees; with ``mirror`` every odd member's mask
+    flipped left to right (its ``warp`` and ``gap`` are then those of the unflipped mask)."""
     out = []
     for i in range(size):
         p = make_pair(path, set_name, split, i, size, seed, source_size, span=span)
         mask = p.b_noisy if noisy else p.b
+        if mirror and i % 2 == 1:
+            mask = np.ascontiguousarray(mask[:, ::-1])
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             a = mm.Shape.from_mask(p.a)
@@ -135,6 +145,46 @@ def run_group(gid: str, members: list[Member], kw: dict[str, Any]) -> GroupResul
     reasons = [q.reasons(k) for k in range(len(members))]
     energies = np.asarray(getattr(lm, "energies", np.full(len(members), np.nan)), dtype=float)
     return GroupResult(gid, r, err, ill, flags, reasons, energies, np.asarray(lm.transfer_costs))
+
+
+def mirror_counts(gid: str, members: list[Member], kw: dict[str, Any]) -> dict[str, Any]:
+    """``--mirror``: the mirror flags of a group whose odd members are flipped."""
+    lm = mm.landmark([m.shape for m in members], **kw)
+    r = lm.reference
+    flipped = np.arange(len(members)) % 2 == 1
+    others = np.arange(len(members)) != r
+    mirror_of_ref = (flipped != flipped[r]) & others
+    flag = np.asarray(lm.quality.flag_mirror, dtype=bool)
+    inv = 1.0 / np.asarray(lm.mirror_margins)
+    return {
+        "gid": gid,
+        "reference": r,
+        "mirrors": int(mirror_of_ref.sum()),
+        "mirrors_flagged": int((flag & mirror_of_ref).sum()),
+        "others": int((~mirror_of_ref & others).sum()),
+        "others_flagged": int((flag & ~mirror_of_ref & others).sum()),
+        "mirrors_inverse_margin": [float(x) for x in inv[mirror_of_ref]],
+        "others_inverse_margin": [float(x) for x in inv[~mirror_of_ref & others]],
+    }
+
+
+def print_mirror_summary(variant: str, groups: Sequence[dict[str, Any]]) -> None:
+    m = sum(g["mirrors"] for g in groups)
+    mf = sum(g["mirrors_flagged"] for g in groups)
+    o = sum(g["others"] for g in groups)
+    of = sum(g["others_flagged"] for g in groups)
+    inv_m = [x for g in groups for x in g["mirrors_inverse_margin"]]
+    inv_o = [x for g in groups for x in g["others_inverse_margin"] if np.isfinite(x)]
+    print(f"\n### {variant}: mirror images of the reference among {len(groups)} groups\n")
+    print(f"mirror images flagged: {mf} of {m}; other members flagged: {of} of {o}")
+    print(f"1 / mirror margin: mirror images min {min(inv_m, default=np.nan):.2f}, "
+          f"median {np.median(inv_m) if inv_m else np.nan:.2f}; "
+          f"others max {max(inv_o, default=np.nan):.2f}")  # fmt: skip
+    for g in groups:
+        if g["mirrors_flagged"] < g["mirrors"] or g["others_flagged"]:
+            print(f"- {g['gid']}: {g['mirrors_flagged']} of {g['mirrors']} mirror images, "
+                  f"{g['others_flagged']} of {g['others']} others flagged; mirror images' "
+                  f"1 / margin {np.round(sorted(g['mirrors_inverse_margin']), 2).tolist()}")  # fmt: skip
 
 
 def group_json(g: GroupResult) -> dict[str, Any]:
@@ -239,6 +289,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     ap.add_argument("--classes", default="",
                     help="MPEG-7 classes instead of a split (a stress set): every shape of them")
     ap.add_argument("--kw", default="", help="mm.landmark keywords, key=value,...")
+    ap.add_argument("--mirror", action="store_true",
+                    help="flip every second member left to right; count the mirror flags")  # fmt: skip
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args(argv)
     kw = dict(_keyword(t) for t in args.kw.split(",") if t)
@@ -248,13 +300,22 @@ def main(argv: Sequence[str] | None = None) -> None:
     doc: dict[str, Any] = {"args": vars(args) | {"json": str(args.json)}, "variants": {}}
     for variant in variants:
         results = []
+        mirrored = []
         for set_name, split, paths, pick in group_sources(args, sets):
             for g, k in enumerate(pick):
                 seed = group_seed(args.seed, g)
                 gid = f"{set_name}:{split}:{paths[k].stem}#{seed}"
                 members = make_group(paths[k], set_name, split, seed, args.size,
-                                     variant == "noisy", span=args.span)  # fmt: skip
-                results.append(run_group(gid, members, kw))
+                                     variant == "noisy", span=args.span,
+                                     mirror=args.mirror)  # fmt: skip
+                if args.mirror:
+                    mirrored.append(mirror_counts(gid, members, kw))
+                else:
+                    results.append(run_group(gid, members, kw))
+        if args.mirror:
+            print_mirror_summary(variant, mirrored)
+            doc["variants"][variant] = {"mirror": mirrored}
+            continue
         rows = summary_rows(results)
         print_summary(variant, rows)
         wrong = [

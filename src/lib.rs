@@ -259,6 +259,12 @@
 //!    of 97 right ones; their outlines barely fix the rotation). (Measured with the pose
 //!    ranked by the registration's second pass; with the first pass's energy and no floor,
 //!    held out, 1 of 3 clean and 2 of 4 noisy gross failures and 4 / 9 right pairs.)
+//! 7. **Mirror check.** Without `reflection`, a mirror image cannot be matched right (its
+//!    parts run round it the other way), and nothing above says so: the best pose of a left
+//!    hand against a right one is merely the least bad. With
+//!    [`MatchParams::mirror_check`] (groupwise landmarking's final transfers) the best
+//!    [`MIRROR_CANDIDATES`] mirrored poses are screened too, never chosen, and
+//!    [`Correspondence::mirror_margin`] is their least energy over the best unmirrored one's.
 //!
 //! The descriptors of the turned `b` come from a table of `b` computed once per match: turning
 //! the whole figure moves no point to another ring and every direction by the same angle, so
@@ -436,7 +442,7 @@ pub use matching::{
     angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
     MatchParams, Method, Pose, Segment, CONTENDER_RATIO, COPY_MISFIT_RATIO, DEFAULT_DENSITY,
     DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MARGIN_FLOOR, MARGIN_SEPARATION, MAX_CANDIDATES,
-    MIN_SEPARATION, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS, TIE_RATIO,
+    MIN_SEPARATION, MIRROR_CANDIDATES, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS, TIE_RATIO,
 };
 pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};
 pub use rng::{splitmix64, SplitMix64};

@@ -271,6 +271,12 @@ class Landmarks(_PointSet):
         outline is from the reference's once registered, perimeters scaled to 1; 0 for equal
         outlines). NaN on the reference and where the match has none (``refine=False`` with
         ``pose="fixed"``, methods other than ``"medial"``).
+    mirror_margins
+        (S,) how each shape's mirror image fits the reference: the energy of the best mirrored
+        poses (screened beside the others, never chosen) over the best unmirrored one's. Well
+        below 1 the shape is most likely a mirror image of the reference (a left hand among
+        right ones), which cannot be matched right without ``reflection=True``. NaN on the
+        reference, with ``reflection=True`` or ``pose="fixed"``, and where there is none.
     """
 
     points: npt.NDArray[np.float64]
@@ -292,6 +298,7 @@ class Landmarks(_PointSet):
     reflected: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
     pose_margins: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     energies: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    mirror_margins: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
 
     @property
     def quality(self) -> Quality:
@@ -551,6 +558,7 @@ def landmark(
         reflected=raw.reflected,
         pose_margins=raw.pose_margins,
         energies=raw.energies,
+        mirror_margins=raw.mirror_margins,
     )
     return lm if n_landmarks is None else fit_landmark_count(lm, int(n_landmarks))
 

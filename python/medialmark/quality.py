@@ -42,6 +42,12 @@ what such failures change and flags the shapes where one of the measures is out 
     or more away) over the chosen one's. Below 1.25 another pose fits about as well -- a
     near-symmetric outline -- and the landmarks may be a turned copy; the shape is flagged
     unless the group's rotations agree and its own agrees with them.
+``mirror_margin``
+    How the shape's mirror image fits (``Landmarks.mirror_margins``, without
+    ``reflection=True``): the elastic energy of its best mirrored poses over the best
+    unmirrored one's. Below 0.5 the mirror image fits more than twice as well: a left shape
+    among right ones, whose parts run round it the other way, so no correspondence without a
+    reflection can be right.
 
 Everything here is plain numpy on the dense contours and the landmarks; nothing is rematched.
 
@@ -159,6 +165,13 @@ class Quality:
     energy_ratio: FloatArray | None = None
     flag_energy: npt.NDArray[np.bool_] | None = None
     reflected: npt.NDArray[np.bool_] | None = None
+    mirror_margin: FloatArray | None = None
+    flag_mirror: npt.NDArray[np.bool_] | None = None
+
+    def _mirror_flags(self) -> npt.NDArray[np.bool_]:
+        if self.flag_mirror is None:
+            return np.zeros(len(self.max_gap), dtype=bool)
+        return self.flag_mirror
 
     def _energy_flags(self) -> npt.NDArray[np.bool_]:
         if self.flag_energy is None:
@@ -180,9 +193,9 @@ class Quality:
         """Each test's (S,) bool flags by short name.
 
         ``fallback``, ``gap``, ``order``, ``cost``, ``fit`` (an energy outlier,
-        ``flag_energy``), ``turned`` (against an agreeing group, ``flag_pose``) and ``unsure``
-        (``flag_pose_unsure``); the fit and pose ones are all False when no energies, rotations
-        or margins were given.
+        ``flag_energy``), ``turned`` (against an agreeing group, ``flag_pose``), ``unsure``
+        (``flag_pose_unsure``) and ``mirror`` (``flag_mirror``); the fit, pose and mirror ones
+        are all False when no energies, rotations or margins were given.
         """
         return {
             "fallback": self.flag_fallback,
@@ -192,6 +205,7 @@ class Quality:
             "fit": self._energy_flags(),
             "turned": self._pose_flags(),
             "unsure": self._unsure_flags(),
+            "mirror": self._mirror_flags(),
         }
 
     @property
@@ -235,6 +249,12 @@ class Quality:
                     "shapes are pre-aligned, compare them as given with pose='fixed' "
                     "(--pose fixed)"
                 )
+        mirrored = int(self._mirror_flags().sum())
+        if mirrored >= 2:
+            out.append(
+                f"{mirrored} shapes look like mirror images of the reference: if the group "
+                "mixes left and right, landmark it with reflection=True (--reflection)"
+            )
         return out
 
     def reasons(self, k: int) -> list[str]:
@@ -267,6 +287,11 @@ class Quality:
             )
         if self._unsure_flags()[k] and self.pose_margin is not None:
             out.append(f"pose unsure: another pose fits within {self.pose_margin[k]:.2f}x")
+        if self._mirror_flags()[k] and self.mirror_margin is not None:
+            out.append(
+                f"mirror image? it fits {1.0 / self.mirror_margin[k]:.1f}x better mirrored "
+                "(try reflection=True)"
+            )
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -303,6 +328,9 @@ class Quality:
                     else num(self.energy_ratio[k]),
                     "pose_offset": None if self.pose_offset is None else num(self.pose_offset[k]),
                     "pose_margin": None if self.pose_margin is None else num(self.pose_margin[k]),
+                    "mirror_margin": None
+                    if self.mirror_margin is None
+                    else num(self.mirror_margin[k]),
                 }
                 for k in range(self.n_shapes)
             ],
@@ -413,6 +441,8 @@ def assess(
     energy_z: float = 3.5,
     min_energy_ratio: float = 4.0,
     reflected: npt.ArrayLike | None = None,
+    mirror_margins: npt.ArrayLike | None = None,
+    mirror_margin_min: float = 0.5,
 ) -> Quality:
     """Measure and flag, per shape, the usual failures of a groupwise landmark result.
 
@@ -496,6 +526,14 @@ def assess(
         (S,) bool: the shape was matched as a mirror image (``Landmarks.reflected``), so its
         landmarks go round it in the negative direction, and its order and gaps are measured
         that way. None: no shape is mirrored.
+    mirror_margins, mirror_margin_min
+        (S,) each shape's mirror margin (``Landmarks.mirror_margins``; NaN where none), and
+        the margin below which it is flagged as a likely mirror image. None: no mirror flags.
+        0.5 (the mirror fits twice as well): against the group's reference, the largest ratio
+        of the unmirrored over the mirrored energy of a shape was 1.4 on groups with no mirror
+        images (40 Momocs hearts and 40 fishes, the IMM contours, the 99 Kimia shapes by class,
+        20 synthetic hands), and 3.3 to 4.0 for the mirror images among 20 MPEG-7 deer, horses
+        and elephants.
 
     Returns
     -------
@@ -601,8 +639,20 @@ def assess(
             unsure &= offsets > pose_offset  # the group's agreeing pose confirms this one
         flag_unsure = np.asarray(unsure, dtype=bool)
 
+    mirror: FloatArray | None = None
+    flag_mirror: npt.NDArray[np.bool_] | None = None
+    if mirror_margins is not None:
+        mirror = np.asarray(mirror_margins, dtype=np.float64).reshape(-1)
+        if mirror.shape != (s_count,):
+            raise ValueError(f"mirror_margins: expected shape ({s_count},), got {mirror.shape}")
+        flag_mirror = np.asarray(np.nan_to_num(mirror, nan=np.inf) < mirror_margin_min)
+        if reference is not None:
+            flag_mirror[reference] = False
+
     return Quality(
         reflected=mirrored,
+        mirror_margin=mirror,
+        flag_mirror=flag_mirror,
         energy_score=None if energy is None else energy[0],
         energy_ratio=None if energy is None else energy[1],
         flag_energy=None if energy is None else energy[2],
@@ -638,6 +688,7 @@ def assess(
             "pose_margin_min": pose_margin_min,
             "energy_z": energy_z,
             "min_energy_ratio": min_energy_ratio,
+            "mirror_margin_min": mirror_margin_min,
         },
     )
 
@@ -663,7 +714,7 @@ def assess_landmarks(
     ----------
     lm
         The result: its shapes' contours, ``fallback``, ``transfer_costs``, ``rotations``,
-        ``pose_margins``, ``energies``, ``reflected`` and reference.
+        ``pose_margins``, ``energies``, ``reflected``, ``mirror_margins`` and reference.
     points
         Landmarks to assess instead of ``lm.points`` (e.g. slid along the outlines).
     **thresholds
@@ -682,6 +733,7 @@ def assess_landmarks(
         pose_margins=per_shape(lm, "pose_margins"),
         energies=per_shape(lm, "energies"),
         reflected=per_shape(lm, "reflected"),
+        mirror_margins=per_shape(lm, "mirror_margins"),
         reference=lm.reference,
         **thresholds,
     )

@@ -490,8 +490,11 @@ def write_report(
         f"{th.get('min_energy_ratio', float('nan')):g}× the median: its outline does not "
         "register with the reference's as the others do), when it was turned more than "
         f"{th['pose_offset']:g}° against a group whose rotations agree, "
-        f"or when its pose is unsure (another pose fits within {th['pose_margin_min']:g}×, "
-        "unless an agreeing group confirms it). "
+        f"when its pose is unsure (another pose fits within {th['pose_margin_min']:g}×, "
+        "unless an agreeing group confirms it), or when it looks like a mirror image of the "
+        "reference (its mirror image fits more than "
+        f"{1.0 / th.get('mirror_margin_min', float('nan')):g}× better: landmark with "
+        "reflection=True if the group mixes left and right). "
         "Click a column to sort; open this page as "
         "<code>report.html#flagged</code> to start with the flagged shapes only.</p>",
         *(f'<p class="bad">{html.escape(hint)}</p>' for hint in quality.advice),
@@ -503,6 +506,7 @@ def write_report(
         '<option value="fit">fit outlier</option>'
         '<option value="turned">turned against the group</option>'
         '<option value="unsure">unsure pose</option>'
+        '<option value="mirror">mirror image</option>'
         "</select></label>"
         '<label>name <input type="search" id="name-filter" placeholder="filter by name">'
         '</label><span id="shown-count" class="muted"></span></div>',

@@ -44,6 +44,10 @@ pub struct Landmarks {
     /// ([`Correspondence::energy`](crate::matching::Correspondence::energy)); `None` on the
     /// reference and where the match has none.
     pub energies: Vec<Option<f64>>,
+    /// Per shape: how its mirror image fits the reference, from its free transfer match (the
+    /// mirror check, [`Correspondence::mirror_margin`](crate::matching::Correspondence::mirror_margin));
+    /// `None` on the reference, with `reflection` or a fixed pose, and where the match has none.
+    pub mirror_margins: Vec<Option<f64>>,
     /// Row-major C × S number of corresponding pairs of each match.
     pub pair_counts: Vec<usize>,
 }
@@ -151,6 +155,8 @@ pub fn landmark_with(
     let near = consensus::rematch(shapes, r, &params, &rotations, &reflected, &energies, l)?;
     for (k, mut t) in near {
         t.pose_margin = None; // placed at the group's pose, not chosen among candidates
+                              // The mirror check of the free match stands (the consensus match screens no mirror).
+        t.mirror_margin = done[k].as_ref().and_then(|f| f.mirror_margin);
         done[k] = Some(t);
     }
     let rotations = per_shape(&done, |t| t.rotation, 0.0);
@@ -159,6 +165,7 @@ pub fn landmark_with(
     let fallback = per_shape(&done, |t| t.fallback, false);
     let pose_margins = per_shape(&done, |t| t.pose_margin, None);
     let energies = per_shape(&done, |t| t.energy, None);
+    let mirror_margins = per_shape(&done, |t| t.mirror_margin, None);
     let contour = shapes[r].contour();
     let (mut points, mut matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) = done
         .into_iter()
@@ -184,6 +191,7 @@ pub fn landmark_with(
         reflected,
         pose_margins,
         energies,
+        mirror_margins,
     })
 }
 

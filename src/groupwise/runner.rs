@@ -54,6 +54,9 @@ pub struct Transferred {
     /// How sure the match's pose is
     /// ([`Correspondence::pose_margin`](crate::matching::Correspondence::pose_margin)).
     pub pose_margin: Option<f64>,
+    /// How the target's mirror image fits
+    /// ([`Correspondence::mirror_margin`](crate::matching::Correspondence::mirror_margin)).
+    pub mirror_margin: Option<f64>,
 }
 
 /// What a [`Runner`] works on: the shapes, the parameters (with the baselines' sample count

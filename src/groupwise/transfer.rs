@@ -27,6 +27,8 @@ pub fn transfer_block(
 ) -> Result<Vec<Transferred>> {
     let ref_in = match_input_for(reference.0, reference.1, params)?;
     let l = ref_in.samples.len();
+    // The mirror check (quality flags): a target that is the reference's mirror image.
+    let matching = params.matching.clone().with_mirror_check(true);
     let dense = params.matching.method == Method::Medial && params.density > 1;
     targets
         .par_iter()
@@ -51,7 +53,7 @@ pub fn transfer_block(
             } else {
                 (match_input_for(k, shape, params)?, None)
             };
-            let m = match_inputs_with(&ref_in, &target, [None, table.as_ref()], &params.matching)
+            let m = match_inputs_with(&ref_in, &target, [None, table.as_ref()], &matching)
                 .map_err(|e| e.in_shape(k, None))?;
             if let Some(p) = progress {
                 p.advance(1);
@@ -66,6 +68,7 @@ pub fn transfer_block(
                 reflected: m.reflected,
                 energy: m.energy,
                 pose_margin: m.pose_margin,
+                mirror_margin: m.mirror_margin,
             })
         })
         .collect()

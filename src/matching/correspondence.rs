@@ -80,6 +80,15 @@ pub struct Correspondence {
     /// [`Pose::Fixed`](super::Pose::Fixed), a single pose candidate, or no distinct candidate
     /// with a defined energy.
     pub pose_margin: Option<f64>,
+    /// How far the mirror image stays from fitting better, with
+    /// [`MatchParams::mirror_check`](super::MatchParams::mirror_check): the least energy of the
+    /// best mirrored poses (at most [`MIRROR_CANDIDATES`](crate::MIRROR_CANDIDATES), screened
+    /// as the unmirrored ones were, never chosen) over the best unmirrored one's at the same
+    /// resolution, [`MARGIN_FLOOR`](crate::MARGIN_FLOOR) added to both. Well below 1, `b`'s
+    /// mirror image fits `a` far better than `b` does: a left shape matched to a right one
+    /// without [`reflection`](super::MatchParams::reflection), whose correspondence cannot be
+    /// right. `None` without the check, with a single pose candidate, or with no energy.
+    pub mirror_margin: Option<f64>,
     /// Per pair, the partner's position on `b` as a continuous contour parameter (contour index
     /// `k + f` is `f` of the way from point `k` to `k + 1`). The sample's own index for every
     /// method but [`Method::Medial`] with [`MatchParams::refine`](super::MatchParams::refine),

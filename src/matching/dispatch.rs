@@ -110,10 +110,19 @@ pub(crate) fn match_inputs_with(
             .map(|c| trial(c.rotation - frame, c.reflected, Some(c.start)))
             .collect(),
     };
+    // The mirror check: the best mirrored poses screened beside the others, never chosen.
+    let mirrors: Vec<pose::Trial> = if params.checks_mirror() {
+        pose::mirror_candidates(a, b)
+            .into_iter()
+            .map(|c| trial(c.rotation - frame, true, Some(c.start)))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let (mut m, turned) = if poses == [trial(0.0, false, None)] {
         (match_in_frame(a, b, params, None)?, None)
     } else {
-        let (m, turned) = pose::best_pose(af, b, b_table, params, &poses)?;
+        let (m, turned) = pose::best_pose(af, b, b_table, params, &poses, &mirrors)?;
         (m, Some(turned))
     };
     if params.method == Method::Medial && params.refine {
@@ -242,6 +251,7 @@ pub(super) fn match_in_frame(
         rotation: 0.0,
         energy: None,
         pose_margin: None,
+        mirror_margin: None,
         positions_b: Vec::new(),
         reflected: false,
     };

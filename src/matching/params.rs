@@ -128,6 +128,12 @@ pub struct MatchParams {
     /// [`Method::Medial`]: refine the partners on `b` elastically within a band around the
     /// medial correspondence ([elastic refinement](crate#elastic-refinement)); default `true`.
     pub refine: bool,
+    /// With [`Pose::Auto`], no [`reflection`](Self::reflection) and more than one pose
+    /// candidate: also screen the best mirrored poses, never to choose one, only to report how
+    /// the mirror image fits ([`Correspondence::mirror_margin`](super::Correspondence::mirror_margin)).
+    /// Default `false` (a pairwise match is not slowed by it); groupwise landmarking turns it
+    /// on for its final transfers, which feed the quality flags.
+    pub mirror_check: bool,
 }
 
 /// Default [`MatchParams::regularization`].
@@ -154,6 +160,7 @@ impl Default for MatchParams {
             pose_candidates: 4,
             regularization: DEFAULT_REGULARIZATION,
             refine: true,
+            mirror_check: false,
         }
     }
 }
@@ -198,6 +205,17 @@ impl MatchParams {
     /// Sets [`pose_candidates`](Self::pose_candidates).
     pub fn with_pose_candidates(mut self, v: usize) -> Self {
         self.pose_candidates = v;
+        self
+    }
+    /// Whether the match screens the mirrored poses for
+    /// [`Correspondence::mirror_margin`](super::Correspondence::mirror_margin).
+    pub(crate) fn checks_mirror(&self) -> bool {
+        self.mirror_check && !self.reflection && self.pose == Pose::Auto && self.pose_candidates > 1
+    }
+
+    /// Sets [`mirror_check`](Self::mirror_check).
+    pub fn with_mirror_check(mut self, v: bool) -> Self {
+        self.mirror_check = v;
         self
     }
     /// Sets [`refine`](Self::refine).

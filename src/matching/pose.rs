@@ -74,16 +74,38 @@ pub(crate) fn candidates(
     reflection: bool,
     count: usize,
 ) -> Vec<PoseCandidate> {
+    let sides: &[bool] = if reflection { &[false, true] } else { &[false] };
+    candidates_on(a, b, sides, count)
+}
+
+/// At most this many of the mirrored poses are screened for [`MatchParams::mirror_check`]
+/// (the best of the mirrored shift scan's peaks). One: on the groups of `benches/group_gt.py
+/// --mirror` (seed 0, held out) two gave the same flags, and `mm.landmark` of 100 mixed MPEG-7
+/// masks took 7.0 s with two, 6.4 s with one and 5.8 s without the check (240 Momocs hearts:
+/// 2.43, 2.37 and 2.32 s).
+pub const MIRROR_CANDIDATES: usize = 1;
+
+/// The mirrored poses that [`MatchParams::mirror_check`] screens, best first.
+pub(crate) fn mirror_candidates(a: &MatchInput, b: &MatchInput) -> Vec<PoseCandidate> {
+    let mut out = candidates_on(a, b, &[true], MIRROR_CANDIDATES);
+    out.truncate(MIRROR_CANDIDATES);
+    out
+}
+
+/// [`candidates`] among the poses unmirrored (`false` in `sides`) and mirrored (`true`).
+fn candidates_on(
+    a: &MatchInput,
+    b: &MatchInput,
+    sides: &[bool],
+    count: usize,
+) -> Vec<PoseCandidate> {
     let r = super::REFERENCE_POINTS
         .min(a.contour.len())
         .min(b.contour.len());
     let za = centred(&reference_points_n(&a.contour, r));
     let na: f64 = za.iter().map(|p| p[0] * p[0] + p[1] * p[1]).sum();
     let mut found: Vec<PoseCandidate> = Vec::new();
-    for reflected in [false, true] {
-        if reflected && !reflection {
-            continue;
-        }
+    for &reflected in sides {
         let zb = if reflected {
             centred(&reference_points_n(&mirrored(&b.contour), r))
         } else {
@@ -289,12 +311,16 @@ pub(crate) fn pairs_rotation(
 ///
 /// `b_table`: `b`'s [`Turnable`] when the caller already has it (one `b` matched against many
 /// `a`); else it is built here if an unmirrored pose needs it.
+///
+/// `mirrors`: mirrored poses to screen only for [`Correspondence::mirror_margin`] (never
+/// chosen; [`MatchParams::mirror_check`]).
 pub(super) fn best_pose(
     a: &MatchInput,
     b: &MatchInput,
     b_table: Option<&Turnable>,
     params: &MatchParams,
     poses: &[Trial],
+    mirrors: &[Trial],
 ) -> Result<(Correspondence, Turned)> {
     // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
     // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
@@ -364,11 +390,13 @@ pub(super) fn best_pose(
     }
     let (best_key, best) =
         best.ok_or_else(|| Error::Infeasible("no pose candidate could be matched".to_string()))?;
+    let mirror = mirror_margin(a, screen, params, mirrors, best_key.energy);
     let chosen = best.trial();
     if std::ptr::eq(screen, b) {
         let (mut m, _, bt) = best.into_posed(b);
         m.energy = best_key.energy.is_finite().then_some(best_key.energy);
         m.pose_margin = pose_margin(&m, &[(&screened[..], Some(best_key.energy))]);
+        m.mirror_margin = mirror;
         return Ok((m, bt));
     }
     drop(best);
@@ -422,7 +450,30 @@ pub(super) fn best_pose(
         (&screened_only[..], Some(best_key.energy)),
     ];
     m.pose_margin = pose_margin(&m, &groups);
+    m.mirror_margin = mirror;
     Ok((m, bt))
+}
+
+/// [`Correspondence::mirror_margin`]: the least energy of the mirrored poses `mirrors`,
+/// screened on `screen` as the unmirrored poses were, over `best` (the best screened energy),
+/// [`MARGIN_FLOOR`] added to both. A mirrored pose that cannot be matched is passed over; `None`
+/// when no energy is defined (or no mirrors were given).
+fn mirror_margin(
+    a: &MatchInput,
+    screen: &MatchInput,
+    params: &MatchParams,
+    mirrors: &[Trial],
+    best: f64,
+) -> Option<f64> {
+    if !best.is_finite() {
+        return None;
+    }
+    mirrors
+        .iter()
+        .filter_map(|&t| Framed::new(a, screen, None, params, t).ok()?.energy)
+        .filter(|e| e.is_finite())
+        .reduce(f64::min)
+        .map(|e| (e + MARGIN_FLOOR) / (best + MARGIN_FLOOR))
 }
 
 /// The tie-break (step 5 of "Pose"): when the contenders within [`TIE_RATIO`] of the best

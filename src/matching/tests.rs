@@ -783,3 +783,61 @@ fn the_pose_energy_does_not_keep_the_error_of_the_map_at_the_first_point() {
     let energy = refine::energy(&a, &a, &pairs, 256, band).unwrap();
     assert!(energy < 0.01 * off, "energy {energy}, first pass {off}");
 }
+
+/// The mirror check: a hand's mirror image fits a hand far better mirrored, a turned copy
+/// does not, and the check changes nothing but the margin (it never chooses a mirrored pose).
+#[test]
+fn the_mirror_check_tells_a_mirror_image_and_changes_nothing_else() {
+    use crate::{Shape, ShapeParams};
+    let hands = crate::synthetic::hand_family(2, 5);
+    let shape = |pts: &[Point]| Shape::from_points(pts, &ShapeParams::default()).unwrap();
+    let a = shape(&hands[0]);
+    let t = 0.9f64;
+    let turned: Vec<Point> = hands[1]
+        .iter()
+        .map(|p| {
+            [
+                t.cos() * p[0] - t.sin() * p[1],
+                t.sin() * p[0] + t.cos() * p[1],
+            ]
+        })
+        .collect();
+    let mirror: Vec<Point> = hands[1]
+        .iter()
+        .rev()
+        .map(|p| [300.0 - p[0], p[1]])
+        .collect();
+    let checked = MatchParams::default().with_mirror_check(true);
+    let margin = |b: &Shape, params: &MatchParams| {
+        let (_, _, m) = match_shapes(&a, b, 1.0 / 3.0, None, 4, params).unwrap();
+        m
+    };
+    for (b, mirrored) in [(shape(&turned), false), (shape(&mirror), true)] {
+        let plain = margin(&b, &MatchParams::default());
+        let with = margin(&b, &checked);
+        assert_eq!(plain.mirror_margin, None);
+        let mm = with.mirror_margin.unwrap();
+        if mirrored {
+            assert!(mm < 0.5, "mirror image: margin {mm}");
+        } else {
+            assert!(mm > 1.0, "turned copy: margin {mm}");
+        }
+        assert!(!with.reflected);
+        assert_eq!(
+            Correspondence {
+                mirror_margin: None,
+                ..with
+            },
+            plain
+        );
+    }
+    // No check where it means nothing: with reflection, in a fixed pose, one candidate.
+    let b = shape(&mirror);
+    for params in [
+        checked.clone().with_reflection(true),
+        checked.clone().with_pose(Pose::Fixed),
+        checked.clone().with_pose_candidates(1),
+    ] {
+        assert_eq!(margin(&b, &params).mirror_margin, None, "{params:?}");
+    }
+}

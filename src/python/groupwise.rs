@@ -246,7 +246,8 @@ impl PyConfig {
 /// `match_block`'s result: costs and pair counts, (rows, cols).
 type BlockCosts<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>);
 /// `transfer_block`'s result: landmarks (T, L, 2), whether each was matched (T, L), and per
-/// target `(fallback, mean cost, rotation, reflected, elastic energy or NaN)` as floats (T, 5).
+/// target `(fallback, mean cost, rotation, reflected, elastic energy, pose margin, mirror
+/// margin)` as floats (T, 7), NaN where there is none.
 type BlockTransfers<'py> = (
     Bound<'py, PyArray3<f64>>,
     Bound<'py, PyArray2<bool>>,
@@ -347,6 +348,13 @@ impl PyGroupwiseResult {
     #[getter]
     fn energies<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         nan_where_none(&self.lm.energies).into_pyarray(py)
+    }
+    /// Per shape: how its mirror image fits the reference (`Correspondence.mirror_margin` of
+    /// its transfer match, the mirror check), (S,); NaN on the reference, with `reflection` or
+    /// a fixed pose, and where there is none.
+    #[getter]
+    fn mirror_margins<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        nan_where_none(&self.lm.mirror_margins).into_pyarray(py)
     }
     fn __repr__(&self) -> String {
         let (s, l, c) = self.sizes();
@@ -483,10 +491,11 @@ pub fn transfer_block<'py>(
                 f64::from(u8::from(t.reflected)),
                 t.energy.unwrap_or(f64::NAN),
                 t.pose_margin.unwrap_or(f64::NAN),
+                t.mirror_margin.unwrap_or(f64::NAN),
             ]
         })
         .collect();
-    let info = Array2::from_shape_vec((res.len(), 6), info)
+    let info = Array2::from_shape_vec((res.len(), 7), info)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let (pts, matched): (Vec<Vec<Point>>, Vec<Vec<bool>>) =
         res.into_iter().map(|t| (t.points, t.matched)).unzip();

@@ -146,9 +146,9 @@ impl Runner for PyRunner {
                 PyReadonlyArray2<'_, f64>,
             ) = item.extract()?;
             let (p, m, info) = (p.as_array(), m.as_array(), info.as_array());
-            if info.nrows() != p.shape()[0] || info.ncols() != 6 {
+            if info.nrows() != p.shape()[0] || info.ncols() != 7 {
                 return Err(PyValueError::new_err(format!(
-                    "transfer info must be ({}, 6), got {:?}",
+                    "transfer info must be ({}, 7), got {:?}",
                     p.shape()[0],
                     info.shape()
                 )));
@@ -165,6 +165,7 @@ impl Runner for PyRunner {
                     reflected: inf[3] != 0.0,
                     energy: inf[4].is_finite().then_some(inf[4]),
                     pose_margin: (!inf[5].is_nan()).then_some(inf[5]),
+                    mirror_margin: (!inf[6].is_nan()).then_some(inf[6]),
                 })
                 .collect())
         })

@@ -98,3 +98,21 @@ def test_every_wrong_member_of_a_held_out_group_is_flagged(stem: str, seed: int,
     assert not np.any(wrong & ~flagged), res.error[wrong & ~flagged]
     others = np.any([v for k, v in res.flags.items() if k != "unsure"], axis=0)
     assert not np.any(~wrong & others)
+
+
+def test_mirrored_members_are_flagged_as_mirror_images() -> None:
+    """``--mirror``: every second member flipped; the mirror flag marks the members that are
+    mirror images of the reference (a Kimia tool: asymmetric), and no other."""
+    path = gt.shape_paths("kimia", "heldout")[0]
+    members = bench.make_group(path, "kimia", "heldout", bench.group_seed(0, 0), 6, noisy=False,
+                               mirror=True)  # fmt: skip
+    plain = bench.make_group(path, "kimia", "heldout", bench.group_seed(0, 0), 6, noisy=False)
+    for k in (1, 3, 5):  # the odd members are the others flipped left to right
+        c, p = np.asarray(members[k].shape.contour), np.asarray(plain[k].shape.contour)
+        assert np.ptp(c[:, 0]) == pytest.approx(np.ptp(p[:, 0]), abs=1.0)
+        assert members[k].shape.area == pytest.approx(plain[k].shape.area, rel=1e-6)
+    counts = bench.mirror_counts("kimia:heldout:test", members, {})
+    assert counts["mirrors"] + counts["others"] == 5
+    assert counts["mirrors_flagged"] == counts["mirrors"] > 0
+    assert counts["others_flagged"] == 0
+    assert min(counts["mirrors_inverse_margin"]) > 2.0 > max(counts["others_inverse_margin"])

@@ -154,3 +154,45 @@ def test_table1_models_mirror_the_mirror_images_back(group):
     assert (
         table.results["xie_heng"].reflected is None or not table.results["xie_heng"].reflected.any()
     )
+
+
+def test_without_reflection_a_mirror_image_is_flagged(group):
+    polys, _ = group
+    lm = mm.landmark(polys, progress=None)
+    q = lm.quality
+    want = np.zeros(len(polys), dtype=bool)
+    want[8:] = True
+    np.testing.assert_array_equal(q.flag_mirror, want)
+    inv = 1.0 / lm.mirror_margins
+    assert np.all(inv[8:] > 2.0) and np.nanmax(inv[:8]) < 1.0, inv
+    assert np.isnan(lm.mirror_margins[lm.reference])
+    assert all("mirror image?" in " ".join(q.reasons(k)) for k in (8, 9))
+    assert any("reflection=True" in a for a in q.advice)
+    assert q.to_dict()["shapes"][8]["mirror_margin"] == pytest.approx(
+        lm.mirror_margins[8], abs=1e-4
+    )
+    # With reflection the copies are matched as mirror images: nothing to check, nothing flagged.
+    assert np.all(np.isnan(group[1].mirror_margins)) and not group[1].quality.flag_mirror.any()
+    fixed = mm.landmark(polys, pose="fixed", progress=None)
+    assert np.all(np.isnan(fixed.mirror_margins))
+
+
+def test_assess_mirror_margins():
+    t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    circle = np.c_[np.cos(t), np.sin(t)]
+    u = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    pts = np.stack([np.c_[np.cos(u), np.sin(u)]] * 4)
+    margins = [0.1, 0.49, 0.51, np.nan]
+    q = assess([circle] * 4, pts, mirror_margins=margins)
+    assert q.flag_mirror.tolist() == [True, True, False, False]
+    assert q.advice == [
+        "2 shapes look like mirror images of the reference: if the group mixes left and "
+        "right, landmark it with reflection=True (--reflection)"
+    ]
+    with_reference = assess([circle] * 4, pts, mirror_margins=margins, reference=0)
+    assert with_reference.flag_mirror.tolist() == [False, True, False, False]
+    assert not assess(
+        [circle] * 4, pts, mirror_margins=margins, mirror_margin_min=0.05
+    ).flagged.any()
+    with pytest.raises(ValueError, match="mirror_margins"):
+        assess([circle] * 4, pts, mirror_margins=[0.1])

@@ -152,6 +152,7 @@ def test_report_shows_pose_flags_and_the_groups_advice(
     assert flags["2"] == "unsure" and flags["0"] == ""
     text = out.read_text(encoding="utf-8")
     assert '<option value="unsure">' in text and '<option value="turned">' in text
+    assert '<option value="mirror">' in text
     assert "5 of 7 shapes have an unsure pose" in text
     assert "pose=&#x27;fixed&#x27;" in text
 

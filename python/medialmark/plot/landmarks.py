@@ -248,9 +248,9 @@ def plot_all_landmarks(
             reasons = quality.reasons(k) if quality is not None else []
             _finish(axx, None)
             if flagged:
-                axx.set_title(
-                    head + "\n" + "; ".join(reasons), fontsize=7.5, color="tab:red", wrap=True
-                )
+                # Wrapped to the panel (3.3 in: about 55 characters at 7.5 pt).
+                why = textwrap.fill("; ".join(reasons), width=55)
+                axx.set_title(head + "\n" + why, fontsize=7.5, color="tab:red")
             else:
                 axx.set_title(head, fontsize=8)
             frame = "tab:red" if flagged else ("tab:blue" if k == reference else None)
