@@ -277,6 +277,12 @@ class Landmarks(_PointSet):
         below 1 the shape is most likely a mirror image of the reference (a left hand among
         right ones), which cannot be matched right without ``reflection=True``. NaN on the
         reference, with ``reflection=True`` or ``pose="fixed"``, and where there is none.
+    consensus_ratios
+        (S,) for each shape the pose consensus re-matched near the group's rotation (turned
+        more than 60 degrees against a group whose rotations agree): the energy of that match
+        over its free match's. At most 1.25 the consensus match was kept; far above, the
+        outline itself says the shape is turned (a rotated image), and ``quality`` does not
+        flag it as turned. NaN for the shapes not re-matched.
     """
 
     points: npt.NDArray[np.float64]
@@ -299,6 +305,7 @@ class Landmarks(_PointSet):
     pose_margins: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     energies: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     mirror_margins: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    consensus_ratios: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
 
     @property
     def quality(self) -> Quality:
@@ -559,6 +566,7 @@ def landmark(
         pose_margins=raw.pose_margins,
         energies=raw.energies,
         mirror_margins=raw.mirror_margins,
+        consensus_ratios=raw.consensus_ratios,
     )
     return lm if n_landmarks is None else fit_landmark_count(lm, int(n_landmarks))
 

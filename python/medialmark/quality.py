@@ -35,7 +35,9 @@ what such failures change and flags the shapes where one of the measures is out 
     more than 60 degrees against the rest was most likely matched the wrong way round -- a
     near-circular or 2-fold outline does not fix its own rotation -- and ``pose="fixed"`` is
     the remedy. In a group of shapes in arbitrary poses the rotations do not agree and nothing
-    is flagged.
+    is flagged. Nor is a shape whose outline confirms its own pose: when the pose consensus's
+    re-match in the group's pose registers more than ``pose_confirm_ratio`` times worse
+    (``Landmarks.consensus_ratios``), the image itself is turned.
 ``pose_margin``
     How sure the pose of the shape's match is (``Landmarks.pose_margins``,
     ``Correspondence.pose_margin``): the elastic energy of the best other pose tried (60 degrees
@@ -82,6 +84,9 @@ FloatArray = npt.NDArray[np.float64]
 # When at least this share of the shapes with a pose margin (and at least two) are flagged
 # pose-unsure, the group's outlines likely do not fix their own rotation (Quality.advice).
 _UNSURE_SHARE = 0.5
+
+# Default pose_confirm_ratio of assess (see there).
+POSE_CONFIRM_RATIO = 3.0
 
 # Steps shorter than this fraction of the perimeter count as "no step": landmarks piled onto one
 # point project to parameters that differ by rounding only, and must not read as backward steps.
@@ -435,6 +440,8 @@ def assess(
     rotations: npt.ArrayLike | None = None,
     pose_offset: float = 60.0,
     pose_concentration: float = 0.5,
+    consensus_ratios: npt.ArrayLike | None = None,
+    pose_confirm_ratio: float = POSE_CONFIRM_RATIO,
     pose_margins: npt.ArrayLike | None = None,
     pose_margin_min: float = 1.25,
     energies: npt.ArrayLike | None = None,
@@ -443,6 +450,7 @@ def assess(
     reflected: npt.ArrayLike | None = None,
     mirror_margins: npt.ArrayLike | None = None,
     mirror_margin_min: float = 0.5,
+    mirror_min_energy_ratio: float = 0.5,
 ) -> Quality:
     """Measure and flag, per shape, the usual failures of a groupwise landmark result.
 
@@ -501,6 +509,11 @@ def assess(
         ``pose_concentration``. With a share p of a pre-aligned group flipped by 180 degrees
         the concentration is 1 - 2p, so 0.5 flags up to a quarter of the group; shapes in
         arbitrary poses have a concentration near 0.
+    consensus_ratios, pose_confirm_ratio
+        (S,) the energy of the pose consensus's re-match in the group's pose over the free
+        match's (``Landmarks.consensus_ratios``; NaN where none), and the ratio above which a
+        turned shape is not flagged: its outline fits the group's pose that much worse, so the
+        image is turned, not the match. None: every turned shape is flagged.
     pose_margins
         (S,) each shape's pose margin (``Landmarks.pose_margins``; NaN where none). None: no
         pose-margin flags.
@@ -526,9 +539,14 @@ def assess(
         (S,) bool: the shape was matched as a mirror image (``Landmarks.reflected``), so its
         landmarks go round it in the negative direction, and its order and gaps are measured
         that way. None: no shape is mirrored.
-    mirror_margins, mirror_margin_min
+    mirror_margins, mirror_margin_min, mirror_min_energy_ratio
         (S,) each shape's mirror margin (``Landmarks.mirror_margins``; NaN where none), and
-        the margin below which it is flagged as a likely mirror image. None: no mirror flags.
+        the margin below which it is flagged as a likely mirror image, unless (with
+        ``energies``) its own match's energy is under ``mirror_min_energy_ratio`` times the
+        group's median: a shape that registers with the reference far better than the group
+        does is matched right either way (an exact mirror copy of a mirror-symmetric
+        reference: MPEG-7 has such bells, jars and flies, at 0.04-0.4 times the median; the
+        mirror images of asymmetric shapes seen were at 0.87-7 times). None: no mirror flags.
         0.5 (the mirror fits twice as well): against the group's reference, the largest ratio
         of the unmirrored over the mirrored energy of a shape was 1.4 on groups with no mirror
         images (40 Momocs hearts and 40 fishes, the IMM contours, the 99 Kimia shapes by class,
@@ -627,6 +645,18 @@ def assess(
         conc = abs(mean)
         offsets = np.degrees(np.abs(np.angle(z * np.conj(mean) / max(conc, 1e-300))))
         flag_pose = np.asarray((offsets > pose_offset) & (conc >= pose_concentration), dtype=bool)
+        if consensus_ratios is not None:
+            ratios = np.asarray(consensus_ratios, dtype=np.float64).reshape(-1)
+            if ratios.shape != (s_count,):
+                raise ValueError(
+                    f"consensus_ratios: expected shape ({s_count},), got {ratios.shape}"
+                )
+            # The group's pose fits far worse: the outline confirms the shape's own pose.
+            flag_pose &= ~(np.nan_to_num(ratios, nan=-np.inf) > pose_confirm_ratio)
+        if reference is not None:
+            # The reference's landmarks are its own samples, however it is turned (the pose
+            # consensus leaves it alone too).
+            flag_pose[reference] = False
 
     margins: FloatArray | None = None
     flag_unsure: npt.NDArray[np.bool_] | None = None
@@ -646,6 +676,9 @@ def assess(
         if mirror.shape != (s_count,):
             raise ValueError(f"mirror_margins: expected shape ({s_count},), got {mirror.shape}")
         flag_mirror = np.asarray(np.nan_to_num(mirror, nan=np.inf) < mirror_margin_min)
+        if energy is not None:
+            # Registers far better than the group: the correspondence is not in doubt.
+            flag_mirror &= ~(np.nan_to_num(energy[1], nan=np.inf) < mirror_min_energy_ratio)
         if reference is not None:
             flag_mirror[reference] = False
 
@@ -685,10 +718,12 @@ def assess(
             "flag_fallback": flag_fallback,
             "pose_offset": pose_offset,
             "pose_concentration": pose_concentration,
+            "pose_confirm_ratio": pose_confirm_ratio,
             "pose_margin_min": pose_margin_min,
             "energy_z": energy_z,
             "min_energy_ratio": min_energy_ratio,
             "mirror_margin_min": mirror_margin_min,
+            "mirror_min_energy_ratio": mirror_min_energy_ratio,
         },
     )
 
@@ -714,7 +749,8 @@ def assess_landmarks(
     ----------
     lm
         The result: its shapes' contours, ``fallback``, ``transfer_costs``, ``rotations``,
-        ``pose_margins``, ``energies``, ``reflected``, ``mirror_margins`` and reference.
+        ``consensus_ratios``, ``pose_margins``, ``energies``, ``reflected``,
+        ``mirror_margins`` and reference.
     points
         Landmarks to assess instead of ``lm.points`` (e.g. slid along the outlines).
     **thresholds
@@ -730,6 +766,7 @@ def assess_landmarks(
         fallback=per_shape(lm, "fallback"),
         transfer_costs=per_shape(lm, "transfer_costs"),
         rotations=per_shape(lm, "rotations"),
+        consensus_ratios=per_shape(lm, "consensus_ratios"),
         pose_margins=per_shape(lm, "pose_margins"),
         energies=per_shape(lm, "energies"),
         reflected=per_shape(lm, "reflected"),

@@ -53,7 +53,8 @@ pub(super) fn consensus_outliers(
 /// shapes): the shapes turned against an agreeing group, re-matched to the reference `r` near
 /// the group's rotation, as `(shape, transfer)` for those whose consensus match is kept (elastic
 /// energy at most [`CONSENSUS_TOLERANCE`] times the free match's, `l` landmarks), in increasing
-/// order of the shape.
+/// order of the shape; and `(shape, that energy over the free match's)` for every shape
+/// re-matched where both energies are defined, kept or not.
 ///
 /// # Errors
 /// The errors of [`transfer_block`].
@@ -65,9 +66,10 @@ pub(super) fn rematch(
     reflected: &[bool],
     energies: &[Option<f64>],
     l: usize,
-) -> Result<Vec<(usize, Transferred)>> {
+) -> Result<Rematched> {
     let s = shapes.len();
     let mut kept = Vec::new();
+    let mut ratios = Vec::new();
     if params.consensus && params.matching.pose == Pose::Auto && s >= CONSENSUS_MIN_SHAPES {
         let near = consensus_outliers(rotations, reflected, r);
         if let Some((mean, outliers)) = near {
@@ -76,15 +78,24 @@ pub(super) fn rematch(
             let targets: Vec<(usize, &Shape)> = outliers.iter().map(|&k| (k, &shapes[k])).collect();
             let redo = transfer_block((r, &shapes[r]), &targets, &p, None)?;
             for (&k, t) in outliers.iter().zip(redo) {
-                let keep = match (t.energy, energies[k]) {
-                    (Some(e_near), Some(e_free)) => e_near <= CONSENSUS_TOLERANCE * e_free,
-                    _ => false,
+                let ratio = match (t.energy, energies[k]) {
+                    (Some(e_near), Some(e_free)) if e_free > 0.0 => Some(e_near / e_free),
+                    (Some(e_near), Some(_)) => Some(if e_near > 0.0 { f64::INFINITY } else { 1.0 }),
+                    _ => None,
                 };
+                if let Some(x) = ratio {
+                    ratios.push((k, x));
+                }
+                let keep = ratio.is_some_and(|x| x <= CONSENSUS_TOLERANCE);
                 if keep && t.points.len() == l {
                     kept.push((k, t));
                 }
             }
         }
     }
-    Ok(kept)
+    Ok((kept, ratios))
 }
+
+/// [`rematch`]'s result: the kept consensus transfers, and every re-matched shape's energy
+/// ratio (consensus over free).
+type Rematched = (Vec<(usize, Transferred)>, Vec<(usize, f64)>);

@@ -48,6 +48,12 @@ pub struct Landmarks {
     /// mirror check, [`Correspondence::mirror_margin`](crate::matching::Correspondence::mirror_margin));
     /// `None` on the reference, with `reflection` or a fixed pose, and where the match has none.
     pub mirror_margins: Vec<Option<f64>>,
+    /// Per shape the pose consensus re-matched near the group's rotation
+    /// ([`GroupwiseParams::consensus`](super::GroupwiseParams::consensus)): that match's elastic
+    /// energy over its free match's (kept when at most 1.25); `None` for the shapes it did not
+    /// try (the reference, mirrored shapes, shapes within 60° of an agreeing group, every shape
+    /// of a group whose rotations do not agree) and where an energy is undefined.
+    pub consensus_ratios: Vec<Option<f64>>,
     /// Row-major C × S number of corresponding pairs of each match.
     pub pair_counts: Vec<usize>,
 }
@@ -152,10 +158,16 @@ pub fn landmark_with(
     let rotations = per_shape(&done, |t| t.rotation, 0.0);
     let reflected = per_shape(&done, |t| t.reflected, false);
     let energies = per_shape(&done, |t| t.energy, None);
-    let near = consensus::rematch(shapes, r, &params, &rotations, &reflected, &energies, l)?;
+    let (near, tried) =
+        consensus::rematch(shapes, r, &params, &rotations, &reflected, &energies, l)?;
+    let mut consensus_ratios = vec![None; s];
+    for (k, ratio) in tried {
+        consensus_ratios[k] = Some(ratio);
+    }
     for (k, mut t) in near {
-        t.pose_margin = None; // placed at the group's pose, not chosen among candidates
-                              // The mirror check of the free match stands (the consensus match screens no mirror).
+        // Placed at the group's pose, not chosen among candidates; the mirror check of the
+        // free match stands (the consensus match screens no mirror).
+        t.pose_margin = None;
         t.mirror_margin = done[k].as_ref().and_then(|f| f.mirror_margin);
         done[k] = Some(t);
     }
@@ -192,6 +204,7 @@ pub fn landmark_with(
         pose_margins,
         energies,
         mirror_margins,
+        consensus_ratios,
     })
 }
 

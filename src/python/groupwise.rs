@@ -356,6 +356,12 @@ impl PyGroupwiseResult {
     fn mirror_margins<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         nan_where_none(&self.lm.mirror_margins).into_pyarray(py)
     }
+    /// Per shape the pose consensus re-matched near the group's rotation: that match's energy
+    /// over its free match's, (S,); NaN for the shapes it did not try.
+    #[getter]
+    fn consensus_ratios<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        nan_where_none(&self.lm.consensus_ratios).into_pyarray(py)
+    }
     fn __repr__(&self) -> String {
         let (s, l, c) = self.sizes();
         format!(

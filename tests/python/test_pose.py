@@ -187,6 +187,15 @@ def test_pose_consensus_keeps_genuinely_rotated_shapes():
         assert np.linalg.norm(back - up.points[k], axis=1).mean() / sq < 5e-3, k
     off = rot.quality.pose_offset
     assert off is not None and np.all(off[2:] < 60.0) and np.all(off[:2] > 120.0)
+    # Their re-match in the group's pose registers far worse: the outline confirms their own
+    # pose, so they are not flagged as turned; without that confirmation they would be.
+    ratios = rot.consensus_ratios
+    assert np.all(ratios[:2] > 3.0) and np.all(np.isnan(ratios[2:])), ratios
+    assert not rot.quality.flag_pose.any()
+    from medialmark.quality import assess_landmarks
+
+    unconfirmed = assess_landmarks(rot, pose_confirm_ratio=np.inf)
+    assert unconfirmed.flag_pose.tolist() == [True, True] + [False] * 8
 
 
 def test_quality_flags_a_shape_turned_against_an_agreeing_group():
@@ -203,6 +212,22 @@ def test_quality_flags_a_shape_turned_against_an_agreeing_group():
     # Arbitrary poses: no pose flags.
     q = assess([ellipse] * 6, pts, rotations=np.radians([0, 60, 120, 180, 240, 300]), reference=0)
     assert not q.flagged.any()
+    # The consensus's re-match in the group's pose: far worse confirms the shape's own pose.
+    ratios = [np.nan, np.nan, np.nan, 3.5, np.nan, np.nan]
+    q = assess([ellipse] * 6, pts, rotations=rotations, reference=0, consensus_ratios=ratios)
+    assert not q.flagged.any() and q.thresholds["pose_confirm_ratio"] == 3.0
+    q = assess([ellipse] * 6, pts, rotations=rotations, reference=0, consensus_ratios=[1.6] * 6)
+    assert q.flagged.tolist() == [False, False, False, True, False, False]
+    with pytest.raises(ValueError, match="consensus_ratios"):
+        assess([ellipse] * 6, pts, rotations=rotations, consensus_ratios=[1.0])
+    # The reference is the odd one out (the others all turned 180 degrees against it): its
+    # landmarks are its own samples, so it is not flagged, while without a reference it is.
+    rotations = np.radians([178.0, 0.0, 182.0, 178.0, 179.0, 181.0])
+    q = assess([ellipse] * 6, pts, rotations=rotations, reference=1)
+    assert q.pose_offset is not None and q.pose_offset[1] > 170.0
+    assert not q.flagged.any()
+    q = assess([ellipse] * 6, pts, rotations=rotations)
+    assert q.flagged.tolist() == [False, True, False, False, False, False]
 
 
 @pytest.mark.parametrize(("name", "most"), [("hearts", 2), ("nsfishes", 4)])

@@ -196,3 +196,12 @@ def test_assess_mirror_margins():
     ).flagged.any()
     with pytest.raises(ValueError, match="mirror_margins"):
         assess([circle] * 4, pts, mirror_margins=[0.1])
+    # A shape that registers with the reference far better than the group (an exact mirror
+    # copy of a mirror-symmetric reference) is matched right either way: not flagged.
+    pts8 = np.concatenate([pts, pts])
+    energies = [0.02, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.5]
+    low = [0.1] + [np.nan] * 6 + [0.1]
+    q = assess([circle] * 8, pts8, mirror_margins=low, energies=energies)
+    assert q.flag_mirror.tolist() == [False] * 7 + [True]
+    q = assess([circle] * 8, pts8, mirror_margins=low, energies=energies, mirror_min_energy_ratio=0)
+    assert q.flag_mirror.tolist() == [True] + [False] * 6 + [True]
