@@ -111,6 +111,7 @@ def match(
     regularization: float = DEFAULTS["regularization"],
     refine: bool = DEFAULTS["refine"],
     pose_candidates: int = DEFAULTS["pose_candidates"],
+    mirror_check: bool = DEFAULTS["mirror_check"],
     radial_bins: int = DEFAULTS["radial_bins"],
     angular_bins: int = DEFAULTS["angular_bins"],
     r_inner: float = DEFAULTS["r_inner"],
@@ -159,6 +160,12 @@ def match(
         rotations that fit about as well as the best (the copies of a near-symmetric shape: a
         six-armed device has six) are matched too, while fewer than 12 are. 1: the best
         rotation of the outlines' shift scan alone, no copies, no ranking.
+    mirror_check
+        ``pose="auto"`` without ``reflection``: also screen the best mirrored pose of ``b``,
+        never to choose it, and report how it fits (``Correspondence.mirror_margin``: its energy
+        over the chosen pose's; below 0.5 ``b`` is most likely a mirror image of ``a``, which
+        only ``reflection=True`` can match right). About a tenth slower; ``medialmark match``
+        turns it on, and groupwise landmarking runs it for every shape (``mirror_margins``).
     radial_bins, angular_bins, r_inner, r_outer
         Shape-context binning (Belongie's defaults).
 
@@ -190,6 +197,7 @@ def match(
         regularization=regularization,
         refine=refine,
         pose_candidates=pose_candidates,
+        mirror_check=mirror_check,
         radial_bins=radial_bins,
         angular_bins=angular_bins,
         r_inner=r_inner,

@@ -92,6 +92,7 @@ pub(crate) fn defaults_mapping<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAn
     d.set_item("regularization", m.regularization)?;
     d.set_item("refine", m.refine)?;
     d.set_item("pose_candidates", m.pose_candidates)?;
+    d.set_item("mirror_check", m.mirror_check)?;
     d.set_item("consensus", g.consensus)?;
     d.set_item("reference", g.reference.as_str())?;
     d.set_item("candidates", candidates)?;

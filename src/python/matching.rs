@@ -83,6 +83,7 @@ struct Recipe {
     regularization: f64,
     refine: bool,
     pose_candidates: i64,
+    mirror_check: bool,
 }
 
 impl PyCorrespondence {
@@ -133,6 +134,14 @@ impl PyCorrespondence {
     #[getter]
     fn pose_margin(&self) -> Option<f64> {
         self.m.pose_margin
+    }
+    /// With `mirror_check=True`: the elastic energy of `b`'s best mirrored pose (screened, never
+    /// chosen) over the chosen pose's; well below 1, `b`'s mirror image fits `a` far better
+    /// than `b` does (a left shape matched to a right one: try `reflection=True`). None without
+    /// the check, with `reflection=True`, `pose="fixed"` or `pose_candidates=1`.
+    #[getter]
+    fn mirror_margin(&self) -> Option<f64> {
+        self.m.mirror_margin
     }
     /// The elastic energy of this correspondence (the square-root-velocity distance of the two
     /// outlines registered near it, perimeters scaled to 1; 0 for equal outlines), which ranked
@@ -329,7 +338,8 @@ impl PyCorrespondence {
     rotation_invariant = match_defaults().shape_context.rotation_invariant,
     pose = match_defaults().pose.as_str(), reflection = match_defaults().reflection,
     density = int(DEFAULT_DENSITY), regularization = match_defaults().regularization,
-    refine = match_defaults().refine, pose_candidates = int(match_defaults().pose_candidates)))]
+    refine = match_defaults().refine, pose_candidates = int(match_defaults().pose_candidates),
+    mirror_check = match_defaults().mirror_check))]
 #[allow(clippy::too_many_arguments)]
 pub fn match_shapes(
     py: Python<'_>,
@@ -350,6 +360,7 @@ pub fn match_shapes(
     regularization: f64,
     refine: bool,
     pose_candidates: i64,
+    mirror_check: bool,
 ) -> PyResult<PyCorrespondence> {
     let recipe = Recipe {
         gamma,
@@ -367,6 +378,7 @@ pub fn match_shapes(
         regularization,
         refine,
         pose_candidates,
+        mirror_check,
     };
     let method = parse(method)?;
     let samples = samples.map(|v| count("samples", v)).transpose()?;
@@ -386,7 +398,8 @@ pub fn match_shapes(
         .with_reflection(reflection)
         .with_regularization(regularization)
         .with_refine(refine)
-        .with_pose_candidates(count("pose_candidates", pose_candidates)?);
+        .with_pose_candidates(count("pose_candidates", pose_candidates)?)
+        .with_mirror_check(mirror_check);
     let (sa, sb) = (Arc::clone(&a.inner), Arc::clone(&b.inner));
     let (ia, ib, m) = guarded(py, || {
         core_match(&sa, &sb, gamma, samples, density, &params)

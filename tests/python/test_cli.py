@@ -366,6 +366,29 @@ def test_match_reflection_reports_a_mirror_image(
     assert "mirrored" not in _match(capsys, str(a), str(b))
 
 
+def test_match_warns_when_b_is_a_mirror_image(
+    tmp_path: Path, hand: np.ndarray, capsys: pytest.CaptureFixture[str]
+) -> None:
+    a = write_outline(tmp_path / "a.csv", hand)
+    b = write_outline(tmp_path / "b.csv", _rotated(hand * [-1.0, 1.0], 40.0))
+    code, out, err = run_main(capsys, "match", str(a), str(b))
+    assert code == cli.EXIT_OK
+    direct = mm.match(a, b, mirror_check=True)
+    assert direct.mirror_margin is not None and direct.mirror_margin < 0.5
+    assert f"mirror margin: {direct.mirror_margin:.2f}" in out
+    assert "medialmark: warning: mirror image?" in err and "--reflection" in err
+    # The check chooses nothing: the match is the one without it.
+    plain = mm.match(a, b)
+    assert plain.mirror_margin is None
+    np.testing.assert_array_equal(plain.positions_b, direct.positions_b)
+    # The same hand turned: no warning; with --reflection nothing to check.
+    c = write_outline(tmp_path / "c.csv", _rotated(hand, 40.0))
+    code, out, err = run_main(capsys, "match", str(a), str(c))
+    assert "mirror margin: " in out and "mirror image?" not in err
+    code, out, err = run_main(capsys, "match", str(a), str(b), "--reflection")
+    assert "mirror margin" not in out and "mirror image?" not in err
+
+
 def test_match_xie_heng_writes_pairs(
     tmp_path: Path, hand: np.ndarray, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -14,8 +14,10 @@ from medialmark.cli._common import EXIT_OK, _eprint, _load_shapes, _shape_option
 from medialmark.cli._output import _csv_text, _figure, _plot_module, _write_text
 from medialmark.quality import assess
 
-# A pose margin below this marks the match's pose as unsure, as ``lm.quality`` does by default.
+# A pose margin below this marks the match's pose as unsure, and a mirror margin below this a
+# likely mirror image, as ``lm.quality`` does by default.
 POSE_MARGIN_MIN: float = inspect.signature(assess).parameters["pose_margin_min"].default
+MIRROR_MARGIN_MIN: float = inspect.signature(assess).parameters["mirror_margin_min"].default
 
 
 def _degrees(radians: float) -> float:
@@ -36,15 +38,23 @@ def _cmd_match(args: argparse.Namespace) -> int:
         samples=args.samples,
         pose=args.pose,
         reflection=args.reflection,
+        mirror_check=True,
     )
     pa, pb = np.asarray(m.points_a), np.asarray(m.points_b)
-    margin, energy = m.pose_margin, m.energy
+    margin, energy, mirror = m.pose_margin, m.energy, m.mirror_margin
     print(
         f"pairs: {len(pa)}  cost: {m.cost:.6g}  rotation: {_degrees(m.rotation):.1f} deg"
         + ("  mirrored" if m.reflected else "")
         + ("" if margin is None else f"  pose margin: {margin:.2f}")
         + ("" if energy is None else f"  energy: {energy:.4g}")
+        + ("" if mirror is None else f"  mirror margin: {mirror:.2f}")
     )
+    if mirror is not None and mirror < MIRROR_MARGIN_MIN:
+        _eprint(
+            "warning",
+            f"mirror image? b fits a {1.0 / mirror:.1f}x better mirrored (a left and a right "
+            "shape cannot be matched right without a reflection); try --reflection",
+        )
     if margin is not None and margin < POSE_MARGIN_MIN:
         _eprint(
             "warning",
