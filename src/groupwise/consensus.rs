@@ -23,13 +23,12 @@ const CONSENSUS_OFFSET: f64 = std::f64::consts::PI / 3.0;
 /// stays far better on pre-aligned near-circular contours (IMM 1.5).
 const CONSENSUS_TOLERANCE: f64 = 1.25;
 
-/// The group's mean rotation and the shapes (not the reference, not mirrored) turned more than
-/// [`CONSENSUS_OFFSET`] from it, when the rotations agree ([`CONSENSUS_CONCENTRATION`]).
-pub(super) fn consensus_outliers(
-    rotations: &[f64],
-    reflected: &[bool],
-    reference: usize,
-) -> Option<(f64, Vec<usize>)> {
+/// The group's mean rotation and the shapes (not the reference) turned more than
+/// [`CONSENSUS_OFFSET`] from it, when the rotations agree ([`CONSENSUS_CONCENTRATION`]). A
+/// mirrored shape's rotation (after its mirroring, x → −x) is that of its unmirrored partner
+/// in a pre-aligned group, so mirrored shapes are counted and re-matched alike (mirrored
+/// again, or not, near the group's rotation: [`Pose::Near`] with `reflection`).
+pub(super) fn consensus_outliers(rotations: &[f64], reference: usize) -> Option<(f64, Vec<usize>)> {
     let n = rotations.len().max(1) as f64;
     let (c, s) = rotations
         .iter()
@@ -42,7 +41,6 @@ pub(super) fn consensus_outliers(
     let out: Vec<usize> = (0..rotations.len())
         .filter(|&k| {
             k != reference
-                && !reflected[k]
                 && crate::matching::pose::angle_between(rotations[k], mean) > CONSENSUS_OFFSET
         })
         .collect();
@@ -63,7 +61,6 @@ pub(super) fn rematch(
     r: usize,
     params: &GroupwiseParams,
     rotations: &[f64],
-    reflected: &[bool],
     energies: &[Option<f64>],
     l: usize,
 ) -> Result<Rematched> {
@@ -71,7 +68,7 @@ pub(super) fn rematch(
     let mut kept = Vec::new();
     let mut ratios = Vec::new();
     if params.consensus && params.matching.pose == Pose::Auto && s >= CONSENSUS_MIN_SHAPES {
-        let near = consensus_outliers(rotations, reflected, r);
+        let near = consensus_outliers(rotations, r);
         if let Some((mean, outliers)) = near {
             let mut p = params.clone();
             p.matching.pose = Pose::Near(mean);

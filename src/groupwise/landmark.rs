@@ -156,10 +156,8 @@ pub fn landmark_with(
         }
     }
     let rotations = per_shape(&done, |t| t.rotation, 0.0);
-    let reflected = per_shape(&done, |t| t.reflected, false);
     let energies = per_shape(&done, |t| t.energy, None);
-    let (near, tried) =
-        consensus::rematch(shapes, r, &params, &rotations, &reflected, &energies, l)?;
+    let (near, tried) = consensus::rematch(shapes, r, &params, &rotations, &energies, l)?;
     let mut consensus_ratios = vec![None; s];
     for (k, ratio) in tried {
         consensus_ratios[k] = Some(ratio);

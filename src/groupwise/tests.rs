@@ -11,16 +11,14 @@ fn consensus_needs_agreeing_rotations_and_picks_the_turned_ones() {
     let pi = std::f64::consts::PI;
     // Pre-aligned, one flipped: the flipped one (not the reference) is the outlier.
     let rot = [0.0, 0.05, -0.04, pi, 0.02, 0.01];
-    let (mean, out) = consensus_outliers(&rot, &[false; 6], 0).unwrap();
+    let (mean, out) = consensus_outliers(&rot, 0).unwrap();
     assert!(mean.abs() < 0.1);
     assert_eq!(out, vec![3]);
-    // Mirrored shapes are left alone.
-    let mut refl = [false; 6];
-    refl[3] = true;
-    assert!(consensus_outliers(&rot, &refl, 0).is_none());
+    // The reference is never an outlier, however it is turned: nothing to re-match.
+    assert!(consensus_outliers(&[pi, 0.0, 0.05, -0.04, 0.02, 0.01], 0).is_none());
     // Arbitrary poses do not agree.
     let spread: Vec<f64> = (0..8).map(|k| k as f64 * pi / 4.0).collect();
-    assert!(consensus_outliers(&spread, &[false; 8], 0).is_none());
+    assert!(consensus_outliers(&spread, 0).is_none());
 }
 use crate::shape::ShapeParams;
 use crate::synthetic;

@@ -104,6 +104,10 @@ pub(crate) fn match_inputs_with(
     let poses: Vec<pose::Trial> = match params.pose {
         Pose::Fixed if params.reflection => vec![trial(0.0, false, None), trial(0.0, true, None)],
         Pose::Fixed => vec![trial(0.0, false, None)],
+        // Near a known rotation: mirrored there too when a reflection may be taken.
+        Pose::Near(r) if params.reflection => {
+            vec![trial(r - frame, false, None), trial(r - frame, true, None)]
+        }
         Pose::Near(r) => vec![trial(r - frame, false, None)],
         Pose::Auto => pose::candidates(a, b, params.reflection, params.pose_candidates)
             .into_iter()

@@ -64,7 +64,9 @@ pub enum Pose {
     Fixed,
     /// The rotation of `b` relative to `a` is known to be about this many radians
     /// (counter-clockwise in x, y; [`Correspondence::rotation`](super::Correspondence::rotation)'s
-    /// convention): `b` is matched there, then the rotation is refined as with [`Pose::Auto`].
+    /// convention): `b` is matched there (mirrored there too with
+    /// [`MatchParams::reflection`], the better of the two kept), then the rotation is refined
+    /// as with [`Pose::Auto`].
     /// Groupwise landmarking uses it for its pose consensus ([`GroupwiseParams::consensus`](crate::GroupwiseParams::consensus)).
     Near(f64),
 }

@@ -205,3 +205,22 @@ def test_assess_mirror_margins():
     assert q.flag_mirror.tolist() == [False] * 7 + [True]
     q = assess([circle] * 8, pts8, mirror_margins=low, energies=energies, mirror_min_energy_ratio=0)
     assert q.flag_mirror.tolist() == [True] + [False] * 6 + [True]
+
+
+def test_a_turned_mirror_image_is_confirmed_by_the_pose_consensus(group):
+    """A mirror image also turned by 90 degrees in a pre-aligned group: the consensus re-matches
+    it near the group's rotation (mirrored again), finds it fits far worse there, and leaves it
+    as matched, unflagged; its landmarks are the original's mirrored and turned."""
+    polys, lm = group
+    t = np.radians(90.0)
+    turn = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+    turned = polys[9] @ turn.T
+    with_turned = mm.landmark([*polys[:9], turned], reflection=True, progress=None)
+    assert with_turned.reflected[9]
+    assert with_turned.consensus_ratios[9] > 3.0, with_turned.consensus_ratios
+    q = with_turned.quality
+    assert not q.flagged[9], q.reasons(9)
+    expected = lm.points[9] @ turn.T
+    size = np.sqrt(with_turned.shapes[9].area)
+    err = np.linalg.norm(with_turned.points[9] - expected, axis=1)
+    assert np.median(err) / size < 0.01
