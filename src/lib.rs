@@ -434,7 +434,7 @@ pub use error::{Error, Result};
 pub use geometry::Point;
 pub use groupwise::{
     landmark, landmark_with, GroupwiseParams, Landmarks, Progress, Reference, Unmatched,
-    AUTO_EXACT_LIMIT,
+    AUTO_EXACT_LIMIT, CONSENSUS_CONCENTRATION, CONSENSUS_OFFSET_DEGREES,
 };
 pub use lfs::local_feature_size;
 pub use mask::{binarize, largest_component, read_mask, Component, Mask, MaskParams, Pixels};

@@ -10,7 +10,11 @@ __version__: str
 #: The default of every keyword argument of `match_shapes` and `GroupwiseConfig`, from the Rust
 #: core's `Default` impls (read-only).
 DEFAULTS: Mapping[str, Any]
+#: The pose consensus's rule, shared by the quality flags' turned test: ``offset`` (degrees) and
+#: ``concentration`` (read-only).
+CONSENSUS: Mapping[str, float]
 __all__ = [
+    "CONSENSUS",
     "DEFAULTS",
     "BlockContext",
     "Correspondence",

@@ -72,6 +72,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from medialmark._core import CONSENSUS
 from medialmark.contour import contour_parameter
 
 if TYPE_CHECKING:
@@ -438,8 +439,8 @@ def assess(
     min_cost_group: int = 5,
     flag_fallback: bool = True,
     rotations: npt.ArrayLike | None = None,
-    pose_offset: float = 60.0,
-    pose_concentration: float = 0.5,
+    pose_offset: float = CONSENSUS["offset"],
+    pose_concentration: float = CONSENSUS["concentration"],
     consensus_ratios: npt.ArrayLike | None = None,
     pose_confirm_ratio: float = POSE_CONFIRM_RATIO,
     pose_margins: npt.ArrayLike | None = None,
@@ -508,7 +509,9 @@ def assess(
         rotation, when the rotations' concentration (mean resultant length) is at least
         ``pose_concentration``. With a share p of a pre-aligned group flipped by 180 degrees
         the concentration is 1 - 2p, so 0.5 flags up to a quarter of the group; shapes in
-        arbitrary poses have a concentration near 0.
+        arbitrary poses have a concentration near 0. The defaults (60 and 0.5) are the pose
+        consensus's own rule (``medialmark._core.CONSENSUS``), so the shapes flagged as turned
+        are the ones it re-matched and did not move.
     consensus_ratios, pose_confirm_ratio
         (S,) the energy of the pose consensus's re-match in the group's pose over the free
         match's (``Landmarks.consensus_ratios``; NaN where none), and the ratio above which a

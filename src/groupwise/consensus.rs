@@ -11,9 +11,9 @@ use crate::shape::Shape;
 const CONSENSUS_MIN_SHAPES: usize = 5;
 /// The rotations agree when their mean resultant length is at least this: with a share p of a
 /// pre-aligned group flipped by 180° it is 1 − 2p, so up to a quarter of the group.
-const CONSENSUS_CONCENTRATION: f64 = 0.5;
-/// A shape turned more than this (radians, 60°) from the group's mean rotation is re-matched.
-const CONSENSUS_OFFSET: f64 = std::f64::consts::PI / 3.0;
+pub const CONSENSUS_CONCENTRATION: f64 = 0.5;
+/// A shape turned more than this (degrees) from the group's mean rotation is re-matched.
+pub const CONSENSUS_OFFSET_DEGREES: f64 = 60.0;
 /// The consensus match is kept when its elastic energy is at most this multiple of the free
 /// match's: the outline fits about as well in the group's pose, so the outline alone does not
 /// decide and the group does. Measured (groupwise human-landmark error, % of the perimeter):
@@ -24,7 +24,7 @@ const CONSENSUS_OFFSET: f64 = std::f64::consts::PI / 3.0;
 const CONSENSUS_TOLERANCE: f64 = 1.25;
 
 /// The group's mean rotation and the shapes (not the reference) turned more than
-/// [`CONSENSUS_OFFSET`] from it, when the rotations agree ([`CONSENSUS_CONCENTRATION`]). A
+/// [`CONSENSUS_OFFSET_DEGREES`] from it, when the rotations agree ([`CONSENSUS_CONCENTRATION`]). A
 /// mirrored shape's rotation (after its mirroring, x → −x) is that of its unmirrored partner
 /// in a pre-aligned group, so mirrored shapes are counted and re-matched alike (mirrored
 /// again, or not, near the group's rotation: [`Pose::Near`] with `reflection`).
@@ -41,7 +41,8 @@ pub(super) fn consensus_outliers(rotations: &[f64], reference: usize) -> Option<
     let out: Vec<usize> = (0..rotations.len())
         .filter(|&k| {
             k != reference
-                && crate::matching::pose::angle_between(rotations[k], mean) > CONSENSUS_OFFSET
+                && crate::matching::pose::angle_between(rotations[k], mean)
+                    > CONSENSUS_OFFSET_DEGREES.to_radians()
         })
         .collect();
     (!out.is_empty()).then_some((mean, out))

@@ -20,6 +20,7 @@ mod runner_tests;
 #[cfg(test)]
 mod tests;
 
+pub use consensus::{CONSENSUS_CONCENTRATION, CONSENSUS_OFFSET_DEGREES};
 pub use cost::{cost_block, resolve};
 pub use landmark::{landmark, landmark_with, Landmarks};
 pub use params::GroupwiseParams;

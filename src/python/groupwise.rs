@@ -67,6 +67,17 @@ fn sampled() -> (usize, usize, u64) {
     }
 }
 
+/// `medialmark._core.CONSENSUS`: the pose consensus's rule (`offset`, degrees: a shape turned
+/// more than this from the group's mean rotation; `concentration`: when the rotations' mean
+/// resultant length is at least this), which the quality flags' turned test shares, as a
+/// read-only mapping.
+pub(crate) fn consensus_mapping<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    let d = PyDict::new(py);
+    d.set_item("offset", crate::CONSENSUS_OFFSET_DEGREES)?;
+    d.set_item("concentration", crate::CONSENSUS_CONCENTRATION)?;
+    py.import("types")?.getattr("MappingProxyType")?.call1((d,))
+}
+
 /// `medialmark._core.DEFAULTS`: the default of every keyword argument of `match_shapes` and
 /// `GroupwiseConfig` (and so of `medialmark.match` and `medialmark.landmark`), read from the
 /// core's `Default` impls, as a read-only mapping.

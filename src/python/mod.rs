@@ -39,6 +39,7 @@ mod _core {
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
         m.add("DEFAULTS", super::groupwise::defaults_mapping(m.py())?)?;
+        m.add("CONSENSUS", super::groupwise::consensus_mapping(m.py())?)?;
         // InvalidInputError, DegenerateShapeError, ImageReadError: built at run time (two bases).
         super::errors::add_dynamic(m)?;
         super::runner::init_fork_guard();

@@ -336,3 +336,17 @@ def test_the_energy_measures_how_far_the_outlines_stay_apart_once_registered():
     assert mm.match(hands[0], hands[1], pose="fixed", refine=False).energy is None
     assert mm.match(hands[0], hands[1], method="xie_heng").energy is not None  # its poses
     assert mm.match(hands[0], hands[1], method="xie_heng", pose="fixed").energy is None
+
+
+def test_the_turned_flag_and_the_pose_consensus_share_one_rule():
+    import inspect
+
+    from medialmark import _core
+    from medialmark.quality import assess
+
+    p = inspect.signature(assess).parameters
+    assert dict(_core.CONSENSUS) == {"offset": 60.0, "concentration": 0.5}
+    assert p["pose_offset"].default == _core.CONSENSUS["offset"]
+    assert p["pose_concentration"].default == _core.CONSENSUS["concentration"]
+    with pytest.raises(TypeError):
+        _core.CONSENSUS["offset"] = 10.0  # type: ignore[index]
