@@ -317,7 +317,7 @@ class Landmarks(_PointSet):
 
     @property
     def quality(self) -> Quality:
-        """Per-shape quality flags: fallback, largest gap, order breaks, cost outliers.
+        """Per-shape quality flags: fallback, gap, order, cost, fit, turned, unsure pose, mirror.
 
         See :func:`medialmark.quality.assess` for the measures and thresholds.
         """
