@@ -174,26 +174,6 @@ class Quality:
     mirror_margin: FloatArray | None = None
     flag_mirror: npt.NDArray[np.bool_] | None = None
 
-    def _mirror_flags(self) -> npt.NDArray[np.bool_]:
-        if self.flag_mirror is None:
-            return np.zeros(len(self.max_gap), dtype=bool)
-        return self.flag_mirror
-
-    def _energy_flags(self) -> npt.NDArray[np.bool_]:
-        if self.flag_energy is None:
-            return np.zeros(len(self.max_gap), dtype=bool)
-        return self.flag_energy
-
-    def _pose_flags(self) -> npt.NDArray[np.bool_]:
-        if self.flag_pose is None:
-            return np.zeros(len(self.max_gap), dtype=bool)
-        return self.flag_pose
-
-    def _unsure_flags(self) -> npt.NDArray[np.bool_]:
-        if self.flag_pose_unsure is None:
-            return np.zeros(len(self.max_gap), dtype=bool)
-        return self.flag_pose_unsure
-
     @property
     def flag_kinds(self) -> dict[str, npt.NDArray[np.bool_]]:
         """Each test's (S,) bool flags by short name.
@@ -203,15 +183,19 @@ class Quality:
         (``flag_pose_unsure``) and ``mirror`` (``flag_mirror``); the fit, pose and mirror ones
         are all False when no energies, rotations or margins were given.
         """
+        none = np.zeros(len(self.max_gap), dtype=bool)
+        optional = {
+            "fit": self.flag_energy,
+            "turned": self.flag_pose,
+            "unsure": self.flag_pose_unsure,
+            "mirror": self.flag_mirror,
+        }
         return {
             "fallback": self.flag_fallback,
             "gap": self.flag_gap,
             "order": self.flag_order,
             "cost": self.flag_cost,
-            "fit": self._energy_flags(),
-            "turned": self._pose_flags(),
-            "unsure": self._unsure_flags(),
-            "mirror": self._mirror_flags(),
+            **{name: none if f is None else f for name, f in optional.items()},
         }
 
     @property
@@ -247,7 +231,7 @@ class Quality:
         out = []
         if self.pose_margin is not None:
             with_margin = int(np.isfinite(self.pose_margin).sum())
-            unsure = int(self._unsure_flags().sum())
+            unsure = int(self.flag_kinds["unsure"].sum())
             if unsure >= 2 and unsure >= _UNSURE_SHARE * with_margin:
                 out.append(
                     f"{unsure} of {with_margin} shapes have an unsure pose: these outlines may "
@@ -255,7 +239,7 @@ class Quality:
                     "shapes are pre-aligned, compare them as given with pose='fixed' "
                     "(--pose fixed)"
                 )
-        mirrored = int(self._mirror_flags().sum())
+        mirrored = int(self.flag_kinds["mirror"].sum())
         if mirrored >= 2:
             out.append(
                 f"{mirrored} shapes look like mirror images of the reference: if the group "
@@ -272,6 +256,7 @@ class Quality:
         if not -self.n_shapes <= k < self.n_shapes:
             raise IndexError(f"shape {k} out of range for {self.n_shapes} shapes")
         out = []
+        kinds = self.flag_kinds
         if self.flag_fallback[k]:
             out.append("fallback")
         if self.flag_gap[k]:
@@ -283,17 +268,17 @@ class Quality:
             out.append(
                 f"cost outlier z={self.cost_score[k]:.1f} ({self.cost_ratio[k]:.1f}x median)"
             )
-        if self._energy_flags()[k] and self.energy_score is not None:
+        if kinds["fit"][k] and self.energy_score is not None:
             ratio = np.nan if self.energy_ratio is None else self.energy_ratio[k]
             out.append(f"fit outlier: energy z={self.energy_score[k]:.1f} ({ratio:.1f}x median)")
-        if self._pose_flags()[k] and self.pose_offset is not None:
+        if kinds["turned"][k] and self.pose_offset is not None:
             out.append(
                 f"turned {self.pose_offset[k]:.0f} deg against the group "
                 "(pre-aligned shapes? try pose='fixed')"
             )
-        if self._unsure_flags()[k] and self.pose_margin is not None:
+        if kinds["unsure"][k] and self.pose_margin is not None:
             out.append(f"pose unsure: another pose fits within {self.pose_margin[k]:.2f}x")
-        if self._mirror_flags()[k] and self.mirror_margin is not None:
+        if kinds["mirror"][k] and self.mirror_margin is not None:
             out.append(
                 f"mirror image? it fits {1.0 / self.mirror_margin[k]:.1f}x better mirrored "
                 "(try reflection=True)"
