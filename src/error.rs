@@ -43,7 +43,7 @@ pub enum Error {
         second: usize,
     },
     /// An image file could not be read or decoded.
-    #[error("cannot read image {path}: {source}")]
+    #[error("{path}: not a readable image: {source}")]
     Image {
         /// The file that was being read.
         path: PathBuf,

@@ -164,10 +164,23 @@ fn read_errors() {
     }
     let text = dir.join("not_an_image.png");
     std::fs::write(&text, b"hello, this is not a png").unwrap();
-    assert!(matches!(
-        read_mask(&text, &MaskParams::default()),
-        Err(Error::Image { .. })
-    ));
+    let err = read_mask(&text, &MaskParams::default()).unwrap_err();
+    assert!(matches!(err, Error::Image { .. }), "{err:?}");
+    // The message starts with the file, as every error naming one does.
+    let message = err.to_string();
+    assert!(
+        message.starts_with(&format!("{}: not a readable image: ", text.display())),
+        "{message}"
+    );
+    // An empty file says so, not what a decoder makes of no bytes.
+    let empty = dir.join("empty.png");
+    std::fs::write(&empty, b"").unwrap();
+    let err = read_mask(&empty, &MaskParams::default()).unwrap_err();
+    assert!(matches!(err, Error::Image { .. }), "{err:?}");
+    assert!(
+        err.to_string().ends_with("the file is empty (0 bytes)"),
+        "{err}"
+    );
     // a truncated real file
     if let Some(f) = files("kimia99_rotnorm", "png") {
         let bytes = std::fs::read(&f[0]).unwrap();

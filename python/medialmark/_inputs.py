@@ -30,8 +30,13 @@ __all__ = [
     "DROPPED_SHARE_WARNING",
     "IMAGE_SUFFIXES",
     "OUTLINE_SUFFIXES",
+    "SMALL_AREA_WARNING",
+    "BorderWarning",
     "BuiltShapes",
+    "FragmentWarning",
+    "InputWarning",
     "ShapeLike",
+    "SmallShapeWarning",
     "as_shape",
     "build_shapes",
     "expand_inputs",
@@ -95,23 +100,77 @@ def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
 DROPPED_SHARE_WARNING = 0.2
 
 
+#: Area (px²) of a mask's shape below which :func:`as_shape` warns: a 4 × 4 pixel blob is
+#: about 15 px² once smoothed, a single pixel 0.5.
+SMALL_AREA_WARNING = 16.0
+
+
+class InputWarning(UserWarning):
+    """A warning about one input, which it names (``source``) at the start of its message."""
+
+    #: What is wrong, for a line that reports several inputs at once.
+    summary = ""
+
+    def __init__(self, source: str, message: str) -> None:
+        super().__init__(f"{source}: {message}")
+        self.source = source
+
+
+class BorderWarning(InputWarning):
+    """A mask's kept component touches the image border (:func:`as_shape`)."""
+
+    summary = (
+        "the shape touches the image border: it may be cut off, or the foreground may be the "
+        "background (invert?)"
+    )
+
+
+class SmallShapeWarning(InputWarning):
+    """A mask's shape is a speck (area under :data:`SMALL_AREA_WARNING`, :func:`as_shape`)."""
+
+    summary = (
+        f"the shape is a speck (under {SMALL_AREA_WARNING:g} px²): an empty or failed segmentation?"
+    )
+
+
+class FragmentWarning(InputWarning):
+    """A mask's dropped components held a large share of its foreground (:func:`as_shape`)."""
+
+    summary = (
+        f"the dropped components held over {DROPPED_SHARE_WARNING:.0%} of the foreground: a "
+        "fragmented mask, or the wrong threshold?"
+    )
+
+
 def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None:
-    """Warn when the kept component touches the image border or the dropped ones are large.
+    """Warn when the kept component is a speck or touches the border, or the dropped are large.
 
     ``size`` is the image's (height, width). The contour runs along pixel edges, so a component
     with a pixel in column 0 has contour points at x = -0.5; smoothing keeps the contour inside
     the convex hull of the traced one, so a component one pixel away stays at x >= 0.5.
     """
+    if shape.area < SMALL_AREA_WARNING:
+        warnings.warn(
+            SmallShapeWarning(
+                source,
+                f"the shape is a speck of {shape.area:.2g} px² (under {SMALL_AREA_WARNING:g}): "
+                "its outline cannot carry meaningful landmarks; an empty or failed "
+                "segmentation?",
+            ),
+            stacklevel=3,
+        )
     dropped = list(shape.dropped_components)
     if dropped:
         lost = float(sum(dropped))
         share = lost / (lost + shape.area)
         if share > DROPPED_SHARE_WARNING:
             warnings.warn(
-                f"{source}: the dropped components held {share:.0%} of the foreground "
-                f"(only the largest of {len(dropped) + 1} is kept): a fragmented mask, or the "
-                "wrong threshold?",
-                UserWarning,
+                FragmentWarning(
+                    source,
+                    f"the dropped components held {share:.0%} of the foreground (only the "
+                    f"largest of {len(dropped) + 1} is kept): a fragmented mask, or the wrong "
+                    "threshold?",
+                ),
                 stacklevel=3,
             )
     if size is None:
@@ -131,9 +190,11 @@ def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None
     ]
     if sides:
         warnings.warn(
-            f"{source}: the shape touches the image border ({', '.join(sides)}): it may be cut "
-            "off, or the foreground may be the background (invert?)",
-            UserWarning,
+            BorderWarning(
+                source,
+                f"the shape touches the image border ({', '.join(sides)}): it may be cut off, "
+                "or the foreground may be the background (invert?)",
+            ),
             stacklevel=3,
         )
 
@@ -182,7 +243,8 @@ def expand_inputs(
     bad : list of (str, str)
         Items that name nothing, with the reason.
     skipped : list of Path
-        Files of a folder listing that are not outlines (see :func:`skipped_note`).
+        Files of a folder listing that are not read: outline-suffixed files that are not
+        outlines, and files of any other suffix (hidden files aside; see :func:`skipped_note`).
     """
     if isinstance(items, (str, os.PathLike)):
         items = [items]
@@ -198,14 +260,21 @@ def expand_inputs(
                 (f for f in p.iterdir() if f.is_file() and f.suffix.lower() in suffixes),
                 key=_natural_key,
             )
+            # Files of other kinds are not read, but named (one note), so none vanishes unseen.
+            passed = [
+                f
+                for f in p.iterdir()
+                if f.is_file() and not f.name.startswith(".") and f.suffix.lower() not in suffixes
+            ]
             for f in files:
                 if f.suffix.lower() in OUTLINE_SUFFIXES:
                     try:
                         read_outline(f)
                     except ValueError:
-                        skipped.append(f)
+                        passed.append(f)
                         continue
                 found.append(f)
+            skipped.extend(sorted(passed, key=_natural_key))
             if not files:
                 bad.append((item, "no image or outline files in this folder"))
         elif p.exists():
@@ -230,10 +299,34 @@ def expand_inputs(
 
 def skipped_note(skipped: list[Path]) -> str:
     """Return the one-line note on the files :func:`expand_inputs` skipped."""
-    return (
-        f"skipped {len(skipped)} file{'s' if len(skipped) != 1 else ''} of the input folders "
-        f"that are not outlines (two numeric columns x, y): {', '.join(map(str, skipped))}"
+    suffixes = IMAGE_SUFFIXES | OUTLINE_SUFFIXES
+    images, outlines = " ".join(sorted(IMAGE_SUFFIXES)), " ".join(sorted(OUTLINE_SUFFIXES))
+    kinds = (
+        (
+            (
+                "is not an outline (two numeric columns x, y)",
+                "are not outlines (two numeric columns x, y)",
+            ),
+            [f for f in skipped if f.suffix.lower() in suffixes],
+        ),
+        (
+            (
+                f"is neither an image ({images}) nor an outline ({outlines})",
+                f"are neither images ({images}) nor outlines ({outlines})",
+            ),
+            [f for f in skipped if f.suffix.lower() not in suffixes],
+        ),
     )
+    parts: list[str] = []
+    for (one, many), files in kinds:
+        if files:
+            where = "" if parts else " of the input folders"
+            n = len(files)
+            parts.append(
+                f"{n} file{'s' if n != 1 else ''}{where} that {one if n == 1 else many}: "
+                + ", ".join(map(str, files))
+            )
+    return "skipped " + "; and ".join(parts)
 
 
 def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
@@ -248,8 +341,9 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
     refused like an (H, W, 3) array unless a ``threshold`` is given, which reads it as grey
     levels, or it has transparent pixels (they are the background, as :meth:`Shape.from_mask`
     documents). Masks are checked more than :meth:`Shape.from_mask` does: a ``UserWarning``
-    naming the input says when the kept component touches the image border or when the smaller
-    components dropped held more than :data:`DROPPED_SHARE_WARNING` of the foreground.
+    naming the input says when the kept component is a speck (:class:`SmallShapeWarning`), when
+    it touches the image border (:class:`BorderWarning`) or when the smaller components dropped
+    held more than :data:`DROPPED_SHARE_WARNING` of the foreground (:class:`FragmentWarning`).
 
     Raises
     ------
@@ -277,7 +371,19 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
                 if str(p) in str(exc):
                     raise
                 raise type(exc)(f"{p}: {exc}") from exc
-        return _mask_file(p, kwargs)
+        # Another suffix (or none): read as an image if its bytes are one (the decoder guesses
+        # the format from them); if not, say which files are read instead of the decoder's
+        # "format could not be determined".
+        try:
+            return _mask_file(p, kwargs)
+        except MedialmarkError as exc:
+            if "format could not be determined" not in str(exc):
+                raise
+            raise type(exc)(
+                f"{p}: not a supported file: masks are read from "
+                f"{', '.join(sorted(IMAGE_SUFFIXES))} images and outlines from "
+                f"{', '.join(sorted(OUTLINE_SUFFIXES))} files"
+            ) from exc
     arr = np.asarray(x)
     if arr.ndim == 2 and arr.shape[1] == 2 and arr.dtype.kind == "f":
         mask_only = {"threshold", "label", "invert"}

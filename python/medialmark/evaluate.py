@@ -55,7 +55,7 @@ from medialmark._inputs import build_shapes
 from medialmark.evaluate_transfer import groupwise_transfer_error
 from medialmark.io import package_version
 from medialmark.model import ShapeModel, compactness, generalization, specificity, unreflect
-from medialmark.quality import per_shape
+from medialmark.quality import Quality, assess_landmarks, per_shape
 from medialmark.semilandmarks import CRITERIA, slide_semilandmarks
 
 __all__ = ["UNITS", "ModelResult", "Table1", "compare_models"]
@@ -113,6 +113,13 @@ class ModelResult(_PointSet):
         perimeter of :func:`~medialmark.evaluate_transfer.groupwise_transfer_error` -- the
         reference's human landmarks carried to every other shape by this model's landmarks,
         against that shape's own. A correspondence measure, unlike the variances. None otherwise.
+    quality
+        For an automatic model, the per-shape flags of its landmarks
+        (:func:`~medialmark.quality.assess_landmarks`: every flag kind ``Landmarks.quality``
+        has); None for human landmarks.
+    transfer_costs
+        For an automatic model, each shape's reference-to-shape cost
+        (``Landmarks.transfer_costs``); None otherwise.
 
     """
 
@@ -130,6 +137,8 @@ class ModelResult(_PointSet):
     note: str = ""
     human_error: tuple[float, float] | None = None
     reflected: npt.NDArray[np.bool_] | None = field(default=None, repr=False)
+    quality: Quality | None = field(default=None, repr=False)
+    transfer_costs: FloatArray | None = field(default=None, repr=False)
 
     @property
     def label(self) -> str:
@@ -173,6 +182,7 @@ class ModelResult(_PointSet):
             if self.human_error is None
             else {"mean": _num(self.human_error[0]), "se": _num(self.human_error[1])},
             "note": self.note,
+            "flagged": None if self.quality is None else self.quality.flagged_indices,
         }
 
 
@@ -351,6 +361,8 @@ def _evaluate(
     note: str = "",
     human_error: tuple[float, float] | None = None,
     reflected: npt.NDArray[np.bool_] | None = None,
+    quality: Quality | None = None,
+    transfer_costs: FloatArray | None = None,
 ) -> ModelResult:
     sets = unreflect(points, reflected)
     model = ShapeModel.fit(sets)
@@ -375,6 +387,8 @@ def _evaluate(
         note=note,
         human_error=human_error,
         reflected=None if reflected is None else np.asarray(reflected, dtype=bool),
+        quality=quality,
+        transfer_costs=transfer_costs,
     )
 
 
@@ -492,6 +506,8 @@ def compare_models(
             human_error=human_error(pts, lms.reference),
             note=note,
             reflected=per_shape(lms, "reflected"),
+            quality=assess_landmarks(lms, pts),
+            transfer_costs=per_shape(lms, "transfer_costs"),
             **common,
         )
 

@@ -250,7 +250,8 @@ class Quality:
     def reasons(self, k: int) -> list[str]:
         """Why shape ``k`` is flagged, one short phrase per flag (empty when it is not).
 
-        Examples: ``"fallback"``, ``"gap 23.4 % of perimeter"``, ``"3 order breaks"``,
+        Examples: ``"fallback: no medial ending matched, whole-contour match"``,
+        ``"gap 23.4 % of perimeter"``, ``"3 order breaks"``,
         ``"cost outlier z=5.1 (6.2x median)"``, ``"fit outlier: energy z=12.0 (5.3x median)"``.
         """
         if not -self.n_shapes <= k < self.n_shapes:
@@ -258,7 +259,7 @@ class Quality:
         out = []
         kinds = self.flag_kinds
         if self.flag_fallback[k]:
-            out.append("fallback")
+            out.append("fallback: no medial ending matched, whole-contour match")
         if self.flag_gap[k]:
             out.append(f"gap {self.max_gap[k]:.1f} % of perimeter")
         if self.flag_order[k]:
@@ -274,14 +275,16 @@ class Quality:
         if kinds["turned"][k] and self.pose_offset is not None:
             out.append(
                 f"turned {self.pose_offset[k]:.0f} deg against the group "
-                "(pre-aligned shapes? try pose='fixed')"
+                "(pre-aligned shapes? try pose='fixed', --pose fixed)"
             )
         if kinds["unsure"][k] and self.pose_margin is not None:
-            out.append(f"pose unsure: another pose fits within {self.pose_margin[k]:.2f}x")
+            out.append(
+                f"pose unsure: margin {self.pose_margin[k]:.2f}, another pose fits about as well"
+            )
         if kinds["mirror"][k] and self.mirror_margin is not None:
             out.append(
                 f"mirror image? it fits {1.0 / self.mirror_margin[k]:.1f}x better mirrored "
-                "(try reflection=True)"
+                "(try reflection=True, --reflection)"
             )
         return out
 

@@ -248,6 +248,12 @@ pub fn read_mask(path: &Path, params: &MaskParams) -> Result<Mask> {
         path: path.to_path_buf(),
         source,
     };
+    if bytes.is_empty() {
+        return Err(img_err(image::ImageError::IoError(std::io::Error::new(
+            std::io::ErrorKind::UnexpectedEof,
+            "the file is empty (0 bytes)",
+        ))));
+    }
     let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|source| Error::Io {

@@ -350,7 +350,7 @@ def test_match_prints_the_pose_margin_and_warns_when_the_pose_is_unsure(
     assert code == cli.EXIT_OK
     margin = mm.match(sa, sb).pose_margin
     assert margin is not None and margin < 1.25
-    assert "medialmark: warning: pose unsure: another pose fits within" in err
+    assert "medialmark: warning: pose unsure: pose margin" in err
     assert "--pose fixed" in err
     # a fixed pose has no margin to print
     code, out, err = run_main(capsys, "match", str(sa), str(sb), "--pose", "fixed")

@@ -12,6 +12,7 @@ import pytest
 import medialmark as mm
 from medialmark import cli
 from medialmark._api import fit_landmark_count
+from medialmark._inputs import skipped_note
 
 from .test_cli import run_main, write_outlines
 
@@ -440,7 +441,7 @@ def _folder_with_notes(folder: Path) -> list[Path]:
     paths = write_outlines(folder, 3)
     (folder / "notes.txt").write_text("hands drawn by the synthetic generator\nseed 0\n")
     (folder / "measurements.csv").write_text("name,length,width\nhand00,3.5,2\n")
-    (folder / "README.md").write_text("not an input suffix: never looked at\n")
+    (folder / "README.md").write_text("not an input suffix: not read, but named\n")
     return paths
 
 
@@ -448,7 +449,10 @@ def test_folder_skips_files_that_are_not_outlines(tmp_path: Path) -> None:
     paths = _folder_with_notes(tmp_path / "in")
     found, bad, skipped = mm.expand_inputs(tmp_path / "in")
     assert found == paths and bad == []
-    assert [p.name for p in skipped] == ["measurements.csv", "notes.txt"]
+    assert [p.name for p in skipped] == ["README.md", "measurements.csv", "notes.txt"]
+    note = skipped_note(skipped)
+    assert "2 files of the input folders that are not outlines" in note, note
+    assert "1 file that is neither an image (" in note and note.endswith("README.md"), note
     # named explicitly, a bad outline file is an input that fails, not a skipped one
     found, bad, skipped = mm.expand_inputs([str(tmp_path / "in" / "notes.txt")])
     assert found == [tmp_path / "in" / "notes.txt"] and skipped == []
@@ -461,7 +465,10 @@ def test_folder_skips_files_that_are_not_outlines(tmp_path: Path) -> None:
 
 def test_landmark_accepts_a_folder_a_glob_and_warns_once_on_skipped(tmp_path: Path) -> None:
     paths = _folder_with_notes(tmp_path / "in")
-    with pytest.warns(UserWarning, match=r"^skipped 2 files .*measurements\.csv, .*notes\.txt$"):
+    with pytest.warns(
+        UserWarning,
+        match=r"^skipped 2 files .*measurements\.csv, .*notes\.txt; and 1 file .*README",
+    ):
         lm = mm.landmark(str(tmp_path / "in"))
     assert lm.sources == [str(p) for p in paths] and lm.failed == []
     with warnings.catch_warnings():
@@ -483,7 +490,7 @@ def test_cli_folder_notes_skipped_files_once(
     )
     assert code == cli.EXIT_OK, err
     assert err.count("\n") == 1 and err.startswith("medialmark: warning: skipped 2 files"), err
-    assert "notes.txt" in err and "measurements.csv" in err
+    assert "notes.txt" in err and "measurements.csv" in err and "README.md" in err
     assert "3 shapes" in out
 
 
@@ -536,3 +543,47 @@ def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     code, _, err = run_main(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "100000",
                             "--out", str(out))  # fmt: skip
     assert code == 1 and err.startswith("medialmark: error: --landmarks 100000 is out of reach")
+
+
+def test_a_file_of_no_supported_kind_says_which_kinds_are_read(tmp_path: Path) -> None:
+    doc = tmp_path / "notes.docx"
+    doc.write_bytes(b"PK\x03\x04 a word document, not an image")
+    with pytest.raises(
+        mm.ImageReadError, match=r"notes\.docx: not a supported file: masks .*\.png"
+    ):
+        mm.as_shape(doc)
+    # an image under another suffix is still read (the decoder knows it by its bytes)
+    m = np.zeros((30, 30), dtype=np.uint8)
+    m[8:22, 8:22] = 255
+    pgm = tmp_path / "square.pgm"
+    pgm.write_bytes(b"P5 30 30 255\n" + m.tobytes())
+    renamed = tmp_path / "square.img"
+    renamed.write_bytes(pgm.read_bytes())
+    assert mm.as_shape(renamed).area == pytest.approx(mm.as_shape(pgm).area)
+
+
+def test_an_empty_or_corrupt_image_file_is_named_first(tmp_path: Path) -> None:
+    empty = tmp_path / "empty.png"
+    empty.write_bytes(b"")
+    with pytest.raises(
+        mm.ImageReadError, match=r"empty\.png: not a readable image: the file is empty"
+    ):
+        mm.as_shape(empty)
+    text = tmp_path / "text.png"
+    text.write_text("hello")
+    with pytest.raises(mm.ImageReadError, match=r"^.*text\.png: not a readable image: "):
+        mm.as_shape(text)
+
+
+def test_a_speck_warns(tmp_path: Path) -> None:
+    from medialmark._inputs import SmallShapeWarning
+
+    speck = np.zeros((40, 40), dtype=bool)
+    speck[20, 20] = True
+    with pytest.warns(SmallShapeWarning, match=r"^mask: the shape is a speck of 0\.\d+ px²"):
+        mm.as_shape(speck)
+    blob = np.zeros((40, 40), dtype=bool)
+    blob[15:25, 15:25] = True
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mm.as_shape(blob)

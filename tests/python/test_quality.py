@@ -235,7 +235,7 @@ def test_d_fallback_is_flagged_but_not_on_the_reference(hands: list[mm.Shape]) -
     contours = [s.contour for s in hands]
     q = assess(contours, clean_points(hands), fallback=fb, reference=0)
     assert np.flatnonzero(q.flagged).tolist() == [8]
-    assert q.reasons(8) == ["fallback"]
+    assert q.reasons(8) == ["fallback: no medial ending matched, whole-contour match"]
     assert q.fallback[8] and q.fallback[0]
     quiet = assess(contours, clean_points(hands), fallback=fb, reference=0, flag_fallback=False)
     assert not quiet.flagged.any()
@@ -272,7 +272,10 @@ def test_flagged_order_and_json(hands: list[mm.Shape]) -> None:
     assert q.flagged_indices == [2, 5]  # most flags first
     doc = json.loads(json.dumps(q.to_dict(), allow_nan=False))
     assert doc["n_flagged"] == 2 and doc["flagged"] == [2, 5]
-    assert doc["shapes"][2]["reasons"] == ["fallback", f"{L} order breaks"]
+    assert doc["shapes"][2]["reasons"] == [
+        "fallback: no medial ending matched, whole-contour match",
+        f"{L} order breaks",
+    ]
     assert doc["shapes"][0]["cost_score"] is None
     assert doc["thresholds"]["gap_ratio"] == 2.5
     with pytest.raises(IndexError):
@@ -425,7 +428,7 @@ def test_e_an_unsure_pose_is_flagged_unless_the_group_confirms_it(hands: list[mm
     spread = np.linspace(0.0, 2.0 * np.pi, s, endpoint=False)
     q = assess(contours, pts, rotations=spread, pose_margins=margins, reference=0)
     assert q.flagged_indices == [2]
-    assert q.reasons(2) == ["pose unsure: another pose fits within 1.05x"]
+    assert q.reasons(2) == ["pose unsure: margin 1.05, another pose fits about as well"]
     assert q.to_dict()["shapes"][2]["pose_margin"] == 1.05
     assert q.to_dict()["thresholds"]["pose_margin_min"] == 1.25
     # A pre-aligned group whose rotations agree, shape 2 among them: the group confirms its pose.
@@ -509,3 +512,35 @@ def test_near_circular_real_outlines_get_the_fixed_pose_advice() -> None:
     assert q.flag_kinds["unsure"].sum() >= (len(shapes) - 1) / 2
     assert len(q.advice) == 1 and "pose='fixed'" in q.advice[0]
     assert mm.landmark(shapes, pose="fixed").quality.advice == []
+
+
+def test_evaluate_flags_what_landmark_flags(hands: list[mm.Shape], tmp_path: Path) -> None:
+    # `evaluate` models the same medial landmarks as `landmark`; its flags, its report and its
+    # stderr must show the failure `landmark` shows. Here that is the fit flag, which needs the
+    # energies of the matches: a report computed from the points alone misses it.
+    from medialmark.evaluate import compare_models
+
+    shapes = list(hands)
+    bad = 6
+    shapes[bad] = mm.Shape.from_points(cut_middle_finger(hands[bad]))
+    table = compare_models(shapes, max_modes=3, n_samples=50)
+    medial = table.results["medial"]
+    assert medial.quality is not None and medial.quality.flagged_indices == [bad]
+    assert mm.landmark(shapes).quality.flagged_indices == [bad]
+    assert medial.quality.flag_energy is not None and medial.quality.flag_energy[bad]
+    assert table.to_dict()["models"]["medial"]["flagged"] == [bad]
+    assert isinstance(table.to_dict()["models"]["arclength"]["flagged"], list)
+    # the command line, from outline files
+    files = []
+    for k, s in enumerate(shapes):
+        f = tmp_path / f"hand{k}.csv"
+        np.savetxt(f, s.contour, delimiter=",")
+        files.append(str(f))
+    out = tmp_path / "eval"
+    res = run_cli("evaluate", *files, "--out", str(out), "--report", "--no-plot")
+    assert res.returncode == 0, res.stderr
+    flag_lines = [ln for ln in res.stderr.splitlines() if "medial landmarks:" in ln]
+    assert len(flag_lines) == 1 and f"shape {bad} (" in flag_lines[0], res.stderr
+    assert "fit outlier" in flag_lines[0]
+    page = (out / "report.html").read_text()
+    assert "<th>shapes flagged</th><td>1</td>" in page.replace("\n", "")

@@ -13,7 +13,7 @@ import numpy as np
 
 import medialmark as mm
 from medialmark._api import _gamma_for_count, expand_inputs, skipped_note
-from medialmark._inputs import build_shapes
+from medialmark._inputs import InputWarning, build_shapes
 from medialmark.io import FORMATS
 
 EXIT_OK = 0
@@ -101,6 +101,35 @@ def _shape_options(args: argparse.Namespace) -> dict[str, Any]:
     return opts
 
 
+#: More warnings of one kind (:class:`~medialmark._inputs.InputWarning`) than this are printed
+#: as one line naming the first few inputs, so that they do not hide the error lines (masks
+#: cropped tight to the shape touch the border one after another).
+GROUP_WARNINGS = 3
+
+
+def _print_input_warnings(messages: Sequence[Any]) -> None:
+    """Print the warnings of a batch, those of a frequent kind grouped (:data:`GROUP_WARNINGS`)."""
+    by_kind: dict[type, list[InputWarning]] = {}
+    for m in messages:
+        if isinstance(m, InputWarning):
+            by_kind.setdefault(type(m), []).append(m)
+    grouped = {k for k, ws in by_kind.items() if len(ws) > GROUP_WARNINGS}
+    shown: set[type] = set()
+    for m in messages:
+        kind = type(m)
+        if kind not in grouped:
+            _eprint("warning", str(m))
+        elif kind not in shown:
+            shown.add(kind)
+            ws = by_kind[kind]
+            first = ", ".join(w.source for w in ws[:GROUP_WARNINGS])
+            _eprint(
+                "warning",
+                f"{len(ws)} inputs: {kind.summary} ({first} and {len(ws) - GROUP_WARNINGS} more; "
+                "every one is in summary.json)",
+            )
+
+
 def _load_shapes(
     items: Sequence[Any],
     opts: dict[str, Any],
@@ -108,16 +137,19 @@ def _load_shapes(
     gamma: float | None,
     strict: bool,
     names: Sequence[str] | None = None,
+    warned: list[str] | None = None,
 ) -> tuple[list[mm.Shape], list[str], list[tuple[str, str]]]:
     """:func:`medialmark._inputs.build_shapes` as the command line reports it.
 
-    The warnings of the batch are printed in input order (each names its file), then each
-    unusable input as one error line (``strict``: the first one is the error of the command),
-    with OS errors worded by ``_message``; the rest are kept. Returns ``(shapes, names, failed)``.
+    The warnings of the batch are printed in input order (each names its file; a frequent kind
+    as one line, :func:`_print_input_warnings`) and appended to ``warned``, then each unusable
+    input as one error line (``strict``: the first one is the error of the command), with OS
+    errors worded by ``_message``; the rest are kept. Returns ``(shapes, names, failed)``.
     """
     built = build_shapes(items, opts, gamma=gamma, names=names)
-    for w in built.warnings:
-        _eprint("warning", str(w.message))
+    _print_input_warnings([w.message for w in built.warnings])
+    if warned is not None:
+        warned.extend(str(w.message) for w in built.warnings)
     failed: list[tuple[str, str]] = []
     for _, name, exc in built.errors:
         msg = _message(exc)

@@ -86,6 +86,8 @@ def _evaluate_report(
         reflected=med.reflected,
         names=_short_names(table.sources),
         reference=med.reference,
+        quality=med.quality,
+        transfer_costs=med.transfer_costs,
         model=med.model,
         table=table,
         failed=failed,
@@ -141,6 +143,18 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     for src, msg in table.failed:
         _eprint("error", _named(src, msg))
     failed = [*bad, *table.failed]
+    # The medial landmarks' flags, as `medialmark landmark` prints them: the model rows are
+    # only as good as the correspondence under them.
+    quality = table.results["medial"].quality
+    if quality is not None:
+        for k in quality.flagged_indices:
+            _eprint(
+                "warning",
+                f"shape {k} ({table.sources[k]}): medial landmarks: "
+                + "; ".join(quality.reasons(k)),
+            )
+        for hint in quality.advice:
+            _eprint("warning", hint)
     out = Path(args.out)
     seconds = time.perf_counter() - clock
     with _staging(out) as stage:

@@ -77,7 +77,10 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
         _eprint("error", _named(item, msg))
     opts = _shape_options(args)
     gamma = 1 / 3 if args.gamma is None else args.gamma
-    shapes, names, failed = _load_shapes(paths, opts, gamma=gamma, strict=args.strict)
+    warned: list[str] = []
+    shapes, names, failed = _load_shapes(
+        paths, opts, gamma=gamma, strict=args.strict, warned=warned
+    )
     failed = [*bad, *failed]
     if args.landmarks is not None and len(shapes) >= 2:
         shapes, names, failed = _gamma_for_landmarks(args, shapes, names, failed)
@@ -147,6 +150,8 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 save=stage / "landmarks.png",
                 title=f"{lm.n_shapes} shapes, {lm.n_landmarks} landmarks ({args.method}"
                 + (f", slid: {args.slide})" if args.slide else ")"),
+                reference=lm.reference,
+                flagged=quality.flagged,
             ):
                 written.append("landmarks.png")
             pages = plot.plot_all_landmarks(
@@ -158,7 +163,12 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             written += [p.name for p in pages]
             _close(
                 plot.plot_gallery(
-                    shapes, titles=short, gamma=args.gamma, most=16, save=stage / "shapes.png"
+                    shapes,
+                    titles=short,
+                    gamma=args.gamma,
+                    most=16,
+                    flagged=quality.flagged,
+                    save=stage / "shapes.png",
                 )
             )
             written.append("shapes.png")
@@ -194,6 +204,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
             "cost_rows": len(lm.cost_rows),
             "matched_fraction": float(np.mean(lm.matched)),
             "failed": [{"source": s, "message": m} for s, m in failed],
+            "input_warnings": warned,
             "sliding": slid,
             "quality": quality_doc,
             "parameters": {
@@ -223,7 +234,11 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 names=short,
                 failed=failed,
                 title=f"medialmark landmark: {lm.n_shapes} shapes",
-                inputs={"inputs": " ".join(args.inputs), "files found": len(paths)},
+                inputs={
+                    "inputs": " ".join(args.inputs),
+                    "files found": len(paths),
+                    "input warnings (in summary.json)": len(warned),
+                },
                 parameters=summary["parameters"],
                 timings=timings,
             )

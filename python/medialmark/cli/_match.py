@@ -58,7 +58,8 @@ def _cmd_match(args: argparse.Namespace) -> int:
     if margin is not None and margin < POSE_MARGIN_MIN:
         _eprint(
             "warning",
-            f"pose unsure: another pose fits within {margin:.2f}x (a near-symmetric outline, "
+            f"pose unsure: pose margin {margin:.2f}, under {POSE_MARGIN_MIN:g}: another pose fits "
+            "about as well (a near-symmetric outline, "
             "or one that does not fix its own rotation); if the shapes are pre-aligned, "
             "try --pose fixed",
         )
