@@ -49,6 +49,42 @@ def test_plot_match(tmp_path: Path, pair: tuple[mm.Shape, mm.Shape], method: str
     plt.close(fig)
 
 
+def _ellipse(width: float, height: float, centre: tuple[float, float]) -> mm.Shape:
+    t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    pts = np.stack([0.5 * width * np.cos(t), 0.5 * height * np.sin(t)], axis=1)
+    return mm.Shape.from_points(pts + np.asarray(centre))
+
+
+@pytest.mark.parametrize(
+    ("a_box", "b_box"),
+    [
+        # two tall, thin shapes: a gap of a fraction of the width alone lets them touch
+        ((30.0, 400.0, (0.0, 0.0)), (30.0, 380.0, (5.0, 10.0))),
+        # b far to the left of a, above it, and three times its size
+        ((100.0, 60.0, (500.0, 500.0)), (300.0, 180.0, (-900.0, -700.0))),
+    ],
+)
+def test_plot_match_puts_the_shapes_side_by_side_apart(
+    a_box: tuple[float, float, tuple[float, float]], b_box: tuple[float, float, tuple[float, float]]
+) -> None:
+    import matplotlib.pyplot as plt
+
+    a, b = _ellipse(*a_box), _ellipse(*b_box)
+    m = mm.match(a, b, method="arclength")
+    fig = plot.plot_match(m, a, b)
+    ax = fig.axes[0]
+    # arclength has no segments: lines 0 and 1 are a's and b's contours, 2 and 3 their samples
+    (ax0, ay0), (ax1, ay1) = ax.lines[0].get_xydata().min(0), ax.lines[0].get_xydata().max(0)
+    (bx0, by0), (bx1, by1) = ax.lines[1].get_xydata().min(0), ax.lines[1].get_xydata().max(0)
+    size = max(ax1 - ax0, ay1 - ay0, bx1 - bx0, by1 - by0)
+    assert bx0 - ax1 >= 0.1 * size, "the shapes touch or overlap"
+    assert (ay0 + ay1) / 2 == pytest.approx((by0 + by1) / 2), "not side by side"
+    for line, (lo, hi) in ((ax.lines[2], (ax0, ax1)), (ax.lines[3], (bx0, bx1))):
+        x = line.get_xdata()
+        assert lo - 1e-6 <= x.min() and x.max() <= hi + 1e-6, "samples away from their shape"
+    plt.close(fig)
+
+
 def test_plot_landmarks(tmp_path: Path) -> None:
     import matplotlib.pyplot as plt
 
@@ -69,6 +105,58 @@ def test_plot_landmarks(tmp_path: Path) -> None:
     assert len(used) == 5 and all(len(a.collections) == 1 for a in used)
     with pytest.raises(ValueError, match="S, L, 2"):
         plot.plot_landmarks(pts[0])
+    with pytest.raises(ValueError, match="flagged"):
+        plot.plot_landmarks(pts, flagged=[True])
+    plt.close("all")
+
+
+def _signed_area(p: np.ndarray) -> float:
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def test_plot_landmarks_overlays_shapes_of_any_size_and_position_aligned() -> None:
+    import matplotlib.pyplot as plt
+
+    rng = np.random.default_rng(4)
+    t = np.linspace(0, 2 * np.pi, 30, endpoint=False)
+    base = np.stack([np.cos(t) * (1.5 + 0.3 * np.cos(3 * t)), np.sin(t)], axis=1)
+    sets = []
+    for k in range(6):
+        angle = 0.4 * k
+        rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+        # sizes 1 to 1000, scattered far apart, turned: an overlay as given is unreadable
+        sets.append(10.0**k / 2 * base @ rot.T + rng.uniform(-5e3, 5e3, 2))
+    mirrored = sets[2] * np.array([-1.0, 1.0])
+    pts = np.stack([*sets, mirrored]) + rng.normal(0, 1e-3, (7, 30, 2))
+    flagged = np.array([False] * 6 + [True])
+    fig = plot.plot_landmarks(pts, flagged=flagged, reference=0)
+    ax = fig.axes[0]
+    assert "aligned" in ax.get_title()
+    drawn = [ln.get_xydata()[:-1] for ln in ax.lines]  # closed polygons: the first point twice
+    assert len(drawn) == 7
+    # the flagged shape first, in red, under the others; then the six in grey
+    assert matplotlib.colors.same_color(ax.lines[0].get_color(), "tab:red")
+    assert all(ln.get_zorder() > ax.lines[0].get_zorder() for ln in ax.lines[1:])
+    centres = np.array([d.mean(axis=0) for d in drawn])
+    sizes = [float(np.linalg.norm(d - c)) for d, c in zip(drawn, centres)]  # centroid sizes
+    assert max(sizes) / min(sizes) < 1.01
+    assert float(np.ptp(centres, axis=0).max()) < 0.01 * max(sizes)
+    # in the reference's frame: shape 0 drawn where it was
+    np.testing.assert_allclose(drawn[1], pts[0], atol=1e-2)
+    # no reflection: the mirror image keeps its opposite orientation
+    assert np.sign(_signed_area(drawn[0])) == -np.sign(_signed_area(drawn[2]))
+    assert ax.collections[0].get_offsets().shape == (6 * 30, 2)  # landmark dots: unflagged
+    # shapes a little taller than wide (the equal aspect and the layout used to fight there):
+    # the caption under the panel stays inside the figure
+    oval = np.stack([np.cos(t), 1.15 * np.sin(t)], axis=1)
+    tall = plot.plot_landmarks(oval[None] * np.arange(1.0, 6.0)[:, None, None], reference=0)
+    tall.canvas.draw()
+    label = tall.axes[0].xaxis.label.get_window_extent(tall.canvas.get_renderer())
+    assert tall.bbox.y0 <= label.y0 and label.y1 <= tall.bbox.y1
+    as_given = plot.plot_landmarks(pts, align=False).axes[0]
+    assert "as given" in as_given.get_xlabel()
+    np.testing.assert_allclose(as_given.lines[0].get_xydata()[:-1], pts[0])
     plt.close("all")
 
 
@@ -93,6 +181,9 @@ def test_plot_modes(tmp_path: Path) -> None:
     plot.plot_modes(model, n_modes=2, save=tmp_path / "modes.svg")
     _check_files([tmp_path / "modes.png", tmp_path / "modes.svg"])
     assert len(fig.axes) == 6 and all(len(a.lines) == 2 for a in fig.axes)
+    named = plot.plot_modes(model, n_modes=2, title="Xie & Heng (paper)")
+    assert _caption(named).startswith("Xie & Heng (paper): ")
+    assert "12 shapes x 24 landmarks" in _caption(named)
     plt.close("all")
 
 
@@ -117,6 +208,45 @@ def test_plot_measures(tmp_path: Path) -> None:
     plt.close("all")
 
 
+def test_plot_measures_layout_footer_ticks_extent_legend() -> None:
+    import matplotlib.pyplot as plt
+    from matplotlib.text import Text
+
+    # as for MPEG-7 deer: 16 modes, but generalisation (leave-one-out) has 18 points
+    def curve(n: int, k: float) -> tuple[np.ndarray, np.ndarray]:
+        return 1.0 / (np.arange(1, n + 1) * k), 0.05 * np.ones(n)
+
+    res = {
+        name: {
+            "compactness": curve(16, k),
+            "generalization": curve(18, k),
+            "specificity": curve(16, k),
+        }
+        for k, name in ((1.0, "medialmark (medial) (L=18)"), (1.3, "Xie & Heng (paper) (L=18)"))
+    }
+    fig = plot.plot_measures(res, per_landmark=True)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    whole = fig.bbox
+    footer = [t for t in fig.findobj(Text) if "standard error" in t.get_text()]
+    assert len(footer) == 1
+    box = footer[0].get_window_extent(renderer)
+    assert whole.x0 <= box.x0 and box.x1 <= whole.x1 and whole.y0 <= box.y0 and box.y1 <= whole.y1
+    limits = {ax.get_xlim() for ax in fig.axes}
+    assert len(limits) == 1, f"panels have different x extents: {limits}"
+    for ax in fig.axes:
+        lo, hi = ax.get_xlim()
+        ticks = [t for t in ax.get_xticks() if lo <= t <= hi]
+        assert ticks and all(float(t).is_integer() for t in ticks), ticks
+        assert ax.get_legend() is None  # one legend for the three panels, outside them
+    (legend,) = fig.legends
+    assert {t.get_text() for t in legend.get_texts()} == set(res)
+    drawn_legend = legend.get_window_extent(renderer)
+    for ax in fig.axes:
+        assert not drawn_legend.overlaps(ax.get_window_extent(renderer)), "legend over a panel"
+    plt.close(fig)
+
+
 def _caption(fig: object) -> str:
     title = getattr(fig, "_suptitle", None)  # Figure.get_suptitle() needs matplotlib >= 3.8
     assert title is not None
@@ -135,6 +265,22 @@ def test_plot_gallery_has_legend_and_says_what_part_is_shown(tmp_path: Path) -> 
     assert len(drawn) == 3
     whole = plot.plot_gallery(shapes)
     assert "all 5 shapes" in _caption(whole)
+
+
+def test_plot_gallery_shows_and_marks_flagged_shapes_beyond_most() -> None:
+    import matplotlib.pyplot as plt
+
+    shapes = [mm.as_shape(c) for c in hands(6, seed=2)]
+    flagged = np.array([False, True, False, False, False, True])
+    fig = plot.plot_gallery(shapes, titles=[f"hand{i}" for i in range(6)], most=3, flagged=flagged)
+    drawn = [ax for ax in fig.axes if ax.get_visible() and ax.lines]
+    heads = [ax.get_title().splitlines()[0] for ax in drawn]
+    assert heads == ["0: hand0", "1: hand1", "5: hand5"]  # both flagged, then the first other
+    red = [matplotlib.colors.same_color(ax.title.get_color(), "tab:red") for ax in drawn]
+    assert red == [False, True, True]
+    assert "3 of 6 shapes (the 2 flagged and the first 1 others)" in _caption(fig)
+    assert "flagged" in _caption(fig)
+    plt.close("all")
 
 
 def test_plot_shape_alone_has_a_legend() -> None:

@@ -64,6 +64,7 @@ def _write_table(stage: Path, table: Any, plot: Any) -> list[str]:
                 r.model,
                 n_modes=min(3, r.model.n_modes),
                 save=stage / f"modes_{key}.png",
+                title=r.label,
             ):
                 written.append(f"modes_{key}.png")
     return written

@@ -83,7 +83,12 @@ def _cmd_model(args: argparse.Namespace) -> int:
         _write_text(stage / "measures.csv", _measures_csv(meas))
         if plot is not None:
             _figure(
-                plot, "plot_modes", model, n_modes=min(3, model.n_modes), save=stage / "modes.png"
+                plot,
+                "plot_modes",
+                model,
+                n_modes=min(3, model.n_modes),
+                save=stage / "modes.png",
+                title=f"model of {args.landmarks}",
             )
             curves = {"model": {k: meas[k] for k in ("generalization", "specificity")}}
             curves["model"]["compactness"] = meas["compactness"]

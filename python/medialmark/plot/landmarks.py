@@ -31,8 +31,19 @@ def plot_landmarks(
     tile: bool = False,
     columns: int = 6,
     cmap: str = "viridis",
+    align: bool = True,
+    reference: int | None = None,
+    flagged: npt.ArrayLike | None = None,
 ) -> Figure:
     """Draw corresponding landmarks of several shapes, each landmark coloured by its index.
+
+    Overlaid (the default), the shapes are first similarity-aligned (``align``): each is scaled
+    to the size of the Procrustes mean of the unflagged shapes and moved onto it by the
+    translation and rotation -- never a reflection -- that fit it best, so that shapes of
+    different sizes and positions (a large mask among small ones, images of different sizes)
+    overlay readably. The mean is placed on the ``reference`` shape when one is given, so the
+    overlay is in that shape's input coordinates. Flagged shapes are drawn in red under the
+    others.
 
     Parameters
     ----------
@@ -43,14 +54,24 @@ def plot_landmarks(
     save
         Write the figure to this path (PNG or SVG by suffix).
     title
-        Title (of the axes, or of the figure when tiling).
+        Title (of the axes, or of the figure when tiling); when overlaid and aligned, a second
+        line saying so is added.
     tile
-        One small panel per shape instead of all shapes overlaid.
+        One small panel per shape (as given, each in its own frame) instead of all shapes
+        overlaid.
     columns
         Panels per row when tiling.
     cmap
         A matplotlib colormap name; the default is not cyclic, so that landmark 0 and the last
         landmark (neighbours on the outline) are told apart, and a colour bar gives the index.
+    align
+        Similarity-align the overlaid shapes (see above); False draws them as given.
+    reference
+        Index of the shape whose frame the aligned overlay is drawn in (default: the mean's
+        own frame, centred, of unit centroid size).
+    flagged
+        (S,) booleans, e.g. ``Quality.flagged``: these shapes are drawn in red (overlaid: under
+        the others, and left out of the mean; tiled: red titles).
 
     Returns
     -------
@@ -60,6 +81,12 @@ def plot_landmarks(
 
     pts = _landmark_sets(points)
     s_count, l_count = pts.shape[:2]
+    flags = np.zeros(s_count, dtype=bool) if flagged is None else np.asarray(flagged, dtype=bool)
+    if flags.shape != (s_count,):
+        raise ValueError(f"flagged: expected {s_count} booleans, got shape {flags.shape}")
+    if reference is not None and not 0 <= reference < s_count:
+        raise ValueError(f"reference: expected an index below {s_count}, got {reference}")
+    n_flagged = int(flags.sum())
     colours = mpl.colormaps[cmap](np.arange(l_count) / max(l_count, 1))
     if tile:
         plt = _pyplot()
@@ -74,31 +101,89 @@ def plot_landmarks(
             closed = np.vstack([p, p[:1]])
             axx.plot(closed[:, 0], closed[:, 1], "-", color="0.7", lw=0.6, zorder=1)
             axx.scatter(p[:, 0], p[:, 1], c=colours, s=8, zorder=2)
-            _finish(axx, str(i))
+            _finish(axx, f"{i} (flagged)" if flags[i] else str(i))
+            if flags[i]:
+                axx.title.set_color("tab:red")
         if title:
             fig.suptitle(title, fontsize=10)
         fig.tight_layout()
         _save(fig, save)
         return fig  # type: ignore[no-any-return]
-    ax = _new_axes(ax)
-    for p in pts:
+    standalone = ax is None
+    ax = _new_axes(ax, size=(5.5, 5.5))
+    drawn = _similarity_aligned(pts, flags, reference) if align else pts
+    # Flagged shapes: a faint red polygon under the rest, visible without hiding the others.
+    for p in drawn[flags]:
+        closed = np.vstack([p, p[:1]])
+        ax.plot(closed[:, 0], closed[:, 1], "-", color="tab:red", lw=0.5, alpha=0.45, zorder=0.5)
+    for p in drawn[~flags]:
         closed = np.vstack([p, p[:1]])
         ax.plot(closed[:, 0], closed[:, 1], "-", color="0.8", lw=0.4, zorder=1)
-    flat = pts.reshape(-1, 2)
-    ax.scatter(flat[:, 0], flat[:, 1], c=np.tile(colours, (s_count, 1)), s=5, zorder=2)
+    good = drawn[~flags].reshape(-1, 2)
+    ax.scatter(good[:, 0], good[:, 1], c=np.tile(colours, (s_count - n_flagged, 1)), s=5, zorder=2)
     norm = mpl.colors.Normalize(vmin=0, vmax=max(l_count - 1, 1))
     bar = ax.figure.colorbar(
         mpl.cm.ScalarMappable(norm=norm, cmap=mpl.colormaps[cmap]), ax=ax, shrink=0.7
     )
     bar.set_label("landmark index")
-    _finish(ax, title if title is not None else f"{s_count} shapes, {l_count} landmarks")
-    ax.set_xlabel(
-        f"all {s_count} shapes overlaid as given (input coordinates, y down);\n"
-        "dots: landmarks by index; grey: the polygon through each shape's landmarks",
-        fontsize=7,
-    )
+    head = title if title is not None else f"{s_count} shapes, {l_count} landmarks"
+    if align:
+        head += "\nsimilarity-aligned to the mean shape (no reflection)"
+    _finish(ax, head)
+    if align:
+        frame = f"shape {reference}'s coordinates" if reference is not None else "mean's frame"
+        how = (
+            f"all {s_count} shapes, each moved by translation, scale and rotation (Procrustes,\n"
+            f"no reflection) onto the mean of the unflagged shapes ({frame}, y down);\n"
+        )
+    else:
+        how = f"all {s_count} shapes overlaid as given (input coordinates, y down);\n"
+    how += "dots: landmarks by index; grey: the polygon through each shape's landmarks"
+    if n_flagged:
+        how += f";\nred: the polygons of the {n_flagged} flagged shape(s), under the rest"
+    ax.set_xlabel(how, fontsize=7)
+    if standalone:
+        # The box keeps its place (the limits give way to the equal aspect), so that the layout
+        # leaves the caption its room whatever the shapes' proportions.
+        ax.set_adjustable("datalim")
+        ax.figure.tight_layout()  # type: ignore[union-attr]
     _save(ax.figure, save)  # type: ignore[arg-type]
     return ax.figure  # type: ignore[return-value]
+
+
+def _similarity_aligned(
+    pts: npt.NDArray[np.float64], flagged: npt.NDArray[np.bool_], reference: int | None
+) -> npt.NDArray[np.float64]:
+    """Every landmark set similarity-aligned (no reflection) to the unflagged shapes' mean.
+
+    The mean is the Procrustes mean of the unflagged shapes (of all when every shape is
+    flagged), so that an outlier does not pull it; it is moved onto the ``reference`` shape when
+    given. Each set is scaled to the mean's centroid size, then turned and moved onto it: the
+    least-squares scale would shrink a poorly fitting shape (a mirror image) out of sight. A set
+    whose landmarks all coincide has no size or rotation: it becomes a dot at the mean's centre.
+    """
+    from medialmark.model.procrustes import align_similarity, generalized_procrustes
+
+    centred = pts - pts.mean(axis=1, keepdims=True)
+    size = np.sqrt(np.sum(centred * centred, axis=(1, 2)))
+    sized = size > 0.0
+    if not sized.any():
+        return pts.copy()
+    base = sized & ~flagged
+    if not base.any():
+        base = sized
+    if int(base.sum()) == 1:
+        mean = pts[base][0]
+    else:
+        _, mean, _ = generalized_procrustes(pts[base], tangent=False)
+    if reference is not None and sized[reference]:
+        mean, _ = align_similarity(mean, pts[reference])
+    mean_size = float(np.sqrt(np.sum((mean - mean.mean(axis=0)) ** 2)))
+    out = np.empty_like(pts)
+    scaled = centred[sized] * (mean_size / size[sized])[:, None, None]
+    out[sized], _ = align_similarity(scaled, mean, scale=False)
+    out[~sized] = mean.mean(axis=0)
+    return out
 
 
 def _label_step(n: int, most: int = 12) -> int:

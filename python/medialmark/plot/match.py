@@ -26,6 +26,25 @@ def _arc(start: int, end: int, n: int) -> npt.NDArray[np.int64]:
     return (start + np.arange(length + 1)) % n
 
 
+def _side_by_side(
+    a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], gap: float
+) -> npt.NDArray[np.float64]:
+    """Return the shift that puts the points ``b`` to the right of the points ``a``.
+
+    ``b``'s bounding box starts ``gap`` times the larger box's larger side to the right of
+    ``a``'s, vertically centred on it.
+    """
+    lo_a, hi_a = a.min(axis=0), a.max(axis=0)
+    lo_b, hi_b = b.min(axis=0), b.max(axis=0)
+    size = float(max(np.max(hi_a - lo_a), np.max(hi_b - lo_b))) or 1.0
+    return np.array(
+        [
+            hi_a[0] + gap * size - lo_b[0],
+            0.5 * (lo_a[1] + hi_a[1]) - 0.5 * (lo_b[1] + hi_b[1]),
+        ]
+    )
+
+
 def plot_match(
     m: Correspondence,
     a: Shape,
@@ -34,13 +53,18 @@ def plot_match(
     ax: Axes | None = None,
     save: str | Path | None = None,
     title: str | None = None,
-    gap: float = 0.15,
+    gap: float = 0.3,
 ) -> Figure:
     """Draw a correspondence: ``a`` on the left, ``b`` to its right at the same scale.
 
+    ``b`` is moved (whatever the two shapes' sizes and positions) so that its bounding box
+    starts a gap to the right of ``a``'s, the two boxes centred on one horizontal line: the
+    shapes never overlap.
+
     Corresponding contour segments (``m.segments``) have the same colour on both shapes; for the
     baselines (no segments) both contours are drawn in one colour. Thin grey lines join the
-    matched samples, anchors are black squares and medial-axis endings red dots.
+    matched samples, anchors are black squares and medial-axis endings red dots; the shapes'
+    insides are light grey.
 
     Parameters
     ----------
@@ -55,7 +79,8 @@ def plot_match(
     title
         Axes title (default: method, pair count and cost).
     gap
-        Horizontal gap between the shapes, as a fraction of the wider one's width.
+        Horizontal gap between the two bounding boxes, as a fraction of the larger shape's
+        larger side (so that two tall, thin shapes are kept apart too).
 
     Returns
     -------
@@ -66,19 +91,18 @@ def plot_match(
     ax = _new_axes(ax, size=(9.0, 4.5))
     ca = np.asarray(a.contour, dtype=np.float64)
     cb = np.asarray(b.contour, dtype=np.float64)
-    wa = np.ptp(ca[:, 0])
-    wb = np.ptp(cb[:, 0])
-    # b's left edge sits gap * width to the right of a's right edge, vertically centred on a.
-    shift = np.array(
-        [
-            ca[:, 0].max() + gap * max(wa, wb) - cb[:, 0].min(),
-            ca[:, 1].mean() - cb[:, 1].mean(),
-        ]
-    )
-    cb = cb + shift
+    pa = np.asarray(m.points_a, dtype=np.float64).reshape(-1, 2)
+    pb = np.asarray(m.points_b, dtype=np.float64).reshape(-1, 2)
+    ea = np.asarray(m.endings_a, dtype=np.float64).reshape(-1, 2)
+    eb = np.asarray(m.endings_b, dtype=np.float64).reshape(-1, 2)
+    shift = _side_by_side(np.vstack([ca, pa, ea]), np.vstack([cb, pb, eb]), gap)
+    cb, pb, eb = cb + shift, pb + shift, eb + shift
     sa = np.asarray(m.samples_a, dtype=np.int64)
     sb = np.asarray(m.samples_b, dtype=np.int64)
     segs = np.asarray(m.segments, dtype=np.int64).reshape(-1, 2, 2)
+    # Light silhouettes: the two shapes read as two, however dense the match lines between them.
+    for c in (ca, cb):
+        ax.fill(c[:, 0], c[:, 1], color="0.92", lw=0, zorder=0)
     if len(segs) == 0:
         for c in (ca, cb):
             closed = np.vstack([c, c[:1]])
@@ -92,15 +116,11 @@ def plot_match(
             for c, samples, (s0, s1) in ((ca, sa, seg[0]), (cb, sb, seg[1])):
                 idx = _arc(int(samples[s0]), int(samples[s1]), len(c))
                 ax.plot(c[idx, 0], c[idx, 1], "-", color=colour, lw=2.0, zorder=1)
-    pa = np.asarray(m.points_a, dtype=np.float64)
-    pb = np.asarray(m.points_b, dtype=np.float64) + shift
     if len(pa):
         lines = np.stack([pa, pb], axis=1)
         ax.add_collection(LineCollection(list(lines), colors="0.6", linewidths=0.5, zorder=2))
         ax.plot(pa[:, 0], pa[:, 1], ".", ms=3, color="0.25", zorder=3)
         ax.plot(pb[:, 0], pb[:, 1], ".", ms=3, color="0.25", zorder=3)
-    ea = np.asarray(m.endings_a, dtype=np.float64).reshape(-1, 2)
-    eb = np.asarray(m.endings_b, dtype=np.float64).reshape(-1, 2) + shift
     ends = np.vstack([ea, eb])
     ax.plot(ends[:, 0], ends[:, 1], "o", ms=4, color="tab:red", zorder=4)
     anchors = np.asarray(m.anchors, dtype=np.int64).reshape(-1, 2)

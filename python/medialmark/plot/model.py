@@ -27,12 +27,13 @@ def plot_modes(
     n_modes: int = 3,
     sigmas: Sequence[float] = (-2, 0, 2),
     save: str | Path | None = None,
+    title: str | None = None,
 ) -> Figure:
     """Draw the main modes of variation: rows = modes, columns = multiples of the mode's sd.
 
     Each panel is ``model.mode_shapes(mode, sigmas)[column]`` as a closed polyline, with the mean
     shape in light grey behind it (Xie & Heng, Fig. 4/5); each title gives the mode's share of
-    the model's variance.
+    the model's variance. The heading names the model (``title``) and its size.
 
     Parameters
     ----------
@@ -44,11 +45,16 @@ def plot_modes(
         Multiples of the standard deviation (columns).
     save
         Write the figure to this path (PNG or SVG by suffix).
+    title
+        What the model is, e.g. the method whose landmarks it was fitted to; it starts the
+        heading ("medialmark (medial): modes of 20 shapes x 326 landmarks").
 
     Returns
     -------
     The figure.
     """
+    import textwrap
+
     plt = _pyplot()
     rows = max(1, min(int(n_modes), model.n_modes))
     sig = list(sigmas)
@@ -71,8 +77,11 @@ def plot_modes(
             axx.set_ylim(hi[1] + pad, lo[1] - pad)  # same frame in every panel, y down
             share = f" ({pct[r]:.0f} %)" if pct is not None else ""
             _finish(axx, f"mode {r + 1}{share}, {s:+g} sd" if s else f"mode {r + 1}{share}, mean")
+    what = f"modes of {model.n_shapes} shapes x {model.n_landmarks} landmarks"
+    head = textwrap.fill(f"{title}: {what}" if title else what, width=int(11 * 2.2 * len(sig)))
     fig.suptitle(
-        "grey: mean shape; blue: mean + k sd along the mode (% of the total variance)", fontsize=8
+        head + "\ngrey: mean shape; blue: mean + k sd along the mode (% of the total variance)",
+        fontsize=9,
     )
     fig.tight_layout()
     _save(fig, save)
@@ -83,14 +92,18 @@ def _measure_lines(ax: Axes, curves: Mapping[str, Mapping[str, tuple[Any, Any]]]
     """Draw the measure ``key`` of every model against M, one line each, se as error bars.
 
     ``curves`` is ``{model: {measure: (values, se)}}``; a model without ``key`` is skipped. The
-    panels of :func:`plot_measures` and of the report's curves.
+    panels of :func:`plot_measures` and of the report's curves. M is a count: the x ticks are
+    whole numbers.
     """
+    from matplotlib.ticker import MaxNLocator
+
     for label, measures in curves.items():
         if key not in measures:
             continue
         val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
         modes = np.arange(1, len(val) + 1)
         ax.errorbar(modes, val, yerr=se, marker="o", ms=3, capsize=2, lw=1.2, label=label)
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
 
 
 def plot_measures(
@@ -117,8 +130,9 @@ def plot_measures(
 
     Returns
     -------
-    The figure (three panels): each titled with "lower is better", error bars one standard
-    error, the y axes labelled with the quantity and its unit.
+    The figure (three panels sharing the x axis, whole numbers of modes): each titled with
+    "lower is better", error bars one standard error, the y axes labelled with the quantity
+    and its unit; one legend for the three, under the panels, so that it covers no data.
     """
     plt = _pyplot()
     c_label = "C(M) / L = Σ λ_m / L" if per_landmark else "C(M) = Σ_{m ≤ M} λ_m"
@@ -127,16 +141,39 @@ def plot_measures(
         ("generalization", "Generalisation (lower is better)", "G(M): leave-one-out error\n[unit]"),
         ("specificity", "Specificity (lower is better)", "Sp(M): sample to nearest shape\n[unit]"),
     )
-    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.9))
+    # Space under the panels, in inches: the legend's rows, then the footer line.
+    legend_rows = -(-len(results) // 4) if results else 0
+    below = 0.3 + 0.25 * legend_rows
+    width, height = 12.0, 3.9 + below
+    fig, axes = plt.subplots(1, 3, figsize=(width, height), sharex=True)
     for axx, (key, label, ylabel) in zip(axes, names):
         _measure_lines(axx, results, key)
         axx.set_xlabel("number of modes M")
         axx.set_ylabel(ylabel, fontsize=8)
         axx.set_title(label, fontsize=10)
         axx.grid(alpha=0.3)
-        if len(results) > 0:
-            axx.legend(fontsize=8)
-    fig.suptitle(f"unit: {unit}; error bars: one standard error", fontsize=8, y=0.02)
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    entries: dict[str, Any] = {}
+    for axx in axes:
+        for handle, text in zip(*axx.get_legend_handles_labels()):
+            entries.setdefault(text, handle)
+    if entries:
+        fig.legend(
+            list(entries.values()),
+            list(entries),
+            loc="lower center",
+            bbox_to_anchor=(0.5, 0.3 / height),
+            ncol=min(4, len(entries)),
+            fontsize=8,
+            frameon=False,
+        )
+    fig.text(
+        0.5,
+        0.06 / height,
+        f"unit: {unit}; error bars: one standard error",
+        ha="center",
+        va="bottom",
+        fontsize=8,
+    )
+    fig.tight_layout(rect=(0.0, below / height, 1.0, 1.0))
     _save(fig, save)
     return fig  # type: ignore[no-any-return]

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -124,29 +125,55 @@ def plot_gallery(
     gamma: float = 1 / 3,
     columns: int = 4,
     most: int | None = None,
+    flagged: npt.ArrayLike | None = None,
     save: str | Path | None = None,
 ) -> Figure:
     """Draw shapes with :func:`plot_shape` in a grid, with one legend and a caption; return it.
 
-    ``most`` draws only the first ``most`` shapes; the caption then says how many of how many
-    are shown ("16 of 40 shapes").
+    Panels are titled with the shape's index (from 0, as in ``summary.json``) and its title.
+    ``most`` draws only ``most`` of the shapes: the flagged ones first (``flagged``, e.g.
+    ``Quality.flagged``; a flagged shape has a red frame and title), then the first of the
+    others, in index order; the caption says how many of how many are shown and which
+    ("16 of 40 shapes (the 3 flagged and the first 13 others)").
     """
     plt = _pyplot()
     total = len(shapes)
+    flags = np.zeros(total, dtype=bool) if flagged is None else np.asarray(flagged, dtype=bool)
+    if flags.shape != (total,):
+        raise ValueError(f"flagged: expected {total} booleans, got shape {flags.shape}")
     n = total if most is None else max(0, min(int(most), total))
+    order = np.concatenate([np.flatnonzero(flags), np.flatnonzero(~flags)])
+    shown = np.sort(order[:n])
+    n_bad = int(flags[shown].sum())
     cols = max(1, min(columns, n))
     rows = max(1, -(-n // cols))
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.4 * rows + 0.7), squeeze=False)
-    for i, axx in enumerate(axes.flat):
-        if i < n:
-            plot_shape(shapes[i], gamma=gamma, ax=axx, title=None if titles is None else titles[i])
-        else:
+    for slot, axx in enumerate(axes.flat):
+        if slot >= n:
             axx.axis("off")
-    shown = f"all {total} shapes" if n == total else f"{n} of {total} shapes (the first {n})"
+            continue
+        i = int(shown[slot])
+        name = titles[i] if titles is not None else Path(shapes[i].source or "").name
+        plot_shape(shapes[i], gamma=gamma, ax=axx, title=f"{i}: {name}" if name else str(i))
+        if flags[i]:
+            axx.title.set_color("tab:red")
+            for spine in axx.spines.values():
+                spine.set_edgecolor("tab:red")
+                spine.set_linewidth(2.5)
+    if n == total:
+        what = f"all {total} shapes"
+    elif n_bad and n_bad < int(flags.sum()):
+        what = f"{n} of {total} shapes (the first {n} of the {int(flags.sum())} flagged)"
+    elif n_bad:
+        what = f"{n} of {total} shapes (the {n_bad} flagged and the first {n - n_bad} others)"
+    else:
+        what = f"{n} of {total} shapes (the first {n})"
     caption = (
-        f"{shown}: contour, pruned medial axis, its endings with their two ending tangents "
+        f"{what}: contour, pruned medial axis, its endings with their two ending tangents "
         f"(dotted), and the γ-samples; image coordinates (px, y down)"
     )
+    if flags.any():
+        caption += f"\nred frame: flagged ({int(flags.sum())} of {total})"
     handles, labels = axes.flat[0].get_legend_handles_labels() if n else ([], [])
     fig.legend(
         handles,
