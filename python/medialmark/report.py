@@ -249,6 +249,7 @@ table.kv th{text-align:left;padding:2px 12px 2px 0;font-weight:600;vertical-alig
 table.kv td{padding:2px 0}
 table.grid th,table.grid td{border:1px solid #ccc;padding:3px 6px;text-align:right}
 table.grid td:first-child,table.grid th:first-child{text-align:left}
+table.grid.text td,table.grid.text th{text-align:left}
 #shapes-table th{cursor:pointer;background:#f3f3f3;position:sticky;top:0;user-select:none}
 #shapes-table th.asc::after{content:" ▲"} #shapes-table th.desc::after{content:" ▼"}
 #shapes-table td,#shapes-table th{border:1px solid #ddd;padding:2px 6px;text-align:right}
@@ -464,7 +465,10 @@ def write_report(
         _kv_table(run),
     ]
     if failed:
-        parts.append(f'<h3 class="bad">{len(failed)} input(s) left out</h3><table class="grid">')
+        parts.append(
+            f'<h3 class="bad">{len(failed)} input(s) left out</h3><table class="grid text">'
+            "<tr><th>input</th><th>why</th></tr>"
+        )
         parts += [f"<tr><td>{html.escape(s)}</td><td>{html.escape(m)}</td></tr>" for s, m in failed]
         parts.append("</table>")
     if parameters:
