@@ -142,12 +142,16 @@ class FragmentWarning(InputWarning):
     )
 
 
-def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None:
+def _check_kept(
+    shape: Shape, source: str, size: tuple[int, int] | None, stacklevel: int = 3
+) -> None:
     """Warn when the kept component is a speck or touches the border, or the dropped are large.
 
     ``size`` is the image's (height, width). The contour runs along pixel edges, so a component
     with a pixel in column 0 has contour points at x = -0.5; smoothing keeps the contour inside
     the convex hull of the traced one, so a component one pixel away stays at x >= 0.5.
+    ``stacklevel`` is that of the warnings, counted from here (3: the caller of the function
+    that called this one).
     """
     if shape.area < SMALL_AREA_WARNING:
         warnings.warn(
@@ -157,7 +161,7 @@ def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None
                 "its outline cannot carry meaningful landmarks; an empty or failed "
                 "segmentation?",
             ),
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
     dropped = list(shape.dropped_components)
     if dropped:
@@ -171,7 +175,7 @@ def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None
                     f"largest of {len(dropped) + 1} is kept): a fragmented mask, or the wrong "
                     "threshold?",
                 ),
-                stacklevel=3,
+                stacklevel=stacklevel,
             )
     if size is None:
         return
@@ -195,7 +199,7 @@ def _check_kept(shape: Shape, source: str, size: tuple[int, int] | None) -> None
                 f"the shape touches the image border ({', '.join(sides)}): it may be cut off, "
                 "or the foreground may be the background (invert?)",
             ),
-            stacklevel=3,
+            stacklevel=stacklevel,
         )
 
 
@@ -211,7 +215,8 @@ def _mask_file(p: Path, kwargs: dict[str, Any]) -> Shape:
         raise FileNotFoundError(errno.ENOENT, "no such file", str(p))
     info = image_info(p)
     shape = Shape.from_mask(p, **kwargs)
-    _check_kept(shape, str(p), None if info is None else (info.height, info.width))
+    # The warnings point at the line that called as_shape (as_shape -> _mask_file -> here).
+    _check_kept(shape, str(p), None if info is None else (info.height, info.width), stacklevel=4)
     return shape
 
 
@@ -228,7 +233,8 @@ def expand_inputs(
     A folder gives every image (:data:`IMAGE_SUFFIXES`) and outline file
     (:data:`OUTLINE_SUFFIXES`) inside it, naturally sorted (``a2`` before ``a10``); since
     ``.csv`` and ``.txt`` are also the suffixes of notes and tables, an outline-suffixed file of a
-    folder that does not parse as an outline (:func:`read_outline`) is skipped rather than failed.
+    folder that does not parse as an outline (:func:`read_outline`), or holds fewer than 3
+    points, is skipped rather than failed.
     A glob gives every file it matches, a path itself. Duplicates are dropped.
 
     Parameters
@@ -269,8 +275,10 @@ def expand_inputs(
             for f in files:
                 if f.suffix.lower() in OUTLINE_SUFFIXES:
                     try:
-                        read_outline(f)
+                        rows = len(read_outline(f))
                     except ValueError:
+                        rows = 0
+                    if rows < 3:  # a note of a word or two, a table of one row: no polygon
                         passed.append(f)
                         continue
                 found.append(f)

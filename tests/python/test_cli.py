@@ -112,8 +112,10 @@ def test_help_and_version() -> None:
 
 def test_usage_error_and_missing_file(tmp_path: Path) -> None:
     r = run("landmark")
-    assert r.returncode == 2  # argparse usage error
-    assert "Traceback" not in r.stderr
+    assert r.returncode == 1  # a usage error is an error (2 is "some inputs failed")
+    assert "Traceback" not in r.stderr and "error: the following arguments" in r.stderr
+    r = run("match", "only-a.png")
+    assert r.returncode == 1 and r.stderr.startswith("usage: medialmark match"), r.stderr
     r = run("match", str(tmp_path / "nope.png"), str(tmp_path / "nope2.png"))
     assert r.returncode == 1
     assert_one_line_error(r.stderr)

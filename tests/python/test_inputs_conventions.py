@@ -538,7 +538,7 @@ def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     with pytest.raises(SystemExit) as info:  # argparse's usage error
         cli.main(["landmark", str(tmp_path / "in"), "--landmarks", "70", "--gamma", "0.3",
                   "--out", str(out)])  # fmt: skip
-    assert info.value.code == 2
+    assert info.value.code == cli.EXIT_ERROR  # a usage error
     assert "not allowed with argument" in capsys.readouterr().err
     code, _, err = run_main(capsys, "landmark", str(tmp_path / "in"), "--landmarks", "100000",
                             "--out", str(out))  # fmt: skip
@@ -587,3 +587,30 @@ def test_a_speck_warns(tmp_path: Path) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         mm.as_shape(blob)
+
+
+def test_folder_skips_notes_too_short_to_be_outlines(tmp_path: Path) -> None:
+    # A word, a comment, a header and one row: they parse as numbers (or as nothing), but hold
+    # fewer than 3 points, so they are notes of the folder, not inputs that fail.
+    paths = write_outlines(tmp_path / "in", 3)
+    (tmp_path / "in" / "word.txt").write_text("hands\n")
+    (tmp_path / "in" / "comment.txt").write_text("# drawn by the generator\n")
+    (tmp_path / "in" / "one_row.csv").write_text("x,y\n1.5,2\n")
+    found, bad, skipped = mm.expand_inputs(tmp_path / "in")
+    assert found == paths and bad == []
+    assert sorted(p.name for p in skipped) == ["comment.txt", "one_row.csv", "word.txt"]
+    # named explicitly, such a file is an input, and it fails as one
+    with pytest.warns(UserWarning, match=r"^landmark: left out 1 of 4 inputs: .*polygon has 1"):
+        lm = mm.landmark([*paths, tmp_path / "in" / "one_row.csv"])
+    assert [n for n, _ in lm.failed] == [str(tmp_path / "in" / "one_row.csv")]
+
+
+def test_mask_warnings_point_at_the_callers_line(tmp_path: Path) -> None:
+    m = np.zeros((30, 30), dtype=np.uint8)
+    m[0:20, 5:25] = 255  # touches the top border
+    pgm = tmp_path / "top.pgm"
+    pgm.write_bytes(b"P5 30 30 255\n" + m.tobytes())
+    for x in (pgm, m):
+        with pytest.warns(UserWarning, match="touches the image border") as record:
+            mm.as_shape(x)
+        assert record[0].filename == __file__, (x if isinstance(x, Path) else "array", record[0])

@@ -137,7 +137,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     quality_doc = quality.to_dict()
     for rec in quality_doc["shapes"]:
         rec["name"] = short[rec["index"]]
-    plot = _plot_module() if args.plot else None
+    plot = _plot_module("without --plot") if args.plot else None
     with _staging(out) as stage:
         written = _write_all_formats(stage, points, short, per_shape(lm, "reflected"))
         _write_text(stage / "costs.csv", _costs_csv(lm.costs, short, lm.cost_rows))

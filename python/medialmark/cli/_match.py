@@ -80,7 +80,7 @@ def _cmd_match(args: argparse.Namespace) -> int:
             )
         _write_text(Path(args.out), _csv_text(rows))
     if args.plot:
-        plot = _plot_module()
+        plot = _plot_module("without --plot")
         _figure(
             plot,
             "plot_match",

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 import medialmark as mm
-from medialmark.cli._common import _eprint
+from medialmark.cli._common import CliError, _eprint
 from medialmark.io import atomic_write
 
 LANDMARK_FILES = ("landmarks.csv", "landmarks.npz", "landmarks.json", "landmarks.tps")
@@ -108,14 +108,21 @@ def _report_module() -> Any:
     """``medialmark.report``, after checking that matplotlib is there (for ``--report``)."""
     from medialmark import report
 
-    _plot_module()
+    _plot_module("without --report")
     return report
 
 
-def _plot_module() -> Any:
+def _plot_module(instead: str = "with --no-plot") -> Any:
+    """``medialmark.plot``, failing early when matplotlib is missing.
+
+    The error says how to install it, or how to run the command without figures (``instead``).
+    """
     from medialmark import plot
 
-    plot._pyplot()  # fail early (ImportError) when matplotlib is missing
+    try:
+        plot._pyplot()
+    except ImportError as exc:
+        raise CliError(f"{exc}; or run {instead}") from exc
     return plot
 
 

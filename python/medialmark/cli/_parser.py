@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from typing import NoReturn
 
 import medialmark as mm
-from medialmark.cli._common import METHODS
+from medialmark.cli._common import EXIT_ERROR, METHODS
 from medialmark.cli._demo import _cmd_demo
 from medialmark.cli._evaluate import _cmd_evaluate
 from medialmark.cli._landmark import _cmd_landmark
@@ -44,12 +46,24 @@ def _add_specificity_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the specificity samples")
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors exit with status 1 (an error).
+
+    Not argparse's 2, which this command line keeps for "some inputs failed".
+    """
+
+    def error(self, message: str) -> NoReturn:
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_ERROR, f"{self.prog}: error: {message}\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="medialmark",
         description="Automatic landmarks and shape models of 2D shapes from the medial axis "
         "(Xie & Heng, MICCAI 2005).",
-        epilog="Exit status: 0 ok, 1 error, 2 some inputs failed (the rest were processed).",
+        epilog="Exit status: 0 ok, 1 error (a usage error too), 2 some inputs failed (the rest "
+        "were processed), 130 interrupted.",
     )
     p.add_argument("--version", action="version", version=f"medialmark {mm.__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -77,9 +91,9 @@ def _parser() -> argparse.ArgumentParser:
         "--landmarks",
         type=int,
         metavar="N",
-        help="about N landmarks instead of a gamma: the gamma whose median gamma-sample count "
-        "over the shapes is closest to N (L is the reference's count; exactly N for the "
-        "baseline methods)",
+        help="exactly N landmarks instead of a gamma: the gamma whose median gamma-sample "
+        "count over the shapes is closest to N, and the few landmarks by which the reference's "
+        "count differs made up on every shape alike (the baselines sample N points)",
     )
     lp.add_argument("--method", choices=METHODS, default="medial", help=method_help)
     _add_pose_options(lp)
@@ -129,7 +143,9 @@ def _parser() -> argparse.ArgumentParser:
     mp = sub.add_parser(
         "match",
         help="correspondence between two shapes",
-        description="Match shape A to shape B; print the number of pairs and the cost.",
+        description="Match shape A to shape B; print the number of pairs, the cost, the "
+        "estimated rotation (degrees), the pose margin, the elastic energy and the mirror margin, "
+        "with a warning when the pose is unsure or B looks like A's mirror image.",
     )
     mp.add_argument("a", metavar="A")
     mp.add_argument("b", metavar="B")
@@ -199,8 +215,11 @@ def _parser() -> argparse.ArgumentParser:
         "demo",
         help="the whole path on built-in synthetic hands and kidneys",
         description="Run the whole pipeline on built-in synthetic hands and kidney shapes: "
-        "medial axes, groupwise landmarks, a shape model and the Table 1 comparison; write "
-        "figures and files to --out.",
+        "medial axes, groupwise landmarks, a shape model and the Table 1 comparison. Writes to "
+        "--out: summary.json, <family>_gamma_samples.csv and <family>_medial_axes.png per "
+        "family, and a folder per family (hand/, kidney/) with landmarks.{csv,npz,json,tps}, "
+        "pts/, costs.csv, model.npz, table1.{md,json} and the figures landmarks.png, match.png, "
+        "measures.png, modes_<method>.png.",
     )
     d.add_argument("--out", default="medialmark-demo", help="output folder (default: %(default)s)")
     d.add_argument("--count", type=int, default=8, help="shapes per family (default: %(default)s)")
