@@ -3,7 +3,8 @@
     python scripts/gallery.py [--out docs]
 
 Writes gallery_kimia_hands.png (the 11 Kimia-99 hands), gallery_mpeg7.png (two instances each
-of MPEG-7 classes with limbs), readme_hand.png (one synthetic hand, larger) and
+of MPEG-7 classes with limbs), readme_hand.png (one synthetic hand, larger,
+with its exterior medial axis cut at a margin round the shape, and a legend) and
 fig1_sampling.png (the paper's Fig. 1: gamma-samples against even and curvature-maxima sampling
 of the same count), and match_kimia_hands.png / match_mpeg7_deer.png (two matches). Each
 panel: contour (grey), pruned interior medial axis (blue), endings
@@ -61,8 +62,8 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
 
     hand = mm.Shape.from_points(mm.synthetic.hands(1, seed=0)[0])
-    fig, ax = plt.subplots(figsize=(5, 5.5))
-    plot.plot_shape(hand, ax=ax, title="synthetic hand", exterior=True)
+    fig, ax = plt.subplots(figsize=(5, 6.2))
+    plot.plot_shape(hand, ax=ax, title="synthetic hand", exterior=True, legend=True)
     fig.tight_layout()
     fig.savefig(out / "readme_hand.png", dpi=110)
     plt.close(fig)

@@ -380,7 +380,9 @@ def _evaluate(
         total_variance=float(model.total_variance),
         compactness=(c[:m_max], cse[:m_max]),
         compactness_per_landmark=(cl[:m_max], clse[:m_max]),
-        generalization=gen,
+        # Past the model's own modes every leave-one-out model holds its left-out shape: G is 0
+        # to rounding there, which says nothing about generalisation.
+        generalization=(gen[0][:m_max], gen[1][:m_max]),
         specificity=spec,
         matched_fraction=matched_fraction,
         reference=reference,

@@ -107,6 +107,12 @@ def test_few_human_landmarks_get_a_note(hands: list[np.ndarray]) -> None:
     t = compare_models(hands[:5], human_landmarks=_human(hands[:5], 4), n_samples=50)
     assert "too few" in t.results["human"].note
     assert t.results["human"].model.n_modes <= 4
+    # 7 shapes, 4 landmarks: 4 modes; G(M) stops there (past it, 0 to rounding, drawn as a
+    # perfect generalisation out to M = 10 before)
+    t = compare_models(hands, human_landmarks=_human(hands, 4), n_samples=50)
+    human = t.results["human"]
+    assert human.model.n_modes == 4
+    assert len(human.generalization[0]) == len(human.compactness[0]) == 4
 
 
 def test_failed_input_left_out_and_human_rows_follow(hands: list[np.ndarray]) -> None:

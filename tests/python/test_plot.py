@@ -286,4 +286,200 @@ def test_plot_gallery_shows_and_marks_flagged_shapes_beyond_most() -> None:
 def test_plot_shape_alone_has_a_legend() -> None:
     ax = plot.plot_shape(mm.as_shape(hands(1, seed=3)[0]), exterior=True)
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "exterior axis" in labels and "endings" in labels
+    assert any(t.startswith("exterior medial axis") for t in labels) and "endings" in labels
+
+
+# --------------------------------------------------------------------------------------------
+# b drawn in a's frame; measure curves cut at the model's modes; labels; frames; numbering
+# --------------------------------------------------------------------------------------------
+
+
+def _turned(points: np.ndarray, degrees: float, mirror: bool = False) -> np.ndarray:
+    t = np.radians(degrees)
+    rot = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
+    p = points * np.array([-1.0, 1.0]) if mirror else points
+    return p @ rot.T + 500.0
+
+
+def _pair_directions_disagree(ax: object, m: mm.Correspondence) -> float:
+    """Median angle (degrees) between the drawn pairs' directions from their shapes' centres."""
+    n_seg = max(len(m.segments), 1)
+    lines = ax.lines  # type: ignore[attr-defined]
+    pa, pb = lines[2 * n_seg].get_xydata(), lines[2 * n_seg + 1].get_xydata()
+    da, db = pa - pa.mean(axis=0), pb - pb.mean(axis=0)
+    turn = (da[:, 0] + 1j * da[:, 1]) * np.conj(db[:, 0] + 1j * db[:, 1])
+    return float(np.median(np.abs(np.degrees(np.angle(turn)))))
+
+
+@pytest.mark.parametrize("method", ["medial", "arclength"])
+@pytest.mark.parametrize("mirror", [False, True])
+def test_plot_match_draws_b_turned_into_a_frame(method: str, mirror: bool) -> None:
+    import matplotlib.pyplot as plt
+
+    h = hands(2, seed=3)
+    a = mm.Shape.from_points(h[0])
+    b = mm.Shape.from_points(_turned(h[1], 100.0, mirror))
+    m = mm.match(a, b, method=method, reflection=mirror)
+    assert m.reflected == mirror
+    # Correspondence.rotation turns b (mirrored first) into a's frame: about -100 degrees here
+    assert abs(np.degrees(m.rotation) + (-100.0 if mirror else 100.0)) < 20.0
+    fig = plot.plot_match(m, a, b)
+    ax = fig.axes[0]
+    assert _pair_directions_disagree(ax, m) < 15.0
+    note = ax.get_title().splitlines()[-1]
+    assert f"turned by {np.degrees(m.rotation):.1f}°".replace("-", "\u2212") in note
+    assert ("mirrored" in note) == mirror and "a's frame" in note
+    as_given = plot.plot_match(m, a, b, turn=False).axes[0]
+    assert _pair_directions_disagree(as_given, m) > 60.0
+    assert "turned" not in as_given.get_title()
+    plt.close("all")
+
+
+def test_plot_match_colours_a_mirrored_b_segment_where_its_pairs_are() -> None:
+    import matplotlib.pyplot as plt
+
+    h = hands(2, seed=3)
+    a = mm.Shape.from_points(h[0])
+    b = mm.Shape.from_points(_turned(h[1], 30.0, mirror=True))
+    m = mm.match(a, b, reflection=True)
+    assert m.reflected and len(m.segments) > 1
+    ax = plot.plot_match(m, a, b).axes[0]
+    n_seg = len(m.segments)
+    pb = ax.lines[2 * n_seg + 1].get_xydata()
+    size = float(np.ptp(pb, axis=0).max())
+    of_pair = np.asarray(m.pair_segments)
+    for k in range(n_seg):
+        arc = ax.lines[2 * k + 1].get_xydata()  # b's piece of segment k
+        mine = pb[of_pair == k]
+        if len(mine) == 0:
+            continue
+        gap = np.min(np.linalg.norm(mine[:, None, :] - arc[None, :, :], axis=2), axis=1)
+        assert np.median(gap) < 0.02 * size, f"segment {k} coloured away from its pairs"
+    plt.close("all")
+
+
+def test_plot_measures_stops_every_curve_at_the_model_modes_and_skips_nan() -> None:
+    import matplotlib.pyplot as plt
+
+    m = np.arange(1, 11, dtype=np.float64)
+    se = np.full(10, 0.01)
+    g_small = np.concatenate([[0.3, 0.2, 0.1], np.full(7, 1e-16)])  # exact past its 4 modes
+    spec = np.concatenate([0.1 * m[:3], [np.nan]])
+    res = {
+        "wide": {"compactness": (m, se), "generalization": (1 / m, se), "specificity": (m, se)},
+        "4 modes": {
+            "compactness": (m[:4], se[:4]),
+            "generalization": (g_small, se),
+            "specificity": (spec, se[:4]),
+        },
+    }
+    fig = plot.plot_measures(res)
+    for ax, n_small in zip(fig.axes[:3], (4, 4, 3)):
+        lines = {ln.get_label(): ln for ln in ax.lines if not ln.get_label().startswith("_")}
+        drawn = {c.get_label(): c for c in ax.containers if c.get_label() in ("wide", "4 modes")}
+        assert set(drawn) == {"wide", "4 modes"}, (lines, drawn)
+        x_small = drawn["4 modes"].lines[0].get_xdata()
+        assert list(x_small) == list(range(1, n_small + 1)), ax.get_title()
+        assert len(drawn["wide"].lines[0].get_xdata()) == 10
+    plt.close(fig)
+
+
+def test_plot_measures_axis_labels_are_mathtext() -> None:
+    import re
+
+    import matplotlib.pyplot as plt
+
+    res = {
+        "m": {"compactness": (np.ones(3), np.zeros(3)), "generalization": (np.ones(3), np.zeros(3))}
+    }
+    for per_landmark in (False, True):
+        fig = plot.plot_measures(res, per_landmark=per_landmark)
+        fig.canvas.draw()  # a mathtext error would raise here
+        for ax in fig.axes[:3]:
+            label = ax.get_ylabel()
+            outside = re.sub(r"\$[^$]*\$", "", label)
+            # TeX-ish text outside $...$ is shown raw: no subscripts, braces or commands there
+            assert not re.search(r"[_{}\\]", outside), label
+        assert "\\lambda" in fig.axes[0].get_ylabel()
+        plt.close(fig)
+
+
+def test_plot_shape_frames_the_exterior_axis_with_a_margin_and_a_legend() -> None:
+    import matplotlib.pyplot as plt
+
+    shape = mm.as_shape(hands(1, seed=0)[0])
+    fig, ax = plt.subplots()
+    plot.plot_shape(shape, ax=ax, exterior=True, legend=True)
+    c = shape.contour
+    lo, hi = c.min(axis=0), c.max(axis=0)
+    side = float(np.max(hi - lo))
+    (x0, x1), (y1, y0) = ax.get_xlim(), ax.get_ylim()  # y down
+    for inner, outer in ((x0, lo[0]), (y0, lo[1]), (hi[0], x1), (hi[1], y1)):
+        assert outer - inner >= 0.15 * side if inner < outer else inner - outer >= 0.15 * side
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any("exterior" in t for t in labels) and "endings" in labels
+    # one polyline a branch (so that a dash pattern runs on along it), not one a Voronoi edge
+    exterior = [col for col in ax.collections if "exterior" in str(col.get_label())]
+    assert len(exterior) == 1
+    assert len(exterior[0].get_segments()) == len(shape.exterior_axis.branches)
+    plt.close(fig)
+
+
+def test_label_numbering_leaves_out_the_multiple_beside_landmark_0() -> None:
+    from medialmark.plot.landmarks import _numbered
+
+    assert _numbered(168, 20).tolist() == [0, 20, 40, 60, 80, 100, 120, 140]
+    assert _numbered(170, 20).tolist()[-1] == 160
+    assert _numbered(7, 1).tolist() == list(range(7))
+
+
+def test_plot_all_landmarks_numbers_do_not_overlap_where_landmarks_bunch(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import medialmark.plot.landmarks as plot_landmarks
+
+    # 168 landmarks on an oval, half of them bunched in a short arc either side of landmark 0
+    # (as at a fingertip); at every 20th, 140, 160, 0 and 20 sat on top of each other.
+    n = 168
+    u = np.linspace(0.0, 1.0, n, endpoint=False)
+    t = 2 * np.pi * np.where(u < 0.5, 0.2 * (2 * u) ** 3, 1 - 0.2 * (2 * (1 - u)) ** 3)
+    oval = np.stack([100 * np.cos(t), 60 * np.sin(t)], axis=1)
+    s = np.linspace(0.0, 2 * np.pi, 400, endpoint=False)
+    contour = np.stack([100 * np.cos(s), 60 * np.sin(s)], axis=1)
+    pts = np.stack([oval, oval * 1.1, oval[:, ::-1] * [1.0, 0.7]])
+    contours = [contour, contour * 1.1, contour[:, ::-1] * [1.0, 0.7]]
+    figures: list[object] = []
+    save = plot_landmarks._save
+
+    def capture(fig, path):  # type: ignore[no-untyped-def]
+        fig.canvas.draw()
+        figures.append(
+            (
+                fig._suptitle.get_text(),
+                [
+                    (ax, [(tx.get_text(), tx.get_window_extent()) for tx in ax.texts])
+                    for ax in fig.axes
+                    if ax.texts
+                ],
+            )
+        )
+        save(fig, path)
+
+    monkeypatch.setattr(plot_landmarks, "_save", capture)
+    plot_landmarks.plot_all_landmarks((contours, pts, None), tmp_path / "lm.png")
+    ((title, panels),) = figures
+    assert len(panels) == 3
+    for ax, labels in panels:
+        texts = [text for text, _ in labels]
+        assert texts[0] == "0"
+        boxes = [box for _, box in labels]
+        for i in range(len(boxes)):
+            for j in range(i + 1, len(boxes)):
+                assert not boxes[i].overlaps(boxes[j]), (texts[i], texts[j])
+        dots = [col for col in ax.collections if len(col.get_offsets()) == n]
+        assert dots, "every landmark keeps its dot"
+    # the caption says which: "every 25th numbered (0, 25, 50, …)"
+    step = int(title.split("every ")[1].split(" numbered")[0][:-2])
+    for _, labels in panels:
+        texts = [text for text, _ in labels]
+        assert texts == [str(j) for j in range(0, n, step)][: len(texts)]

@@ -199,7 +199,8 @@ def write_hands(folder: Path, count: int) -> None:
     folder.mkdir(parents=True)
     for i, h in enumerate(mm.synthetic.hands(count, seed=4)):
         np.savetxt(folder / f"hand{i:02d}.csv", np.asarray(h), delimiter=",")
-    (folder / "zz_broken.csv").write_text("x,y\n1,2\n")
+    # three collinear points: an outline, but one with no inside (a shorter file is a note)
+    (folder / "zz_broken.csv").write_text("x,y\n0,0\n1,1\n2,2\n")
 
 
 def test_cli_landmark_report(tmp_path: Path) -> None:

@@ -25,7 +25,7 @@ def _measures(model: mm.ShapeModel, points: np.ndarray, args: argparse.Namespace
     return {
         "compactness": (c[:m_max], cse[:m_max]),
         "compactness_per_landmark": (cl[:m_max], clse[:m_max]),
-        "generalization": (g, gse),
+        "generalization": (g[:m_max], gse[:m_max]),  # 0 to rounding past the model's modes
         "specificity": (sp, spse),
     }
 

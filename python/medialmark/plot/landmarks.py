@@ -186,14 +186,124 @@ def _similarity_aligned(
     return out
 
 
+def _nice_steps() -> list[int]:
+    """Return the label steps 1, 2, 5, 10, 20, 25, 50, 100, ..., 50000."""
+    return [
+        int(m * base)
+        for base in (1, 10, 100, 1000, 10000)
+        for m in ((1, 2, 5) if base == 1 else (1, 2, 2.5, 5))
+    ]
+
+
 def _label_step(n: int, most: int = 12) -> int:
     """Return the smallest step of 1, 2, 5, 10, 20, 25, 50, ... giving at most ``most`` labels."""
-    for base in (1, 10, 100, 1000, 10000):
-        for m in (1, 2, 5) if base == 1 else (1, 2, 2.5, 5):
-            step = int(m * base)
-            if -(-n // step) <= most:
-                return step
+    for step in _nice_steps():
+        if -(-n // step) <= most:
+            return step
     return max(1, n // most)
+
+
+def _numbered(n: int, step: int) -> npt.NDArray[np.int64]:
+    """Return the landmarks numbered at ``step``: 0, step, 2 step, ..., less one too near 0.
+
+    The last multiple is left out when fewer than ``step / 2`` landmarks separate it from
+    landmark 0 round the loop (168 landmarks at step 20: 160 sits 8 from 0, beside its label).
+    """
+    idx = np.arange(0, n, max(1, step), dtype=np.int64)
+    return np.asarray(idx[(idx == 0) | (n - idx >= step / 2)], dtype=np.int64)
+
+
+def _label_places(
+    contour: npt.NDArray[np.float64], points: npt.NDArray[np.float64], idx: npt.NDArray[np.int64]
+) -> npt.NDArray[np.float64]:
+    """Return where the numbers of ``idx`` go: just outside, on the ray from the centroid."""
+    span = float(np.max(np.ptp(contour, axis=0))) or 1.0
+    out = points[idx] - contour.mean(axis=0)
+    norm = np.linalg.norm(out, axis=1, keepdims=True)
+    out = out / np.where(norm > 0, norm, 1.0)
+    return np.asarray(points[idx] + 0.045 * span * out, dtype=np.float64)
+
+
+def _labels_collide(
+    places: npt.NDArray[np.float64], texts: Sequence[str], char: float, height: float
+) -> bool:
+    """Return whether two labels' boxes (``char`` wide a character, ``height`` tall) clash.
+
+    Two boxes clash when they keep less than a character's width apart across and less than a
+    tenth of a line apart up or down: numbers that touch do not read.
+    """
+    if len(places) < 2:
+        return False
+    half = 0.5 * char * np.array([len(t) for t in texts], dtype=np.float64)
+    dx = np.abs(places[:, None, 0] - places[None, :, 0])
+    dy = np.abs(places[:, None, 1] - places[None, :, 1])
+    clash = (dx < half[:, None] + half[None, :] + char) & (dy < 1.1 * height)
+    np.fill_diagonal(clash, False)
+    return bool(clash.any())
+
+
+def _arc_gaps(
+    points: npt.NDArray[np.float64], idx: npt.NDArray[np.int64]
+) -> npt.NDArray[np.float64]:
+    """Return the lengths along the landmark polygon from each numbered landmark to the next.
+
+    Cyclic: the last gap runs from the last numbered landmark round to landmark 0.
+    """
+    closed = np.vstack([points, points[:1]])
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+    at = np.append(arc[idx], arc[-1])
+    return np.asarray(np.diff(at), dtype=np.float64)
+
+
+def _readable_step(
+    contours: Sequence[npt.NDArray[np.float64]],
+    points: npt.NDArray[np.float64],
+    *,
+    most: int = 12,
+    fontsize: float = 6.0,
+    panel_inches: float = 3.0,
+    widths: float = 2.0,
+) -> int:
+    """Return the smallest nice label step at which every shape's numbers read apart.
+
+    It starts at :func:`_label_step` (at most ``most`` numbers) and grows until, in every
+    panel, no two numbers' boxes clash (:func:`_labels_collide`) and consecutive numbered
+    landmarks (round to 0 again) lie at least ``widths`` label widths apart along the landmark
+    polygon. A label is ``fontsize`` points a line, 0.6 of it a digit, on a panel about
+    ``panel_inches`` across that shows the shape's box widened by 9 % each side (as
+    :func:`_landmark_panel` draws it). It stops growing when 4 numbers would be left (0 and
+    three more), whatever then still clashes.
+    """
+    n = points.shape[1]
+    start = _label_step(n, most)
+    steps = [k for k in _nice_steps() if k >= start] or [start]
+    height_in = fontsize / 72.0
+    for step in steps:
+        idx = _numbered(n, step)
+        if len(idx) <= 4:
+            return step
+        texts = [str(j) for j in idx]
+        width = max(len(t) for t in texts)
+        clear = True
+        for c, p in zip(contours, points):
+            lo = np.minimum(c.min(0), p.min(0))
+            hi = np.maximum(c.max(0), p.max(0))
+            per_inch = 1.18 * float(np.max(hi - lo) or 1.0) / panel_inches
+            char = 0.6 * height_in * per_inch
+            if np.min(_arc_gaps(p, idx)) < widths * width * char or _labels_collide(
+                _label_places(c, p, idx), texts, char, height_in * per_inch
+            ):
+                clear = False
+                break
+        if clear:
+            return step
+    return steps[-1]
+
+
+def _ordinal(k: int) -> str:
+    """Return 1st, 2nd, 3rd, 4th, ..., 11th, 12th, 13th, 20th, 21st, 25th."""
+    suffix = "th" if 10 <= k % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(k % 10, "th")
+    return f"{k}{suffix}"
 
 
 def _page_path(pattern: str | Path, page: int) -> Path:
@@ -214,21 +324,33 @@ def _landmark_panel(
     fontsize: float = 6.0,
     size: float = 9.0,
 ) -> None:
-    """One shape: contour, landmark sequence, landmarks by colour, every ``step``-th numbered."""
+    """One shape: contour, landmark sequence, landmarks by colour, every ``step``-th numbered.
+
+    Every landmark has its dot; the numbers are those of :func:`_numbered` (0 always).
+    """
     c = np.vstack([contour, contour[:1]])
     p = points
     ax.plot(c[:, 0], c[:, 1], "-", color="0.55", lw=0.9, zorder=1)
     ax.plot(p[:, 0], p[:, 1], "-", color="0.8", lw=0.5, zorder=2)
     ax.scatter(p[:, 0], p[:, 1], c=colours, s=size, zorder=3, linewidths=0)
     ax.scatter(p[:1, 0], p[:1, 1], s=4.5 * size, facecolors="none", edgecolors="k", zorder=4)
-    span = float(np.max(np.ptp(c, axis=0))) or 1.0
-    centre = c.mean(axis=0)
-    for j in range(0, len(p), step):
-        # the number sits just outside the contour, along the ray from the centroid
-        out = p[j] - centre
-        out = out / (np.linalg.norm(out) or 1.0)
-        q = p[j] + 0.045 * span * out
-        ax.annotate(str(j), q, fontsize=fontsize, ha="center", va="center", color="0.1", zorder=5)
+    from matplotlib.patheffects import withStroke
+
+    idx = _numbered(len(p), step)
+    # The number sits just outside the contour, along the ray from the centroid; a white halo
+    # keeps it legible where it falls on dots or lines.
+    halo = [withStroke(linewidth=2.0, foreground="white")]
+    for j, q in zip(idx, _label_places(contour, p, idx)):
+        ax.annotate(
+            str(j),
+            tuple(q),
+            fontsize=fontsize,
+            ha="center",
+            va="center",
+            color="0.1",
+            zorder=5,
+            path_effects=halo,
+        )
     lo, hi = np.minimum(c.min(0), p.min(0)), np.maximum(c.max(0), p.max(0))
     pad = 0.09 * float(np.max(hi - lo))
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
@@ -250,7 +372,11 @@ def plot_all_landmarks(
     Each panel shows the shape's contour (grey), the landmark sequence as a thin line, the
     landmarks coloured by index on a non-cyclic colour map (so that the first and the last
     landmark are told apart; a colour bar gives the scale) and the numbers of every k-th
-    landmark (every one when there are few; landmark 0 always, with a black ring). A flagged
+    landmark (every one when there are few; landmark 0 always, with a black ring; the last
+    multiple of k left out when it falls just before 0). k is the smallest of 1, 2, 5, 10, 20,
+    25, 50, ... at which, on every shape, no two numbers touch and consecutive numbers lie a
+    few label widths apart along the landmarks, where they bunch (fingertips) as where they do
+    not; the title says "every k-th numbered". Every landmark keeps its dot. A flagged
     shape (:class:`~medialmark.quality.Quality`) has a red frame and its reasons in red in the
     title; the reference has a blue frame. The group's hints
     (:attr:`~medialmark.quality.Quality.advice`) are written in red under the panels of every
@@ -303,7 +429,7 @@ def plot_all_landmarks(
     s_count, l_count = pts.shape[:2]
     if per_page < 1:
         raise ValueError(f"per_page must be at least 1, got {per_page}")
-    step = _label_step(l_count)
+    step = _readable_step(contours, pts)
     colour_map = mpl.colormaps[cmap]
     norm = mpl.colors.Normalize(vmin=0, vmax=max(l_count - 1, 1))
     colours = colour_map(norm(np.arange(l_count)))
@@ -351,7 +477,7 @@ def plot_all_landmarks(
         if quality is not None:
             title += f"; {n_flagged} flagged (red)"
         if step > 1:
-            title += f"; landmarks 0, {step}, {2 * step}, … numbered"
+            title += f"; every {_ordinal(step)} numbered (0, {step}, {2 * step}, …)"
         fig.suptitle(title, fontsize=11)
         width = 3.3 * cols + 0.9
         height = 3.5 * rows + 0.6

@@ -45,6 +45,34 @@ def _side_by_side(
     )
 
 
+def _into_a_frame(
+    points: npt.NDArray[np.float64],
+    centre: npt.NDArray[np.float64],
+    rotation: float,
+    reflected: bool,
+) -> npt.NDArray[np.float64]:
+    """Return ``b``'s points as the match saw them: in ``a``'s frame, about ``centre``.
+
+    Mirrored first (x -> -x) when ``reflected``, then turned by ``rotation`` radians
+    (counter-clockwise in x, y: ``Correspondence.rotation``), both about ``centre``, so that the
+    points stay where the shape was.
+    """
+    q = points - centre
+    if reflected:
+        q = q * np.array([-1.0, 1.0])
+    c, s = np.cos(rotation), np.sin(rotation)
+    return np.asarray(q @ np.array([[c, s], [-s, c]]) + centre, dtype=np.float64)
+
+
+def _pose_note(rotation: float, reflected: bool) -> str:
+    """Say what :func:`plot_match` did to ``b``, for the figure ("b turned by −101.5° ...")."""
+    deg = float(np.degrees(rotation))
+    angle = f"{deg:+.1f}".replace("-", "\u2212").lstrip("+")
+    turn = f"turned by {angle}°" if round(deg, 1) != 0.0 else ""
+    how = " and ".join(w for w in ("mirrored" if reflected else "", turn) if w)
+    return f"b (right) {how} about its centroid into a's frame, as matched" if how else ""
+
+
 def plot_match(
     m: Correspondence,
     a: Shape,
@@ -54,12 +82,16 @@ def plot_match(
     save: str | Path | None = None,
     title: str | None = None,
     gap: float = 0.3,
+    turn: bool = True,
 ) -> Figure:
     """Draw a correspondence: ``a`` on the left, ``b`` to its right at the same scale.
 
-    ``b`` is moved (whatever the two shapes' sizes and positions) so that its bounding box
-    starts a gap to the right of ``a``'s, the two boxes centred on one horizontal line: the
-    shapes never overlap.
+    ``b`` is drawn in ``a``'s frame (``turn``): mirrored when ``m.reflected``, then turned by
+    ``m.rotation`` about its centroid, as the match compared them, so that the pair lines run
+    side by side rather than across each other for shapes in different poses; a second title
+    line says so ("b (right) turned by −101.5° ..."). It is then moved (whatever the two shapes'
+    sizes and positions) so that its bounding box starts a gap to the right of ``a``'s, the two
+    boxes centred on one horizontal line: the shapes never overlap.
 
     Corresponding contour segments (``m.segments``) have the same colour on both shapes; for the
     baselines (no segments) both contours are drawn in one colour. Thin grey lines join the
@@ -81,6 +113,8 @@ def plot_match(
     gap
         Horizontal gap between the two bounding boxes, as a fraction of the larger shape's
         larger side (so that two tall, thin shapes are kept apart too).
+    turn
+        Draw ``b`` in ``a``'s frame (see above); False draws it in its input pose.
 
     Returns
     -------
@@ -95,6 +129,12 @@ def plot_match(
     pb = np.asarray(m.points_b, dtype=np.float64).reshape(-1, 2)
     ea = np.asarray(m.endings_a, dtype=np.float64).reshape(-1, 2)
     eb = np.asarray(m.endings_b, dtype=np.float64).reshape(-1, 2)
+    note = _pose_note(float(m.rotation), bool(m.reflected)) if turn else ""
+    if note:
+        centre = cb.mean(axis=0)
+        cb, pb, eb = (
+            _into_a_frame(x, centre, float(m.rotation), bool(m.reflected)) for x in (cb, pb, eb)
+        )
     shift = _side_by_side(np.vstack([ca, pa, ea]), np.vstack([cb, pb, eb]), gap)
     cb, pb, eb = cb + shift, pb + shift, eb + shift
     sa = np.asarray(m.samples_a, dtype=np.int64)
@@ -111,10 +151,13 @@ def plot_match(
         import matplotlib as mpl
 
         cmap = mpl.colormaps["tab10" if len(segs) <= 10 else "tab20"]
+        # A mirrored b's segments run forward on its mirror image: backwards on b's contour.
+        back = bool(m.reflected)
         for k, seg in enumerate(segs):
             colour = cmap(k % cmap.N)
-            for c, samples, (s0, s1) in ((ca, sa, seg[0]), (cb, sb, seg[1])):
-                idx = _arc(int(samples[s0]), int(samples[s1]), len(c))
+            for c, samples, (s0, s1), rev in ((ca, sa, seg[0], False), (cb, sb, seg[1], back)):
+                i0, i1 = int(samples[s0]), int(samples[s1])
+                idx = _arc(i1, i0, len(c)) if rev else _arc(i0, i1, len(c))
                 ax.plot(c[idx, 0], c[idx, 1], "-", color=colour, lw=2.0, zorder=1)
     if len(pa):
         lines = np.stack([pa, pb], axis=1)
@@ -132,7 +175,7 @@ def plot_match(
     if title is None:
         title = f"{m.method}: {len(pa)} pairs, cost {m.cost:.2f}"
         title += " (fallback: no ending pair, the whole contour matched)" if m.fallback else ""
-    _finish(ax, title)
+    _finish(ax, f"{title}\n{note}" if note else title)
     ax.legend(
         handles=_match_legend(bool(len(segs)), bool(len(anchors))),
         loc="upper center",

@@ -94,16 +94,53 @@ def _measure_lines(ax: Axes, curves: Mapping[str, Mapping[str, tuple[Any, Any]]]
     ``curves`` is ``{model: {measure: (values, se)}}``; a model without ``key`` is skipped. The
     panels of :func:`plot_measures` and of the report's curves. M is a count: the x ticks are
     whole numbers.
+
+    Every curve of a model stops at the model's number of modes, the length of its compactness
+    curve (``C(M)`` is a sum over the model's modes, so it has one value per mode): a model of 4
+    landmarks has 4 modes, and a generalisation computed to M = 10 would otherwise draw its
+    exact reconstruction (G = 0) out to 10, as if the model generalised perfectly. Values that
+    are not finite (NaN: not measured) are not drawn either.
     """
     from matplotlib.ticker import MaxNLocator
 
     for label, measures in curves.items():
         if key not in measures:
             continue
-        val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
+        val, se = _measure_points(measures, key)
         modes = np.arange(1, len(val) + 1)
-        ax.errorbar(modes, val, yerr=se, marker="o", ms=3, capsize=2, lw=1.2, label=label)
+        keep = np.isfinite(val)
+        if not keep.any():
+            continue
+        ax.errorbar(
+            modes[keep],
+            val[keep],
+            yerr=np.where(np.isfinite(se), se, 0.0)[keep],
+            marker="o",
+            ms=3,
+            capsize=2,
+            lw=1.2,
+            label=label,
+        )
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+
+
+def _measure_points(
+    measures: Mapping[str, tuple[Any, Any]], key: str
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """One measure's values and se, cut at the model's number of modes (its compactness')."""
+    val, se = (np.asarray(x, dtype=np.float64).ravel() for x in measures[key])
+    n = len(val)
+    if "compactness" in measures:
+        n = min(n, len(np.asarray(measures["compactness"][0]).ravel()))
+    return val[:n], se[:n]
+
+
+def _compactness_label(per_landmark: bool) -> str:
+    """Return the compactness axis label, in mathtext: the sum of the first M mode variances."""
+    total = r"\Sigma_{m \leq M}\,\lambda_m"
+    if per_landmark:
+        return rf"$C(M)\,/\,L = {total}\,/\,L$" + "\n[unit²]"
+    return rf"$C(M) = {total}$" + "\n[unit²]"
 
 
 def plot_measures(
@@ -120,7 +157,8 @@ def plot_measures(
     results
         ``{method: {"compactness": (values, se), "generalization": (values, se),
         "specificity": (values, se)}}``; ``values[k]`` is the measure with ``k + 1`` modes. A
-        missing measure is skipped for that method.
+        missing measure is skipped for that method. Every curve of a method stops where its
+        compactness does (at its model's number of modes); NaN values are not drawn.
     save
         Write the figure to this path (PNG or SVG by suffix).
     per_landmark
@@ -135,11 +173,18 @@ def plot_measures(
     and its unit; one legend for the three, under the panels, so that it covers no data.
     """
     plt = _pyplot()
-    c_label = "C(M) / L = Σ λ_m / L" if per_landmark else "C(M) = Σ_{m ≤ M} λ_m"
     names = (
-        ("compactness", "Compactness (lower is better)", f"{c_label}\n[unit²]"),
-        ("generalization", "Generalisation (lower is better)", "G(M): leave-one-out error\n[unit]"),
-        ("specificity", "Specificity (lower is better)", "Sp(M): sample to nearest shape\n[unit]"),
+        ("compactness", "Compactness (lower is better)", _compactness_label(per_landmark)),
+        (
+            "generalization",
+            "Generalisation (lower is better)",
+            "$G(M)$: leave-one-out error\n[unit]",
+        ),
+        (
+            "specificity",
+            "Specificity (lower is better)",
+            "$Sp(M)$: sample to nearest shape\n[unit]",
+        ),
     )
     # Space under the panels, in inches: the legend's rows, then the footer line.
     legend_rows = -(-len(results) // 4) if results else 0

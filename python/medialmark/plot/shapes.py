@@ -26,6 +26,8 @@ def plot_shape(
     title: str | None = None,
     exterior: bool = False,
     save: str | Path | None = None,
+    legend: bool | None = None,
+    margin: float = 0.2,
 ) -> Axes:
     """Draw a shape: contour, pruned medial axis, endings, ending tangents and gamma-samples.
 
@@ -40,9 +42,16 @@ def plot_shape(
     title
         Axes title.
     exterior
-        Also draw the pruned exterior medial axis (dashed).
+        Also draw the pruned exterior medial axis (dashed). It runs out of the convex hull
+        towards infinity, so the frame is the shape's box widened by ``margin`` and the exterior
+        axis is cut at it (the legend says so).
     save
         Write the figure to this path (PNG or SVG by suffix).
+    legend
+        Put a legend under the axes (default: only when the figure is a new one).
+    margin
+        With ``exterior``: the frame's margin around the shape's bounding box, as a fraction of
+        its larger side.
 
     Returns
     -------
@@ -55,7 +64,13 @@ def plot_shape(
     ax.plot(closed[:, 0], closed[:, 1], "-", color="0.35", lw=1.0, zorder=1, label="contour")
     _draw_axis(ax, shape.medial_axis, color="tab:blue", ls="-", label="medial axis (pruned)")
     if exterior:
-        _draw_axis(ax, shape.exterior_axis, color="tab:cyan", ls="--", label="exterior axis")
+        _draw_axis(
+            ax,
+            shape.exterior_axis,
+            color="tab:cyan",
+            ls="--",
+            label="exterior medial axis (cut at the frame)",
+        )
     axis = shape.medial_axis
     ends = axis.vertices[axis.endings] if len(axis.endings) else np.zeros((0, 2))
     tangents = axis.tangents
@@ -86,35 +101,41 @@ def plot_shape(
         zorder=3,
         label=f"γ-samples (γ = {gamma:.3g})",
     )
-    # The exterior axis runs out of the convex hull towards infinity: frame the shape, not it.
+    # The exterior axis runs out of the convex hull towards infinity: frame the shape with a
+    # margin that shows where the exterior axis leaves it, and cut it there.
     lo, hi = c.min(axis=0), c.max(axis=0)
-    pad = 0.05 * float(np.max(hi - lo))
+    pad = (margin if exterior else 0.05) * float(np.max(hi - lo))
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(hi[1] + pad, lo[1] - pad)
     label = title if title is not None else (Path(shape.source).name if shape.source else None)
     subtitle = f"{len(axis.endings)} endings, {len(samples)} γ-samples"
     _finish(ax, f"{label}\n{subtitle}" if label else subtitle)
-    if standalone:
+    if legend if legend is not None else standalone:
         ax.legend(
             loc="upper center", bbox_to_anchor=(0.5, -0.02), fontsize=7, ncol=2, frameon=False
         )
+    if standalone:
         ax.figure.tight_layout()  # type: ignore[union-attr]
     _save(ax.figure, save)  # type: ignore[arg-type]
     return ax
 
 
 def _draw_axis(ax: Axes, axis: Any, *, color: str, ls: str, label: str | None = None) -> None:
-    v = axis.vertices
-    e = axis.edges
+    """Draw a medial axis, one polyline per branch (a dash pattern runs on along a branch)."""
+    v = np.asarray(axis.vertices, dtype=np.float64)
+    e = np.asarray(axis.edges, dtype=np.int64).reshape(-1, 2)
     if len(e) == 0:
         return
     from matplotlib.collections import LineCollection
 
-    segs = np.stack([v[e[:, 0]], v[e[:, 1]]], axis=1)
+    branches = [np.asarray(b, dtype=np.int64) for b in axis.branches]
+    covered = sum(max(len(b) - 1, 0) for b in branches)
+    if branches and covered == len(e):
+        segs = [v[b] for b in branches if len(b) > 1]
+    else:  # branches that do not cover the edges: draw the edges one by one
+        segs = list(np.stack([v[e[:, 0]], v[e[:, 1]]], axis=1))
     ax.add_collection(
-        LineCollection(
-            list(segs), colors=color, linewidths=1.0, linestyles=ls, zorder=2, label=label
-        )
+        LineCollection(segs, colors=color, linewidths=1.0, linestyles=ls, zorder=2, label=label)
     )
 
 
