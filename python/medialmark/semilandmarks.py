@@ -21,25 +21,47 @@ Two criteria, as in geomorph (``ProcD=TRUE`` / ``ProcD=FALSE``):
     the thin-plate-spline bending energy of the deformation from the mean to each shape is
     minimised (Bookstein 1997): smooth deformations are preferred, not small residuals.
 
-One iteration aligns the current landmarks by generalized Procrustes analysis
-(:func:`~medialmark.model.generalized_procrustes`), then, holding the alignment and the mean
-fixed, solves for each shape's tangential displacements (in closed form per landmark for
-``"procrustes"``; one linear system per shape for ``"bending"``), and moves each landmark that far
-along its contour polyline. Iterations stop when the relative change of the criterion drops below
-``tol`` or after ``max_iter``.
+Only relative slip. Sliding every shape's landmark ``l`` the same way along the outlines changes
+no correspondence -- it re-samples the mean outline -- yet it lowers both criteria, towards
+degenerate minima: landmarks pile up where the shapes agree and leave the parts where they
+differ. Left free, the iteration drifted that way without converging: in 100 iterations the
+landmarks' common slide reached 0.4 to 1.9 landmark spacings rms on the synthetic hands and
+kidneys, 11 Kimia-99 hands and the Momocs hearts, the share of neighbouring pairs at the spacing
+floor below rose to up to 73 % (from 34 %, Kimia hands), gaps of up to 24 spacings opened
+(Kimia hands; hearts 10), and the result depended on ``max_iter``. Each step therefore *pins*
+the landmarks: the arc-length slides (in the aligned frame) of each landmark sum to zero over
+the shapes, so the mean's landmarks stay where the landmarking put them (to first order:
+measured, they drift by at most 0.04 spacings rms) and sliding removes the tangential slip
+*between* the shapes.
 
-Spacing. Both criteria have degenerate minima on real outlines: landmarks bunch up where the
-shapes agree and leave the rest of the outline unsampled, and the model's variances fall towards
-zero while its correspondence gets worse. Measured by ``python benches/table1_diagnosis.py``
-(the whole table is in ``docs/table1-diagnosis.md``): procrustes sliding of medialmark's landmarks
-without a floor (``min_spacing=0``) leaves the closest pair of some hearts shape at 0.00 of the
-mean spacing after 100 iterations, and on the IMM contours moves them further from the human
-landmarks (2.0 % of the perimeter, against 1.6 % with the floor).
-``min_spacing`` (default 0.5) is therefore a hard constraint: a step is clipped so that no two
-neighbouring landmarks of a shape come closer than that fraction of its mean spacing (and a pair
-that starts closer never gets closer), which also keeps their cyclic order. Even so the sliding
-rarely converges within 100 iterations on real data (it creeps along the constraint), so
-``Sliding.converged`` is reported, and the result depends on ``max_iter``.
+One iteration aligns the current landmarks by generalized Procrustes analysis
+(:func:`~medialmark.model.generalized_procrustes`) and, holding the alignment and the mean,
+minimises the criterion's local model over the tangential moves of the free landmarks subject
+to the pin and the spacing box below: in closed form per landmark for ``"procrustes"``, by one
+projected Newton step (Bertsekas 1982) for ``"bending"``, whose systems couple the landmarks of
+a shape and, through the pin, the shapes. Each landmark moves that far along its contour
+polyline. The step, or the largest of its halvings (at most 6) that lowers the criterion, is
+taken, so the criterion decreases monotonically. Iterations stop when it falls by less than
+``tol`` times its value in one iteration (a relative test of a criterion evaluated in the
+unit-size Procrustes frame: it does not depend on the shapes' scale), when no halving lowers it
+(a minimum, within the accuracy of the local model), or after ``max_iter``.
+
+One degenerate direction is not pinned: on a near-circular outline a slide of all of one
+shape's landmarks the same way is nearly a rotation, which the alignment undoes, so the
+Procrustes criterion hardly changes along it. There ``"procrustes"`` creeps and may stop at
+``max_iter`` (even arc-length landmarks of the IMM endocardia: still falling by 1e-3 per
+iteration at 100), and the longer it runs the further the landmarks move from the anatomical
+ones (1.5, 2.5, 5.0 % of the perimeter after 25, 100, 1000 iterations); ``"bending"``
+converges there.
+
+Spacing. Pinned, the landmarks of one shape can still pile up: with ``min_spacing=0`` the
+closest pair of a Kimia-99 hand comes to 0.00 of its mean spacing. ``min_spacing`` (default
+0.5) is therefore a hard constraint: a step is clipped so that no two neighbouring landmarks of
+a shape come closer than that fraction of its mean spacing (and a pair that starts closer never
+gets closer), which also keeps their cyclic order. The box it sets is conservative (a landmark
+may use half the room to either neighbour), so landmarks that start closer than the floor, as
+medialmark's clustered ones do, slide less; ``min_spacing=0.25`` lowers the bending energy of 8
+synthetic hands by half.
 
 What it does to the measures. Sliding lowers the Davies et al. compactness and generalisation
 of *any* landmark set a lot -- of even arc-length samples as much as of medialmark's -- because
@@ -48,9 +70,9 @@ be compared with a slid baseline, never with an unslid one (``compare_models(sli
 both rows). Whether the slid points are closer to anatomical landmarks depends on the data: see
 ``docs/table1-diagnosis.md``.
 
-This is numpy code rather than Rust: it is a few vectorised array operations per iteration
-(``O(S L)`` for ``"procrustes"``, ``O(S L^3)`` for ``"bending"``) next to the Procrustes fit
-it needs, which lives in :mod:`medialmark.model`.
+This is numpy code rather than Rust: a few vectorised array operations per iteration
+(``O(S L)`` for ``"procrustes"``, a few batched ``(L, L)`` solves, ``O(S L^3)``, for
+``"bending"``) next to the Procrustes fit it needs, which lives in :mod:`medialmark.model`.
 """
 
 from __future__ import annotations
@@ -75,6 +97,14 @@ CRITERIA = ("procrustes", "bending")
 # Relative ridge that keeps the bending-energy systems positive definite (B has an affine null
 # space, and a shape with few sliding landmarks can be nearly singular along it).
 _RIDGE = 1e-10
+# Bisections of each landmark's multiplier when a step is projected onto the box and the pin.
+_BISECTIONS = 60
+# Halvings of a step that does not lower the criterion before the iteration stops.
+_HALVINGS = 6
+# A landmark with less room on one side than this fraction of the mean room is at that bound.
+_ROOM = 1e-3
+# Rounds of holding what the Newton step moves out of the box.
+_ROUNDS = 3
 
 
 @dataclass(frozen=True)
@@ -96,7 +126,8 @@ class Sliding:
     iterations
         Number of iterations run.
     converged
-        Whether the relative change fell below ``tol`` before ``max_iter``.
+        Whether it stopped before ``max_iter``: the criterion fell by less than ``tol`` times its
+        value in one iteration, or no step along the slide lowered it.
     closest
         The closest pair of neighbouring landmarks over all shapes, as a fraction of its shape's
         mean landmark spacing (1 for evenly spaced landmarks; see ``min_spacing``).
@@ -211,6 +242,9 @@ def slide_semilandmarks(
 ) -> Sliding:
     """Slide landmarks along their contours to minimise a criterion against the mean.
 
+    Only the slip between the shapes is removed: each landmark's slides sum to zero over the
+    shapes (see the module docs), so the mean's landmarks stay where they were.
+
     Parameters
     ----------
     points : array_like, shape (S, L, 2), or Landmarks
@@ -232,7 +266,8 @@ def slide_semilandmarks(
     max_iter : int
         Maximum number of iterations.
     tol : float
-        Stop when the criterion changes by less than ``tol`` times its value in one iteration.
+        Stop when the criterion falls by less than ``tol`` times its value in one iteration (a
+        relative test, independent of the shapes' scale).
 
     Returns
     -------
@@ -286,43 +321,38 @@ def slide_semilandmarks(
     n = geo.n[:, None].astype(np.float64)
     # The closest two neighbours may come, in contour-parameter units of each shape.
     floor = min_spacing * n / x.shape[1]
-    history = []
+    state = _evaluate(geo, t, criterion)
+    history = [state.value]
     converged = False
-    iterations = 0
-    for it in range(max_iter + 1):
-        pts, dpdt = geo.point_and_tangent(t)
-        aligned, mean, tr = generalized_procrustes(pts)
-        # The tangent of each landmark in the aligned frame: aligned = scale * R p + shift.
-        tan = tr.scale[:, None, None] * np.einsum("sij,slj->sli", tr.rotation, dpdt)
-        if criterion == "procrustes":
-            value = float(np.sum((aligned - mean) ** 2))
-        else:
-            bend = bending_energy_matrix(mean)
-            value = float(np.einsum("sli,lm,smi->", aligned, bend, aligned))
-        history.append(value)
-        if it > 0 and abs(history[-2] - value) <= tol * max(abs(history[-2]), 1e-300):
-            converged = True
-            break
-        if it == max_iter:
-            break
-        if criterion == "procrustes":
-            step = _procrustes_step(aligned, mean, tan)
-        else:
-            step = _bending_step(aligned, tan, bend, free)
-        step[:, ~free] = 0.0
+    change = float("nan")
+    for _ in range(max_iter):
         ahead = np.mod(np.roll(t, -1, axis=1) - t, n)
         behind = np.mod(t - np.roll(t, 1, axis=1), n)
         # Each landmark may use at most half of the slack above the floor on either side, so no
         # gap ends below the floor (or below itself, if it already was).
-        step = np.clip(
-            step,
-            -0.5 * np.maximum(behind - floor, 0.0),
-            0.5 * np.maximum(ahead - floor, 0.0),
-        )
-        t = np.mod(t + step, n)
-        iterations += 1
+        lo = np.where(free, -0.5 * np.maximum(behind - floor, 0.0), 0.0)
+        hi = np.where(free, 0.5 * np.maximum(ahead - floor, 0.0), 0.0)
+        step = _step(state, criterion, free, lo, hi)
+        # Take the step, or the largest of its halvings, that lowers the criterion.
+        new = None
+        for k in range(_HALVINGS + 1):
+            cand_t = np.mod(t + 0.5**k * step, n)
+            cand = _evaluate(geo, cand_t, criterion)
+            if cand.value < state.value:
+                new = cand
+                break
+        if new is None:
+            # No move along the step lowers the criterion: a minimum, within the model's
+            # accuracy (the next iteration would compute the same step again).
+            converged = True
+            break
+        change = (state.value - new.value) / max(abs(state.value), 1e-300)
+        t, state = cand_t, new
+        history.append(state.value)
+        if change <= tol:
+            converged = True
+            break
     if not converged and max_iter > 0:
-        change = abs(history[-2] - history[-1]) / max(abs(history[-2]), 1e-300)
         warnings.warn(
             f"slide_semilandmarks: stopped unconverged after max_iter={max_iter} iterations "
             f"(last relative change {change:.2g}, tol={tol:g})",
@@ -336,40 +366,150 @@ def slide_semilandmarks(
         params=t,
         criterion=criterion,
         objective=np.asarray(history),
-        iterations=iterations,
+        iterations=len(history) - 1,
         converged=converged,
     )
 
 
-def _procrustes_step(aligned: FloatArray, mean: FloatArray, tan: FloatArray) -> FloatArray:
-    """Per landmark, the tangential move onto the foot of the perpendicular from the mean."""
-    norm2 = np.maximum(np.einsum("sli,sli->sl", tan, tan), 1e-300)
-    return np.asarray(np.einsum("sli,sli->sl", mean[None] - aligned, tan) / norm2)
+@dataclass(frozen=True)
+class _State:
+    """The landmarks aligned at one set of contour parameters, and the criterion there."""
+
+    value: float
+    aligned: FloatArray  # (S, L, 2) in the unit-size Procrustes frame
+    mean: FloatArray  # (L, 2)
+    tan: FloatArray  # (S, L, 2): d aligned / d t
+    bend: FloatArray | None  # (L, L) bending energy matrix of the mean, for "bending"
 
 
-def _bending_step(
-    aligned: FloatArray, tan: FloatArray, bend: FloatArray, free: npt.NDArray[np.bool_]
+def _evaluate(geo: _Contours, t: FloatArray, criterion: str) -> _State:
+    """Align the landmarks at ``t`` by GPA and evaluate the criterion in the aligned frame."""
+    pts, dpdt = geo.point_and_tangent(t)
+    aligned, mean, tr = generalized_procrustes(pts)
+    # The tangent of each landmark in the aligned frame: aligned = scale * R p + shift.
+    tan = tr.scale[:, None, None] * np.einsum("sij,slj->sli", tr.rotation, dpdt)
+    if criterion == "procrustes":
+        return _State(float(np.sum((aligned - mean) ** 2)), aligned, mean, tan, None)
+    bend = bending_energy_matrix(mean)
+    value = float(np.einsum("sli,lm,smi->", aligned, bend, aligned))
+    return _State(value, aligned, mean, tan, bend)
+
+
+def _step(
+    state: _State, criterion: str, free: npt.NDArray[np.bool_], lo: FloatArray, hi: FloatArray
 ) -> FloatArray:
-    """Per shape, the tangential moves of the free landmarks minimising the bending energy.
+    """(S, L) contour-parameter moves minimising the criterion's local model, mean held.
 
-    ``E(d) = sum_i (x_i + T_i d)^T B (x_i + T_i d)`` over the coordinates ``i``, with
-    ``T_i = diag(tan_i)``: the minimiser solves ``(sum_i T_i B T_i) d = -sum_i T_i B x_i``.
+    Each step satisfies the pin (the aligned-frame arc-length slides of each landmark sum to zero
+    over the shapes, see the module docs) and the box ``lo <= d <= hi``.
+
+    ``"procrustes"``
+        A landmark's squared distance to the mean, moved by ``d`` along its tangent ``tan``, is
+        ``|tan|^2 (d - d0)^2`` plus a constant, ``d0`` the foot of the perpendicular from the
+        mean: the problem separates by landmark, and the step is the exact projection of ``d0``
+        onto the pin and the box.
+    ``"bending"``
+        Shape ``s``'s bending energy after moving its free landmarks by ``d`` is
+        ``sum_i (x_i + T_i d)^T B (x_i + T_i d)`` over the coordinates ``i``, with
+        ``T_i = diag(tan_i)``: ``d^T H d + 2 g^T d`` plus a constant, ``H = sum_i T_i B T_i``,
+        ``g = sum_i T_i B x_i``. One projected Newton step (Bertsekas 1982): the components
+        with no room in the direction their gradient pulls them are held, the others take the
+        Newton step of the pinned problem; what that moves out of the box is held at its bound
+        and the rest solved again (up to ``_ROUNDS`` times), then projected onto the pin and
+        the box.
     """
+    aligned, tan = state.aligned, state.tan
+    norm2 = np.maximum(np.einsum("sli,sli->sl", tan, tan), 1e-300)
+    w = np.sqrt(norm2)
+    if criterion == "procrustes":
+        # Separable: the box and pin projection of the feet of the perpendiculars is exact.
+        target = np.einsum("sli,sli->sl", state.mean[None] - aligned, tan) / norm2
+        return np.where(free, _project(target, w, lo, hi), 0.0)
     s, n_lm, _ = aligned.shape
     f = np.flatnonzero(free)
     step = np.zeros((s, n_lm))
     if len(f) == 0:
         return step
-    bff = bend[np.ix_(f, f)]
+    bend = state.bend
+    assert bend is not None
     tf = tan[:, f, :]  # (S, F, 2)
-    # Chunks bound the (chunk, F, F) systems' memory.
-    chunk = max(1, int(2**25 // max(len(f) ** 2, 1)))
-    for lo in range(0, s, chunk):
-        hi = min(s, lo + chunk)
-        tt = tf[lo:hi]
-        h = np.einsum("cfi,fg,cgi->cfg", tt, bff, tt)
-        g = np.einsum("cfi,fl,cli->cf", tt, bend[f], aligned[lo:hi])
-        ridge = _RIDGE * np.maximum(np.trace(h, axis1=1, axis2=2), 1e-300) / len(f)
-        h = h + ridge[:, None, None] * np.eye(len(f))[None]
-        step[lo:hi, f] = -np.linalg.solve(h, g[..., None])[..., 0]
+    h = np.einsum("sfi,fg,sgi->sfg", tf, bend[np.ix_(f, f)], tf)
+    g = np.einsum("sfi,fl,sli->sf", tf, bend[f], aligned)
+    ridge = _RIDGE * np.maximum(np.trace(h, axis1=1, axis2=2), 1e-300) / len(f)
+    h = h + ridge[:, None, None] * np.eye(len(f))[None]
+    w = w[:, f]
+    lof, hif = lo[:, f], hi[:, f]
+    room = _ROOM * float(np.mean(hif - lof))
+    held = ((lof > -room) & (g > 0.0)) | ((hif < room) & (g < 0.0))
+    value = np.zeros_like(g)
+    for _ in range(_ROUNDS):
+        d = _pinned_newton(h, g, w, held, value)
+        out = ~held & ((d < lof) | (d > hif))
+        if not out.any():
+            break
+        # Hold what left the box at its bound, and solve again for the rest.
+        value = np.where(out, np.clip(d, lof, hif), value)
+        held = held | out
+    step[:, f] = _project(d, w, lof, hif)
     return step
+
+
+def _pinned_newton(
+    h: FloatArray,
+    g: FloatArray,
+    w: FloatArray,
+    held: npt.NDArray[np.bool_],
+    value: FloatArray,
+) -> FloatArray:
+    """Minimise ``sum_s d_s^T h_s d_s / 2 + g_s^T d_s`` s.t. ``sum_s w_s d_s = 0``, held fixed.
+
+    ``h`` is (S, F, F) positive definite, the rest (S, F); the equality holds per column (one per
+    landmark), the held components keep ``value``. Given the multipliers ``lam``,
+    ``d_s = h_s^-1 (-g_s - w_s lam)`` on each shape's free components; the pin is then one
+    (F, F) system for ``lam``. A landmark held in every shape has nothing to pin (multiplier 0).
+    """
+    s, m = g.shape
+    eye = np.eye(m)
+    x0 = np.zeros((s, m))
+    xw = np.zeros((s, m, m))
+    # Chunks bound the (chunk, F, F + 1) systems' memory.
+    chunk = max(1, int(2**24 // (m * (m + 1))))
+    for c0 in range(0, s, chunk):
+        c1 = min(s, c0 + chunk)
+        hc, free, val = h[c0:c1], ~held[c0:c1], value[c0:c1]
+        both = free[:, :, None] & free[:, None, :]
+        # Held rows and columns become the identity (scaled), the held values move to the
+        # right-hand side.
+        diag = np.einsum("sii->si", hc)
+        a = np.where(both, hc, eye[None] * diag[:, :, None])
+        fixed = np.where(free, 0.0, val)
+        b0 = np.where(free, -g[c0:c1] - np.einsum("sij,sj->si", hc, fixed), diag * fixed)
+        rhs = np.concatenate(
+            [b0[:, :, None], eye[None] * (free * w[c0:c1])[:, :, None]],
+            axis=2,
+        )
+        sol = np.linalg.solve(a, rhs)
+        x0[c0:c1], xw[c0:c1] = sol[:, :, 0], sol[:, :, 1:]
+    mat = np.einsum("sf,sfg->fg", w, xw)
+    none_free = np.all(held, axis=0)
+    mat = np.where(none_free[:, None] | none_free[None, :], eye, mat)
+    lam = np.linalg.solve(mat, np.where(none_free, 0.0, np.einsum("sf,sf->f", w, x0)))
+    return np.asarray(x0 - np.einsum("sfg,g->sf", xw, lam))
+
+
+def _project(v: FloatArray, w: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
+    """Return the point nearest ``v`` (S, F) with ``lo <= d <= hi``, ``sum_s w d = 0`` per column.
+
+    In the norm ``sum w^2 d^2`` (arc length in the aligned frame, ``w`` the tangents' lengths):
+    ``d = clip(v - lam / w, lo, hi)``, each column's multiplier ``lam`` found by bisection
+    (``sum_s w d`` decreases in it, and ``d = 0`` is feasible, so it has a root).
+    """
+    w = np.maximum(w, 1e-300)
+    lam_lo = np.min((v - hi) * w, axis=0)
+    lam_hi = np.max((v - lo) * w, axis=0)
+    for _ in range(_BISECTIONS):
+        mid = 0.5 * (lam_lo + lam_hi)
+        above = np.sum(w * np.clip(v - mid / w, lo, hi), axis=0) > 0.0
+        lam_lo = np.where(above, mid, lam_lo)
+        lam_hi = np.where(above, lam_hi, mid)
+    return np.asarray(np.clip(v - 0.5 * (lam_lo + lam_hi) / w, lo, hi))

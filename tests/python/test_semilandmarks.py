@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +16,8 @@ from medialmark.semilandmarks import bending_energy_matrix
 
 from .test_cli import run, write_outlines
 
-# Most runs here stop at max_iter on purpose; the warning itself is tested in
-# test_inputs_conventions.py.
+# Runs with a small max_iter stop there on purpose; the warning itself is tested in
+# test_inputs_conventions.py (and its absence on the documented call below).
 pytestmark = pytest.mark.filterwarnings("ignore:slide_semilandmarks:UserWarning")
 
 
@@ -63,6 +64,70 @@ def test_sliding_recovers_correspondence_of_similar_copies(criterion: str) -> No
     assert _spread(res.params, n) < 0.05 * before
     model = mm.ShapeModel.fit(res.points)
     assert model.variances[0] < 1e-3 * mm.ShapeModel.fit(points).variances[0]
+
+
+def _slide_recording(*args, **kwargs):
+    """Slide, and return the result with the messages of the warnings it gave."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = mm.slide_semilandmarks(*args, **kwargs)
+    return res, [str(w.message) for w in caught]
+
+
+@pytest.mark.parametrize("criterion", ["procrustes", "bending"])
+def test_documented_call_converges_monotonically(criterion: str) -> None:
+    # The README's call, defaults otherwise: it must converge well before max_iter (it crept
+    # along the spacing floor and stopped at 100 unconverged on every set), without a warning,
+    # and each iteration must lower the criterion.
+    lm = mm.landmark(mm.synthetic.kidneys(8, seed=0))
+    res, messages = _slide_recording(lm, criterion=criterion)
+    assert res.converged, res
+    assert not any("unconverged" in m for m in messages), messages
+    assert 0 < res.iterations < 60
+    assert np.all(np.diff(res.objective) < 0.0)
+    assert res.objective[-1] < 0.7 * res.objective[0]
+
+
+@pytest.mark.parametrize("criterion", ["procrustes", "bending"])
+def test_convergence_test_is_scale_invariant(criterion: str) -> None:
+    # The same shapes 1000 times larger (and 1000 times smaller, moved): the criterion lives in
+    # the unit-size Procrustes frame and the test on it is relative, so the runs match.
+    lm = mm.landmark(mm.synthetic.kidneys(8, seed=0))
+    contours = [np.asarray(s.contour) for s in lm.shapes]
+    base, _ = _slide_recording(lm, criterion=criterion)
+    assert base.converged
+    for factor, shift in ((1000.0, 0.0), (1e-3, 5.0)):
+        scaled, messages = _slide_recording(
+            lm.points * factor + shift, [c * factor + shift for c in contours], criterion=criterion
+        )
+        assert scaled.converged and not messages
+        assert scaled.iterations == base.iterations
+        np.testing.assert_allclose(scaled.objective, base.objective, rtol=1e-4)
+
+
+def _arc_fraction(contour: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Arc length from vertex 0 to contour parameter ``t``, as a fraction of the perimeter."""
+    edge = np.linalg.norm(np.roll(contour, -1, axis=0) - contour, axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(edge)])
+    k = np.floor(t).astype(int) % len(contour)
+    return (cum[k] + (t - np.floor(t)) * edge[k]) / cum[-1]
+
+
+@pytest.mark.parametrize("criterion", ["procrustes", "bending"])
+def test_sliding_removes_relative_slip_only(criterion: str) -> None:
+    # The common slide of a landmark over all shapes re-samples the mean outline without
+    # changing any correspondence; left free, it drifted by 0.3-0.5 spacings rms on these
+    # kidneys in 100 iterations (towards landmarks bunched at the floor). Pinned, it stays ~0.
+    lm = mm.landmark(mm.synthetic.kidneys(8, seed=0))
+    contours = [np.asarray(s.contour) for s in lm.shapes]
+    before = np.stack([contour_parameter(c, p) for c, p in zip(contours, lm.points)])
+    res, _ = _slide_recording(lm, criterion=criterion)
+    u0 = np.stack([_arc_fraction(c, t) for c, t in zip(contours, before)])
+    u1 = np.stack([_arc_fraction(c, t) for c, t in zip(contours, res.params)])
+    moved = (np.mod(u1 - u0 + 0.5, 1.0) - 0.5) * lm.n_landmarks  # in mean spacings
+    common = moved.mean(axis=0)
+    assert np.sqrt(np.mean(common**2)) < 0.02
+    assert np.sqrt(np.mean((moved - common) ** 2)) > 0.03  # the shapes did slide
 
 
 def test_slid_points_stay_on_their_contours_in_order_and_apart() -> None:
