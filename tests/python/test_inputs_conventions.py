@@ -545,6 +545,13 @@ def test_cli_landmarks_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert code == 1 and err.startswith("medialmark: error: --landmarks 100000 is out of reach")
 
 
+def _write_pgm(path: Path, mask: np.ndarray) -> Path:
+    """A binary PGM of a uint8 image, written by hand (no imaging library needed)."""
+    h, w = mask.shape
+    path.write_bytes(f"P5 {w} {h} 255\n".encode() + mask.astype(np.uint8).tobytes())
+    return path
+
+
 def test_a_file_of_no_supported_kind_says_which_kinds_are_read(tmp_path: Path) -> None:
     doc = tmp_path / "notes.docx"
     doc.write_bytes(b"PK\x03\x04 a word document, not an image")
@@ -555,8 +562,7 @@ def test_a_file_of_no_supported_kind_says_which_kinds_are_read(tmp_path: Path) -
     # an image under another suffix is still read (the decoder knows it by its bytes)
     m = np.zeros((30, 30), dtype=np.uint8)
     m[8:22, 8:22] = 255
-    pgm = tmp_path / "square.pgm"
-    pgm.write_bytes(b"P5 30 30 255\n" + m.tobytes())
+    pgm = _write_pgm(tmp_path / "square.pgm", m)
     renamed = tmp_path / "square.img"
     renamed.write_bytes(pgm.read_bytes())
     assert mm.as_shape(renamed).area == pytest.approx(mm.as_shape(pgm).area)
@@ -608,8 +614,7 @@ def test_folder_skips_notes_too_short_to_be_outlines(tmp_path: Path) -> None:
 def test_mask_warnings_point_at_the_callers_line(tmp_path: Path) -> None:
     m = np.zeros((30, 30), dtype=np.uint8)
     m[0:20, 5:25] = 255  # touches the top border
-    pgm = tmp_path / "top.pgm"
-    pgm.write_bytes(b"P5 30 30 255\n" + m.tobytes())
+    pgm = _write_pgm(tmp_path / "top.pgm", m)
     for x in (pgm, m):
         with pytest.warns(UserWarning, match="touches the image border") as record:
             mm.as_shape(x)
