@@ -267,11 +267,15 @@ def expand_inputs(
                 key=_natural_key,
             )
             # Files of other kinds are not read, but named (one note), so none vanishes unseen.
+            # Hidden files (".DS_Store", macOS "._name" resource forks) are not inputs, as a
+            # glob's "*" does not match them either.
+            files = [f for f in files if not f.name.startswith(".")]
             passed = [
                 f
                 for f in p.iterdir()
                 if f.is_file() and not f.name.startswith(".") and f.suffix.lower() not in suffixes
             ]
+            before = len(found)
             for f in files:
                 if f.suffix.lower() in OUTLINE_SUFFIXES:
                     try:
@@ -285,6 +289,8 @@ def expand_inputs(
             skipped.extend(sorted(passed, key=_natural_key))
             if not files:
                 bad.append((item, "no image or outline files in this folder"))
+            elif len(found) == before:
+                bad.append((item, "no usable image or outline file in this folder (all skipped)"))
         elif p.exists():
             found.append(p)
         elif glob.has_magic(item):
@@ -312,8 +318,8 @@ def skipped_note(skipped: list[Path]) -> str:
     kinds = (
         (
             (
-                "is not an outline (two numeric columns x, y)",
-                "are not outlines (two numeric columns x, y)",
+                "is not an outline (two numeric columns x, y, at least 3 rows)",
+                "are not outlines (two numeric columns x, y, at least 3 rows)",
             ),
             [f for f in skipped if f.suffix.lower() in suffixes],
         ),
@@ -385,7 +391,8 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
         try:
             return _mask_file(p, kwargs)
         except MedialmarkError as exc:
-            if "format could not be determined" not in str(exc):
+            text = str(exc)
+            if "format could not be determined" not in text and "is not supported" not in text:
                 raise
             raise type(exc)(
                 f"{p}: not a supported file: masks are read from "

@@ -182,7 +182,13 @@ class ModelResult(_PointSet):
             if self.human_error is None
             else {"mean": _num(self.human_error[0]), "se": _num(self.human_error[1])},
             "note": self.note,
-            "flagged": None if self.quality is None else self.quality.flagged_indices,
+            # Each flagged shape of an automatic row, by index, with why (Quality.reasons).
+            "flagged": None
+            if self.quality is None
+            else [
+                {"index": k, "reasons": self.quality.reasons(k)}
+                for k in sorted(self.quality.flagged_indices)
+            ],
         }
 
 

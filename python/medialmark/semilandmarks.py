@@ -39,12 +39,18 @@ One iteration aligns the current landmarks by generalized Procrustes analysis
 minimises the criterion's local model over the tangential moves of the free landmarks subject
 to the pin and the spacing box below: in closed form per landmark for ``"procrustes"``, by one
 projected Newton step (Bertsekas 1982) for ``"bending"``, whose systems couple the landmarks of
-a shape and, through the pin, the shapes. Each landmark moves that far along its contour
-polyline. The step, or the largest of its halvings (at most 6) that lowers the criterion, is
-taken, so the criterion decreases monotonically. Iterations stop when it falls by less than
-``tol`` times its value in one iteration (a relative test of a criterion evaluated in the
-unit-size Procrustes frame: it does not depend on the shapes' scale), when no halving lowers it
-(a minimum, within the accuracy of the local model), or after ``max_iter``.
+a shape and, through the pin, the shapes; where that step is no descent (a Newton step cut to
+a tight box), the gradient step scaled by the Hessian's diagonal is tried. Each landmark moves
+that far along its contour polyline. The step, or the largest of its halvings (at most 6) that
+lowers the criterion, is taken, so the criterion decreases monotonically. Iterations stop when
+it falls by less than ``tol`` times its value in one iteration (converged: a relative test of a
+criterion evaluated in the unit-size Procrustes frame, so it does not depend on the shapes'
+scale), after ``max_iter``, or when no halving of either step lowers it: the end of the descent
+along the steps the local model proposes (it holds the mean and the alignment, which move with
+the slides), also counted as converged, unless it happens before any step was taken. Then the
+landmarks are not slid at all, ``converged`` is False and a warning says so: 60 evenly spaced
+landmarks on 10 MPEG-7 deer under ``"bending"`` (``min_spacing=0.25`` lets them slide: 30
+iterations).
 
 One degenerate direction is not pinned: on a near-circular outline a slide of all of one
 shape's landmarks the same way is nearly a rotation, which the alignment undoes, so the
@@ -78,7 +84,7 @@ This is numpy code rather than Rust: a few vectorised array operations per itera
 from __future__ import annotations
 
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -87,6 +93,7 @@ import numpy.typing as npt
 from ._api import Landmarks
 from .contour import contour_parameter
 from .model import generalized_procrustes
+from .quality import per_shape
 
 __all__ = ["CRITERIA", "Sliding", "bending_energy_matrix", "slide_semilandmarks"]
 
@@ -99,6 +106,8 @@ CRITERIA = ("procrustes", "bending")
 _RIDGE = 1e-10
 # Bisections of each landmark's multiplier when a step is projected onto the box and the pin.
 _BISECTIONS = 60
+# A criterion at most this (times S, in the unit-size Procrustes frame) has nothing to remove.
+_NOTHING = 1e-20
 # Halvings of a step that does not lower the criterion before the iteration stops.
 _HALVINGS = 6
 # A landmark with less room on one side than this fraction of the mean room is at that bound.
@@ -126,8 +135,9 @@ class Sliding:
     iterations
         Number of iterations run.
     converged
-        Whether it stopped before ``max_iter``: the criterion fell by less than ``tol`` times its
-        value in one iteration, or no step along the slide lowered it.
+        Whether it stopped before ``max_iter``: the criterion fell by less than ``tol`` times
+        its value in one iteration, or no step lowered it any more after at least one did (or it
+        is 0: nothing to slide). False, with a warning, when no step lowered it at all.
     closest
         The closest pair of neighbouring landmarks over all shapes, as a fraction of its shape's
         mean landmark spacing (1 for evenly spaced landmarks; see ``min_spacing``).
@@ -239,6 +249,7 @@ def slide_semilandmarks(
     min_spacing: float = 0.5,
     max_iter: int = 100,
     tol: float = 1e-6,
+    reflected: npt.ArrayLike | None = None,
 ) -> Sliding:
     """Slide landmarks along their contours to minimise a criterion against the mean.
 
@@ -268,6 +279,10 @@ def slide_semilandmarks(
     tol : float
         Stop when the criterion falls by less than ``tol`` times its value in one iteration (a
         relative test, independent of the shapes' scale).
+    reflected : array_like of bool, shape (S,), optional
+        The shapes matched as mirror images (``Landmarks.reflected``, the default for a
+        Landmarks): their landmarks run round them backwards, and they are slid mirrored back
+        (x -> -x), then mirrored again, so the result is in each shape's own coordinates.
 
     Returns
     -------
@@ -296,6 +311,8 @@ def slide_semilandmarks(
     if isinstance(points, Landmarks):
         if contours is None:
             contours = [np.asarray(s.contour) for s in points.shapes]
+        if reflected is None:
+            reflected = per_shape(points, "reflected")
         points = points.points
     if contours is None:
         raise ValueError("contours: needed unless points is a Landmarks")
@@ -313,6 +330,18 @@ def slide_semilandmarks(
         if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) < 3 or not np.all(np.isfinite(arr)):
             raise ValueError(f"contours[{s}]: expected a finite (N >= 3, 2) array, got {arr.shape}")
         cs.append(arr)
+    # The shapes matched as mirror images (reflection=True) are slid mirrored back (x -> -x,
+    # their contours traversed the other way): their landmarks then run round them forwards and
+    # their sets align with the others' by a rotation. The result is mirrored again at the end.
+    mirror = np.zeros(len(x), dtype=bool)
+    if reflected is not None:
+        mirror = np.asarray(reflected, dtype=bool).reshape(-1)
+        if mirror.shape != (len(x),):
+            raise ValueError(f"reflected: expected ({len(x)},) flags, got {mirror.shape}")
+        x = x.copy()
+        for k in np.flatnonzero(mirror):
+            x[k, :, 0] *= -1.0
+            cs[k] = (cs[k] * [-1.0, 1.0])[::-1].copy()
     free = ~_fixed_mask(fixed, x.shape[1])
     geo = _Contours(cs)
     t = np.stack([contour_parameter(c, p) for c, p in zip(cs, x)])
@@ -323,7 +352,7 @@ def slide_semilandmarks(
     floor = min_spacing * n / x.shape[1]
     state = _evaluate(geo, t, criterion)
     history = [state.value]
-    converged = False
+    converged = stalled = False
     change = float("nan")
     for _ in range(max_iter):
         ahead = np.mod(np.roll(t, -1, axis=1) - t, n)
@@ -332,19 +361,26 @@ def slide_semilandmarks(
         # gap ends below the floor (or below itself, if it already was).
         lo = np.where(free, -0.5 * np.maximum(behind - floor, 0.0), 0.0)
         hi = np.where(free, 0.5 * np.maximum(ahead - floor, 0.0), 0.0)
-        step = _step(state, criterion, free, lo, hi)
-        # Take the step, or the largest of its halvings, that lowers the criterion.
+        # Take the step, or the largest of its halvings, that lowers the criterion. A bending
+        # step is a Newton step cut to the box, which need not be a descent where the box is
+        # tight (evenly spaced landmarks at the floor): then the scaled gradient is tried.
         new = None
-        for k in range(_HALVINGS + 1):
-            cand_t = np.mod(t + 0.5**k * step, n)
-            cand = _evaluate(geo, cand_t, criterion)
-            if cand.value < state.value:
-                new = cand
+        for step in _steps(state, criterion, free, lo, hi):
+            for halving in range(_HALVINGS + 1):
+                cand_t = np.mod(t + 0.5**halving * step, n)
+                cand = _evaluate(geo, cand_t, criterion)
+                if cand.value < state.value:
+                    new = cand
+                    break
+            if new is not None:
                 break
         if new is None:
-            # No move along the step lowers the criterion: a minimum, within the model's
-            # accuracy (the next iteration would compute the same step again).
-            converged = True
+            # No move along either step lowers the criterion: the end of the descent along the
+            # steps the local model (the mean and the alignment held) proposes. After some
+            # descent that is where sliding ends; with none at all (the criterion is not 0, as
+            # for identical shapes) the landmarks were not slid, and that is reported.
+            stalled = len(history) == 1 and state.value > _NOTHING * len(x)
+            converged = not stalled
             break
         change = (state.value - new.value) / max(abs(state.value), 1e-300)
         t, state = cand_t, new
@@ -352,7 +388,15 @@ def slide_semilandmarks(
         if change <= tol:
             converged = True
             break
-    if not converged and max_iter > 0:
+    if stalled:
+        warnings.warn(
+            "slide_semilandmarks: not slid: no slide the local model proposes lowers the "
+            "criterion from the start (its mean and alignment move with the slides); a lower "
+            "min_spacing leaves the landmarks more room",
+            UserWarning,
+            stacklevel=2,
+        )
+    elif not converged and max_iter > 0:
         warnings.warn(
             f"slide_semilandmarks: stopped unconverged after max_iter={max_iter} iterations "
             f"(last relative change {change:.2g}, tol={tol:g})",
@@ -360,10 +404,16 @@ def slide_semilandmarks(
             stacklevel=2,
         )
     gaps = np.mod(np.roll(t, -1, axis=1) - t, n) * (x.shape[1] / n)
+    slid = geo.point(t)
+    params = t.copy()
+    for k in np.flatnonzero(mirror):
+        slid[k, :, 0] *= -1.0
+        # Point i of the reversed contour is point N - 1 - i of the shape's own.
+        params[k] = np.mod(geo.n[k] - 1 - t[k], geo.n[k])
     return Sliding(
         closest=float(gaps.min()),
-        points=geo.point(t),
-        params=t,
+        points=slid,
+        params=params,
         criterion=criterion,
         objective=np.asarray(history),
         iterations=len(history) - 1,
@@ -393,6 +443,34 @@ def _evaluate(geo: _Contours, t: FloatArray, criterion: str) -> _State:
     bend = bending_energy_matrix(mean)
     value = float(np.einsum("sli,lm,smi->", aligned, bend, aligned))
     return _State(value, aligned, mean, tan, bend)
+
+
+def _steps(
+    state: _State, criterion: str, free: npt.NDArray[np.bool_], lo: FloatArray, hi: FloatArray
+) -> Iterator[FloatArray]:
+    """Yield the steps to try in turn: :func:`_step`, then for ``"bending"`` the gradient's."""
+    yield _step(state, criterion, free, lo, hi)
+    if criterion == "bending":
+        yield _gradient_step(state, free, lo, hi)
+
+
+def _gradient_step(
+    state: _State, free: npt.NDArray[np.bool_], lo: FloatArray, hi: FloatArray
+) -> FloatArray:
+    """Return the bending energy's gradient step, scaled by its Hessian's diagonal, on the pin.
+
+    With ``H`` and ``g`` as in :func:`_step`, the move ``-g / diag(H)`` per component (a Jacobi
+    step), projected onto the pin and the box in the metric ``diag(H)``: a descent direction of
+    the local model (see :func:`_project`), whose halvings the caller tries.
+    """
+    bend, aligned, tan = state.bend, state.aligned, state.tan
+    assert bend is not None
+    w = np.sqrt(np.maximum(np.einsum("sli,sli->sl", tan, tan), 1e-300))
+    g = np.einsum("sli,lm,smi->sl", tan, bend, aligned)
+    diag = np.einsum("sli,sli->sl", tan, tan) * np.diag(bend)[None]
+    diag = np.maximum(diag, 1e-300)
+    target = np.where(free, -g / diag, 0.0)
+    return np.where(free, _project(target, w, lo, hi, metric=diag), 0.0)
 
 
 def _step(
@@ -497,19 +575,29 @@ def _pinned_newton(
     return np.asarray(x0 - np.einsum("sfg,g->sf", xw, lam))
 
 
-def _project(v: FloatArray, w: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
+def _project(
+    v: FloatArray,
+    w: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    metric: FloatArray | None = None,
+) -> FloatArray:
     """Return the point nearest ``v`` (S, F) with ``lo <= d <= hi``, ``sum_s w d = 0`` per column.
 
-    In the norm ``sum w^2 d^2`` (arc length in the aligned frame, ``w`` the tangents' lengths):
-    ``d = clip(v - lam / w, lo, hi)``, each column's multiplier ``lam`` found by bisection
-    (``sum_s w d`` decreases in it, and ``d = 0`` is feasible, so it has a root).
+    In the norm ``sum m d^2``, by default ``m = w^2`` (arc length in the aligned frame, ``w`` the
+    tangents' lengths): ``d = clip(v - lam w / m, lo, hi)``, each column's multiplier ``lam``
+    found by bisection (``sum_s w d`` decreases in it, and ``d = 0`` is feasible, so it has a
+    root). Projected in the metric that scaled a gradient step (``v = -g / m``), the result is a
+    descent direction of the gradient ``g``: ``g . d = -sum m v d <= 0``.
     """
     w = np.maximum(w, 1e-300)
-    lam_lo = np.min((v - hi) * w, axis=0)
-    lam_hi = np.max((v - lo) * w, axis=0)
+    m = w * w if metric is None else np.maximum(metric, 1e-300)
+    k = w / m  # d = clip(v - lam k, lo, hi)
+    lam_lo = np.min((v - hi) / k, axis=0)
+    lam_hi = np.max((v - lo) / k, axis=0)
     for _ in range(_BISECTIONS):
         mid = 0.5 * (lam_lo + lam_hi)
-        above = np.sum(w * np.clip(v - mid / w, lo, hi), axis=0) > 0.0
+        above = np.sum(w * np.clip(v - mid * k, lo, hi), axis=0) > 0.0
         lam_lo = np.where(above, mid, lam_lo)
         lam_hi = np.where(above, lam_hi, mid)
-    return np.asarray(np.clip(v - 0.5 * (lam_lo + lam_hi) / w, lo, hi))
+    return np.asarray(np.clip(v - 0.5 * (lam_lo + lam_hi) * k, lo, hi))

@@ -517,3 +517,27 @@ def test_mpeg7_hundred_masks(tmp_path: Path) -> None:
     summary = json.loads((out / "summary.json").read_text())
     assert summary["n_shapes"] == 100
     assert summary["failed"] == []
+
+
+def test_model_of_a_file_without_reflected_flags_warns_of_mirror_images(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # landmark --reflection: a mirrored hand's landmarks run round it backwards. The npz keeps
+    # the flag and the model mirrors the set back; a CSV cannot, and its model is warned about.
+    folder = tmp_path / "in"
+    folder.mkdir()
+    for i, h in enumerate(mm.synthetic.hands(6, seed=2)):
+        h = np.asarray(h) * ([-1.0, 1.0] if i == 4 else [1.0, 1.0])
+        write_outline(folder / f"hand{i:02d}.csv", h)
+    out = tmp_path / "out"
+    code, _, err = run_main(capsys, "landmark", str(folder), "--out", str(out), "--reflection")
+    assert code == cli.EXIT_OK, err
+    code, _, err = run_main(
+        capsys, "model", str(out / "landmarks.csv"), "--out", str(tmp_path / "m"), "--no-plot"
+    )
+    assert code == cli.EXIT_OK
+    assert "1 of 6 landmark sets run round their shape the other way (sets 4)" in err, err
+    code, _, err = run_main(
+        capsys, "model", str(out / "landmarks.npz"), "--out", str(tmp_path / "n"), "--no-plot"
+    )
+    assert code == cli.EXIT_OK and "other way" not in err, err

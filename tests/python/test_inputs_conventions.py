@@ -619,3 +619,26 @@ def test_mask_warnings_point_at_the_callers_line(tmp_path: Path) -> None:
         with pytest.warns(UserWarning, match="touches the image border") as record:
             mm.as_shape(x)
         assert record[0].filename == __file__, (x if isinstance(x, Path) else "array", record[0])
+
+
+def test_folder_leaves_hidden_files_out_and_says_when_nothing_is_left(tmp_path: Path) -> None:
+    paths = write_outlines(tmp_path / "in", 3)
+    (tmp_path / "in" / "._hand00.csv").write_bytes(b"\x00\x05\x16\x07 a macOS resource fork")
+    (tmp_path / "in" / ".DS_Store").write_bytes(b"\x00\x00\x00\x01Bud1")
+    found, bad, skipped = mm.expand_inputs(tmp_path / "in")
+    assert found == paths and bad == [] and skipped == []
+    notes = tmp_path / "notes"
+    notes.mkdir()
+    (notes / "a.txt").write_text("hands\n")
+    found, bad, skipped = mm.expand_inputs(notes)
+    assert found == [] and [p.name for p in skipped] == ["a.txt"]
+    assert bad == [(str(notes), "no usable image or outline file in this folder (all skipped)")]
+    assert "at least 3 rows" in skipped_note(skipped)
+
+
+def test_an_image_kind_the_build_cannot_decode_says_which_kinds_are_read(tmp_path: Path) -> None:
+    # A WebP file (its magic bytes): the decoder knows the format but was built without it.
+    webp = tmp_path / "leaf.webp"
+    webp.write_bytes(b"RIFF\x1a\x00\x00\x00WEBPVP8 \x0e\x00\x00\x00" + bytes(14))
+    with pytest.raises(mm.ImageReadError, match=r"leaf\.webp: not a supported file: masks"):
+        mm.as_shape(webp)

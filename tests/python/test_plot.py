@@ -483,3 +483,21 @@ def test_plot_all_landmarks_numbers_do_not_overlap_where_landmarks_bunch(
     for _, labels in panels:
         texts = [text for text, _ in labels]
         assert texts == [str(j) for j in range(0, n, step)][: len(texts)]
+
+
+def test_plot_landmarks_mirrors_back_the_mirror_images_before_aligning() -> None:
+    # reflection=True: a mirrored shape's set cannot be rotated onto the others; the overlay
+    # mirrors it back first (as the model does), and says so.
+    import matplotlib.pyplot as plt
+
+    h = np.asarray(hands(1, seed=3)[0])
+    p = h[np.linspace(0, len(h), 40, endpoint=False).astype(int)]
+    pts = np.stack([p, p * [-1.0, 1.0] * 0.5 + [300.0, 40.0]])
+    for reflected, apart in ((None, True), ([False, True], False)):
+        fig = plot.plot_landmarks(pts, reference=0, reflected=reflected)
+        ax = fig.axes[0]
+        dots = np.asarray(ax.collections[0].get_offsets())
+        gap = np.abs(dots[:40] - dots[40:]).max() / np.ptp(dots[:40], axis=0).max()
+        assert (gap > 0.1) == apart, (reflected, gap)
+        assert ("mirror image mirrored back" in ax.get_title()) == (not apart)
+        plt.close(fig)

@@ -528,7 +528,9 @@ def test_evaluate_flags_what_landmark_flags(hands: list[mm.Shape], tmp_path: Pat
     assert medial.quality is not None and medial.quality.flagged_indices == [bad]
     assert mm.landmark(shapes).quality.flagged_indices == [bad]
     assert medial.quality.flag_energy is not None and medial.quality.flag_energy[bad]
-    assert table.to_dict()["models"]["medial"]["flagged"] == [bad]
+    assert table.to_dict()["models"]["medial"]["flagged"] == [
+        {"index": bad, "reasons": medial.quality.reasons(bad)}
+    ]
     assert isinstance(table.to_dict()["models"]["arclength"]["flagged"], list)
     # the command line, from outline files
     files = []

@@ -288,3 +288,52 @@ def test_cli_slide_refuses_an_order_free_method(tmp_path: Path) -> None:
     assert r.returncode == 1
     assert "contour order" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_a_slide_that_cannot_start_is_reported_not_converged() -> None:
+    # 60 evenly spaced landmarks of 10 MPEG-7 deer under the bending criterion: neither the
+    # Newton nor the gradient step of the local model (mean and alignment held) lowers the
+    # criterion at the start, so nothing slides. That is not a minimum (with more room the same
+    # landmarks slide), and it must not be reported as converged.
+    from medialmark import datasets
+
+    if not datasets.available("mpeg7_ce1_partb"):
+        pytest.skip("mpeg7_ce1_partb not available (set MEDIALMARK_DATA)")
+    raw = datasets.data_root() / "mpeg7_ce1_partb" / "raw"
+    files = sorted(str(raw / f"deer-{k}.gif") for k in range(1, 11))
+    arc = mm.landmark(files, method="arclength", samples=60)
+    res, messages = _slide_recording(arc, criterion="bending")
+    assert res.iterations == 0 and not res.converged
+    assert any(m.startswith("slide_semilandmarks: not slid") for m in messages), messages
+    roomier, messages = _slide_recording(arc, criterion="bending", min_spacing=0.25)
+    assert roomier.converged and roomier.iterations > 0, messages
+    assert roomier.objective[-1] < 0.5 * roomier.objective[0]
+
+
+def test_mirror_images_slide_mirrored_back() -> None:
+    # reflection=True: a mirrored hand's landmarks run round it backwards. Sliding refused them
+    # ("not in contour order"), so landmark/evaluate --reflection --slide always failed. They
+    # are slid mirrored back; the result is on the shape's own outline, in its own coordinates.
+    from medialmark.contour import contour_parameter
+
+    hands = [np.asarray(h) for h in mm.synthetic.hands(6, seed=2)]
+    hands[4] = hands[4] * [-1.0, 1.0]
+    lm = mm.landmark(hands, reflection=True)
+    assert lm.reflected.tolist() == [k == 4 for k in range(6)]
+    with pytest.raises(ValueError, match="not in contour order"):
+        mm.slide_semilandmarks(lm.points, [s.contour for s in lm.shapes], reflected=None)
+    res, messages = _slide_recording(lm, criterion="procrustes")
+    assert res.converged and res.iterations > 0, messages
+    c = np.asarray(lm.shapes[4].contour)
+    t = contour_parameter(c, res.points[4])
+    np.testing.assert_allclose(t, res.params[4], atol=1e-6)
+    assert np.all(np.mod(np.diff(t), len(c)) > len(c) / 2)  # still backwards round it
+    # the same as sliding the mirror image of every set by hand
+    flipped = lm.points.copy()
+    flipped[4, :, 0] *= -1
+    contours = [np.asarray(s.contour) for s in lm.shapes]
+    contours[4] = (contours[4] * [-1.0, 1.0])[::-1]
+    by_hand = mm.slide_semilandmarks(flipped, contours)
+    mirrored_back = by_hand.points.copy()
+    mirrored_back[4, :, 0] *= -1
+    np.testing.assert_allclose(res.points, mirrored_back, atol=1e-9)

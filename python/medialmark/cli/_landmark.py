@@ -152,6 +152,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 + (f", slid: {args.slide})" if args.slide else ")"),
                 reference=lm.reference,
                 flagged=quality.flagged,
+                reflected=per_shape(lm, "reflected"),
             ):
                 written.append("landmarks.png")
             pages = plot.plot_all_landmarks(

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 import medialmark as mm
-from medialmark.cli._common import EXIT_OK, CliError, _read_landmark_file
+from medialmark.cli._common import EXIT_OK, CliError, _eprint, _read_landmark_file
 from medialmark.cli._output import _csv_text, _figure, _json, _plot_module, _staging, _write_text
 from medialmark.io import package_version, read_reflected
 from medialmark.model import unreflect
@@ -49,6 +49,33 @@ def _curve_json(meas: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+def _warn_if_mirrored_unflagged(
+    points: np.ndarray, reflected: np.ndarray | None, source: str
+) -> None:
+    """Warn when some landmark sets run round their shape the other way and no flag says why.
+
+    Landmarks in contour order run counter-clockwise round a shape (positive area in x, y),
+    except those of a shape matched as a mirror image (``landmark --reflection``), which run
+    backwards. The ``.npz`` / ``.json`` files keep those flags and the model mirrors the sets
+    back; CSV, TPS and PTS files cannot, and a model of mixed sets spends its first mode on the
+    mirror.
+    """
+    x, y = points[..., 0], points[..., 1]
+    area = 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
+    backwards = area < 0.0
+    if reflected is not None:
+        backwards &= ~np.asarray(reflected, dtype=bool)
+    if backwards.any() and not backwards.all():
+        first = ", ".join(str(k) for k in np.flatnonzero(backwards)[:5])
+        _eprint(
+            "warning",
+            f"{source}: {int(backwards.sum())} of {len(points)} landmark sets run round their "
+            f"shape the other way (sets {first}{', ...' if backwards.sum() > 5 else ''}): "
+            "mirror images from landmark --reflection? This file keeps no reflected flags "
+            "(only landmarks.npz and landmarks.json do), so they are modelled as they are",
+        )
+
+
 def _cmd_model(args: argparse.Namespace) -> int:
     from medialmark.evaluate import UNITS
 
@@ -57,6 +84,7 @@ def _cmd_model(args: argparse.Namespace) -> int:
         raise CliError(f"{args.landmarks}: a model needs at least 2 shapes, got {points.shape[0]}")
     # Mirror images (landmark --reflection) are mirrored back first, or mode 1 is the mirror.
     reflected = read_reflected(args.landmarks, args.format)
+    _warn_if_mirrored_unflagged(points, reflected, args.landmarks)
     points = unreflect(points, reflected)
     model = mm.ShapeModel.fit(points, n_modes=args.modes)
     meas = _measures(model, points, args)

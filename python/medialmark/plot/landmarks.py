@@ -34,6 +34,7 @@ def plot_landmarks(
     align: bool = True,
     reference: int | None = None,
     flagged: npt.ArrayLike | None = None,
+    reflected: npt.ArrayLike | None = None,
 ) -> Figure:
     """Draw corresponding landmarks of several shapes, each landmark coloured by its index.
 
@@ -72,6 +73,9 @@ def plot_landmarks(
     flagged
         (S,) booleans, e.g. ``Quality.flagged``: these shapes are drawn in red (overlaid: under
         the others, and left out of the mean; tiled: red titles).
+    reflected
+        (S,) booleans, e.g. ``Landmarks.reflected``: these sets are mirrored back (x -> -x,
+        :func:`~medialmark.model.unreflect`) before they are aligned, as a model of them is.
 
     Returns
     -------
@@ -111,6 +115,11 @@ def plot_landmarks(
         return fig  # type: ignore[no-any-return]
     standalone = ax is None
     ax = _new_axes(ax, size=(5.5, 5.5))
+    n_mirrored = 0 if reflected is None else int(np.sum(np.asarray(reflected, dtype=bool)))
+    if align and n_mirrored:
+        from medialmark.model import unreflect
+
+        pts = unreflect(pts, reflected)
     drawn = _similarity_aligned(pts, flags, reference) if align else pts
     # Flagged shapes: a faint red polygon under the rest, visible without hiding the others.
     for p in drawn[flags]:
@@ -129,6 +138,8 @@ def plot_landmarks(
     head = title if title is not None else f"{s_count} shapes, {l_count} landmarks"
     if align:
         head += "\nsimilarity-aligned to the mean shape (no reflection)"
+        if n_mirrored:
+            head += f";\n{n_mirrored} mirror image{'s' if n_mirrored != 1 else ''} mirrored back"
     _finish(ax, head)
     if align:
         frame = f"shape {reference}'s coordinates" if reference is not None else "mean's frame"
