@@ -501,3 +501,22 @@ def test_plot_landmarks_mirrors_back_the_mirror_images_before_aligning() -> None
         assert (gap > 0.1) == apart, (reflected, gap)
         assert ("mirror image mirrored back" in ax.get_title()) == (not apart)
         plt.close(fig)
+
+
+def test_plot_match_draws_a_small_b_at_a_size() -> None:
+    # The match is scale invariant; b at a fifth of a's size was a blob beside it.
+    import matplotlib.pyplot as plt
+
+    h = np.asarray(hands(1, seed=5)[0])
+    a = mm.Shape.from_points(h)
+    b = mm.Shape.from_points(h * 0.2 + [500.0, 0.0])
+    fig = plot.plot_match(mm.match(a, b), a, b)
+    ax = fig.axes[0]
+    sizes = [np.ptp(np.asarray(p.get_xy()), axis=0) for p in ax.patches[:2]]
+    np.testing.assert_allclose(sizes[1], sizes[0], rtol=0.02)
+    assert "scaled ×5" in "\n".join(t.get_text() for t in [ax.title, *fig.texts]) + ax.get_title()
+    plt.close(fig)
+    # and not when the sizes agree
+    fig = plot.plot_match(mm.match(a, a), a, a)
+    assert "scaled" not in fig.axes[0].get_title()
+    plt.close(fig)

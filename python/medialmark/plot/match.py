@@ -50,26 +50,33 @@ def _into_a_frame(
     centre: npt.NDArray[np.float64],
     rotation: float,
     reflected: bool,
+    scale: float = 1.0,
 ) -> npt.NDArray[np.float64]:
     """Return ``b``'s points as the match saw them: in ``a``'s frame, about ``centre``.
 
     Mirrored first (x -> -x) when ``reflected``, then turned by ``rotation`` radians
-    (counter-clockwise in x, y: ``Correspondence.rotation``), both about ``centre``, so that the
-    points stay where the shape was.
+    (counter-clockwise in x, y: ``Correspondence.rotation``) and scaled by ``scale``, all about
+    ``centre``, so that the points stay where the shape was.
     """
     q = points - centre
     if reflected:
         q = q * np.array([-1.0, 1.0])
     c, s = np.cos(rotation), np.sin(rotation)
-    return np.asarray(q @ np.array([[c, s], [-s, c]]) + centre, dtype=np.float64)
+    return np.asarray(scale * (q @ np.array([[c, s], [-s, c]])) + centre, dtype=np.float64)
 
 
-def _pose_note(rotation: float, reflected: bool) -> str:
+def _area(contour: npt.NDArray[np.float64]) -> float:
+    x, y = contour[:, 0], contour[:, 1]
+    return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) / 2.0)
+
+
+def _pose_note(rotation: float, reflected: bool, scale: float = 1.0) -> str:
     """Say what :func:`plot_match` did to ``b``, for the figure ("b turned by −101.5° ...")."""
     deg = float(np.degrees(rotation))
     angle = f"{deg:+.1f}".replace("-", "\u2212").lstrip("+")
     turn = f"turned by {angle}°" if round(deg, 1) != 0.0 else ""
-    how = " and ".join(w for w in ("mirrored" if reflected else "", turn) if w)
+    size = f"scaled ×{scale:.2g}" if abs(scale - 1.0) > 0.05 else ""
+    how = ", ".join(w for w in ("mirrored" if reflected else "", turn, size) if w)
     return f"b (right) {how} about its centroid into a's frame, as matched" if how else ""
 
 
@@ -84,10 +91,11 @@ def plot_match(
     gap: float = 0.3,
     turn: bool = True,
 ) -> Figure:
-    """Draw a correspondence: ``a`` on the left, ``b`` to its right at the same scale.
+    """Draw a correspondence: ``a`` on the left, ``b`` to its right at ``a``'s size.
 
     ``b`` is drawn in ``a``'s frame (``turn``): mirrored when ``m.reflected``, then turned by
-    ``m.rotation`` about its centroid, as the match compared them, so that the pair lines run
+    ``m.rotation`` and scaled to ``a``'s area about its centroid, as the match compared them
+    (it is invariant to scale too), so that the pair lines run
     side by side rather than across each other for shapes in different poses; a second title
     line says so ("b (right) turned by −101.5° ..."). It is then moved (whatever the two shapes'
     sizes and positions) so that its bounding box starts a gap to the right of ``a``'s, the two
@@ -129,11 +137,15 @@ def plot_match(
     pb = np.asarray(m.points_b, dtype=np.float64).reshape(-1, 2)
     ea = np.asarray(m.endings_a, dtype=np.float64).reshape(-1, 2)
     eb = np.asarray(m.endings_b, dtype=np.float64).reshape(-1, 2)
-    note = _pose_note(float(m.rotation), bool(m.reflected)) if turn else ""
+    # The match is scale invariant too: b is drawn at a's size (the square root of their areas'
+    # ratio), so a small b is not a blob beside a large a.
+    scale = float(np.sqrt(_area(ca) / _area(cb))) if turn and _area(cb) > 0.0 else 1.0
+    note = _pose_note(float(m.rotation), bool(m.reflected), scale) if turn else ""
     if note:
         centre = cb.mean(axis=0)
         cb, pb, eb = (
-            _into_a_frame(x, centre, float(m.rotation), bool(m.reflected)) for x in (cb, pb, eb)
+            _into_a_frame(x, centre, float(m.rotation), bool(m.reflected), scale)
+            for x in (cb, pb, eb)
         )
     shift = _side_by_side(np.vstack([ca, pa, ea]), np.vstack([cb, pb, eb]), gap)
     cb, pb, eb = cb + shift, pb + shift, eb + shift
