@@ -541,3 +541,20 @@ def test_model_of_a_file_without_reflected_flags_warns_of_mirror_images(
         capsys, "model", str(out / "landmarks.npz"), "--out", str(tmp_path / "n"), "--no-plot"
     )
     assert code == cli.EXIT_OK and "other way" not in err, err
+
+
+def test_an_option_wrong_for_every_input_is_one_usage_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The core names its parameter ("samples"); the user gave --contour-samples, wrong for every
+    # file alike: one error line naming the option, not one per file.
+    write_outlines(tmp_path / "in", 3)
+    for option, value, want in (
+        ("--contour-samples", "2", "medialmark: error: --contour-samples: must be at least 16"),
+        ("--gamma", "-1", "medialmark: error: --gamma: must be in (0, 1), got -1"),
+    ):
+        code, _, err = run_main(
+            capsys, "landmark", str(tmp_path / "in"), "--out", str(tmp_path / "o"), option, value
+        )
+        assert code == cli.EXIT_ERROR
+        assert err.startswith(want) and err.count("\n") == 1, err

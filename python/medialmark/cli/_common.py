@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -130,6 +131,35 @@ def _print_input_warnings(messages: Sequence[Any]) -> None:
             )
 
 
+#: The command-line option of each shape parameter the core names in its errors.
+_OPTION_OF = {
+    "samples": "--contour-samples",
+    "gamma": "--gamma",
+    "smoothing": "--smoothing",
+    "threshold": "--threshold",
+    "label": "--label",
+}
+
+
+def _refuse_a_bad_option(errors: Sequence[tuple[int, str, BaseException]]) -> None:
+    """One usage error, naming the option, when every input failed on the same parameter.
+
+    The core checks the parameters (one rule, one home) and names them in its own words
+    (``invalid parameter `samples`: ...``); an option that is wrong for every input is the
+    user's option, not a fault of each file.
+    """
+    messages = {str(exc).removeprefix(f"{name}: ") for _, name, exc in errors}
+    if not errors or len(messages) != 1:
+        return
+    (message,) = messages
+    match = re.match(r"invalid parameter `(\w+)`: (.*)", message)
+    if match is None:
+        return
+    option = _OPTION_OF.get(match.group(1))
+    if option is not None:
+        raise CliError(f"{option}: {match.group(2)}")
+
+
 def _load_shapes(
     items: Sequence[Any],
     opts: dict[str, Any],
@@ -147,6 +177,7 @@ def _load_shapes(
     errors worded by ``_message``; the rest are kept. Returns ``(shapes, names, failed)``.
     """
     built = build_shapes(items, opts, gamma=gamma, names=names)
+    _refuse_a_bad_option(built.errors)
     _print_input_warnings([w.message for w in built.warnings])
     if warned is not None:
         warned.extend(str(w.message) for w in built.warnings)
