@@ -65,11 +65,6 @@ def _into_a_frame(
     return np.asarray(scale * (q @ np.array([[c, s], [-s, c]])) + centre, dtype=np.float64)
 
 
-def _area(contour: npt.NDArray[np.float64]) -> float:
-    x, y = contour[:, 0], contour[:, 1]
-    return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) / 2.0)
-
-
 def _pose_note(rotation: float, reflected: bool, scale: float = 1.0) -> str:
     """Say what :func:`plot_match` did to ``b``, for the figure ("b turned by −101.5° ...")."""
     deg = float(np.degrees(rotation))
@@ -139,7 +134,7 @@ def plot_match(
     eb = np.asarray(m.endings_b, dtype=np.float64).reshape(-1, 2)
     # The match is scale invariant too: b is drawn at a's size (the square root of their areas'
     # ratio), so a small b is not a blob beside a large a.
-    scale = float(np.sqrt(_area(ca) / _area(cb))) if turn and _area(cb) > 0.0 else 1.0
+    scale = float(np.sqrt(a.area / b.area)) if turn and b.area > 0.0 else 1.0
     note = _pose_note(float(m.rotation), bool(m.reflected), scale) if turn else ""
     if note:
         centre = cb.mean(axis=0)
