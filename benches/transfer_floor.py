@@ -18,7 +18,7 @@ best peer's on every set (``landmark_transfer.py``). This script measures what t
 
 Errors are distances / sqrt(area(b)), as in ``landmark_transfer.py``.
 
-    python benches/transfer_floor.py [--pairs 60] [--seed 0] [--peer-points 200]
+    python benches/transfer_floor.py [--pairs 60] [--seed 0] [--peer-points 200] [--imm-pairs N]
 """
 
 from __future__ import annotations
@@ -120,7 +120,7 @@ def lobe_scatter() -> None:
     print()
 
 
-def imm_chance() -> None:
+def imm_chance(pairs: int | None) -> None:
     print(
         "## IMM: chance (every landmark carried to each landmark position in turn) and the default"
     )
@@ -139,7 +139,10 @@ def imm_chance() -> None:
         turned = rotated(outlines)
         n = len(outlines)
         res = evaluate(
-            turned, [np.arange(len(o)) for o in outlines], pairs=n * (n - 1), methods=("medial",)
+            turned,
+            [np.arange(len(o)) for o in outlines],
+            pairs=n * (n - 1) if pairs is None else pairs,
+            methods=("medial",),
         )["medial"]
         print(
             f"| {part} | {np.median(chance):.3f} / {np.percentile(chance, 90):.3f} "
@@ -153,6 +156,7 @@ def main() -> None:
     ap.add_argument("--pairs", type=int, default=60)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--peer-points", type=int, default=200)
+    ap.add_argument("--imm-pairs", type=int, default=None, help="IMM pairs (default: all ordered)")
     args = ap.parse_args()
     if available("momocs_outlines"):
         per_landmark(args.pairs, args.seed, args.peer_points)
@@ -160,7 +164,7 @@ def main() -> None:
     else:
         print("skip the Momocs sets: data absent (set MEDIALMARK_DATA)")
     if available("imm_cardiac_lv"):
-        imm_chance()
+        imm_chance(args.imm_pairs)
     else:
         print("skip IMM: data absent (set MEDIALMARK_DATA)")
 

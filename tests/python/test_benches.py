@@ -72,6 +72,11 @@ SMALLEST: dict[str, tuple[list[str], tuple[str, ...], tuple[str, ...]]] = {
         ("imm_cardiac_lv",),
         (),
     ),
+    "transfer_floor.py": (
+        ["--pairs", "3", "--imm-pairs", "3"],
+        ("momocs_outlines",),
+        ("fdasrsf",),
+    ),
 }
 
 
