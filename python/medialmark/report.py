@@ -39,6 +39,7 @@ if TYPE_CHECKING:
 
     from medialmark._api import Landmarks
     from medialmark.evaluate import Table1
+    from medialmark.plot import YAxis
 
 __all__ = ["landmarks_report", "write_report"]
 
@@ -88,6 +89,7 @@ def _thumbnails(
     points: FloatArray,
     size_px: int,
     highlight: Sequence[bool],
+    y_axis: YAxis = "down",
 ) -> list[str]:
     """Draw a small PNG per shape on one reused figure (a new figure each is 3x slower)."""
     import matplotlib as mpl
@@ -103,7 +105,7 @@ def _thumbnails(
     out = []
     for k, c in enumerate(contours):
         ax.cla()
-        _landmark_panel(ax, c, points[k], colours, step, fontsize=5.5, size=5.0)
+        _landmark_panel(ax, c, points[k], colours, step, fontsize=5.5, size=5.0, y_axis=y_axis)
         ax.set_aspect("equal")
         ax.set_xticks([])
         ax.set_yticks([])
@@ -115,7 +117,7 @@ def _thumbnails(
     return out
 
 
-def _single(contour: FloatArray, points: FloatArray, title: str) -> str:
+def _single(contour: FloatArray, points: FloatArray, title: str, y_axis: YAxis = "down") -> str:
     """Draw one shape larger, with every landmark numbered (or every k-th)."""
     import matplotlib as mpl
 
@@ -126,7 +128,9 @@ def _single(contour: FloatArray, points: FloatArray, title: str) -> str:
     colours = mpl.colormaps["viridis"](norm(np.arange(l_count)))
     fig = _figure(5.2, 4.6)
     ax = fig.add_axes((0.03, 0.03, 0.8, 0.88))
-    _landmark_panel(ax, contour, points, colours, _label_step(l_count, most=30), size=14.0)
+    _landmark_panel(
+        ax, contour, points, colours, _label_step(l_count, most=30), size=14.0, y_axis=y_axis
+    )
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])
@@ -137,8 +141,10 @@ def _single(contour: FloatArray, points: FloatArray, title: str) -> str:
     return _png(fig)
 
 
-def _modes(model: ShapeModel, n_modes: int = 3) -> str:
+def _modes(model: ShapeModel, n_modes: int = 3, y_axis: YAxis = "down") -> str:
     """Mean shape and the first modes at -2, 0, +2 sd, each titled with its share of variance."""
+    from medialmark.plot import _set_y_axis
+
     rows = max(1, min(n_modes, model.n_modes))
     sig = (-2.0, 0.0, 2.0)
     fig = _figure(2.4 * len(sig), 2.4 * rows + 0.3)
@@ -157,7 +163,8 @@ def _modes(model: ShapeModel, n_modes: int = 3) -> str:
             ax.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.2)
             ax.plot(p[:1, 0], p[:1, 1], "o", ms=3, color="k")
             ax.set_xlim(lo[0] - pad, hi[0] + pad)
-            ax.set_ylim(hi[1] + pad, lo[1] - pad)
+            ax.set_ylim(lo[1] - pad, hi[1] + pad)
+            _set_y_axis(ax, y_axis)
             ax.set_aspect("equal")
             ax.set_xticks([])
             ax.set_yticks([])
@@ -376,6 +383,7 @@ def write_report(
     timings: Mapping[str, float] | None = None,
     title: str = "medialmark report",
     thumbnail_px: int = 170,
+    y_axis: YAxis = "down",
 ) -> Path:
     """Write one self-contained HTML report of a landmark result and return its path.
 
@@ -416,6 +424,10 @@ def write_report(
         The page title.
     thumbnail_px
         Side of each thumbnail in pixels.
+    y_axis
+        Which way the y axis of the shape drawings points: ``"down"`` (image coordinates:
+        masks, ``.pts`` files) or ``"up"`` (outline and TPS files digitised with y up, as
+        Momocs and tpsDig store them). The run table says which.
 
     Returns
     -------
@@ -425,7 +437,12 @@ def write_report(
     ------
     ImportError
         Without matplotlib.
+    ValueError
+        For a ``y_axis`` other than ``"down"`` or ``"up"``.
     """
+    from medialmark.plot import _check_y_axis
+
+    _check_y_axis(y_axis)
     pts = _landmark_sets(points)
     cons = [np.asarray(c, dtype=np.float64) for c in contours]
     s_count, l_count = pts.shape[:2]
@@ -438,7 +455,7 @@ def write_report(
         # Mirror images (reflection=True) are mirrored back, or the model's first mode is the
         # mirror.
         model = ShapeModel.fit(unreflect(pts, quality.reflected))
-    thumbs = _thumbnails(cons, pts, thumbnail_px, quality.flagged.tolist())
+    thumbs = _thumbnails(cons, pts, thumbnail_px, quality.flagged.tolist(), y_axis)
     n_flagged = int(np.sum(quality.flagged))
 
     run: dict[str, Any] = {
@@ -449,6 +466,7 @@ def write_report(
         "reference": "–" if reference is None else f"{reference}: {names[reference]}",
         "inputs left out": len(failed),
         "shapes flagged": n_flagged,
+        "figures' y axis": y_axis,
     }
     run.update(dict(inputs or {}))
     parts = [
@@ -526,7 +544,7 @@ def write_report(
         "</tbody></table></section>",
     ]
     if reference is not None:
-        ref_png = _single(cons[reference], pts[reference], f"reference: {names[reference]}")
+        ref_png = _single(cons[reference], pts[reference], f"reference: {names[reference]}", y_axis)
         parts += [
             '<section id="reference"><h2>Reference</h2><figure>',
             f'<img src="{ref_png}" alt="the reference shape">',
@@ -542,7 +560,7 @@ def write_report(
     parts += ['<section id="model"><h2>Mean shape and modes</h2>']
     if model.n_modes:
         parts += [
-            f'<figure><img src="{_modes(model)}" alt="mean shape and modes">',
+            f'<figure><img src="{_modes(model, y_axis=y_axis)}" alt="mean shape and modes">',
             "<figcaption>The mean shape (grey, in every panel) and each mode at −2, 0 and +2 "
             "standard deviations (blue; the dot is landmark 0), in the Procrustes frame "
             f"({model.n_shapes} shapes, {model.n_landmarks} landmarks).</figcaption></figure>",

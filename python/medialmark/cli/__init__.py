@@ -4,7 +4,10 @@ Commands: ``landmark`` (groupwise landmarks of many shapes), ``match`` (two shap
 (a point distribution model of landmark files), ``evaluate`` (the Table 1 comparison of medial
 landmarks, the paper's method, even arc length and human landmarks) and ``demo`` (the whole path
 on built-in synthetic shapes). ``--pose`` and ``--reflection`` (``landmark``, ``match``,
-``evaluate``) are :func:`medialmark.match`'s ``pose`` and ``reflection``.
+``evaluate``) are :func:`medialmark.match`'s ``pose`` and ``reflection``. ``--y-axis up|down``
+(every command that draws) is the figures' ``y_axis``; by default masks and ``.pts`` files are
+drawn y down (image coordinates) and outline and TPS files y up (``cli._common._y_axis_of_inputs``
+and ``_y_axis_of_landmark_file`` hold the rule); it changes no landmark, model or saved number.
 
 Exit status: 0 when everything worked, 1 on an error (nothing usable, bad arguments, unreadable
 landmark file, ...), 2 when some inputs failed but the rest were processed (``landmark``,

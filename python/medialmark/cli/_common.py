@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import sys
@@ -14,8 +15,9 @@ import numpy as np
 
 import medialmark as mm
 from medialmark._api import _gamma_for_count, expand_inputs, skipped_note
-from medialmark._inputs import InputWarning, build_shapes
+from medialmark._inputs import OUTLINE_SUFFIXES, InputWarning, build_shapes
 from medialmark.io import FORMATS
+from medialmark.plot import Y_AXES, YAxis
 
 EXIT_OK = 0
 EXIT_ERROR = 1
@@ -234,3 +236,83 @@ def _short_names(paths: Sequence[str]) -> list[str]:
     """File names when they are unique, else the paths as given."""
     base = [Path(p).name for p in paths]
     return base if len(set(base)) == len(base) else list(paths)
+
+
+# Which way the figures' y axis points (``--y-axis``; only the drawing, never a coordinate).
+# Masks are pixel rows (y down), and so are ISBE/Cootes ``.pts`` files (annotations of images:
+# IMM, ASM, ibug). Outline files hold x, y as digitised, which is y up wherever their origin is
+# known (Momocs' CSV, R and tpsDig's exports), and TPS files are y up by the format's convention
+# (tpsDig's origin is the image's bottom-left corner); _inputs reads an outline file as "x, y"
+# with nothing tying it to a raster, so those are drawn y up.
+_Y_UP_SUFFIXES = frozenset(OUTLINE_SUFFIXES | {".tps"})
+
+
+def _y_axis_of_file(path: str | os.PathLike[str]) -> YAxis:
+    """Return one input file's y direction by its suffix: up for outline and TPS files.
+
+    Images, ``.pts`` files and folders of them, and files of any other suffix (read as images
+    by their bytes) are down.
+    """
+    return "up" if Path(path).suffix.lower() in _Y_UP_SUFFIXES else "down"
+
+
+def _y_axis_of_inputs(paths: Sequence[str | os.PathLike[str]]) -> YAxis:
+    """One y direction for a batch: down when any input is an image (or no input), else up.
+
+    A mask's figures are never turned over: a mixed folder of masks and outline files is drawn
+    in the masks' image coordinates.
+    """
+    kinds = {_y_axis_of_file(p) for p in paths}
+    return "up" if kinds == {"up"} else "down"
+
+
+def _y_axis_of_dataset(name: str) -> YAxis:
+    """``evaluate --dataset``: Momocs outlines are y up, the IMM cardiac contours image pixels."""
+    return "up" if name.lower().replace("-", "_").startswith("momocs") else "down"
+
+
+def _recorded_y_axis(path: Path) -> YAxis | None:
+    """Return the y direction of a landmark file ``medialmark landmark`` wrote (its summary).
+
+    Such a file keeps its inputs' coordinates whatever its format (a ``landmarks.tps`` of masks
+    is y down, a ``pts/`` of Momocs outlines y up), so the summary beside it decides: its
+    recorded ``y_axis``, else (an older summary) the rule of its ``sources``. None when there is
+    no such summary naming the file among its outputs.
+    """
+    try:
+        doc = json.loads((path.parent / "summary.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(doc, dict) or doc.get("command") != "landmark":
+        return None
+    outputs = doc.get("outputs")
+    if not isinstance(outputs, list) or path.name not in {str(o).rstrip("/") for o in outputs}:
+        return None
+    params = doc.get("parameters")
+    recorded = params.get("y_axis") if isinstance(params, dict) else None
+    if recorded in Y_AXES:
+        return recorded  # type: ignore[no-any-return]
+    sources = doc.get("sources")
+    if isinstance(sources, list) and sources:
+        return _y_axis_of_inputs([str(s) for s in sources])
+    return None
+
+
+def _y_axis_of_landmark_file(path: str | os.PathLike[str], fmt: str | None) -> YAxis:
+    """``model``'s y direction: the landmark run's (:func:`_recorded_y_axis`), else the format's.
+
+    TPS is y up (tpsDig), ``.pts`` and medialmark's own csv/npz/json are down (image
+    coordinates, as the figures always drew them).
+    """
+    p = Path(path)
+    recorded = _recorded_y_axis(p)
+    if recorded is not None:
+        return recorded
+    kind = (fmt or ("pts" if p.is_dir() else p.suffix.lstrip("."))).lower()
+    return "up" if kind == "tps" else "down"
+
+
+def _y_axis(args: argparse.Namespace, default: YAxis) -> YAxis:
+    """``--y-axis`` when given, else ``default`` (the inputs' own)."""
+    given = getattr(args, "y_axis", None)
+    return default if given is None else given

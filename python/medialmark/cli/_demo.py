@@ -23,6 +23,7 @@ from medialmark.cli._output import (
     _write_text,
 )
 from medialmark.io import package_version
+from medialmark.plot import YAxis
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -34,6 +35,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         "kidney": mm.synthetic.kidneys(args.count, seed=args.seed),
     }
     plot = None if args.no_plot else _plot_module()
+    # The synthetic shapes are in image coordinates (y = row).
+    y_axis: YAxis = "down" if args.y_axis is None else args.y_axis
     summary: dict[str, Any] = {"medialmark_version": package_version(), "families": {}}
     with _staging(out) as stage:
         for name, outlines in families.items():
@@ -77,7 +80,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
                 names=names,
                 dataset=f"synthetic {name}s",
             )
-            _write_table(fam, table, plot)
+            _write_table(fam, table, plot, y_axis)
             if plot is not None:
                 _close(
                     plot.plot_gallery(
@@ -85,6 +88,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
                         titles=[f"{name} {i}" for i in range(len(shapes))],
                         gamma=args.gamma,
                         save=stage / f"{name}_medial_axes.png",
+                        y_axis=y_axis,
                     )
                 )
                 _figure(
@@ -93,6 +97,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
                     lm.points,
                     save=fam / "landmarks.png",
                     title=f"{name}s: {lm.n_landmarks} landmarks",
+                    y_axis=y_axis,
                 )
                 r = lm.reference
                 o = 1 if r == 0 else 0
@@ -104,6 +109,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
                     shapes[o],
                     save=fam / "match.png",
                     title=f"{names[r]} (reference) -> {names[o]}",
+                    y_axis=y_axis,
                 )
             summary["families"][name] = {
                 "shapes": rows,

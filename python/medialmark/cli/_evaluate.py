@@ -20,9 +20,13 @@ from medialmark.cli._common import (
     _read_landmark_file,
     _shape_options,
     _short_names,
+    _y_axis,
+    _y_axis_of_dataset,
+    _y_axis_of_inputs,
 )
 from medialmark.cli._output import _figure, _plot_module, _report_module, _staging, _write_text
 from medialmark.datasets import load_dataset
+from medialmark.plot import YAxis
 
 
 def _human_for(path: str, names: Sequence[str], n_inputs: int) -> np.ndarray:
@@ -48,7 +52,7 @@ def _human_for(path: str, names: Sequence[str], n_inputs: int) -> np.ndarray:
     return np.asarray(pts)
 
 
-def _write_table(stage: Path, table: Any, plot: Any) -> list[str]:
+def _write_table(stage: Path, table: Any, plot: Any, y_axis: YAxis = "down") -> list[str]:
     written = ["table1.md", "table1.json"]
     _write_text(stage / "table1.md", table.to_markdown())
     _write_text(stage / "table1.json", table.to_json())
@@ -65,6 +69,7 @@ def _write_table(stage: Path, table: Any, plot: Any) -> list[str]:
                 n_modes=min(3, r.model.n_modes),
                 save=stage / f"modes_{key}.png",
                 title=r.label,
+                y_axis=y_axis,
             ):
                 written.append(f"modes_{key}.png")
     return written
@@ -77,6 +82,7 @@ def _evaluate_report(
     failed: Sequence[tuple[str, str]],
     seconds: float,
     args: argparse.Namespace,
+    y_axis: YAxis,
 ) -> None:
     """Write the ``evaluate --report`` page: the medial landmarks on every shape, the curves."""
     med = table.results["medial"]
@@ -96,6 +102,7 @@ def _evaluate_report(
         inputs={"inputs": " ".join(args.inputs) or args.dataset},
         parameters=table.parameters,
         timings={"models and measures": seconds},
+        y_axis=y_axis,
     )
 
 
@@ -112,12 +119,14 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         opts = {**defaults, **opts}
         dataset = args.dataset
         items: list[Any] = list(inputs)
+        y_axis = _y_axis(args, _y_axis_of_dataset(args.dataset))
     else:
         paths, bad = _expand_inputs(args.inputs)
         for item, msg in bad:
             _eprint("error", _named(item, msg))
         items = list(paths)
         names = [str(p) for p in paths]
+        y_axis = _y_axis(args, _y_axis_of_inputs(paths))
         dataset = ", ".join(args.inputs) if len(args.inputs) <= 2 else f"{len(paths)} files"
     if args.human:
         human = _human_for(args.human, names, len(items))
@@ -159,9 +168,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     out = Path(args.out)
     seconds = time.perf_counter() - clock
     with _staging(out) as stage:
-        _write_table(stage, table, plot)
+        _write_table(stage, table, plot, y_axis)
         if report is not None:
-            _evaluate_report(report, stage / "report.html", table, failed, seconds, args)
+            _evaluate_report(report, stage / "report.html", table, failed, seconds, args, y_axis)
     print(table.to_markdown())
     print(
         f"medialmark evaluate: wrote {out}/"

@@ -23,6 +23,8 @@ from medialmark.cli._common import (
     _named,
     _shape_options,
     _short_names,
+    _y_axis,
+    _y_axis_of_inputs,
 )
 from medialmark.cli._output import (
     _close,
@@ -76,6 +78,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
     for item, msg in bad:
         _eprint("error", _named(item, msg))
     opts = _shape_options(args)
+    y_axis = _y_axis(args, _y_axis_of_inputs(paths))
     gamma = 1 / 3 if args.gamma is None else args.gamma
     warned: list[str] = []
     shapes, names, failed = _load_shapes(
@@ -153,6 +156,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 reference=lm.reference,
                 flagged=quality.flagged,
                 reflected=per_shape(lm, "reflected"),
+                y_axis=y_axis,
             ):
                 written.append("landmarks.png")
             pages = plot.plot_all_landmarks(
@@ -160,6 +164,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 stage / "landmarks.png",
                 names=short,
                 reference=lm.reference,
+                y_axis=y_axis,
             )
             written += [p.name for p in pages]
             _close(
@@ -170,6 +175,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                     most=16,
                     flagged=quality.flagged,
                     save=stage / "shapes.png",
+                    y_axis=y_axis,
                 )
             )
             written.append("shapes.png")
@@ -192,6 +198,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 shapes[other],
                 save=stage / "match.png",
                 title=f"{short[r]} (reference) -> {short[other]}",
+                y_axis=y_axis,
             ):
                 written.append("match.png")
         summary = {
@@ -222,6 +229,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 "candidates": args.candidates,
                 "scheduler": args.scheduler,
                 "shape_options": opts,
+                "y_axis": y_axis,
             },
             "outputs": [*written, "summary.json"],
         }
@@ -242,6 +250,7 @@ def _cmd_landmark(args: argparse.Namespace) -> int:
                 },
                 parameters=summary["parameters"],
                 timings=timings,
+                y_axis=y_axis,
             )
             summary["outputs"] = [*written, "report.html", "summary.json"]
         _write_text(stage / "summary.json", _json(summary))

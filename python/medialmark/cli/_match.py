@@ -10,7 +10,14 @@ from pathlib import Path
 import numpy as np
 
 import medialmark as mm
-from medialmark.cli._common import EXIT_OK, _eprint, _load_shapes, _shape_options
+from medialmark.cli._common import (
+    EXIT_OK,
+    _eprint,
+    _load_shapes,
+    _shape_options,
+    _y_axis,
+    _y_axis_of_inputs,
+)
 from medialmark.cli._output import _csv_text, _figure, _plot_module, _write_text
 from medialmark.quality import assess
 
@@ -89,5 +96,6 @@ def _cmd_match(args: argparse.Namespace) -> int:
             b,
             save=Path(args.plot),
             title=f"{Path(args.a).name} -> {Path(args.b).name}",
+            y_axis=_y_axis(args, _y_axis_of_inputs([args.a, args.b])),
         )
     return EXIT_OK

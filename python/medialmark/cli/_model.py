@@ -9,7 +9,14 @@ from typing import Any
 import numpy as np
 
 import medialmark as mm
-from medialmark.cli._common import EXIT_OK, CliError, _eprint, _read_landmark_file
+from medialmark.cli._common import (
+    EXIT_OK,
+    CliError,
+    _eprint,
+    _read_landmark_file,
+    _y_axis,
+    _y_axis_of_landmark_file,
+)
 from medialmark.cli._output import _csv_text, _figure, _json, _plot_module, _staging, _write_text
 from medialmark.io import package_version, read_reflected
 from medialmark.model import unreflect
@@ -117,6 +124,7 @@ def _cmd_model(args: argparse.Namespace) -> int:
                 n_modes=min(3, model.n_modes),
                 save=stage / "modes.png",
                 title=f"model of {args.landmarks}",
+                y_axis=_y_axis(args, _y_axis_of_landmark_file(args.landmarks, args.format)),
             )
             curves = {"model": {k: meas[k] for k in ("generalization", "specificity")}}
             curves["model"]["compactness"] = meas["compactness"]

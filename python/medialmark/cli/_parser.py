@@ -14,6 +14,7 @@ from medialmark.cli._landmark import _cmd_landmark
 from medialmark.cli._match import _cmd_match
 from medialmark.cli._model import _cmd_model
 from medialmark.io import FORMATS
+from medialmark.plot import Y_AXES
 from medialmark.semilandmarks import CRITERIA
 
 
@@ -39,6 +40,23 @@ def _add_pose_options(p: argparse.ArgumentParser) -> None:
         "fixed: the shapes are pre-aligned, compare them as given (default: %(default)s)",
     )
     p.add_argument("--reflection", action="store_true", help="also match mirror images")
+
+
+#: ``--y-axis``'s default for shape inputs (landmark, evaluate): cli._common._y_axis_of_inputs.
+_Y_AXIS_OF_INPUTS = (
+    "up when every input is an outline file (.csv .txt .xy .npy: x, y as digitised, y up as "
+    "Momocs and tpsDig store them), down (image coordinates) when any input is an image, so "
+    "a folder mixing masks and outline files is drawn y down"
+)
+
+
+def _add_y_axis_option(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument(
+        "--y-axis",
+        choices=Y_AXES,
+        help="which way the figures' y axis points; only the drawing changes, never a landmark, "
+        f"a model or a saved number (default: {default})",
+    )
 
 
 def _add_specificity_options(p: argparse.ArgumentParser) -> None:
@@ -137,6 +155,7 @@ def _parser() -> argparse.ArgumentParser:
         help="also write report.html: one self-contained page with every shape, its landmarks "
         "and quality flags (flagged first), the reference, the mean shape and modes",
     )
+    _add_y_axis_option(lp, _Y_AXIS_OF_INPUTS + "; recorded in summary.json")
     _add_shape_options(lp)
     lp.set_defaults(func=_cmd_landmark)
 
@@ -155,6 +174,10 @@ def _parser() -> argparse.ArgumentParser:
     mp.add_argument("--samples", type=int, help="samples per shape of the baseline methods")
     mp.add_argument("--out", metavar="FILE.csv", help="write the corresponding pairs as CSV")
     mp.add_argument("--plot", metavar="FILE", help="draw the match (PNG or SVG)")
+    _add_y_axis_option(
+        mp,
+        "up when A and B are both outline files (.csv .txt .xy .npy), down when either is an image",
+    )
     _add_shape_options(mp)
     mp.set_defaults(func=_cmd_match)
 
@@ -172,6 +195,13 @@ def _parser() -> argparse.ArgumentParser:
     op.add_argument("--modes", type=int, help="number of modes kept (default: all)")
     _add_specificity_options(op)
     op.add_argument("--no-plot", action="store_true", help="write no figures")
+    _add_y_axis_option(
+        op,
+        "that of the `medialmark landmark` run whose summary.json lies beside LANDMARKS (its "
+        "files keep their inputs' coordinates in every format); otherwise up for .tps "
+        "(tpsDig's origin is the bottom left), down for .pts and .csv/.npz/.json (image "
+        "coordinates)",
+    )
     op.set_defaults(func=_cmd_model)
 
     ep = sub.add_parser(
@@ -208,6 +238,9 @@ def _parser() -> argparse.ArgumentParser:
         help="also write report.html: every shape with the medial landmarks and their quality "
         "flags, the mean shape and modes, the measure curves and the table, in one page",
     )
+    _add_y_axis_option(
+        ep, _Y_AXIS_OF_INPUTS + "; --dataset: up for momocs:<set>, down for imm_cardiac_lv"
+    )
     _add_shape_options(ep)
     ep.set_defaults(func=_cmd_evaluate)
 
@@ -227,5 +260,6 @@ def _parser() -> argparse.ArgumentParser:
     d.add_argument("--gamma", type=float, default=1 / 3, help="gamma of the samples")
     d.add_argument("--n-samples", type=int, default=500, help="specificity samples per M")
     d.add_argument("--no-plot", action="store_true", help="write no figures (no matplotlib needed)")
+    _add_y_axis_option(d, "down: the synthetic shapes are in image coordinates")
     d.set_defaults(func=_cmd_demo)
     return p

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -38,10 +38,30 @@ def _new_axes(ax: Axes | None, size: tuple[float, float] = (5.0, 5.0)) -> Axes:
     return new  # type: ignore[no-any-return]
 
 
-def _finish(ax: Axes, title: str | None) -> None:
+#: Which way the y axis of a figure in data coordinates points: ``"down"`` as image rows do
+#: (masks, ``.pts`` files), ``"up"`` as in a plot of x, y (outline files, TPS files).
+YAxis = Literal["down", "up"]
+Y_AXES: tuple[YAxis, ...] = ("down", "up")
+
+
+def _check_y_axis(y_axis: str) -> YAxis:
+    """Return ``y_axis`` if it is ``"down"`` or ``"up"``; a ValueError before anything is drawn."""
+    if y_axis not in Y_AXES:
+        raise ValueError(f"y_axis: expected 'down' or 'up', got {y_axis!r}")
+    return y_axis
+
+
+def _set_y_axis(ax: Axes, y_axis: str) -> None:
+    """Point the y axis of ``ax`` down or up (the one place that does).
+
+    Callers set increasing limits (or none); this turns them the right way up.
+    """
+    ax.yaxis.set_inverted(_check_y_axis(y_axis) == "down")
+
+
+def _finish(ax: Axes, title: str | None, *, y_axis: str) -> None:
     ax.set_aspect("equal")
-    if not ax.yaxis_inverted():
-        ax.invert_yaxis()
+    _set_y_axis(ax, y_axis)
     ax.set_xticks([])
     ax.set_yticks([])
     if title:

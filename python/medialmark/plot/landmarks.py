@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 
 from medialmark.quality import _landmark_sets
 
-from ._common import _finish, _new_axes, _pyplot, _save
+from ._common import YAxis, _check_y_axis, _finish, _new_axes, _pyplot, _save, _set_y_axis
 
 
 def plot_landmarks(
@@ -35,6 +35,7 @@ def plot_landmarks(
     reference: int | None = None,
     flagged: npt.ArrayLike | None = None,
     reflected: npt.ArrayLike | None = None,
+    y_axis: YAxis = "down",
 ) -> Figure:
     """Draw corresponding landmarks of several shapes, each landmark coloured by its index.
 
@@ -76,6 +77,10 @@ def plot_landmarks(
     reflected
         (S,) booleans, e.g. ``Landmarks.reflected``: these sets are mirrored back (x -> -x,
         :func:`~medialmark.model.unreflect`) before they are aligned, as a model of them is.
+    y_axis
+        ``"down"`` (image coordinates: landmarks of masks) or ``"up"`` (of outline and TPS
+        files digitised with y up). The alignment keeps the handedness, so it holds for the
+        aligned overlay too.
 
     Returns
     -------
@@ -83,6 +88,7 @@ def plot_landmarks(
     """
     import matplotlib as mpl
 
+    _check_y_axis(y_axis)
     pts = _landmark_sets(points)
     s_count, l_count = pts.shape[:2]
     flags = np.zeros(s_count, dtype=bool) if flagged is None else np.asarray(flagged, dtype=bool)
@@ -105,7 +111,7 @@ def plot_landmarks(
             closed = np.vstack([p, p[:1]])
             axx.plot(closed[:, 0], closed[:, 1], "-", color="0.7", lw=0.6, zorder=1)
             axx.scatter(p[:, 0], p[:, 1], c=colours, s=8, zorder=2)
-            _finish(axx, f"{i} (flagged)" if flags[i] else str(i))
+            _finish(axx, f"{i} (flagged)" if flags[i] else str(i), y_axis=y_axis)
             if flags[i]:
                 axx.title.set_color("tab:red")
         if title:
@@ -140,15 +146,15 @@ def plot_landmarks(
         head += "\nsimilarity-aligned to the mean shape (no reflection)"
         if n_mirrored:
             head += f";\n{n_mirrored} mirror image{'s' if n_mirrored != 1 else ''} mirrored back"
-    _finish(ax, head)
+    _finish(ax, head, y_axis=y_axis)
     if align:
         frame = f"shape {reference}'s coordinates" if reference is not None else "mean's frame"
         how = (
             f"all {s_count} shapes, each moved by translation, scale and rotation (Procrustes,\n"
-            f"no reflection) onto the mean of the unflagged shapes ({frame}, y down);\n"
+            f"no reflection) onto the mean of the unflagged shapes ({frame}, y {y_axis});\n"
         )
     else:
-        how = f"all {s_count} shapes overlaid as given (input coordinates, y down);\n"
+        how = f"all {s_count} shapes overlaid as given (input coordinates, y {y_axis});\n"
     how += "dots: landmarks by index; grey: the polygon through each shape's landmarks"
     if n_flagged:
         how += f";\nred: the polygons of the {n_flagged} flagged shape(s), under the rest"
@@ -334,10 +340,12 @@ def _landmark_panel(
     *,
     fontsize: float = 6.0,
     size: float = 9.0,
+    y_axis: YAxis = "down",
 ) -> None:
     """One shape: contour, landmark sequence, landmarks by colour, every ``step``-th numbered.
 
-    Every landmark has its dot; the numbers are those of :func:`_numbered` (0 always).
+    Every landmark has its dot; the numbers are those of :func:`_numbered` (0 always). The
+    frame is the shape's box widened by 9 % each side, with the y axis pointing ``y_axis``.
     """
     c = np.vstack([contour, contour[:1]])
     p = points
@@ -365,7 +373,8 @@ def _landmark_panel(
     lo, hi = np.minimum(c.min(0), p.min(0)), np.maximum(c.max(0), p.max(0))
     pad = 0.09 * float(np.max(hi - lo))
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(hi[1] + pad, lo[1] - pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    _set_y_axis(ax, y_axis)
 
 
 def plot_all_landmarks(
@@ -377,6 +386,7 @@ def plot_all_landmarks(
     names: Sequence[str] | None = None,
     reference: int | None = None,
     cmap: str = "viridis",
+    y_axis: YAxis = "down",
 ) -> list[Path]:
     """Draw every shape with its numbered landmarks, in pages of a grid; mark flagged shapes.
 
@@ -413,6 +423,9 @@ def plot_all_landmarks(
         Index of the reference shape (default: a Landmarks' reference or the quality's).
     cmap
         Matplotlib colour map of the landmark index; use a sequential one.
+    y_axis
+        ``"down"`` (image coordinates: masks) or ``"up"`` (outline and TPS files digitised
+        with y up).
 
     Returns
     -------
@@ -420,6 +433,7 @@ def plot_all_landmarks(
     """
     import matplotlib as mpl
 
+    _check_y_axis(y_axis)
     plt = _pyplot()
     quality: Quality | None
     if isinstance(result, tuple):
@@ -461,14 +475,14 @@ def plot_all_landmarks(
             if k >= last:
                 axx.axis("off")
                 continue
-            _landmark_panel(axx, contours[k], pts[k], colours, step)
+            _landmark_panel(axx, contours[k], pts[k], colours, step, y_axis=y_axis)
             # the index, as in summary.json and the command line's warnings
             head = f"{k}" + (f": {names[k]}" if names is not None else "")
             if k == reference:
                 head += " (reference)"
             flagged = quality is not None and bool(quality.flagged[k])
             reasons = quality.reasons(k) if quality is not None else []
-            _finish(axx, None)
+            _finish(axx, None, y_axis=y_axis)
             if flagged:
                 # Wrapped to the panel (3.3 in: about 55 characters at 7.5 pt).
                 why = textwrap.fill("; ".join(reasons), width=55)

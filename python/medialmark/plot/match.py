@@ -14,7 +14,7 @@ if TYPE_CHECKING:
 
     from medialmark._core import Correspondence, Shape
 
-from ._common import _finish, _new_axes, _save
+from ._common import YAxis, _check_y_axis, _finish, _new_axes, _save
 
 
 def _arc(start: int, end: int, n: int) -> npt.NDArray[np.int64]:
@@ -85,6 +85,7 @@ def plot_match(
     title: str | None = None,
     gap: float = 0.3,
     turn: bool = True,
+    y_axis: YAxis = "down",
 ) -> Figure:
     """Draw a correspondence: ``a`` on the left, ``b`` to its right at ``a``'s size.
 
@@ -118,6 +119,9 @@ def plot_match(
         larger side (so that two tall, thin shapes are kept apart too).
     turn
         Draw ``b`` in ``a``'s frame (see above); False draws it in its input pose.
+    y_axis
+        ``"down"`` (image coordinates: masks) or ``"up"`` (outline and TPS files digitised
+        with y up). Only the drawing turns over: ``b`` is turned by ``m.rotation`` either way.
 
     Returns
     -------
@@ -125,6 +129,7 @@ def plot_match(
     """
     from matplotlib.collections import LineCollection
 
+    _check_y_axis(y_axis)
     ax = _new_axes(ax, size=(9.0, 4.5))
     ca = np.asarray(a.contour, dtype=np.float64)
     cb = np.asarray(b.contour, dtype=np.float64)
@@ -182,7 +187,7 @@ def plot_match(
     if title is None:
         title = f"{m.method}: {len(pa)} pairs, cost {m.cost:.2f}"
         title += " (fallback: no ending pair, the whole contour matched)" if m.fallback else ""
-    _finish(ax, f"{title}\n{note}" if note else title)
+    _finish(ax, f"{title}\n{note}" if note else title, y_axis=y_axis)
     ax.legend(
         handles=_match_legend(bool(len(segs)), bool(len(anchors))),
         loc="upper center",

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
     from medialmark.model import ShapeModel
 
-from ._common import _finish, _pyplot, _save
+from ._common import YAxis, _check_y_axis, _finish, _pyplot, _save
 
 
 def plot_modes(
@@ -28,6 +28,7 @@ def plot_modes(
     sigmas: Sequence[float] = (-2, 0, 2),
     save: str | Path | None = None,
     title: str | None = None,
+    y_axis: YAxis = "down",
 ) -> Figure:
     """Draw the main modes of variation: rows = modes, columns = multiples of the mode's sd.
 
@@ -48,6 +49,10 @@ def plot_modes(
     title
         What the model is, e.g. the method whose landmarks it was fitted to; it starts the
         heading ("medialmark (medial): modes of 20 shapes x 326 landmarks").
+    y_axis
+        ``"down"`` (a model of landmarks in image coordinates: masks, ``.pts`` files) or
+        ``"up"`` (of outline and TPS files digitised with y up). The Procrustes frame keeps the
+        inputs' handedness, so their y direction holds for the model too.
 
     Returns
     -------
@@ -55,6 +60,7 @@ def plot_modes(
     """
     import textwrap
 
+    _check_y_axis(y_axis)
     plt = _pyplot()
     rows = max(1, min(int(n_modes), model.n_modes))
     sig = list(sigmas)
@@ -74,9 +80,10 @@ def plot_modes(
             p = np.vstack([shapes[c], shapes[c][:1]])
             axx.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.2, zorder=2)
             axx.set_xlim(lo[0] - pad, hi[0] + pad)
-            axx.set_ylim(hi[1] + pad, lo[1] - pad)  # same frame in every panel, y down
+            axx.set_ylim(lo[1] - pad, hi[1] + pad)  # same frame in every panel
             share = f" ({pct[r]:.0f} %)" if pct is not None else ""
-            _finish(axx, f"mode {r + 1}{share}, {s:+g} sd" if s else f"mode {r + 1}{share}, mean")
+            head = f"mode {r + 1}{share}, {s:+g} sd" if s else f"mode {r + 1}{share}, mean"
+            _finish(axx, head, y_axis=y_axis)
     what = f"modes of {model.n_shapes} shapes x {model.n_landmarks} landmarks"
     head = textwrap.fill(f"{title}: {what}" if title else what, width=int(11 * 2.2 * len(sig)))
     fig.suptitle(

@@ -15,7 +15,7 @@ if TYPE_CHECKING:
 
     from medialmark._core import Shape
 
-from ._common import _finish, _new_axes, _pyplot, _save
+from ._common import YAxis, _check_y_axis, _finish, _new_axes, _pyplot, _save
 
 
 def plot_shape(
@@ -28,6 +28,7 @@ def plot_shape(
     save: str | Path | None = None,
     legend: bool | None = None,
     margin: float = 0.2,
+    y_axis: YAxis = "down",
 ) -> Axes:
     """Draw a shape: contour, pruned medial axis, endings, ending tangents and gamma-samples.
 
@@ -52,11 +53,15 @@ def plot_shape(
     margin
         With ``exterior``: the frame's margin around the shape's bounding box, as a fraction of
         its larger side.
+    y_axis
+        ``"down"`` (image coordinates: a mask's rows) or ``"up"`` (outline and TPS files
+        digitised with y up, as Momocs and tpsDig store them).
 
     Returns
     -------
     The axes drawn into.
     """
+    _check_y_axis(y_axis)
     standalone = ax is None
     ax = _new_axes(ax)
     c = shape.contour
@@ -106,10 +111,10 @@ def plot_shape(
     lo, hi = c.min(axis=0), c.max(axis=0)
     pad = (margin if exterior else 0.05) * float(np.max(hi - lo))
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(hi[1] + pad, lo[1] - pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
     label = title if title is not None else (Path(shape.source).name if shape.source else None)
     subtitle = f"{len(axis.endings)} endings, {len(samples)} γ-samples"
-    _finish(ax, f"{label}\n{subtitle}" if label else subtitle)
+    _finish(ax, f"{label}\n{subtitle}" if label else subtitle, y_axis=y_axis)
     if legend if legend is not None else standalone:
         ax.legend(
             loc="upper center", bbox_to_anchor=(0.5, -0.02), fontsize=7, ncol=2, frameon=False
@@ -148,6 +153,7 @@ def plot_gallery(
     most: int | None = None,
     flagged: npt.ArrayLike | None = None,
     save: str | Path | None = None,
+    y_axis: YAxis = "down",
 ) -> Figure:
     """Draw shapes with :func:`plot_shape` in a grid, with one legend and a caption; return it.
 
@@ -155,8 +161,10 @@ def plot_gallery(
     ``most`` draws only ``most`` of the shapes: the flagged ones first (``flagged``, e.g.
     ``Quality.flagged``; a flagged shape has a red frame and title), then the first of the
     others, in index order; the caption says how many of how many are shown and which
-    ("16 of 40 shapes (the 3 flagged and the first 13 others)").
+    ("16 of 40 shapes (the 3 flagged and the first 13 others)"). ``y_axis`` is
+    :func:`plot_shape`'s: ``"down"`` for masks, ``"up"`` for outlines digitised with y up.
     """
+    _check_y_axis(y_axis)
     plt = _pyplot()
     total = len(shapes)
     flags = np.zeros(total, dtype=bool) if flagged is None else np.asarray(flagged, dtype=bool)
@@ -175,7 +183,13 @@ def plot_gallery(
             continue
         i = int(shown[slot])
         name = titles[i] if titles is not None else Path(shapes[i].source or "").name
-        plot_shape(shapes[i], gamma=gamma, ax=axx, title=f"{i}: {name}" if name else str(i))
+        plot_shape(
+            shapes[i],
+            gamma=gamma,
+            ax=axx,
+            title=f"{i}: {name}" if name else str(i),
+            y_axis=y_axis,
+        )
         if flags[i]:
             axx.title.set_color("tab:red")
             for spine in axx.spines.values():
@@ -189,9 +203,10 @@ def plot_gallery(
         what = f"{n} of {total} shapes (the {n_bad} flagged and the first {n - n_bad} others)"
     else:
         what = f"{n} of {total} shapes (the first {n})"
+    frame = "image coordinates (px, y down)" if y_axis == "down" else "input coordinates (y up)"
     caption = (
         f"{what}: contour, pruned medial axis, its endings with their two ending tangents "
-        f"(dotted), and the γ-samples; image coordinates (px, y down)"
+        f"(dotted), and the γ-samples; {frame}"
     )
     if flags.any():
         caption += f"\nred frame: flagged ({int(flags.sum())} of {total})"
