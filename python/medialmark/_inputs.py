@@ -1,11 +1,12 @@
 """Inputs as people give them: files, folders and globs, masks and outline files, arrays.
 
 :func:`as_shape` turns any of them into a :class:`~medialmark.Shape` (with the warnings a user
-needs: a shape touching the image border, large dropped components), :func:`expand_inputs`
-expands folders and globs as the command line does, :func:`read_outline` reads a two-column
-outline file, :func:`build_shapes` builds a whole list of inputs and collects the ones that
-fail. :mod:`medialmark._api` re-exports them; the API and every command line command build their
-inputs with :func:`build_shapes` and only report its failures their own way.
+needs: a shape touching the image border, dropped components), :func:`expand_inputs`
+expands folders and globs as the command line does (and names the files it cannot read),
+:func:`read_outline` reads a two-column outline file, :func:`build_shapes` builds a whole list
+of inputs and collects the ones that fail. :mod:`medialmark._api` re-exports them; the API and
+every command line command build their inputs with :func:`build_shapes` and only report its
+failures their own way.
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ import errno
 import glob
 import os
 import re
+import stat
+import threading
 import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -33,6 +36,7 @@ __all__ = [
     "SMALL_AREA_WARNING",
     "BorderWarning",
     "BuiltShapes",
+    "ComponentWarning",
     "FragmentWarning",
     "InputWarning",
     "ShapeLike",
@@ -133,6 +137,30 @@ class SmallShapeWarning(InputWarning):
     )
 
 
+class ComponentWarning(InputWarning):
+    """A mask has several foreground components: the largest is kept (:func:`as_shape`).
+
+    It replaces the core's own note (a plain ``UserWarning`` of :meth:`Shape.from_mask`), in
+    the same words, so that the command line groups it like the other input warnings.
+    ``dropped`` is the pixel count of each dropped component, largest first.
+    """
+
+    summary = (
+        "the mask has more than one foreground component: the largest is kept, the smaller "
+        "ones are dropped"
+    )
+
+    def __init__(self, source: str, dropped: Sequence[int]) -> None:
+        self.dropped = list(dropped)
+        n = len(self.dropped)
+        shown = ", ".join(str(c) for c in self.dropped[:5]) + (", ..." if n > 5 else "")
+        super().__init__(
+            source,
+            f"kept the largest foreground component and dropped {n} smaller "
+            f"one{'' if n == 1 else 's'} of {shown} pixels",
+        )
+
+
 class FragmentWarning(InputWarning):
     """A mask's dropped components held a large share of its foreground (:func:`as_shape`)."""
 
@@ -145,7 +173,7 @@ class FragmentWarning(InputWarning):
 def _check_kept(
     shape: Shape, source: str, size: tuple[int, int] | None, stacklevel: int = 3
 ) -> None:
-    """Warn when the kept component is a speck or touches the border, or the dropped are large.
+    """Warn on dropped components (a large share), a speck, or a shape touching the border.
 
     ``size`` is the image's (height, width). The contour runs along pixel edges, so a component
     with a pixel in column 0 has contour points at x = -0.5; smoothing keeps the contour inside
@@ -165,6 +193,7 @@ def _check_kept(
         )
     dropped = list(shape.dropped_components)
     if dropped:
+        warnings.warn(ComponentWarning(source, dropped), stacklevel=stacklevel)
         lost = float(sum(dropped))
         share = lost / (lost + shape.area)
         if share > DROPPED_SHARE_WARNING:
@@ -203,6 +232,34 @@ def _check_kept(
         )
 
 
+#: The core's note on dropped components (``src/python/shape.rs``), which :func:`_check_kept`
+#: replaces by a :class:`ComponentWarning`.
+_CORE_COMPONENT_NOTE = re.compile(
+    r"(?s).*: kept the largest foreground component and dropped \d+ smaller one"
+)
+
+#: ``batch`` is set on the threads of :func:`build_shapes` while they build.
+_building = threading.local()
+
+
+def _from_mask(mask: Any, kwargs: dict[str, Any]) -> Shape:
+    """:meth:`Shape.from_mask` without the core's note on dropped components.
+
+    Inside :func:`build_shapes` the note is left to it, which records every warning of the
+    batch and drops these notes: a ``catch_warnings`` here, on its worker threads, would race
+    with the others' (it swaps process-wide state).
+    """
+    if getattr(_building, "batch", False):
+        return Shape.from_mask(mask, **kwargs)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", _CORE_COMPONENT_NOTE.pattern, UserWarning)
+        return Shape.from_mask(mask, **kwargs)
+
+
+def _is_core_note(w: warnings.WarningMessage) -> bool:
+    return w.category is UserWarning and bool(_CORE_COMPONENT_NOTE.match(str(w.message)))
+
+
 def _mask_file(p: Path, kwargs: dict[str, Any]) -> Shape:
     """:meth:`Shape.from_mask` of an image file, with the warnings of :func:`_check_kept`.
 
@@ -214,10 +271,45 @@ def _mask_file(p: Path, kwargs: dict[str, Any]) -> Shape:
     if not p.exists():
         raise FileNotFoundError(errno.ENOENT, "no such file", str(p))
     info = image_info(p)
-    shape = Shape.from_mask(p, **kwargs)
+    shape = _from_mask(p, kwargs)
     # The warnings point at the line that called as_shape (as_shape -> _mask_file -> here).
     _check_kept(shape, str(p), None if info is None else (info.height, info.width), stacklevel=4)
     return shape
+
+
+def _os_reason(p: Path, exc: OSError) -> str:
+    """Say in a few words why ``p`` cannot be read (``broken symbolic link to <target>``)."""
+    try:
+        target = os.readlink(p)
+    except OSError:
+        target = None  # not a link (or not even lstat-able: a folder that cannot be searched)
+    if target is not None and exc.errno == errno.ENOENT:
+        return f"broken symbolic link to {target}"
+    if target is not None and exc.errno == errno.ELOOP:
+        return f"a loop of symbolic links, through {target}"
+    reason = os.strerror(exc.errno).lower() if exc.errno else str(exc)
+    return reason if target is None else f"{reason}, through a symbolic link to {target}"
+
+
+def _entry_kind(p: Path) -> tuple[str, str]:
+    """Tell a readable file from an unreadable one and from what is not a file.
+
+    ``("file", "")``: a regular file that opens; ``("bad", reason)``: one that cannot be read
+    (a broken symbolic link, no permission); ``("other", "")``: folders, pipes, devices. Only
+    regular files are opened: opening a named pipe would wait for a writer.
+    """
+    try:
+        mode = p.stat().st_mode
+    except OSError as exc:
+        return "bad", _os_reason(p, exc)
+    if not stat.S_ISREG(mode):
+        return "other", ""
+    try:
+        with open(p, "rb"):
+            pass
+    except OSError as exc:
+        return "bad", _os_reason(p, exc)
+    return "file", ""
 
 
 def _natural_key(path: Path) -> tuple[Any, ...]:
@@ -234,7 +326,9 @@ def expand_inputs(
     (:data:`OUTLINE_SUFFIXES`) inside it, naturally sorted (``a2`` before ``a10``); since
     ``.csv`` and ``.txt`` are also the suffixes of notes and tables, an outline-suffixed file of a
     folder that does not parse as an outline (:func:`read_outline`), or holds fewer than 3
-    points, is skipped rather than failed.
+    points, is skipped rather than failed. An image or outline entry of a folder, or a file a
+    glob matches, that cannot be read (a broken symbolic link, no read permission) is a bad
+    item, with the reason (``broken symbolic link to <target>``, ``permission denied``).
     A glob gives every file it matches, a path itself. Duplicates are dropped.
 
     Parameters
@@ -247,7 +341,8 @@ def expand_inputs(
     paths : list of Path
         The input files, in order.
     bad : list of (str, str)
-        Items that name nothing, with the reason.
+        Items that name nothing, and files of a folder or a glob that cannot be read, with the
+        reason.
     skipped : list of Path
         Files of a folder listing that are not read: outline-suffixed files that are not
         outlines, and files of any other suffix (hidden files aside; see :func:`skipped_note`).
@@ -261,19 +356,32 @@ def expand_inputs(
     for raw in items:
         item = os.fspath(raw)
         p = Path(item)
-        if p.is_dir():
+        try:
+            is_dir, missing = p.is_dir(), None
+        except OSError as exc:  # a path under a folder that cannot be searched
+            is_dir, missing = False, _os_reason(p, exc)
+        if is_dir:
+            try:
+                # Hidden files (".DS_Store", macOS "._name" resource forks) are not inputs, as
+                # a glob's "*" does not match them either.
+                entries = [f for f in p.iterdir() if not f.name.startswith(".")]
+            except OSError as exc:
+                bad.append((item, f"cannot list this folder: {_os_reason(p, exc)}"))
+                continue
+            kinds = {f: _entry_kind(f) for f in entries}
             files = sorted(
-                (f for f in p.iterdir() if f.is_file() and f.suffix.lower() in suffixes),
+                (f for f in entries if kinds[f][0] == "file" and f.suffix.lower() in suffixes),
+                key=_natural_key,
+            )
+            # An input that cannot be read is a bad one, named with the reason, like a missing
+            # file given by name: a broken link or a locked file must not vanish from a batch.
+            unreadable = sorted(
+                (f for f in entries if kinds[f][0] == "bad" and f.suffix.lower() in suffixes),
                 key=_natural_key,
             )
             # Files of other kinds are not read, but named (one note), so none vanishes unseen.
-            # Hidden files (".DS_Store", macOS "._name" resource forks) are not inputs, as a
-            # glob's "*" does not match them either.
-            files = [f for f in files if not f.name.startswith(".")]
             passed = [
-                f
-                for f in p.iterdir()
-                if f.is_file() and not f.name.startswith(".") and f.suffix.lower() not in suffixes
+                f for f in entries if kinds[f][0] != "other" and f.suffix.lower() not in suffixes
             ]
             before = len(found)
             for f in files:
@@ -282,25 +390,37 @@ def expand_inputs(
                         rows = len(read_outline(f))
                     except ValueError:
                         rows = 0
+                    except OSError as exc:  # went away, or locked, since it was opened above
+                        bad.append((str(f), _os_reason(f, exc)))
+                        continue
                     if rows < 3:  # a note of a word or two, a table of one row: no polygon
                         passed.append(f)
                         continue
                 found.append(f)
+            bad.extend((str(f), kinds[f][1]) for f in unreadable)
             skipped.extend(sorted(passed, key=_natural_key))
-            if not files:
+            if not files and not unreadable:
                 bad.append((item, "no image or outline files in this folder"))
-            elif len(found) == before:
+            elif len(found) == before and not unreadable:
                 bad.append((item, "no usable image or outline file in this folder (all skipped)"))
-        elif p.exists():
+        elif missing is None and p.exists():
             found.append(p)
         elif glob.has_magic(item):
-            hits = (Path(f) for f in glob.glob(item) if Path(f).is_file())
-            matched = sorted(hits, key=_natural_key)
-            if not matched:
+            matched: list[Path] = []
+            unmatched = len(bad)
+            for f in sorted(map(Path, glob.glob(item)), key=_natural_key):
+                kind, reason = _entry_kind(f)
+                if kind == "file":
+                    matched.append(f)
+                elif kind == "bad":
+                    bad.append((str(f), reason))
+            if not matched and len(bad) == unmatched:
                 bad.append((item, "no files match this pattern"))
             found.extend(matched)
-        else:
-            bad.append((item, "no such file or directory"))
+        elif missing is not None:
+            bad.append((item, missing))
+        else:  # "no such file or directory", or a broken symbolic link (to what)
+            bad.append((item, _entry_kind(p)[1] or "no such file or directory"))
     seen: set[str] = set()
     unique = []
     for f in found:
@@ -355,9 +475,11 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
     refused like an (H, W, 3) array unless a ``threshold`` is given, which reads it as grey
     levels, or it has transparent pixels (they are the background, as :meth:`Shape.from_mask`
     documents). Masks are checked more than :meth:`Shape.from_mask` does: a ``UserWarning``
-    naming the input says when the kept component is a speck (:class:`SmallShapeWarning`), when
-    it touches the image border (:class:`BorderWarning`) or when the smaller components dropped
-    held more than :data:`DROPPED_SHARE_WARNING` of the foreground (:class:`FragmentWarning`).
+    naming the input says when smaller components were dropped (:class:`ComponentWarning`, in
+    place of the core's plain ``UserWarning``), when the kept component is a speck
+    (:class:`SmallShapeWarning`), when it touches the image border (:class:`BorderWarning`) or
+    when the smaller components dropped held more than :data:`DROPPED_SHARE_WARNING` of the
+    foreground (:class:`FragmentWarning`).
 
     Raises
     ------
@@ -408,7 +530,7 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
             f"mask: an (H, W, {arr.shape[2]}) colour image; a mask must be grey or binary: make "
             "one first, e.g. image.mean(axis=2) > t, or pass a single channel"
         )
-    shape = Shape.from_mask(arr, **kwargs)
+    shape = _from_mask(arr, kwargs)
     _check_kept(shape, "mask", arr.shape[:2] if arr.ndim == 2 else None)
     return shape
 
@@ -451,6 +573,7 @@ def _source_name(x: object, index: int) -> str:
 
 
 def _build_one(x: ShapeLike, opts: dict[str, Any], gamma: float | None) -> Shape | BaseException:
+    _building.batch = True
     try:
         shape = as_shape(x, **opts)
         if gamma is not None:
@@ -458,6 +581,8 @@ def _build_one(x: ShapeLike, opts: dict[str, Any], gamma: float | None) -> Shape
             shape.gamma_samples(gamma)
     except (MedialmarkError, OSError, ValueError) as exc:
         return exc
+    finally:
+        _building.batch = False
     return shape
 
 
@@ -513,7 +638,9 @@ def build_shapes(
         message = str(w.message)
         return order.get(message.split(": ", 1)[0], len(items)), message
 
-    built = BuiltShapes([], [], [], [], sorted(caught, key=position))
+    # The core's notes on dropped components are ComponentWarnings by now (_check_kept).
+    kept = [w for w in caught if not _is_core_note(w)]
+    built = BuiltShapes([], [], [], [], sorted(kept, key=position))
     for i, (name, got) in enumerate(zip(sources, results)):
         if isinstance(got, Shape):
             built.shapes.append(got)

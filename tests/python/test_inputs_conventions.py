@@ -424,7 +424,7 @@ def test_large_dropped_share_warns(tmp_path: Path) -> None:
     assert any(m.startswith(f"{p}: the dropped components held 2") for m in messages), messages
     small = mask.copy()
     small[40:55, 40:55] = 0
-    small[45:50, 45:50] = 255  # 25 of 650 pixels: only the core's note on what was dropped
+    small[45:50, 45:50] = 255  # 25 of 650 pixels: only the ComponentWarning
     with pytest.warns(UserWarning, match="dropped") as record:
         mm.as_shape(small > 0)
     assert [str(w.message) for w in record] == [
