@@ -217,6 +217,25 @@
 //!    transfer error went from 0.0970 / 0.0324 / 0.1215 to 0.0877 / 0.0324 / 0.1116 (mean /
 //!    median / p90 of √area) and the fishes' from 0.2111 / 0.0532 / 0.6533 to 0.2001 / 0.0534
 //!    / 0.6260, for one more pass per pose tried.
+//!
+//!    **Thickness.** A pose ranks by that energy times `1 + misfit /`[`THICKNESS_SCALE`] (0.1),
+//!    the misfit being the mean absolute difference of the two outlines' thickness profiles
+//!    along the energy's registration path: at each of the 256 grid points the logarithm of the
+//!    radius of the largest disc inside the shape that touches the outline there, less the
+//!    profile's mean (the `thickness` module). An elongated outline registers onto another
+//!    about as well end to end as the right way round (a fish's back and belly are long, gently
+//!    curved stretches either way, margins of 0.96–1.00 on the fish pairs turned); what differs
+//!    is the body behind the outline, thick at the head and narrowing to the tail. On the 200
+//!    Momocs tuning pairs the fishes turned by more than 60° fell from 7 to 3 (transfer error
+//!    0.2001 / 0.0534 / 0.6260 → 0.1652 / 0.0531 / 0.5337 of √area, mean / median / p90) and
+//!    the hearts stayed at 9 (0.0877 / 0.0324 / 0.1116 → 0.0872 / 0.0323 / 0.1116). On the
+//!    ground-truth tuning split two noisy pairs moved (a jar 0.90 → 1.84 %, another pair 1.17 →
+//!    0.94 %) and nothing else by more than 0.05 %; on its rotating devices (a stress set of
+//!    symmetric copies) one more copy was right clean (mean 7.54 → 2.01 %) and noisy one right
+//!    and two wrong (4.03 → 4.68 %). The margins ([`Correspondence::pose_margin`],
+//!    [`Correspondence::mirror_margin`]) still compare the energies alone: they say whether
+//!    another pose registers about as well, which is what a user needs to know about a pose the
+//!    thickness decided.
 //! 3. **Refinement.** The rotation that best superimposes the winning pairs (Procrustes on the
 //!    matched sample positions) is tried once more when it differs by more than 1°; it is kept
 //!    when it lowers the energy.
@@ -282,7 +301,8 @@
 //! scale, translation or start point of either input (up to rounding).
 //!
 //! Runtime:
-//! O(R²) for the scan (R = 128 points: ~16 000 complex products), plus one descriptor
+//! O(R²) for the scan (R = 128 points: ~16 000 complex products) and for the two thickness
+//! profiles (R = 256), plus one descriptor
 //! computation and one match per candidate and the refinement, one full match per contender, and
 //! one 1024-point energy per tied contender.
 //!
@@ -442,7 +462,8 @@ pub use matching::{
     angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
     MatchParams, Method, Pose, Segment, CONTENDER_RATIO, COPY_MISFIT_RATIO, DEFAULT_DENSITY,
     DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MARGIN_FLOOR, MARGIN_SEPARATION, MAX_CANDIDATES,
-    MIN_SEPARATION, MIRROR_CANDIDATES, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS, TIE_RATIO,
+    MIN_SEPARATION, MIRROR_CANDIDATES, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS,
+    THICKNESS_SCALE, TIE_RATIO,
 };
 pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};
 pub use rng::{splitmix64, SplitMix64};

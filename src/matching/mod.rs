@@ -18,6 +18,7 @@ mod subset;
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests;
+mod thickness;
 
 pub use correspondence::{Anchor, Correspondence, Segment};
 pub use dispatch::{match_inputs, match_shapes};
@@ -29,7 +30,7 @@ pub use params::{
 };
 pub use pose::{
     angle_between, CONTENDER_RATIO, COPY_MISFIT_RATIO, MARGIN_FLOOR, MARGIN_SEPARATION,
-    MAX_CANDIDATES, MIN_SEPARATION, MIRROR_CANDIDATES, TIE_RATIO,
+    MAX_CANDIDATES, MIN_SEPARATION, MIRROR_CANDIDATES, THICKNESS_SCALE, TIE_RATIO,
 };
 pub use refine::{point_at, REFINE_BAND, REFINE_POINTS};
 

@@ -325,10 +325,13 @@ pub(super) fn best_pose(
     // Candidates are compared by their elastic energy ([`refine::energy`]), the mean χ² per
     // pair breaking ties and standing in where the energy is undefined (see [`pose`]).
     let mut best: Option<(Key, Framed)> = None;
+    // The inputs' thickness profiles at the ranking's grid (only where poses are ranked).
+    let thick = (params.pose_candidates > 1).then(|| Profiles::new(a, b));
+    let thick = thick.as_ref();
     // Every screened pose with its key, in the order tried.
     let mut screened: Vec<Tried> = Vec::new();
     let consider = |f: Framed, best: &mut Option<(Key, Framed)>, screened: &mut Vec<Tried>| {
-        let key = key_of(&f.m, f.energy);
+        let key = f.key();
         screened.push((f.trial(), key));
         if best.as_ref().is_none_or(|(k, _)| key.better_than(k)) {
             *best = Some((key, f));
@@ -363,7 +366,7 @@ pub(super) fn best_pose(
     };
     for &trial in poses {
         consider(
-            Framed::new(a, screen, screen_table, params, trial)?,
+            Framed::new(a, screen, screen_table, params, thick, trial)?,
             &mut best,
             &mut screened,
         );
@@ -381,7 +384,7 @@ pub(super) fn best_pose(
                     ..trial
                 };
                 consider(
-                    Framed::new(a, screen, screen_table, params, turned)?,
+                    Framed::new(a, screen, screen_table, params, thick, turned)?,
                     &mut best,
                     &mut screened,
                 );
@@ -393,8 +396,8 @@ pub(super) fn best_pose(
     let mirror = mirror_margin(a, screen, params, mirrors, best_key.energy);
     let chosen = best.trial();
     if std::ptr::eq(screen, b) {
-        let (mut m, _, bt) = best.into_posed(b);
-        m.energy = best_key.energy.is_finite().then_some(best_key.energy);
+        let (mut m, e, bt) = best.into_posed(b);
+        m.energy = e;
         m.pose_margin = pose_margin(&m, &[(&screened[..], Some(best_key.energy))]);
         m.mirror_margin = mirror;
         return Ok((m, bt));
@@ -404,9 +407,9 @@ pub(super) fn best_pose(
     // The sparse screen's energies are noisy (a coarser match), so when several poses are
     // close they are ranked again on all of `b`'s candidates (step 4 of "Pose").
     let mut contenders: Vec<Trial> = vec![chosen];
-    if best_key.energy.is_finite() {
+    if best_key.rank.is_finite() {
         for &(trial, key) in &screened {
-            if key.energy <= CONTENDER_RATIO * best_key.energy
+            if key.rank <= CONTENDER_RATIO * best_key.rank
                 && !contenders.iter().any(|c| c.same_pose(&trial))
             {
                 contenders.push(trial);
@@ -415,8 +418,8 @@ pub(super) fn best_pose(
     }
     let mut framed: Vec<(Key, Framed)> = Vec::new();
     for &trial in &contenders {
-        let f = Framed::new(a, b, table, params, trial)?;
-        framed.push((key_of(&f.m, f.energy), f));
+        let f = Framed::new(a, b, table, params, thick, trial)?;
+        framed.push((f.key(), f));
     }
     let fine = tie_break(a, &framed);
     // The winner: the best of the tie-broken contenders if a tie was broken, else of all.
@@ -470,7 +473,7 @@ fn mirror_margin(
     }
     mirrors
         .iter()
-        .filter_map(|&t| Framed::new(a, screen, None, params, t).ok()?.energy)
+        .filter_map(|&t| Framed::new(a, screen, None, params, None, t).ok()?.energy)
         .filter(|e| e.is_finite())
         .reduce(f64::min)
         .map(|e| (e + MARGIN_FLOOR) / (best + MARGIN_FLOOR))
@@ -484,13 +487,13 @@ fn mirror_margin(
 fn tie_break(a: &MatchInput, framed: &[(Key, Framed)]) -> Vec<(usize, Key)> {
     let best = framed
         .iter()
-        .map(|(k, _)| k.energy)
+        .map(|(k, _)| k.rank)
         .fold(f64::INFINITY, f64::min);
     if !best.is_finite() {
         return Vec::new();
     }
     let close: Vec<usize> = (0..framed.len())
-        .filter(|&i| framed[i].0.energy <= TIE_RATIO * best)
+        .filter(|&i| framed[i].0.rank <= TIE_RATIO * best)
         .collect();
     let pose = |i: usize| (framed[i].1.m.rotation, framed[i].1.m.reflected);
     let tied = close
@@ -506,8 +509,17 @@ fn tie_break(a: &MatchInput, framed: &[(Key, Framed)]) -> Vec<(usize, Key)> {
         .iter()
         .filter_map(|&i| {
             let (key, f) = &framed[i];
-            refine::energy(a, &f.bt, &f.m.pairs, points, TIE_BAND)
-                .map(|e| (i, Key { energy: e, ..*key }))
+            refine::energy(a, &f.bt, &f.m.pairs, points, TIE_BAND).map(|e| {
+                let rank = e * key.weight;
+                (
+                    i,
+                    Key {
+                        rank,
+                        energy: e,
+                        ..*key
+                    },
+                )
+            })
         })
         .collect();
     // Fewer than two: nothing to break a tie between, the coarser ranking stands.
@@ -585,25 +597,70 @@ impl Trial {
     }
 }
 
-/// How a pose candidate's match ranks: by elastic energy (infinite where undefined), then by
-/// the mean χ² per pair.
+/// How a pose candidate's match ranks: by its elastic energy times its thickness weight
+/// ([`thickness_weight`]; infinite where the energy is undefined), then by the mean χ² per pair.
 #[derive(Clone, Copy, Debug)]
 struct Key {
+    rank: f64,
+    /// The registration energy alone (infinite where undefined): what
+    /// [`Correspondence::pose_margin`] and [`Correspondence::mirror_margin`] compare, so that
+    /// they say how well another pose registers, whatever the thicknesses.
     energy: f64,
     mean_cost: f64,
+    /// The thickness weight the energy was multiplied by (the tie-break's energy at another
+    /// resolution takes the same).
+    weight: f64,
 }
 
 impl Key {
     fn better_than(&self, other: &Key) -> bool {
-        self.energy < other.energy
-            || (self.energy == other.energy && self.mean_cost < other.mean_cost)
+        self.rank < other.rank || (self.rank == other.rank && self.mean_cost < other.mean_cost)
     }
 }
 
-fn key_of(m: &Correspondence, energy: Option<f64>) -> Key {
-    Key {
-        energy: energy.unwrap_or(f64::INFINITY),
-        mean_cost: m.cost / m.pairs.len().max(1) as f64,
+/// The factor a pose's energy is multiplied by for its rank, `1 + misfit / THICKNESS_SCALE`:
+/// the misfit is the mean absolute difference of the two outlines' log-thickness profiles along
+/// the energy's registration path ([`thickness::misfit`](super::thickness::misfit)), so outlines
+/// equally thick all along keep their energy (step 2 of "Pose" in the crate root's
+/// documentation).
+fn thickness_weight(misfit: f64) -> f64 {
+    1.0 + misfit / THICKNESS_SCALE
+}
+
+/// The thickness misfit at which a pose's rank is twice its energy (a pose ranks by its energy
+/// times `1 + misfit / THICKNESS_SCALE`; step 2 of "Pose" in the crate root's documentation).
+/// Chosen on the 200 Momocs tuning pairs of `benches/landmark_transfer.py` (seed 1): 0.05 and
+/// 0.1 measured the same, 0.3 turned 5 of the fishes instead of 3. The weight's power was tried
+/// too: `(1 + misfit / 0.1)` squared turned 12 hearts against 9 and 5 fishes, to the power 1.5
+/// 11 and 5, its square root 9 and 5.
+pub const THICKNESS_SCALE: f64 = 0.1;
+
+/// The thickness profiles ([`thickness::profile`](super::thickness::profile)) of `a` and `b` at
+/// the pose ranking's grid, `b`'s for its mirror image too; a turned `b` has `b`'s.
+pub(super) struct Profiles {
+    a: Vec<f64>,
+    b: Vec<f64>,
+    b_mirrored: Vec<f64>,
+}
+
+impl Profiles {
+    fn new(a: &MatchInput, b: &MatchInput) -> Profiles {
+        let r = POSE_ENERGY_POINTS.min(a.contour.len()).min(b.contour.len());
+        let pa = super::thickness::profile(&refine::grid(&a.contour, r));
+        let pb = super::thickness::profile(&refine::grid(&b.contour, r));
+        Profiles {
+            a: pa,
+            b_mirrored: super::thickness::mirrored(&pb),
+            b: pb,
+        }
+    }
+
+    fn b(&self, reflected: bool) -> &[f64] {
+        if reflected {
+            &self.b_mirrored
+        } else {
+            &self.b
+        }
     }
 }
 
@@ -642,6 +699,8 @@ const REFINE_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
 struct Framed {
     m: Correspondence,
     energy: Option<f64>,
+    /// The thickness weight of that energy ([`thickness_weight`]; 1 without profiles).
+    weight: f64,
     /// The path of that energy, which the refinement's coarse stage starts from.
     coarse: Option<refine::CoarsePath>,
     bt: MatchInput,
@@ -657,6 +716,7 @@ impl Framed {
         b: &MatchInput,
         table: Option<&Turnable>,
         params: &MatchParams,
+        thick: Option<&Profiles>,
         Trial {
             rotation,
             reflected,
@@ -675,16 +735,31 @@ impl Framed {
         } else {
             (None, None)
         };
+        let weight = match (thick, &coarse) {
+            (Some(p), Some(c)) => thickness_weight(c.thickness_misfit(&p.a, p.b(reflected))),
+            _ => 1.0,
+        };
         m.rotation = rotation;
         m.reflected = reflected;
         Ok(Framed {
             m,
             energy,
+            weight,
             coarse,
             bt,
             map,
             start,
         })
+    }
+
+    /// How this pose ranks.
+    fn key(&self) -> Key {
+        Key {
+            rank: self.energy.map_or(f64::INFINITY, |e| e * self.weight),
+            energy: self.energy.unwrap_or(f64::INFINITY),
+            mean_cost: self.m.cost / self.m.pairs.len().max(1) as f64,
+            weight: self.weight,
+        }
     }
 
     /// The pose this match was made in.
@@ -782,6 +857,22 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn equal_energies_rank_by_how_well_the_thicknesses_agree() {
+        assert_eq!(thickness_weight(0.0), 1.0);
+        assert!((thickness_weight(THICKNESS_SCALE) - 2.0).abs() < 1e-12);
+        let key = |energy: f64, misfit: f64| Key {
+            rank: energy * thickness_weight(misfit),
+            energy,
+            mean_cost: 0.5,
+            weight: thickness_weight(misfit),
+        };
+        // The same registration energy: the pose that pairs thick with thick wins; an energy
+        // far lower still wins over a small misfit.
+        assert!(key(0.02, 0.05).better_than(&key(0.02, 0.2)));
+        assert!(key(0.005, 0.2).better_than(&key(0.02, 0.05)));
     }
 
     #[test]

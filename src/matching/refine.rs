@@ -29,7 +29,7 @@ const STEPS: [(usize, usize); 7] = [(1, 1), (1, 2), (2, 1), (1, 3), (3, 1), (2, 
 
 /// `count` points of even arc length along a uniformly spaced dense closed contour, starting at
 /// contour parameter 0, scaled to total length 1 (centroid unchanged).
-fn grid(contour: &[Point], count: usize) -> Vec<Point> {
+pub(crate) fn grid(contour: &[Point], count: usize) -> Vec<Point> {
     let n = contour.len();
     let per = crate::geometry::perimeter(contour).max(f64::MIN_POSITIVE);
     (0..count)
@@ -459,6 +459,19 @@ pub(crate) struct CoarsePath {
     path: Vec<(usize, usize)>,
     /// The second pass's cost (the energy).
     cost: f64,
+}
+
+impl CoarsePath {
+    /// [`thickness::misfit`](super::thickness::misfit) of the profiles `pa`, `pb` (at this
+    /// path's grid) along the path, each of `a`'s grid points once; 0 when the profiles are at
+    /// another grid.
+    pub(crate) fn thickness_misfit(&self, pa: &[f64], pb: &[f64]) -> f64 {
+        if pa.len() != self.r || pb.len() != self.r {
+            return 0.0;
+        }
+        let nodes = &self.path[..self.path.len().saturating_sub(1)];
+        super::thickness::misfit(pa, pb, nodes, self.r / 2)
+    }
 }
 
 /// The refined partner positions (continuous contour parameters of `bt`, the second input in

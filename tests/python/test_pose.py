@@ -230,7 +230,7 @@ def test_quality_flags_a_shape_turned_against_an_agreeing_group():
     assert q.flagged.tolist() == [False, True, False, False, False, False]
 
 
-@pytest.mark.parametrize(("name", "most"), [("hearts", 2), ("nsfishes", 4)])
+@pytest.mark.parametrize(("name", "most"), [("hearts", 4), ("nsfishes", 5)])
 def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str, most: int):
     """The Momocs hearts and fishes are pre-aligned, so the true relative rotation of every pair
     is near 0: the default's estimated pose must be within 60° of it on nearly every pair. On
@@ -242,8 +242,10 @@ def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str, most: int)
     widened from 4 to 20 % of the perimeter (refine::REFINE_BAND), 4 and 3; with the contender
     ratio then raised from 1.5 to 2, 5 and 3 (on the bench's 200 tuning pairs the fishes 10 -> 8,
     the hearts 11 -> 11); with the poses ranked by the registration's second pass (closed
-    half-way round, not where the medial map puts a's first point), 1 and 3. The bounds leave
-    one pair to spare."""
+    half-way round, not where the medial map puts a's first point), 1 and 3; with the poses
+    ranked by the energy times the thickness weight, 3 and 4 (on the bench's 200 tuning pairs
+    the hearts 9 -> 9 and the fishes 7 -> 3; on 400 fresh pairs, seed 2, 8 -> 7 and 20 -> 20;
+    held out, seed 0, 1 -> 1 and 4 -> 1). The bounds leave one pair to spare."""
     from medialmark.datasets import load_momocs
     from medialmark.evaluate_transfer import sample_pairs
 
@@ -264,6 +266,31 @@ def test_pose_is_right_on_most_pairs_of_a_prealigned_class(name: str, most: int)
             no_margin.append((i, j))
     assert turned <= most
     assert no_margin == []
+
+
+@pytest.mark.parametrize("pair", [(203, 146), (85, 187), (120, 165)])
+@pytest.mark.parametrize("deg", [0.0, 143.0])
+def test_the_thickness_tells_a_fish_head_from_its_tail(pair: tuple[int, int], deg: float):
+    """Three held-out Momocs fish pairs (seed 0 of benches/landmark_transfer.py: an eelpout
+    against a scaldfish, a sand smelt against a goby, a rockling against a sand eel) whose
+    outlines register about as well end to end as the right way round: ranked by the
+    registration energy alone they were turned by about 180 degrees (pose margins 0.96-1.00).
+    The thickness weight of the pose ranking (the head end thick, the tail end narrowing to the
+    peduncle) matches them the right way round, given as stored and with b turned."""
+    from medialmark.datasets import load_momocs
+
+    from .conftest import require_data
+
+    require_data("momocs_outlines")
+    outlines, _, _ = load_momocs("nsfishes")
+    i, j = pair
+    a = mm.Shape.from_points(np.asarray(outlines[i], np.float64))
+    turned, _ = _similarity(np.asarray(outlines[j], np.float64), deg, 1.0, (0.0, 0.0), 0)
+    m = mm.match(a, mm.Shape.from_points(turned))
+    # The true relative rotation is near 0 as stored (the set is pre-aligned), so b is turned
+    # back by about -deg.
+    d = (np.degrees(m.rotation) + deg + 180.0) % 360.0 - 180.0
+    assert abs(d) < 60.0, f"pair {pair} at {deg} deg: turned by {d:.0f} deg"
 
 
 def test_near_symmetric_devices_rarely_take_a_symmetric_copy():
