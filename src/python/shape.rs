@@ -59,11 +59,14 @@ fn shape_from_array(
         ($t:ty, $variant:ident) => {
             if dtype.is_equiv_to(&numpy::dtype::<$t>(py)) {
                 let typed = arr.cast::<PyArray2<$t>>()?.readonly();
-                // A C-contiguous array is used in place; anything else is copied once.
+                // A C-contiguous array is used in place; anything else (a Fortran-ordered or
+                // strided array) is copied once in row-major order. `as_slice` alone is not
+                // enough: it also succeeds for a Fortran-contiguous array, whose buffer is in
+                // column-major order.
                 let copied: Vec<$t>;
                 let data: &[$t] = match typed.as_slice() {
-                    Ok(slice) => slice,
-                    Err(_) => {
+                    Ok(slice) if typed.is_c_contiguous() => slice,
+                    _ => {
                         copied = typed.as_array().iter().copied().collect();
                         &copied
                     }
