@@ -428,7 +428,7 @@ pub use contour::{
 };
 pub use descriptor::{
     chi2, chi2_matrix, mean_pairwise_distance, shape_contexts, shape_contexts_with_scale,
-    ShapeContextParams, ShapeContexts,
+    ShapeContextParams, ShapeContexts, MAX_BINS, MAX_HISTOGRAM_BINS,
 };
 pub use error::{Error, Result};
 pub use geometry::Point;

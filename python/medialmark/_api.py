@@ -167,7 +167,8 @@ def match(
         only ``reflection=True`` can match right). About a tenth slower; ``medialmark match``
         turns it on, and groupwise landmarking runs it for every shape (``mirror_margins``).
     radial_bins, angular_bins, r_inner, r_outer
-        Shape-context binning (Belongie's defaults).
+        Shape-context binning (Belongie's defaults). Each bin count is 1 to 1024, and
+        ``radial_bins * angular_bins`` at most 16384.
 
     Returns
     -------

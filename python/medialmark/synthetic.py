@@ -18,16 +18,24 @@ def hands(count: int, seed: int = 0) -> list[npt.NDArray[np.float64]]:
     """Return ``count`` five-finger hand outlines, each (N, 2), x = column, y = row.
 
     Finger spread, finger lengths and thumb angle vary from hand to hand; the pose is upright
-    (fingers towards smaller y). Deterministic in ``seed``.
+    (fingers towards smaller y). Deterministic in ``seed``. ``count`` is at most 100000
+    (``InvalidInputError`` beyond).
     """
     return list(_core.synthetic_hands(count, seed))
 
 
 def kidneys(count: int, seed: int = 0) -> list[npt.NDArray[np.float64]]:
-    """Return ``count`` kidney-like (bean) outlines with a concave hilum, each (N, 2)."""
+    """Return ``count`` kidney-like (bean) outlines with a concave hilum, each (N, 2).
+
+    ``count`` is at most 100000 (``InvalidInputError`` beyond).
+    """
     return list(_core.synthetic_kidneys(count, seed))
 
 
 def rasterize(polygon: npt.ArrayLike, width: int, height: int) -> npt.NDArray[np.bool_]:
-    """Rasterise a closed polygon: pixel (x, y) is foreground when its centre is inside."""
+    """Rasterise a closed polygon: pixel (x, y) is foreground when its centre is inside.
+
+    ``width`` and ``height`` are each at most 2**20 and ``width * height`` at most 2**31
+    (``InvalidInputError`` beyond).
+    """
     return np.asarray(_core.rasterize(polygon, width, height), dtype=bool)

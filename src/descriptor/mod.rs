@@ -5,6 +5,14 @@
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 
+/// Largest [`ShapeContextParams::radial_bins`] and [`ShapeContextParams::angular_bins`]
+/// accepted: shape contexts use a handful to a few dozen bins each way (5 × 12 by default).
+pub const MAX_BINS: usize = 1024;
+
+/// Largest number of bins of one histogram (`radial_bins * angular_bins`) accepted: 16384
+/// values (128 KiB) per sample, so that the histograms of a few thousand samples fit in memory.
+pub const MAX_HISTOGRAM_BINS: usize = 16384;
+
 /// Parameters of [`shape_contexts`].
 ///
 /// Shape contexts (Belongie, Malik & Puzicha, *Shape Matching and Object Recognition Using Shape
@@ -31,9 +39,9 @@ use crate::geometry::Point;
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShapeContextParams {
-    /// Number of log-spaced radial bins (default 5, as Belongie).
+    /// Number of log-spaced radial bins (default 5, as Belongie); at most [`MAX_BINS`].
     pub radial_bins: usize,
-    /// Number of angular sectors (default 12, as Belongie).
+    /// Number of angular sectors (default 12, as Belongie); at most [`MAX_BINS`].
     pub angular_bins: usize,
     /// Inner radius in units of the mean pairwise distance (default 0.125).
     pub r_inner: f64,
@@ -89,19 +97,36 @@ impl ShapeContextParams {
         self.radial_bins * self.angular_bins
     }
 
-    /// Checks the ranges: at least one bin each way, `0 < r_inner < r_outer`, both finite.
+    /// Checks the ranges: 1 to [`MAX_BINS`] bins each way and at most [`MAX_HISTOGRAM_BINS`] in
+    /// all, `0 < r_inner < r_outer`, both finite.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming the first offending field.
     pub fn validate(&self) -> Result<()> {
-        if self.radial_bins == 0 {
-            return Err(Error::param("radial_bins", "must be at least 1"));
+        for (name, v) in [
+            ("radial_bins", self.radial_bins),
+            ("angular_bins", self.angular_bins),
+        ] {
+            if v == 0 {
+                return Err(Error::param(name, "must be at least 1"));
+            }
+            if v > MAX_BINS {
+                return Err(Error::param(
+                    name,
+                    format!("must be at most {MAX_BINS}, got {v}"),
+                ));
+            }
         }
-        if self.angular_bins == 0 {
-            return Err(Error::param("angular_bins", "must be at least 1"));
-        }
-        if self.radial_bins.checked_mul(self.angular_bins).is_none() {
-            return Err(Error::param("angular_bins", "too many bins"));
+        if self.radial_bins * self.angular_bins > MAX_HISTOGRAM_BINS {
+            return Err(Error::param(
+                "angular_bins",
+                format!(
+                    "radial_bins * angular_bins must be at most {MAX_HISTOGRAM_BINS}, got {} * {} = {}",
+                    self.radial_bins,
+                    self.angular_bins,
+                    self.radial_bins * self.angular_bins
+                ),
+            ));
         }
         if !(self.r_inner.is_finite() && self.r_inner > 0.0) {
             return Err(Error::param(

@@ -198,3 +198,46 @@ fn invalid_inputs() {
         ));
     }
 }
+
+#[test]
+fn bin_counts_are_bounded() {
+    // Huge bin counts used to abort the process (a failed allocation of the histograms) or
+    // panic ("capacity overflow") before they reached the allocation.
+    let p = ShapeContextParams::default();
+    let pts = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+    for (bad, name) in [
+        (p.clone().with_radial_bins(1_000_000), "radial_bins"),
+        (p.clone().with_angular_bins(MAX_BINS + 1), "angular_bins"),
+        (
+            p.clone().with_radial_bins(1 << 62).with_angular_bins(1),
+            "radial_bins",
+        ),
+        (p.clone().with_radial_bins(usize::MAX), "radial_bins"),
+        (
+            p.clone().with_radial_bins(256).with_angular_bins(256),
+            "angular_bins",
+        ),
+    ] {
+        match shape_contexts(&pts, &pts, None, &bad) {
+            Err(Error::InvalidParameter { name: n, reason }) => assert_eq!(n, name, "{reason}"),
+            other => panic!("{bad:?}: {other:?}"),
+        }
+    }
+    let msg = p
+        .clone()
+        .with_radial_bins(1_000_000)
+        .validate()
+        .unwrap_err();
+    assert_eq!(
+        msg.to_string(),
+        "invalid parameter `radial_bins`: must be at most 1024, got 1000000"
+    );
+    // The limits themselves are accepted.
+    for ok in [
+        p.clone().with_radial_bins(1).with_angular_bins(MAX_BINS),
+        p.clone().with_radial_bins(16).with_angular_bins(MAX_BINS),
+    ] {
+        assert!(ok.validate().is_ok(), "{ok:?}");
+        assert!(ok.bins() <= MAX_HISTOGRAM_BINS);
+    }
+}

@@ -34,4 +34,9 @@ mod tests;
 pub use hands::{hand, hand_family, hand_mask, HandParams};
 pub use kidneys::{kidney, kidney_family, KidneyParams};
 pub use primitives::{circle, ellipse, rectangle};
-pub use raster::{rasterize, rasterize_raw};
+pub use raster::{rasterize, rasterize_raw, MAX_PIXELS, MAX_SIDE};
+
+/// Largest `count` the Python bindings accept for [`hand_family`] and [`kidney_family`]: 10⁵
+/// outlines (about 2 GB of hands of 1200 points). The Rust functions themselves take any count
+/// and allocate the whole family at once.
+pub const MAX_FAMILY: usize = 100_000;

@@ -4,6 +4,12 @@ use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::mask::Mask;
 
+/// Largest image [`rasterize`] and [`rasterize_raw`] make: 2³¹ pixels (2 GiB of `bool`s).
+pub const MAX_PIXELS: usize = 1 << 31;
+
+/// Largest `width` or `height` [`rasterize`] and [`rasterize_raw`] accept: 2²⁰ pixels.
+pub const MAX_SIDE: usize = 1 << 20;
+
 /// Rasterises a polygon into a [`Mask`]: pixel `(x, y)` is foreground when the point `(x, y)`
 /// (its centre) is inside the polygon by the even-odd rule, so either orientation works.
 ///
@@ -31,7 +37,8 @@ pub fn rasterize(polygon: &[Point], width: usize, height: usize) -> Result<Mask>
 ///
 /// # Errors
 /// [`Error::InvalidInput`] when the polygon has fewer than 3 points or a non-finite coordinate,
-/// [`Error::InvalidParameter`] when `width` or `height` is 0 or their product overflows.
+/// [`Error::InvalidParameter`] when `width` or `height` is 0 or more than [`MAX_SIDE`], or the
+/// image would have more than [`MAX_PIXELS`] pixels.
 ///
 /// # Runtime
 /// O(pixels + edges + crossings·log) with crossings ≤ edges·rows: each edge is bucketed into the
@@ -41,15 +48,29 @@ pub fn rasterize_raw(
     width: usize,
     height: usize,
 ) -> Result<(usize, usize, Vec<bool>)> {
-    if width == 0 {
-        return Err(Error::param("width", "must be at least 1"));
-    }
-    if height == 0 {
-        return Err(Error::param("height", "must be at least 1"));
+    for (name, side) in [("width", width), ("height", height)] {
+        if side == 0 {
+            return Err(Error::param(name, "must be at least 1"));
+        }
+        if side > MAX_SIDE {
+            return Err(Error::param(
+                name,
+                format!("must be at most {MAX_SIDE}, got {side}"),
+            ));
+        }
     }
     let total = width
         .checked_mul(height)
-        .ok_or_else(|| Error::param("width", format!("{width} x {height} pixels is too many")))?;
+        .filter(|&t| t <= MAX_PIXELS)
+        .ok_or_else(|| {
+            Error::param(
+                "width",
+                format!(
+                    "a {width} x {height} image is too large: width * height must be at most \
+                     {MAX_PIXELS} pixels"
+                ),
+            )
+        })?;
     if polygon.len() < 3 {
         return Err(Error::InvalidInput(format!(
             "polygon has {} points, at least 3 are needed",

@@ -419,3 +419,28 @@ fn level_set_tracer_is_pinned() {
     assert!(trace_largest_loop(|_: Point| 1.0, [0.0, 0.0, 1.0, 1.0], 10).is_empty());
     assert_eq!(all.0, 13899742821805454470, "trace_largest_loop");
 }
+
+#[test]
+fn rasterize_refuses_images_too_large_to_allocate() {
+    // Each of these used to abort the process ("memory allocation of ... failed").
+    let sq = rectangle([2.0, 2.0], 3.0, 3.0, 4);
+    for (w, h, name) in [
+        (1_000_000, 1_000_000, "width"),
+        (1, 1 << 21, "height"),
+        (1 << 21, 1, "width"),
+        (usize::MAX, 2, "width"),
+    ] {
+        match rasterize_raw(&sq, w, h) {
+            Err(Error::InvalidParameter { name: n, reason }) => {
+                assert_eq!(n, name, "{w} x {h}: {reason}");
+            }
+            other => panic!("{w} x {h}: {other:?}"),
+        }
+    }
+    let msg = rasterize_raw(&sq, 1_000_000, 1_000_000)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("at most 2147483648 pixels"), "{msg}");
+    // At the limits, a small image still works.
+    assert_eq!(rasterize_raw(&sq, 1, 4).unwrap().2.len(), 4);
+}

@@ -60,3 +60,96 @@ def test_fortran_masks_in_landmark() -> None:
     lm = mm.landmark([m, m.T.copy().T, np.asfortranarray(m)])
     areas = [s.area for s in lm.shapes]
     assert areas[1] == areas[0] and areas[2] == areas[0]
+
+
+# --------------------------------------------------------------------------------------------
+# sizes that aborted the interpreter (run in a child, so a regression fails the test, not pytest)
+
+
+def run_child(code: str) -> subprocess.CompletedProcess[str]:
+    prelude = "import numpy as np, medialmark as mm\nfrom medialmark import _core\n"
+    return subprocess.run(
+        [sys.executable, "-c", prelude + code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+
+
+HANDS = "a, b = (mm.Shape.from_points(h) for h in mm.synthetic.hands(2, seed=0))\n"
+CIRCLE = (
+    "t = np.linspace(0, 2 * np.pi, 40, endpoint=False)\n"
+    "circ = np.c_[np.cos(t), np.sin(t)] * 10 + 20\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (HANDS + "mm.match(a, b, radial_bins=10**6)", "`radial_bins`: must be at most 1024"),
+        (HANDS + "mm.match(a, b, angular_bins=10**6)", "`angular_bins`: must be at most 1024"),
+        (
+            HANDS + "mm.match(a, b, radial_bins=200, angular_bins=200)",
+            "radial_bins * angular_bins must be at most 16384, got 200 * 200 = 40000",
+        ),
+        (
+            HANDS + "_core.landmark_shapes([a, b], _core.GroupwiseConfig(radial_bins=10**6))",
+            "`radial_bins`: must be at most 1024",
+        ),
+        ("mm.synthetic.hands(10**12)", "`count`: must be at most 100000"),
+        ("mm.synthetic.kidneys(10**12)", "`count`: must be at most 100000"),
+        (
+            CIRCLE + "mm.synthetic.rasterize(circ, 10**6, 10**6)",
+            "a 1000000 x 1000000 image is too large",
+        ),
+        (
+            CIRCLE + "mm.synthetic.rasterize(circ, 2**20, 2**12)",
+            "width * height must be at most 2147483648 pixels",
+        ),
+        (CIRCLE + "mm.synthetic.rasterize(circ, 1, 2**40)", "`height`: must be at most 1048576"),
+    ],
+)
+def test_huge_sizes_are_refused_by_name(call: str, message: str) -> None:
+    *setup, last = call.splitlines()
+    r = run_child(
+        "\n".join(setup)
+        + f"""
+try:
+    {last}
+except mm.InvalidInputError as e:
+    print("REFUSED:", e)
+"""
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "REFUSED:" in r.stdout and message in r.stdout, r.stdout
+    assert r.stderr == ""
+
+
+def test_huge_bins_in_shape_context_print_no_panic() -> None:
+    # A caught panic ("capacity overflow") used to print its text and a backtrace on stderr
+    # before the MedialmarkError.
+    r = run_child(
+        HANDS
+        + """
+try:
+    _core.shape_context(a.contour[:50], radial_bins=2**62, angular_bins=1)
+except mm.InvalidInputError as e:
+    print("REFUSED:", e)
+try:
+    _core.landmark_shapes([a, b], _core.GroupwiseConfig(radial_bins=2**62, angular_bins=1))
+except mm.InvalidInputError as e:
+    print("REFUSED:", e)
+"""
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.count("`radial_bins`: must be at most 1024") == 2, r.stdout
+    assert r.stderr == "", r.stderr
+
+
+def test_bin_and_size_limits_themselves_work(hands: tuple[mm.Shape, mm.Shape]) -> None:
+    a, b = hands
+    ref = mm.match(a, b, radial_bins=1, angular_bins=1024, pose="fixed")
+    assert len(ref) >= 3
+    assert len(mm.synthetic.hands(0)) == 0
+    assert mm.synthetic.rasterize([[0, 0], [3, 0], [0, 3]], 1, 4).shape == (4, 1)
