@@ -442,7 +442,8 @@ pub use matching::{
     angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
     MatchParams, Method, Pose, Segment, CONTENDER_RATIO, COPY_MISFIT_RATIO, DEFAULT_DENSITY,
     DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MARGIN_FLOOR, MARGIN_SEPARATION, MAX_CANDIDATES,
-    MIN_SEPARATION, MIRROR_CANDIDATES, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS, TIE_RATIO,
+    MAX_DENSITY, MIN_SEPARATION, MIRROR_CANDIDATES, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS,
+    TIE_RATIO,
 };
 pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};
 pub use rng::{splitmix64, SplitMix64};

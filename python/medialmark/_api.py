@@ -149,7 +149,8 @@ def match(
     density
         ``method="medial"``: ``b`` offers ``density`` times as many evenly spaced candidate points
         as ``a`` has gamma-samples, so a partner may lie between ``b``'s gamma-samples; 1 uses
-        ``b``'s gamma-samples.
+        ``b``'s gamma-samples. 1 to 4194304 (2**22, the largest dense contour; the candidates are
+        capped at ``b``'s dense contour).
     regularization
         ``method="medial"``: weight of the arc-length regularisation in the segment programme.
     refine
@@ -449,7 +450,7 @@ def landmark(
         ``method="medial"``: candidate points per landmark offered on the other shapes when the
         reference's samples are carried to them (evenly spaced); the consecutive assignment picks
         among them in order, so landmarks are not snapped to the other shapes' sparse
-        gamma-samples. 1 uses their gamma-samples.
+        gamma-samples. 1 uses their gamma-samples. At most 4194304 (2**22), as in :func:`match`.
     reference
         How the reference shape is chosen. ``"exact"``: from all S(S-1) ordered matches (the
         paper). ``"sampled"``: a medoid local search -- ``candidates`` shapes drawn with ``seed``

@@ -18,7 +18,7 @@ pub struct GroupwiseParams {
     pub unmatched: Unmatched,
     /// Candidate points per landmark offered on the other shapes in the final transfer
     /// ([`Method::Medial`](crate::matching::Method::Medial) only; see the module docs). 1 uses
-    /// their own γ-samples. Default 4.
+    /// their own γ-samples. Default 4, at most [`MAX_DENSITY`](crate::matching::MAX_DENSITY).
     pub density: usize,
     /// How the reference is chosen; default [`Reference::Auto`].
     pub reference: Reference,
@@ -102,9 +102,7 @@ impl GroupwiseParams {
                 format!("must be in (0, 1), got {}", self.gamma),
             ));
         }
-        if self.density == 0 {
-            return Err(Error::param("density", "must be at least 1"));
-        }
+        crate::matching::validate_density(self.density)?;
         if self.block_size == 0 {
             return Err(Error::param("block_size", "must be at least 1"));
         }

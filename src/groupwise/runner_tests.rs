@@ -187,6 +187,15 @@ fn bad_parameters_are_named() {
         (sampled(1, 0, 0), "rounds"),
         (GroupwiseParams::default().with_block_size(0), "block_size"),
         (GroupwiseParams::default().with_density(0), "density"),
+        (
+            GroupwiseParams::default().with_density(crate::MAX_DENSITY + 1),
+            "density",
+        ),
+        // `density * samples` used to overflow (a panic in debug, a wrapped count in release).
+        (
+            GroupwiseParams::default().with_density(usize::MAX / 3),
+            "density",
+        ),
     ] {
         let e = landmark(&shapes, &p, None).unwrap_err();
         assert!(
@@ -204,4 +213,38 @@ fn progress_counts_matches_and_transfers() {
     let lm = landmark(&shapes, &sampled(2, 2, 0), Some(&p)).unwrap();
     let planned = lm.cost_rows.len() * (s - 1) + (s - 1);
     assert_eq!(p.get(), (planned, planned));
+}
+
+#[test]
+fn huge_density_in_a_pairwise_match_is_refused() {
+    // 2802037074487526828 times the 40-odd γ-samples wrapped to a handful in release: the match
+    // silently offered 40 candidates instead of 158.
+    let shapes = mixed(1);
+    let p = crate::MatchParams::default();
+    for density in [2802037074487526828, crate::MAX_DENSITY + 1, usize::MAX] {
+        let e =
+            crate::match_shapes(&shapes[0], &shapes[1], 1.0 / 3.0, None, density, &p).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    name: "density",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("at most 4194304"), "{e}");
+    }
+    // The largest density is accepted: the candidates are capped at the dense contour.
+    let (_, ib, _) = crate::match_shapes(
+        &shapes[0],
+        &shapes[1],
+        1.0 / 3.0,
+        None,
+        crate::MAX_DENSITY,
+        &p,
+    )
+    .unwrap();
+    assert_eq!(ib.samples.len(), shapes[1].contour().len());
 }

@@ -39,7 +39,7 @@ pub fn transfer_block(
             // A turned target's own descriptors are binned from the table its pose search
             // turns it with (as in `match_shapes`).
             let (target, table) = if dense {
-                let n = (params.density * l).min(shape.contour().len());
+                let n = params.density.saturating_mul(l).min(shape.contour().len());
                 shape
                     .even_samples(n)
                     .and_then(|c| {

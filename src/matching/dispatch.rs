@@ -175,7 +175,7 @@ pub(crate) fn match_inputs_with(
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] (`samples`) for a sample count below 3 or above the dense contour,
-/// (`density`) for 0; the errors of [`Shape::gamma_samples`](crate::Shape::gamma_samples),
+/// (`density`) for 0 or more than [`MAX_DENSITY`](super::MAX_DENSITY); the errors of [`Shape::gamma_samples`](crate::Shape::gamma_samples),
 /// [`MatchInput::new`] and [`match_inputs`].
 pub fn match_shapes(
     a: &crate::Shape,
@@ -186,9 +186,7 @@ pub fn match_shapes(
     params: &MatchParams,
 ) -> Result<(MatchInput, MatchInput, Correspondence)> {
     params.validate()?;
-    if density == 0 {
-        return Err(Error::param("density", "must be at least 1"));
-    }
+    super::params::validate_density(density)?;
     let most = a.contour().len().min(b.contour().len());
     if let Some(n) = samples {
         if !(3..=most).contains(&n) {
@@ -210,7 +208,7 @@ pub fn match_shapes(
         Method::Medial => {
             let sa = own(a)?;
             let sb = if density > 1 {
-                b.even_samples((density * sa.len()).min(b.contour().len()))?
+                b.even_samples(density.saturating_mul(sa.len()).min(b.contour().len()))?
             } else {
                 own(b)?
             };

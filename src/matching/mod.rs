@@ -24,8 +24,9 @@ pub use dispatch::{match_inputs, match_shapes};
 pub(crate) use dispatch::{match_inputs_with, turnable_for};
 pub(crate) use input::Turnable;
 pub use input::{MatchInput, REFERENCE_POINTS};
+pub(crate) use params::validate_density;
 pub use params::{
-    MatchParams, Method, Pose, DEFAULT_DENSITY, DEFAULT_GAMMA, DEFAULT_REGULARIZATION,
+    MatchParams, Method, Pose, DEFAULT_DENSITY, DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MAX_DENSITY,
 };
 pub use pose::{
     angle_between, CONTENDER_RATIO, COPY_MISFIT_RATIO, MARGIN_FLOOR, MARGIN_SEPARATION,

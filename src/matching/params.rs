@@ -151,6 +151,26 @@ pub const DEFAULT_GAMMA: f64 = 1.0 / 3.0;
 /// [`GroupwiseParams::density`](crate::groupwise::GroupwiseParams::density).
 pub const DEFAULT_DENSITY: usize = 4;
 
+/// Largest `density` accepted by [`match_shapes`](super::match_shapes) and
+/// [`GroupwiseParams::density`](crate::groupwise::GroupwiseParams::density): the largest dense
+/// contour ([`ShapeParams::samples`](crate::ShapeParams::samples) is at most 2²²). The candidate
+/// points are capped at the dense contour anyway, so a larger density would offer no more.
+pub const MAX_DENSITY: usize = 1 << 22;
+
+/// Checks a `density`: 1 to [`MAX_DENSITY`].
+pub(crate) fn validate_density(density: usize) -> Result<()> {
+    if density == 0 {
+        return Err(Error::param("density", "must be at least 1"));
+    }
+    if density > MAX_DENSITY {
+        return Err(Error::param(
+            "density",
+            format!("must be at most {MAX_DENSITY} (the largest dense contour), got {density}"),
+        ));
+    }
+    Ok(())
+}
+
 impl Default for MatchParams {
     fn default() -> Self {
         MatchParams {

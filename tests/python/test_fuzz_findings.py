@@ -153,3 +153,18 @@ def test_bin_and_size_limits_themselves_work(hands: tuple[mm.Shape, mm.Shape]) -
     assert len(ref) >= 3
     assert len(mm.synthetic.hands(0)) == 0
     assert mm.synthetic.rasterize([[0, 0], [3, 0], [0, 3]], 1, 4).shape == (4, 1)
+
+
+# --------------------------------------------------------------------------------------------
+# density
+
+
+@pytest.mark.parametrize("density", [2802037074487526828, 2**22 + 1, 2**63 - 1])
+def test_huge_density_is_refused(hands: tuple[mm.Shape, mm.Shape], density: int) -> None:
+    # 2802037074487526828 times the gamma-samples wrapped to a handful of candidates: a match of
+    # 40 pairs instead of 158, silently.
+    a, b = hands
+    with pytest.raises(mm.InvalidInputError, match=r"`density`: must be at most 4194304"):
+        mm.match(a, b, density=density)
+    with pytest.raises(mm.InvalidInputError, match=r"`density`: must be at most 4194304"):
+        mm.landmark([a, b], density=density)
