@@ -80,6 +80,8 @@ pub enum Pixels<'a> {
     I32(&'a [i32]),
     /// 64-bit signed pixels.
     I64(&'a [i64]),
+    /// 64-bit unsigned pixels (numpy's `uint64`: values up to 2⁶⁴ − 1, compared exactly).
+    U64(&'a [u64]),
     /// 32-bit float pixels.
     F32(&'a [f32]),
     /// 64-bit float pixels.
@@ -96,6 +98,7 @@ impl Pixels<'_> {
             Pixels::U32(v) => v.len(),
             Pixels::I32(v) => v.len(),
             Pixels::I64(v) => v.len(),
+            Pixels::U64(v) => v.len(),
             Pixels::F32(v) => v.len(),
             Pixels::F64(v) => v.len(),
         }
@@ -220,6 +223,7 @@ pub fn binarize(
         Pixels::U32(v) => foreground(v, width, None, params)?,
         Pixels::I32(v) => foreground(v, width, None, params)?,
         Pixels::I64(v) => foreground(v, width, None, params)?,
+        Pixels::U64(v) => foreground(v, width, None, params)?,
         Pixels::F32(v) => foreground(v, width, None, params)?,
         Pixels::F64(v) => foreground(v, width, None, params)?,
     };

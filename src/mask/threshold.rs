@@ -53,6 +53,7 @@ int_sample!(u16, Some(65536));
 int_sample!(u32, None);
 int_sample!(i32, None);
 int_sample!(i64, None);
+int_sample!(u64, None);
 
 impl Sample for bool {
     const INTEGER: bool = true;

@@ -84,9 +84,16 @@ fn shape_from_array(
     run!(u32, U32);
     run!(i32, I32);
     run!(i64, I64);
+    run!(u64, U64);
     run!(f32, F32);
     run!(f64, F64);
     match dtype.kind() as char {
+        // A uint64 of the other byte order: to the native one (int64 would wrap values >= 2^63,
+        // turning them negative).
+        'u' if dtype.itemsize() == 8 => {
+            let wide = arr.call_method1("astype", ("uint64",))?;
+            shape_from_array(py, &wide, params)
+        }
         // Other integer widths: widen to int64, which holds every value exactly.
         'i' | 'u' => {
             let wide = arr.call_method1("astype", ("int64",))?;
@@ -186,7 +193,7 @@ impl PyShape {
         py: Python<'_>,
         mask: &Bound<'_, PyAny>,
         threshold: Option<f64>,
-        label: Option<i64>,
+        label: Option<i128>,
         invert: bool,
         samples: i64,
         smoothing: Option<f64>,
@@ -198,6 +205,12 @@ impl PyShape {
             mp = mp.with_threshold(t);
         }
         if let Some(l) = label {
+            let l = i64::try_from(l).map_err(|_| {
+                invalid_input(format!(
+                    "invalid parameter `label`: must be a 64-bit signed integer (-2**63 to \
+                     2**63 - 1), got {l}; for a larger uint64 label pass the mask `image == label`"
+                ))
+            })?;
             mp = mp.with_label(l);
         }
         let params = shape_params(samples, smoothing, prune, mp);

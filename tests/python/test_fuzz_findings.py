@@ -156,6 +156,29 @@ def test_bin_and_size_limits_themselves_work(hands: tuple[mm.Shape, mm.Shape]) -
 
 
 # --------------------------------------------------------------------------------------------
+# uint64 masks
+
+
+@pytest.mark.parametrize("value", [1, 2**63 - 1, 2**63, 2**64 - 1])
+def test_uint64_foreground_is_not_inverted(value: int) -> None:
+    d = disc(64, 64, 20)
+    ref = mm.Shape.from_mask(d)
+    for order in ("<u8", ">u8"):
+        m = d.astype(order) * np.array(value, dtype=order)
+        s = mm.Shape.from_mask(m)
+        assert s.area == ref.area
+        assert mm.Shape.from_mask(m, threshold=0.5).area == ref.area
+        if value < 2**63:
+            assert mm.Shape.from_mask(m, label=value).area == ref.area
+
+
+def test_uint64_label_beyond_int64_is_refused_with_a_hint() -> None:
+    lab = np.ones((4, 4), np.uint64)
+    with pytest.raises(mm.InvalidInputError, match=r"`label`: must be a 64-bit signed integer"):
+        mm.Shape.from_mask(lab, label=2**63 + 5)
+
+
+# --------------------------------------------------------------------------------------------
 # density
 
 
