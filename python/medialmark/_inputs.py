@@ -76,6 +76,19 @@ def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
             if isinstance(exc, FileNotFoundError):
                 raise
             raise ValueError(f"{p}: not a readable .npy outline ({exc})") from exc
+        # As Shape.from_points refuses them; numpy would convert them silently (a complex loses
+        # its imaginary part, strings are parsed, bools become 0 and 1). A ValueError, as for any
+        # other bad contents: batches and the CLI then report this one file as failed.
+        if arr.dtype.kind == "b":
+            raise ValueError(
+                f"{p}: an outline must hold real numbers (int or float), got a bool array of "
+                f"shape {arr.shape} (a mask? save it as an image)"
+            )
+        if arr.dtype.kind not in "iuf":
+            raise ValueError(
+                f"{p}: an outline must hold real numbers (int or float), got an array of dtype "
+                f"{arr.dtype}"
+            )
     else:
         text = p.read_text(encoding="utf-8", errors="replace")
         rows = []

@@ -191,3 +191,66 @@ def test_huge_density_is_refused(hands: tuple[mm.Shape, mm.Shape], density: int)
         mm.match(a, b, density=density)
     with pytest.raises(mm.InvalidInputError, match=r"`density`: must be at most 4194304"):
         mm.landmark([a, b], density=density)
+
+
+# --------------------------------------------------------------------------------------------
+# dtypes of outline files and landmark arrays
+
+
+def outline() -> np.ndarray:
+    t = np.linspace(0, 2 * np.pi, 60, endpoint=False)
+    return np.c_[np.cos(t), np.sin(t)] * 30
+
+
+@pytest.mark.parametrize(
+    ("make", "what"),
+    [
+        (lambda z: z + 1j * z[:, ::-1], "dtype complex128"),
+        (lambda z: z > 0, "a bool array of shape (60, 2)"),
+        (lambda z: z.astype(str), "dtype <U"),
+    ],
+    ids=["complex", "bool", "str"],
+)
+def test_npy_outlines_of_other_dtypes_are_refused(tmp_path: Path, make, what: str) -> None:
+    f = tmp_path / "o.npy"
+    np.save(f, make(outline()))
+    for read in (mm.read_outline, mm.as_shape):
+        with pytest.raises(ValueError, match="must hold real numbers") as e:
+            read(f)
+        assert str(e.value).startswith(str(f)) and what in str(e.value)
+
+
+def test_npy_outlines_of_real_dtypes_still_work(tmp_path: Path) -> None:
+    z = outline()
+    ref = mm.Shape.from_points(z)
+    for dtype in (np.float64, np.float32, np.int64, np.uint16):
+        f = tmp_path / f"o_{np.dtype(dtype).name}.npy"
+        np.save(f, (z + 40).astype(dtype))
+        assert mm.as_shape(f).area == pytest.approx(
+            mm.Shape.from_points((z + 40).astype(dtype)).area
+        )
+    assert ref.area > 0
+
+
+@pytest.mark.parametrize(
+    ("make", "what"),
+    [
+        (lambda p: p + 1j, "dtype complex128"),
+        (lambda p: p > 0, "a bool array of shape (6, 10, 2)"),
+        (lambda p: p.astype(str), "dtype <U"),
+        (lambda p: p.astype(object) * 1j, "element 0 is"),
+    ],
+    ids=["complex", "bool", "str", "object-complex"],
+)
+def test_model_inputs_of_other_dtypes_are_refused(make, what: str) -> None:
+    p = np.random.default_rng(0).normal(size=(6, 10, 2))
+    with pytest.raises(TypeError, match="points must hold real numbers") as e:
+        mm.ShapeModel.fit(make(p))
+    assert what in str(e.value)
+
+
+def test_model_inputs_of_real_dtypes_still_work() -> None:
+    p = np.random.default_rng(0).normal(size=(6, 10, 2))
+    ref = mm.ShapeModel.fit(p)
+    np.testing.assert_array_equal(mm.ShapeModel.fit(p.astype(object)).variances, ref.variances)
+    assert len(mm.ShapeModel.fit((p * 100).astype(np.int32)).variances) > 0

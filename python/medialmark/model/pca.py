@@ -125,6 +125,8 @@ class ShapeModel:
         ------
         ValueError
             For fewer than 2 shapes or invalid coordinates.
+        TypeError
+            For an array that does not hold real numbers (complex, bool, strings).
 
         """
         xs = _as_shapes(points)

@@ -8,7 +8,9 @@ distance used for every shape-to-shape distance in :mod:`medialmark.model`. Mirr
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -24,9 +26,33 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 
 
+def _check_real(raw: npt.NDArray[Any], what: str) -> None:
+    """Refuse arrays that do not hold real numbers, as ``Shape.from_points`` does (``TypeError``).
+
+    numpy would convert them silently: a complex loses its imaginary part, numeric strings are
+    parsed, bools become 0 and 1.
+    """
+    kind = raw.dtype.kind
+    if kind in "iuf":
+        return
+    if kind == "O":
+        for i, item in enumerate(raw.flat):
+            if not isinstance(item, numbers.Real):
+                raise TypeError(
+                    f"{what} must hold real numbers, got an object array whose element {i} is "
+                    f"{item!r} ({type(item).__name__})"
+                )
+        return
+    if kind == "b":
+        raise TypeError(f"{what} must hold real numbers, got a bool array of shape {raw.shape}")
+    raise TypeError(f"{what} must hold real numbers (int or float), got an array of dtype {raw.dtype}")
+
+
 def _as_shapes(points: npt.ArrayLike, what: str = "points") -> FloatArray:
     """Validate an ``(S, L, 2)`` array of finite coordinates."""
-    arr = np.asarray(points, dtype=np.float64)
+    raw = np.asarray(points)
+    _check_real(raw, what)
+    arr = np.asarray(raw, dtype=np.float64)
     if arr.ndim != 3 or arr.shape[2] != 2:
         raise ValueError(f"{what}: expected an array of shape (S, L, 2), got {arr.shape}")
     if arr.shape[0] < 1 or arr.shape[1] < 2:
