@@ -469,6 +469,20 @@ pub fn shape_context<'py>(
     Ok(contexts(py, &sc))
 }
 
+/// Refuses a histogram value that is not a finite non-negative number: χ² skips the bins whose
+/// two values sum to 0 or less, so a negative or NaN bin would quietly give a cost of 0.
+fn check_histograms(what: &str, data: &[f64], bins: usize) -> PyResult<()> {
+    if let Some(k) = data.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+        let (row, bin) = (k / bins.max(1), k % bins.max(1));
+        return Err(invalid_input(format!(
+            "{what}: histogram {row}, bin {bin} is {}; histograms must hold finite, \
+             non-negative values",
+            data[k]
+        )));
+    }
+    Ok(())
+}
+
 /// χ² cost matrix between two sets of histograms (rows), (n_a, n_b).
 #[pyfunction]
 pub fn chi2_cost<'py>(
@@ -483,6 +497,8 @@ pub fn chi2_cost<'py>(
             "histograms must have the same number of bins, got {ka} and {kb}"
         )));
     }
+    check_histograms("a", &da, ka)?;
+    check_histograms("b", &db, kb)?;
     let m: Vec<f64> = if ka == 0 {
         vec![0.0; na * nb]
     } else {

@@ -254,3 +254,32 @@ def test_model_inputs_of_real_dtypes_still_work() -> None:
     ref = mm.ShapeModel.fit(p)
     np.testing.assert_array_equal(mm.ShapeModel.fit(p.astype(object)).variances, ref.variances)
     assert len(mm.ShapeModel.fit((p * 100).astype(np.int32)).variances) > 0
+
+
+# --------------------------------------------------------------------------------------------
+# chi2_cost
+
+
+@pytest.mark.parametrize(
+    ("a", "message"),
+    [
+        (np.full((3, 60), np.nan), "a: histogram 0, bin 0 is NaN"),
+        (-np.ones((3, 60)), "a: histogram 0, bin 0 is -1"),
+        (np.r_[np.ones((2, 60)), [[1.0] * 59 + [np.inf]]], "a: histogram 2, bin 59 is inf"),
+    ],
+)
+def test_chi2_cost_refuses_nan_and_negative_histograms(a: np.ndarray, message: str) -> None:
+    with pytest.raises(mm.InvalidInputError, match="histograms must hold finite, non-negative"):
+        _core.chi2_cost(a, np.ones((3, 60)))
+    with pytest.raises(mm.InvalidInputError) as e:
+        _core.chi2_cost(a, np.ones((3, 60)))
+    assert message in str(e.value)
+    with pytest.raises(mm.InvalidInputError, match="b: histogram"):
+        _core.chi2_cost(np.ones((3, 60)), a)
+
+
+def test_chi2_cost_of_valid_histograms_is_unchanged() -> None:
+    h = np.random.default_rng(1).random((4, 60))
+    c = _core.chi2_cost(h, h[::-1])
+    assert c.shape == (4, 4) and np.all(np.diag(c[:, ::-1]) == 0)
+    assert _core.chi2_cost(np.zeros((2, 60)), np.zeros((1, 60))).tolist() == [[0.0], [0.0]]
