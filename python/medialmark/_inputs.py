@@ -27,7 +27,7 @@ from typing import Any, Union
 import numpy as np
 import numpy.typing as npt
 
-from medialmark._core import MedialmarkError, Shape
+from medialmark._core import InvalidInputError, MedialmarkError, Shape
 
 __all__ = [
     "DROPPED_SHARE_WARNING",
@@ -534,7 +534,16 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
                 f"{', '.join(sorted(IMAGE_SUFFIXES))} images and outlines from "
                 f"{', '.join(sorted(OUTLINE_SUFFIXES))} files"
             ) from exc
+    if isinstance(x, bytes):
+        raise InvalidInputError(
+            f"a path given as bytes ({x!r}): pass a str or a pathlib.Path (decode the bytes)"
+        )
     arr = np.asarray(x)
+    if arr.ndim == 0:
+        raise InvalidInputError(
+            f"expected a Shape, an (N, 2) outline array, a 2-D mask array or a file path, got "
+            f"{type(x).__name__} {x!r}"
+        )
     if arr.ndim == 2 and arr.shape[1] == 2 and arr.dtype.kind == "f":
         mask_only = {"threshold", "label", "invert"}
         return Shape.from_points(arr, **{k: v for k, v in kwargs.items() if k not in mask_only})

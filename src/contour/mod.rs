@@ -189,9 +189,14 @@ pub fn validate_polygon(points: &[Point]) -> Result<Vec<Point>> {
     let tol = 1e-12 * dist(lo, hi);
     let mut pts: Vec<Point> = Vec::with_capacity(points.len());
     let mut idx: Vec<usize> = Vec::with_capacity(points.len());
+    // Whether points that differ were merged by the tolerance (for the message below).
+    let mut merged = false;
     for (i, &p) in points.iter().enumerate() {
         match (pts.last(), idx.last_mut()) {
-            (Some(&q), Some(k)) if dist(p, q) <= tol => *k = i,
+            (Some(&q), Some(k)) if dist(p, q) <= tol => {
+                merged |= p != q;
+                *k = i;
+            }
             _ => {
                 pts.push(p);
                 idx.push(i);
@@ -204,12 +209,23 @@ pub fn validate_polygon(points: &[Point]) -> Result<Vec<Point>> {
             .zip(pts.last())
             .is_some_and(|(a, b)| dist(*a, *b) <= tol)
     {
+        merged |= pts.first() != pts.last();
         pts.pop();
         idx.pop();
     }
     if pts.len() < 3 {
+        // Points closer than the tolerance count as one: say so when that is what happened (a
+        // sliver 1e-6 wide and 1e9 long), rather than leave "2 distinct points" unexplained.
+        let why = if merged {
+            format!(
+                " (points closer than {tol:e}, 1e-12 of the bounding-box diagonal, count as one: \
+                 the polygon is a sliver of (nearly) zero area at this scale)"
+            )
+        } else {
+            String::new()
+        };
         return Err(Error::Degenerate(format!(
-            "polygon has {} distinct points, at least 3 are needed",
+            "polygon has {} distinct points, at least 3 are needed{why}",
             pts.len()
         )));
     }

@@ -427,3 +427,23 @@ fn contour_new_refuses_each_invalid_contour_with_its_message() {
     assert_eq!(Contour::try_from(&line[..]).unwrap(), c);
     assert_eq!(c.into_points(), line);
 }
+
+#[test]
+fn sliver_merged_by_the_tolerance_says_why() {
+    // Three distinct points, two of them 1e-6 apart in a polygon 1e9 across: the tolerance
+    // merges them, and the message says so instead of a bare "2 distinct points".
+    let e = validate_polygon(&[[0.0, 0.0], [1e9, 0.0], [1e9, 1e-6]]).unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, Error::Degenerate(_)), "{msg}");
+    assert!(msg.contains("polygon has 2 distinct points"), "{msg}");
+    assert!(
+        msg.contains("count as one") && msg.contains("zero area at this scale"),
+        "{msg}"
+    );
+    // Exact copies of one point: the short message, as before.
+    let e = validate_polygon(&[[1.0, 2.0]; 5]).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "degenerate shape: polygon has 1 distinct points, at least 3 are needed"
+    );
+}

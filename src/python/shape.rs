@@ -47,6 +47,20 @@ fn shape_from_array(
     let arr = arr
         .cast::<PyUntypedArray>()
         .map_err(|_| invalid_input("mask must be a 2-D array, an image path or an os.PathLike"))?;
+    if arr.ndim() == 0 {
+        // Not an array at all (None, a number, bytes): say what was given.
+        let hint = if obj.is_instance_of::<pyo3::types::PyBytes>() {
+            "; a path given as bytes? pass a str or a pathlib.Path"
+        } else {
+            ""
+        };
+        return Err(invalid_input(format!(
+            "mask must be a 2-D array, got {} {} (an array of shape []); give a 2-D array, an \
+             image path or an os.PathLike{hint}",
+            obj.get_type().name()?,
+            obj.repr()?
+        )));
+    }
     if arr.ndim() != 2 {
         return Err(invalid_input(format!(
             "mask must be a 2-D array, got an array of shape {:?}",

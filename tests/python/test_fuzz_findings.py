@@ -283,3 +283,45 @@ def test_chi2_cost_of_valid_histograms_is_unchanged() -> None:
     c = _core.chi2_cost(h, h[::-1])
     assert c.shape == (4, 4) and np.all(np.diag(c[:, ::-1]) == 0)
     assert _core.chi2_cost(np.zeros((2, 60)), np.zeros((1, 60))).tolist() == [[0.0], [0.0]]
+
+
+# --------------------------------------------------------------------------------------------
+# clearer messages
+
+
+def test_synthetic_count_and_seed_are_named() -> None:
+    with pytest.raises(mm.InvalidInputError, match=r"`count`: must be a non-negative integer"):
+        mm.synthetic.hands(-1)
+    with pytest.raises(mm.InvalidInputError, match=r"`seed`: must be an integer from 0 to 2\*\*64"):
+        mm.synthetic.kidneys(2, seed=-1)
+    with pytest.raises(mm.InvalidInputError, match=r"`seed`: .* got 18446744073709551616"):
+        mm.synthetic.hands(2, seed=2**64)
+    assert len(mm.synthetic.hands(1, seed=2**64 - 1)) == 1
+
+
+def test_specificity_seed_and_identical_shapes() -> None:
+    p = np.random.default_rng(0).normal(size=(6, 10, 2))
+    with pytest.raises(ValueError, match="seed must be a non-negative integer, got -1"):
+        mm.specificity(p, seed=-1)
+    same = np.tile(np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float), (5, 1, 1))
+    with pytest.raises(ValueError, match="the 5 shapes have no variation once aligned"):
+        mm.specificity(same)
+
+
+def test_sliver_polygon_says_why_it_has_two_points() -> None:
+    with pytest.raises(mm.DegenerateShapeError, match="count as one: the polygon is a sliver"):
+        mm.Shape.from_points([[0, 0], [1e9, 0], [1e9, 1e-6]])
+
+
+@pytest.mark.parametrize(
+    ("x", "what"),
+    [(3, "int 3"), (None, "NoneType None"), (b"/tmp/x.png", "bytes b'/tmp/x.png'")],
+)
+def test_non_arrays_are_named(hands: tuple[mm.Shape, mm.Shape], x: object, what: str) -> None:
+    with pytest.raises(mm.InvalidInputError, match="mask must be a 2-D array, got") as e:
+        mm.Shape.from_mask(x)
+    assert what in str(e.value)
+    with pytest.raises(mm.InvalidInputError) as e:
+        mm.match(x, hands[0])  # type: ignore[arg-type]
+    text = str(e.value)
+    assert "a Shape, an (N, 2) outline array" in text or "as bytes" in text, text

@@ -183,9 +183,17 @@ def specificity(
         raise ValueError(f"n_samples must be >= 1, got {n_samples}")
     if xs.shape[0] < 2:
         raise ValueError(f"points: specificity needs at least 2 shapes, got {xs.shape[0]}")
+    if isinstance(seed, (int, np.integer)) and seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed}")
     aligned, _, _ = generalized_procrustes(xs, scale=scale)
     s_count, n_lm, _ = aligned.shape
     model = ShapeModel._from_aligned(aligned, n_modes=None, scale=scale, tangent=scale)
+    if model.n_modes == 0:
+        raise ValueError(
+            f"points: the {s_count} shapes have no variation once aligned (identical up to "
+            "translation, rotation and scale): the model has no modes to sample, so "
+            "specificity is undefined"
+        )
     m_max = _check_max_modes(max_modes, model.n_modes)
     rng = np.random.default_rng(seed)
     z = rng.standard_normal((n_samples, m_max))
