@@ -45,7 +45,9 @@ def _check_real(raw: npt.NDArray[Any], what: str) -> None:
         return
     if kind == "b":
         raise TypeError(f"{what} must hold real numbers, got a bool array of shape {raw.shape}")
-    raise TypeError(f"{what} must hold real numbers (int or float), got an array of dtype {raw.dtype}")
+    raise TypeError(
+        f"{what} must hold real numbers (int or float), got an array of dtype {raw.dtype}"
+    )
 
 
 def _as_shapes(points: npt.ArrayLike, what: str = "points") -> FloatArray:
