@@ -39,10 +39,12 @@ pub fn synthetic_hands(
     count: i64,
     seed: i128,
 ) -> PyResult<Vec<Bound<'_, PyArray2<f64>>>> {
-    Ok(synthetic::hand_family(family_count(count)?, family_seed(seed)?)
-        .iter()
-        .map(|p| points_to_array(py, p))
-        .collect())
+    Ok(
+        synthetic::hand_family(family_count(count)?, family_seed(seed)?)
+            .iter()
+            .map(|p| points_to_array(py, p))
+            .collect(),
+    )
 }
 
 /// `count` synthetic kidney-like shapes, deterministic in `seed`.
@@ -52,10 +54,12 @@ pub fn synthetic_kidneys(
     count: i64,
     seed: i128,
 ) -> PyResult<Vec<Bound<'_, PyArray2<f64>>>> {
-    Ok(synthetic::kidney_family(family_count(count)?, family_seed(seed)?)
-        .iter()
-        .map(|p| points_to_array(py, p))
-        .collect())
+    Ok(
+        synthetic::kidney_family(family_count(count)?, family_seed(seed)?)
+            .iter()
+            .map(|p| points_to_array(py, p))
+            .collect(),
+    )
 }
 
 /// Rasterises a polygon into a (height, width) bool array (pixel centres inside).
