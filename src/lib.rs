@@ -448,7 +448,7 @@ pub use contour::{
 };
 pub use descriptor::{
     chi2, chi2_matrix, mean_pairwise_distance, shape_contexts, shape_contexts_with_scale,
-    ShapeContextParams, ShapeContexts,
+    ShapeContextParams, ShapeContexts, MAX_BINS, MAX_HISTOGRAM_BINS,
 };
 pub use error::{Error, Result};
 pub use geometry::Point;
@@ -462,7 +462,7 @@ pub use matching::{
     angle_between, match_inputs, match_shapes, point_at, Anchor, Correspondence, MatchInput,
     MatchParams, Method, Pose, Segment, CONTENDER_RATIO, COPY_MISFIT_RATIO, DEFAULT_DENSITY,
     DEFAULT_GAMMA, DEFAULT_REGULARIZATION, MARGIN_FLOOR, MARGIN_SEPARATION, MAX_CANDIDATES,
-    MIN_SEPARATION, MIRROR_CANDIDATES, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS,
+    MAX_DENSITY, MIN_SEPARATION, MIRROR_CANDIDATES, REFERENCE_POINTS, REFINE_BAND, REFINE_POINTS,
     THICKNESS_SCALE, TIE_RATIO,
 };
 pub use medial::{medial_axis, raw_medial_axis, MedialAxis, MedialParams, Skeleton};

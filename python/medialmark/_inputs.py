@@ -27,7 +27,7 @@ from typing import Any, Union
 import numpy as np
 import numpy.typing as npt
 
-from medialmark._core import MedialmarkError, Shape
+from medialmark._core import InvalidInputError, MedialmarkError, Shape
 
 __all__ = [
     "DROPPED_SHARE_WARNING",
@@ -76,6 +76,19 @@ def read_outline(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
             if isinstance(exc, FileNotFoundError):
                 raise
             raise ValueError(f"{p}: not a readable .npy outline ({exc})") from exc
+        # As Shape.from_points refuses them; numpy would convert them silently (a complex loses
+        # its imaginary part, strings are parsed, bools become 0 and 1). A ValueError, as for any
+        # other bad contents: batches and the CLI then report this one file as failed.
+        if arr.dtype.kind == "b":
+            raise ValueError(
+                f"{p}: an outline must hold real numbers (int or float), got a bool array of "
+                f"shape {arr.shape} (a mask? save it as an image)"
+            )
+        if arr.dtype.kind not in "iuf":
+            raise ValueError(
+                f"{p}: an outline must hold real numbers (int or float), got an array of dtype "
+                f"{arr.dtype}"
+            )
     else:
         text = p.read_text(encoding="utf-8", errors="replace")
         rows = []
@@ -521,7 +534,16 @@ def as_shape(x: ShapeLike, **kwargs: Any) -> Shape:
                 f"{', '.join(sorted(IMAGE_SUFFIXES))} images and outlines from "
                 f"{', '.join(sorted(OUTLINE_SUFFIXES))} files"
             ) from exc
+    if isinstance(x, bytes):
+        raise InvalidInputError(
+            f"a path given as bytes ({x!r}): pass a str or a pathlib.Path (decode the bytes)"
+        )
     arr = np.asarray(x)
+    if arr.ndim == 0:
+        raise InvalidInputError(
+            f"expected a Shape, an (N, 2) outline array, a 2-D mask array or a file path, got "
+            f"{type(x).__name__} {x!r}"
+        )
     if arr.ndim == 2 and arr.shape[1] == 2 and arr.dtype.kind == "f":
         mask_only = {"threshold", "label", "invert"}
         return Shape.from_points(arr, **{k: v for k, v in kwargs.items() if k not in mask_only})

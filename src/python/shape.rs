@@ -47,6 +47,20 @@ fn shape_from_array(
     let arr = arr
         .cast::<PyUntypedArray>()
         .map_err(|_| invalid_input("mask must be a 2-D array, an image path or an os.PathLike"))?;
+    if arr.ndim() == 0 {
+        // Not an array at all (None, a number, bytes): say what was given.
+        let hint = if obj.is_instance_of::<pyo3::types::PyBytes>() {
+            "; a path given as bytes? pass a str or a pathlib.Path"
+        } else {
+            ""
+        };
+        return Err(invalid_input(format!(
+            "mask must be a 2-D array, got {} {} (an array of shape []); give a 2-D array, an \
+             image path or an os.PathLike{hint}",
+            obj.get_type().name()?,
+            obj.repr()?
+        )));
+    }
     if arr.ndim() != 2 {
         return Err(invalid_input(format!(
             "mask must be a 2-D array, got an array of shape {:?}",
@@ -59,11 +73,14 @@ fn shape_from_array(
         ($t:ty, $variant:ident) => {
             if dtype.is_equiv_to(&numpy::dtype::<$t>(py)) {
                 let typed = arr.cast::<PyArray2<$t>>()?.readonly();
-                // A C-contiguous array is used in place; anything else is copied once.
+                // A C-contiguous array is used in place; anything else (a Fortran-ordered or
+                // strided array) is copied once in row-major order. `as_slice` alone is not
+                // enough: it also succeeds for a Fortran-contiguous array, whose buffer is in
+                // column-major order.
                 let copied: Vec<$t>;
                 let data: &[$t] = match typed.as_slice() {
-                    Ok(slice) => slice,
-                    Err(_) => {
+                    Ok(slice) if typed.is_c_contiguous() => slice,
+                    _ => {
                         copied = typed.as_array().iter().copied().collect();
                         &copied
                     }
@@ -81,9 +98,16 @@ fn shape_from_array(
     run!(u32, U32);
     run!(i32, I32);
     run!(i64, I64);
+    run!(u64, U64);
     run!(f32, F32);
     run!(f64, F64);
     match dtype.kind() as char {
+        // A uint64 of the other byte order: to the native one (int64 would wrap values >= 2^63,
+        // turning them negative).
+        'u' if dtype.itemsize() == 8 => {
+            let wide = arr.call_method1("astype", ("uint64",))?;
+            shape_from_array(py, &wide, params)
+        }
         // Other integer widths: widen to int64, which holds every value exactly.
         'i' | 'u' => {
             let wide = arr.call_method1("astype", ("int64",))?;
@@ -183,7 +207,7 @@ impl PyShape {
         py: Python<'_>,
         mask: &Bound<'_, PyAny>,
         threshold: Option<f64>,
-        label: Option<i64>,
+        label: Option<i128>,
         invert: bool,
         samples: i64,
         smoothing: Option<f64>,
@@ -195,6 +219,12 @@ impl PyShape {
             mp = mp.with_threshold(t);
         }
         if let Some(l) = label {
+            let l = i64::try_from(l).map_err(|_| {
+                invalid_input(format!(
+                    "invalid parameter `label`: must be a 64-bit signed integer (-2**63 to \
+                     2**63 - 1), got {l}; for a larger uint64 label pass the mask `image == label`"
+                ))
+            })?;
             mp = mp.with_label(l);
         }
         let params = shape_params(samples, smoothing, prune, mp);
