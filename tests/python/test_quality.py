@@ -183,10 +183,18 @@ def cut_middle_finger(shape: mm.Shape) -> np.ndarray:
 def test_f_a_part_missing_on_one_outline_is_a_fit_outlier(hands: list[mm.Shape]) -> None:
     # A four-fingered hand among five-fingered ones: the reference's middle-finger landmarks
     # have no partner on it. They are squeezed onto the chord in order, so no gap or order
-    # break shows it, and its cost stays under 4 times the median; its outline does not
-    # register with the reference's, which the energy of its match measures.
+    # break shows it, and its cost can stay under 4 times the median (it does for hand 5; for
+    # hands 3, 6, 7 and 8 the cost flags it too since the pose ranking weighs the thickness);
+    # its outline does not register with the reference's, which the energy of its match
+    # measures. Every one of the ten, cut in turn, is flagged by the fit, and nothing else is.
+    for k in range(len(hands)):
+        cut = list(hands)
+        cut[k] = mm.Shape.from_points(cut_middle_finger(hands[k]))
+        qk = mm.landmark(cut).quality
+        assert qk.flagged_indices == [k]
+        assert qk.flag_energy is not None and qk.flag_energy[k]
     shapes = list(hands)
-    bad = 6
+    bad = 5
     shapes[bad] = mm.Shape.from_points(cut_middle_finger(hands[bad]))
     lm = mm.landmark(shapes)
     q = lm.quality
@@ -521,7 +529,7 @@ def test_evaluate_flags_what_landmark_flags(hands: list[mm.Shape], tmp_path: Pat
     from medialmark.evaluate import compare_models
 
     shapes = list(hands)
-    bad = 6
+    bad = 5  # caught by the fit flag alone (test_f_a_part_missing_on_one_outline_...)
     shapes[bad] = mm.Shape.from_points(cut_middle_finger(hands[bad]))
     table = compare_models(shapes, max_modes=3, n_samples=50)
     medial = table.results["medial"]
