@@ -129,6 +129,20 @@ impl Error {
             reason: reason.into(),
         }
     }
+
+    /// `Ok` when the count `value` of parameter `name` is in `1..=max`, else the error naming it.
+    pub(crate) fn check_count(name: &'static str, value: usize, max: usize) -> Result<()> {
+        if value == 0 {
+            Err(Error::param(name, "must be at least 1"))
+        } else if value > max {
+            Err(Error::param(
+                name,
+                format!("must be at most {max}, got {value}"),
+            ))
+        } else {
+            Ok(())
+        }
+    }
 }
 
 /// `Result` with medialmark's [`Error`] as the default error type.

@@ -107,15 +107,7 @@ impl ShapeContextParams {
             ("radial_bins", self.radial_bins),
             ("angular_bins", self.angular_bins),
         ] {
-            if v == 0 {
-                return Err(Error::param(name, "must be at least 1"));
-            }
-            if v > MAX_BINS {
-                return Err(Error::param(
-                    name,
-                    format!("must be at most {MAX_BINS}, got {v}"),
-                ));
-            }
+            Error::check_count(name, v, MAX_BINS)?;
         }
         if self.radial_bins * self.angular_bins > MAX_HISTOGRAM_BINS {
             return Err(Error::param(

@@ -49,15 +49,7 @@ pub fn rasterize_raw(
     height: usize,
 ) -> Result<(usize, usize, Vec<bool>)> {
     for (name, side) in [("width", width), ("height", height)] {
-        if side == 0 {
-            return Err(Error::param(name, "must be at least 1"));
-        }
-        if side > MAX_SIDE {
-            return Err(Error::param(
-                name,
-                format!("must be at most {MAX_SIDE}, got {side}"),
-            ));
-        }
+        Error::check_count(name, side, MAX_SIDE)?;
     }
     let total = width
         .checked_mul(height)
